@@ -1,0 +1,382 @@
+//! The Karel grammars, and conversion between [`KarelProgram`]s and grammar trees.
+//!
+//! Two grammar shapes, each with the REPEAT counts of its source:
+//!
+//! **thesis** (Appendix A of the thesis, 24 rules; REPEAT 1..5). A sequence starts with an
+//! action, so `(WHILE(frontIsClear, move); turnLeft)` is not in it:
+//! ```text
+//! Start = Block
+//! Block = Action | (Action; Block) | ControlFlow
+//! Action = move | turnLeft | turnRight | pickMarker | putMarker
+//! ControlFlow = IF(Condition, Block) | IFELSE(Condition, Block, Block)
+//!             | WHILE(Condition, Block) | REPEAT(R=INT, Block)
+//! INT = 1 | 2 | 3 | 4 | 5
+//! Condition = frontIsClear | leftIsClear | rightIsClear | markersPresent
+//!           | noMarkersPresent | NOT(Condition)
+//! ```
+//!
+//! **standard** (the Karel grammar of Bunel et al. and of the `karel` packages): a block is
+//! any non-empty sequence of statements and `NOT` applies to a test, once:
+//! ```text
+//! Start = Stmts
+//! Stmts = Stmt | (Stmt; Stmts)
+//! Stmt = Action | IF(Cond, Stmts) | IFELSE(Cond, Stmts, Stmts) | WHILE(Cond, Stmts)
+//!      | REPEAT(R=INT, Stmts)
+//! Action = move | turnLeft | turnRight | pickMarker | putMarker
+//! INT = lo | ... | hi
+//! Cond = Test | NOT(Test)
+//! Test = frontIsClear | leftIsClear | rightIsClear | markersPresent | noMarkersPresent
+//! ```
+//! Named instances: `karel` (alias `standard`) with REPEAT 0..19 as PyPI `karel` 1.3.0
+//! accepts, and `karel-for-synthesis` with REPEAT 2..10 as Bunel et al.'s runtime accepts.
+
+use crate::ast::{Action, Block, Cond, KarelProgram, Stmt, Test};
+use crate::error::KarelError;
+use serde::{Deserialize, Serialize};
+use tracesynth_grammar::{Grammar, Program, RuleId};
+
+/// Which of the two grammar shapes of this module.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum GrammarStyle {
+    /// The thesis' grammar: sequences start with an action, `NOT` nests.
+    Thesis,
+    /// The standard Karel grammar: any sequence, one level of `NOT`.
+    Standard,
+}
+
+/// A Karel grammar: its shape, its REPEAT counts and the generic [`Grammar`] it induces.
+///
+/// ```
+/// use tracesynth_karel::{parse, KarelGrammar};
+/// let g = KarelGrammar::by_name("thesis").unwrap();
+/// assert_eq!(g.grammar().len(), 24);
+/// let p = parse("WHILE(frontIsClear, (move; turnLeft))", &g).unwrap();
+/// let tree = g.to_tree(&p).unwrap();
+/// assert_eq!(g.from_tree(&tree).unwrap(), p);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct KarelGrammar {
+    style: GrammarStyle,
+    repeat: (u8, u8),
+    grammar: Grammar,
+    ids: Ids,
+}
+
+/// Rule ids of the grammar, so conversion needs no lookups by name.
+#[derive(Clone, Debug, PartialEq)]
+struct Ids {
+    start: RuleId,
+    /// `Block = Action` / `Stmts = Stmt`.
+    single: RuleId,
+    /// `Block = (Action; Block)` / `Stmts = (Stmt; Stmts)`.
+    seq: RuleId,
+    /// `Block = ControlFlow` (thesis) / `Stmt = Action` (standard).
+    wrap: RuleId,
+    actions: [RuleId; 5],
+    if_: RuleId,
+    ifelse: RuleId,
+    while_: RuleId,
+    repeat: RuleId,
+    ints: Vec<RuleId>,
+    tests: [RuleId; 5],
+    not: RuleId,
+    /// `Cond = Test` (standard only; equal to `not` in the thesis grammar, never used there).
+    cond_test: RuleId,
+}
+
+impl KarelGrammar {
+    /// The grammar of the given shape with REPEAT counts `lo..=hi`.
+    pub fn new(name: &str, style: GrammarStyle, lo: u8, hi: u8) -> Result<KarelGrammar, KarelError> {
+        if lo > hi {
+            return Err(KarelError::invalid(format!(
+                "REPEAT range must have lo <= hi, got {lo}..{hi}"
+            )));
+        }
+        let (grammar, ids) = build(name, style, lo, hi);
+        Ok(KarelGrammar {
+            style,
+            repeat: (lo, hi),
+            grammar,
+            ids,
+        })
+    }
+
+    /// The named grammars: `thesis`, `karel` (alias `standard`), `karel-for-synthesis`.
+    pub fn by_name(name: &str) -> Result<KarelGrammar, KarelError> {
+        match name {
+            "thesis" => KarelGrammar::new("thesis", GrammarStyle::Thesis, 1, 5),
+            "karel" | "standard" => KarelGrammar::new("karel", GrammarStyle::Standard, 0, 19),
+            "karel-for-synthesis" => {
+                KarelGrammar::new("karel-for-synthesis", GrammarStyle::Standard, 2, 10)
+            }
+            _ => Err(KarelError::invalid(format!(
+                "unknown grammar {name:?}; known: thesis, karel (standard), karel-for-synthesis"
+            ))),
+        }
+    }
+
+    /// The grammar's name.
+    pub fn name(&self) -> &str {
+        self.grammar.name()
+    }
+
+    /// The grammar's shape.
+    pub fn style(&self) -> GrammarStyle {
+        self.style
+    }
+
+    /// The inclusive range of REPEAT counts.
+    pub fn repeat_range(&self) -> (u8, u8) {
+        self.repeat
+    }
+
+    /// The generic grammar the synthesis engine enumerates.
+    pub fn grammar(&self) -> &Grammar {
+        &self.grammar
+    }
+
+    /// Checks that `program` belongs to this grammar, with a message saying where it does not.
+    pub fn validate(&self, program: &KarelProgram) -> Result<(), KarelError> {
+        self.to_tree(program).map(drop)
+    }
+
+    /// The derivation tree of `program` in this grammar.
+    pub fn to_tree(&self, program: &KarelProgram) -> Result<Program, KarelError> {
+        Ok(Program::new(self.ids.start, vec![self.block(&program.body)?]))
+    }
+
+    /// The program a derivation tree of this grammar denotes.
+    pub fn from_tree(&self, tree: &Program) -> Result<KarelProgram, KarelError> {
+        self.grammar
+            .check(tree)
+            .map_err(|e| KarelError::invalid(format!("not a {} tree: {e}", self.name())))?;
+        let mut body = Vec::new();
+        self.read_block(&tree.children[0], &mut body);
+        Ok(KarelProgram { body })
+    }
+
+    fn block(&self, stmts: &[Stmt]) -> Result<Program, KarelError> {
+        let ids = &self.ids;
+        match stmts {
+            [] => Err(KarelError::invalid("a block must hold at least one statement")),
+            [only] => {
+                let rule = match (self.style, only) {
+                    (GrammarStyle::Thesis, Stmt::Action(_)) | (GrammarStyle::Standard, _) => ids.single,
+                    (GrammarStyle::Thesis, _) => ids.wrap,
+                };
+                Ok(Program::new(rule, vec![self.stmt(only)?]))
+            }
+            [first, rest @ ..] => {
+                if self.style == GrammarStyle::Thesis && !matches!(first, Stmt::Action(_)) {
+                    return Err(KarelError::invalid(
+                        "in the thesis grammar a sequence must start with an action (Block = (Action; Block))",
+                    ));
+                }
+                Ok(Program::new(ids.seq, vec![self.stmt(first)?, self.block(rest)?]))
+            }
+        }
+    }
+
+    /// The tree of one statement: an `Action` or `ControlFlow` (thesis), a `Stmt` (standard).
+    fn stmt(&self, stmt: &Stmt) -> Result<Program, KarelError> {
+        let ids = &self.ids;
+        Ok(match stmt {
+            Stmt::Action(a) => {
+                let leaf = Program::leaf(ids.actions[*a as usize]);
+                match self.style {
+                    GrammarStyle::Thesis => leaf,
+                    GrammarStyle::Standard => Program::new(ids.wrap, vec![leaf]),
+                }
+            }
+            Stmt::If(c, b) => Program::new(ids.if_, vec![self.cond(c)?, self.block(b)?]),
+            Stmt::IfElse(c, t, e) => {
+                Program::new(ids.ifelse, vec![self.cond(c)?, self.block(t)?, self.block(e)?])
+            }
+            Stmt::While(c, b) => Program::new(ids.while_, vec![self.cond(c)?, self.block(b)?]),
+            Stmt::Repeat(n, b) => Program::new(ids.repeat, vec![self.int(*n)?, self.block(b)?]),
+        })
+    }
+
+    fn int(&self, n: u8) -> Result<Program, KarelError> {
+        let (lo, hi) = self.repeat;
+        if !(lo..=hi).contains(&n) {
+            return Err(KarelError::invalid(format!(
+                "REPEAT count {n} is outside {lo}..{hi} of the {} grammar",
+                self.name()
+            )));
+        }
+        Ok(Program::leaf(self.ids.ints[(n - lo) as usize]))
+    }
+
+    fn cond(&self, c: &Cond) -> Result<Program, KarelError> {
+        let test = Program::leaf(self.ids.tests[c.test as usize]);
+        match (self.style, c.negations) {
+            (GrammarStyle::Thesis, n) => {
+                Ok((0..n).fold(test, |inner, _| Program::new(self.ids.not, vec![inner])))
+            }
+            (GrammarStyle::Standard, 0) => Ok(Program::new(self.ids.cond_test, vec![test])),
+            (GrammarStyle::Standard, 1) => Ok(Program::new(self.ids.not, vec![test])),
+            (GrammarStyle::Standard, _) => Err(KarelError::invalid(format!(
+                "the {} grammar allows NOT only on a test, not nested",
+                self.name()
+            ))),
+        }
+    }
+
+    /// Appends the statements of a checked `Block`/`Stmts` tree to `out`.
+    fn read_block(&self, tree: &Program, out: &mut Block) {
+        let mut node = tree;
+        while node.rule == self.ids.seq {
+            out.push(self.read_stmt(&node.children[0]));
+            node = &node.children[1];
+        }
+        out.push(self.read_stmt(&node.children[0]));
+    }
+
+    fn read_stmt(&self, tree: &Program) -> Stmt {
+        let ids = &self.ids;
+        let tree = if tree.rule == ids.wrap { &tree.children[0] } else { tree };
+        if let Some(a) = ids.actions.iter().position(|&r| r == tree.rule) {
+            return Stmt::Action(Action::ALL[a]);
+        }
+        let body = |i: usize| {
+            let mut b = Vec::new();
+            self.read_block(&tree.children[i], &mut b);
+            b
+        };
+        let r = tree.rule;
+        if r == ids.repeat {
+            let n = ids.ints.iter().position(|&i| i == tree.children[0].rule).unwrap_or(0);
+            return Stmt::Repeat(self.repeat.0 + n as u8, body(1));
+        }
+        let cond = self.read_cond(&tree.children[0]);
+        if r == ids.if_ {
+            Stmt::If(cond, body(1))
+        } else if r == ids.ifelse {
+            Stmt::IfElse(cond, body(1), body(2))
+        } else {
+            Stmt::While(cond, body(1))
+        }
+    }
+
+    fn read_cond(&self, tree: &Program) -> Cond {
+        let mut node = tree;
+        let mut negations = 0u8;
+        while node.rule == self.ids.not || (node.rule == self.ids.cond_test && self.style == GrammarStyle::Standard) {
+            negations += u8::from(node.rule == self.ids.not);
+            node = &node.children[0];
+        }
+        let t = self.ids.tests.iter().position(|&r| r == node.rule).unwrap_or(0);
+        Cond {
+            test: Test::ALL[t],
+            negations,
+        }
+    }
+}
+
+fn build(name: &str, style: GrammarStyle, lo: u8, hi: u8) -> (Grammar, Ids) {
+    let thesis = style == GrammarStyle::Thesis;
+    let mut g = Grammar::builder(name, "Start");
+    let start_nt = g.nonterminal("Start");
+    let (block, stmt, cond) = if thesis {
+        (g.nonterminal("Block"), g.nonterminal("ControlFlow"), g.nonterminal("Condition"))
+    } else {
+        (g.nonterminal("Stmts"), g.nonterminal("Stmt"), g.nonterminal("Cond"))
+    };
+    let action = g.nonterminal("Action");
+    let int = g.nonterminal("INT");
+    let test = if thesis { cond } else { g.nonterminal("Test") };
+    let start = g.rule("Start", start_nt, &[block]);
+    let (single, seq, wrap) = if thesis {
+        (
+            g.rule("Block=Action", block, &[action]),
+            g.rule("Block=(Action; Block)", block, &[action, block]),
+            g.rule("Block=ControlFlow", block, &[stmt]),
+        )
+    } else {
+        (
+            g.rule("Stmts=Stmt", block, &[stmt]),
+            g.rule("Stmts=(Stmt; Stmts)", block, &[stmt, block]),
+            g.rule("Stmt=Action", stmt, &[action]),
+        )
+    };
+    let actions = Action::ALL.map(|a| g.rule(a.name(), action, &[]));
+    let if_ = g.rule("IF", stmt, &[cond, block]);
+    let ifelse = g.rule("IFELSE", stmt, &[cond, block, block]);
+    let while_ = g.rule("WHILE", stmt, &[cond, block]);
+    let repeat = g.rule("REPEAT", stmt, &[int, block]);
+    let ints = (lo..=hi).map(|n| g.rule(&format!("R={n}"), int, &[])).collect();
+    let (not, cond_test, tests);
+    if thesis {
+        tests = Test::ALL.map(|t| g.rule(t.name(), cond, &[]));
+        not = g.rule("NOT", cond, &[cond]);
+        cond_test = not;
+    } else {
+        cond_test = g.rule("Cond=Test", cond, &[test]);
+        not = g.rule("NOT", cond, &[test]);
+        tests = Test::ALL.map(|t| g.rule(t.name(), test, &[]));
+    }
+    let grammar = g.build().expect("the Karel grammars are productive by construction");
+    (
+        grammar,
+        Ids {
+            start,
+            single,
+            seq,
+            wrap,
+            actions,
+            if_,
+            ifelse,
+            while_,
+            repeat,
+            ints,
+            tests,
+            not,
+            cond_test,
+        },
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thesis_grammar_has_the_24_rules_of_appendix_a() {
+        let g = KarelGrammar::by_name("thesis").unwrap();
+        let names: Vec<&str> = g.grammar().rules().iter().map(|r| r.name.as_str()).collect();
+        assert_eq!(names.len(), 24);
+        for n in ["Start", "Block=Action", "Block=(Action; Block)", "Block=ControlFlow", "move", "IFELSE", "R=1", "R=5", "NOT", "noMarkersPresent"] {
+            assert!(names.contains(&n), "{n} missing from {names:?}");
+        }
+    }
+
+    #[test]
+    fn standard_grammars_count_repeat_as_their_sources() {
+        let k = KarelGrammar::by_name("karel").unwrap();
+        let b = KarelGrammar::by_name("karel-for-synthesis").unwrap();
+        assert_eq!(k.repeat_range(), (0, 19));
+        assert_eq!(b.repeat_range(), (2, 10));
+        // Start, 2 Stmts, Stmt=Action + 4 control, 5 actions, ints, Cond=Test + NOT, 5 tests.
+        assert_eq!(k.grammar().len(), 1 + 2 + 5 + 5 + 20 + 2 + 5);
+        assert_eq!(b.grammar().len(), 1 + 2 + 5 + 5 + 9 + 2 + 5);
+    }
+
+    #[test]
+    fn thesis_rejects_a_sequence_starting_with_control_flow() {
+        let g = KarelGrammar::by_name("thesis").unwrap();
+        let p = KarelProgram {
+            body: vec![
+                Stmt::While(Cond::test(Test::FrontIsClear), vec![Stmt::Action(Action::Move)]),
+                Stmt::Action(Action::TurnLeft),
+            ],
+        };
+        assert!(g.validate(&p).is_err());
+        assert!(KarelGrammar::by_name("karel").unwrap().validate(&p).is_ok());
+    }
+
+    #[test]
+    fn unknown_grammar_names_are_rejected() {
+        assert!(KarelGrammar::by_name("Thesis").is_err());
+    }
+}

@@ -1,0 +1,467 @@
+//! The interpreter: runs a [`KarelProgram`] on a [`World`] under a [`Semantics`].
+//!
+//! [`run_in_place`] is the core: it mutates the world, reports each change of state to an
+//! [`Observer`] and allocates nothing (with [`NoTrace`] the observer compiles away).
+//! [`execute`] wraps it for callers that want the final world and, optionally, the trace.
+//!
+//! A trace follows the thesis' rule: the initial state, then a snapshot after each primitive
+//! action that changed the state. Failed actions change nothing and leave no snapshot, so
+//! consecutive snapshots always differ.
+//!
+//! ```
+//! use tracesynth_karel::{execute, parse, KarelGrammar, Outcome, Semantics, World};
+//! let g = KarelGrammar::by_name("thesis").unwrap();
+//! let p = parse("WHILE(frontIsClear, move)", &g).unwrap();
+//! let w = World::from_ascii("#####\n#>..#\n#####\n").unwrap();
+//! let ex = execute(&p, &w, &Semantics::thesis(), true);
+//! assert_eq!(ex.outcome, Outcome::Finished);
+//! assert_eq!(ex.final_world.hero(), (0, 2));
+//! assert_eq!(ex.trace.len(), 3); // start, after the first move, after the second
+//! assert_eq!(ex.actions, 2);
+//! assert_eq!(ex.condition_checks, 3);
+//! ```
+
+use crate::ast::{Action, Cond, KarelProgram, Stmt, Test};
+use crate::semantics::{BagRule, Counting, FailureRule, Semantics};
+use crate::world::World;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// Why a run crashed (only under [`FailureRule::Crash`], except [`Crash::MarkerOverflow`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Crash {
+    /// `move` with a wall in front.
+    MoveIntoWall,
+    /// `pickMarker` on a cell without markers.
+    PickFromEmptyCell,
+    /// `putMarker` with an empty finite bag.
+    PutWithEmptyBag,
+    /// `putMarker` onto a cell at the semantics' marker cap.
+    CellFull,
+    /// `putMarker` onto a cell holding 255 markers, the storage limit (any semantics).
+    MarkerOverflow,
+}
+
+impl fmt::Display for Crash {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Crash::MoveIntoWall => "move into wall",
+            Crash::PickFromEmptyCell => "pick from empty cell",
+            Crash::PutWithEmptyBag => "put with empty bag",
+            Crash::CellFull => "too many markers on a cell",
+            Crash::MarkerOverflow => "more than 255 markers on a cell",
+        })
+    }
+}
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Outcome {
+    /// The program ran to its end.
+    Finished,
+    /// An action failed under a crashing semantics; the world is as just before it.
+    Crashed(Crash),
+    /// The semantics' budget ran out; the world is as far as the run got.
+    Limit(Counting),
+}
+
+impl Outcome {
+    /// `"finished"`, `"crashed"` or `"limit"`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Outcome::Finished => "finished",
+            Outcome::Crashed(_) => "crashed",
+            Outcome::Limit(_) => "limit",
+        }
+    }
+
+    /// The reason of a crash or a limit, `None` for a finished run.
+    pub fn reason(&self) -> Option<String> {
+        match self {
+            Outcome::Finished => None,
+            Outcome::Crashed(c) => Some(c.to_string()),
+            Outcome::Limit(Counting::StatementCalls) => Some("statement-call limit".into()),
+            Outcome::Limit(Counting::Events) => Some("event limit".into()),
+        }
+    }
+}
+
+impl fmt::Display for Outcome {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.reason() {
+            None => f.write_str(self.kind()),
+            Some(r) => write!(f, "{} ({r})", self.kind()),
+        }
+    }
+}
+
+/// Receives the world after every action that changed it.
+pub trait Observer {
+    /// Called after an action changed `world`.
+    fn changed(&mut self, world: &World);
+}
+
+/// The observer that records nothing; runs with it allocate nothing.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoTrace;
+
+impl Observer for NoTrace {
+    #[inline(always)]
+    fn changed(&mut self, _: &World) {}
+}
+
+/// The observer that records every snapshot (without the initial state).
+impl Observer for Vec<World> {
+    fn changed(&mut self, world: &World) {
+        self.push(world.clone());
+    }
+}
+
+/// What a run did, besides changing the world.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RunStats {
+    /// How the run ended.
+    pub outcome: Outcome,
+    /// Primitive actions executed, failed ones (no-ops or the crashing one) included.
+    pub actions: u64,
+    /// Conditions evaluated (a `NOT` does not add an evaluation).
+    pub condition_checks: u64,
+}
+
+/// A finished run: the final world, the trace if one was asked for, and the counts.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Execution {
+    /// The world when the run ended.
+    pub final_world: World,
+    /// The initial world and a snapshot after each change; empty when tracing was off.
+    pub trace: Vec<World>,
+    /// How the run ended.
+    pub outcome: Outcome,
+    /// Primitive actions executed, failed ones included.
+    pub actions: u64,
+    /// Conditions evaluated.
+    pub condition_checks: u64,
+}
+
+/// Runs `program` on a copy of `world`; with `trace`, records the thesis' trace.
+pub fn execute(program: &KarelProgram, world: &World, semantics: &Semantics, trace: bool) -> Execution {
+    let mut final_world = world.clone();
+    let mut snapshots = Vec::new();
+    let stats = if trace {
+        snapshots.push(world.clone());
+        run_in_place(program, &mut final_world, semantics, &mut snapshots)
+    } else {
+        run_in_place(program, &mut final_world, semantics, &mut NoTrace)
+    };
+    Execution {
+        final_world,
+        trace: snapshots,
+        outcome: stats.outcome,
+        actions: stats.actions,
+        condition_checks: stats.condition_checks,
+    }
+}
+
+/// Runs `program` on `world` in place, reporting each change to `observer`.
+///
+/// Allocation-free: all state lives in the world and on the stack.
+pub fn run_in_place<O: Observer>(
+    program: &KarelProgram,
+    world: &mut World,
+    semantics: &Semantics,
+    observer: &mut O,
+) -> RunStats {
+    let (counting, max) = semantics
+        .budget
+        .map_or((None, u64::MAX), |b| (Some(b.counting), b.max));
+    let mut m = Machine {
+        while_cap: semantics.while_iterations(world.rows(), world.cols()).unwrap_or(u64::MAX),
+        world,
+        observer,
+        crash: semantics.failures == FailureRule::Crash,
+        finite_bag: semantics.bag == BagRule::Finite,
+        marker_cap: semantics.marker_cap.unwrap_or(u8::MAX),
+        calls: counting == Some(Counting::StatementCalls),
+        events: counting == Some(Counting::Events),
+        max,
+        count: 0,
+        actions: 0,
+        checks: 0,
+    };
+    let result = m.call(|m| m.block(&program.body));
+    RunStats {
+        outcome: match result {
+            Ok(()) => Outcome::Finished,
+            Err(Stop::Crash(c)) => Outcome::Crashed(c),
+            Err(Stop::Limit(c)) => Outcome::Limit(c),
+        },
+        actions: m.actions,
+        condition_checks: m.checks,
+    }
+}
+
+enum Stop {
+    Crash(Crash),
+    Limit(Counting),
+}
+
+type Step = Result<(), Stop>;
+
+struct Machine<'a, O> {
+    world: &'a mut World,
+    observer: &'a mut O,
+    crash: bool,
+    finite_bag: bool,
+    marker_cap: u8,
+    while_cap: u64,
+    /// Counting statement calls (PyPI `karel`).
+    calls: bool,
+    /// Counting events (Bunel et al., the thesis' safety bound).
+    events: bool,
+    max: u64,
+    /// Statement calls returned, or events so far.
+    count: u64,
+    actions: u64,
+    checks: u64,
+}
+
+impl<O: Observer> Machine<'_, O> {
+    /// A statement call of PyPI `karel`: checked when it starts, counted when it returns.
+    #[inline(always)]
+    fn call(&mut self, f: impl FnOnce(&mut Self) -> Step) -> Step {
+        if self.calls && self.count > self.max {
+            return Err(Stop::Limit(Counting::StatementCalls));
+        }
+        f(self)?;
+        self.count += u64::from(self.calls);
+        Ok(())
+    }
+
+    #[inline(always)]
+    fn event(&mut self) -> Step {
+        if self.events {
+            self.count += 1;
+            if self.count >= self.max {
+                return Err(Stop::Limit(Counting::Events));
+            }
+        }
+        Ok(())
+    }
+
+    /// A block, as the right-nested sequence PyPI `karel` parses it into.
+    fn block(&mut self, stmts: &[Stmt]) -> Step {
+        match stmts {
+            [] => Ok(()),
+            [only] => self.stmt(only),
+            [first, rest @ ..] => self.call(|m| {
+                m.call(|m| {
+                    m.stmt(first)?;
+                    m.block(rest)
+                })
+            }),
+        }
+    }
+
+    fn stmt(&mut self, stmt: &Stmt) -> Step {
+        match stmt {
+            Stmt::Action(a) => self.call(|m| m.act(*a)),
+            _ => self.call(|m| m.call(|m| m.control(stmt))),
+        }
+    }
+
+    fn control(&mut self, stmt: &Stmt) -> Step {
+        match stmt {
+            Stmt::Action(a) => self.act(*a),
+            Stmt::If(c, body) => {
+                if self.test(c)? {
+                    self.block(body)?;
+                }
+                Ok(())
+            }
+            Stmt::IfElse(c, then, other) => {
+                if self.test(c)? {
+                    self.block(then)
+                } else {
+                    self.block(other)
+                }
+            }
+            Stmt::While(c, body) => {
+                let mut iterations = 0;
+                while iterations < self.while_cap && self.test(c)? {
+                    self.block(body)?;
+                    iterations += 1;
+                }
+                Ok(())
+            }
+            Stmt::Repeat(n, body) => {
+                for _ in 0..*n {
+                    self.event()?;
+                    self.block(body)?;
+                }
+                self.event()
+            }
+        }
+    }
+
+    #[inline]
+    fn test(&mut self, c: &Cond) -> Result<bool, Stop> {
+        self.checks += 1;
+        let w = &*self.world;
+        let d = w.direction();
+        let value = match c.test {
+            Test::FrontIsClear => w.open_neighbour(d).is_some(),
+            Test::LeftIsClear => w.open_neighbour(d.left()).is_some(),
+            Test::RightIsClear => w.open_neighbour(d.right()).is_some(),
+            Test::MarkersPresent => w.markers()[w.hero_index()] > 0,
+            Test::NoMarkersPresent => w.markers()[w.hero_index()] == 0,
+        };
+        self.event()?;
+        Ok(value ^ (c.negations & 1 == 1))
+    }
+
+    #[inline]
+    fn fail(&self, crash: Crash) -> Step {
+        if self.crash {
+            Err(Stop::Crash(crash))
+        } else {
+            Ok(())
+        }
+    }
+
+    #[inline]
+    fn act(&mut self, action: Action) -> Step {
+        self.actions += 1;
+        let w = &mut *self.world;
+        match action {
+            Action::Move => match w.open_neighbour(w.direction()) {
+                Some(i) => w.set_hero_index(i),
+                None => return self.fail(Crash::MoveIntoWall),
+            },
+            Action::TurnLeft => w.set_direction(w.direction().left()),
+            Action::TurnRight => w.set_direction(w.direction().right()),
+            Action::PickMarker => {
+                let i = w.hero_index();
+                if w.markers()[i] == 0 {
+                    return self.fail(Crash::PickFromEmptyCell);
+                }
+                w.markers_mut()[i] -= 1;
+                if self.finite_bag {
+                    *w.bag_mut() = w.bag().saturating_add(1);
+                }
+            }
+            Action::PutMarker => {
+                let i = w.hero_index();
+                let here = w.markers()[i];
+                if self.finite_bag && w.bag() == 0 {
+                    return self.fail(Crash::PutWithEmptyBag);
+                }
+                if here == u8::MAX {
+                    return Err(Stop::Crash(Crash::MarkerOverflow));
+                }
+                if here >= self.marker_cap {
+                    return self.fail(Crash::CellFull);
+                }
+                w.markers_mut()[i] = here + 1;
+                if self.finite_bag {
+                    *w.bag_mut() -= 1;
+                }
+            }
+        }
+        self.observer.changed(self.world);
+        self.event()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{parse, KarelGrammar};
+
+    fn run(src: &str, grammar: &str, world: &str, sem: Semantics) -> Execution {
+        let p = parse(src, &KarelGrammar::by_name(grammar).unwrap()).unwrap();
+        execute(&p, &World::from_ascii(world).unwrap(), &sem, true)
+    }
+
+    const ROW: &str = "#####\n#>..#\n#####\n";
+
+    #[test]
+    fn failures_are_no_ops_or_crashes_by_semantics() {
+        let ex = run("(move; move; move; turnLeft)", "thesis", ROW, Semantics::thesis());
+        assert_eq!(ex.outcome, Outcome::Finished);
+        assert_eq!(ex.actions, 4);
+        assert_eq!(ex.trace.len(), 4, "the failed third move leaves no snapshot");
+        let ex = run("(move; move; move; turnLeft)", "karel", ROW, Semantics::karel_for_synthesis());
+        assert_eq!(ex.outcome, Outcome::Crashed(Crash::MoveIntoWall));
+        assert_eq!(ex.final_world.hero(), (0, 2));
+        assert_eq!(ex.final_world.direction(), crate::Direction::E);
+    }
+
+    #[test]
+    fn finite_bag_moves_markers_between_cell_and_bag() {
+        let w = "#####\n#>o.#\n#####\n";
+        let ex = run("(putMarker; move; pickMarker; pickMarker; move; putMarker; putMarker)", "thesis", w, Semantics::thesis());
+        assert_eq!(ex.final_world.markers(), &[0, 0, 1]);
+        assert_eq!(ex.final_world.bag(), 0);
+        // put (empty bag), second pick (empty cell) and second put fail: 4 changes + start.
+        assert_eq!(ex.trace.len(), 5);
+        let ex = run("(putMarker; move; pickMarker)", "thesis", w, Semantics::karel());
+        assert_eq!(ex.final_world.markers(), &[1, 0, 0]);
+        assert_eq!(ex.final_world.bag(), 0, "an unlimited bag is never touched");
+    }
+
+    #[test]
+    fn thesis_while_stops_silently_at_twice_the_bordered_side() {
+        // 1 x 3 interior: the longer bordered side is 5, so the cap is 10 iterations.
+        let ex = run("WHILE(noMarkersPresent, turnLeft)", "thesis", ROW, Semantics::thesis());
+        assert_eq!(ex.outcome, Outcome::Finished);
+        assert_eq!(ex.actions, 10);
+    }
+
+    #[test]
+    fn karel_statement_call_limit_allows_51_turns() {
+        let ex = run("WHILE(frontIsClear, turnLeft)", "karel", "#####\n#...#\n#.>.#\n#...#\n#####\n", Semantics::karel());
+        assert_eq!(ex.outcome, Outcome::Limit(Counting::StatementCalls));
+        assert_eq!(ex.actions, 51);
+    }
+
+    #[test]
+    fn bunel_event_limit_lets_the_thousandth_event_take_effect() {
+        let mut sem = Semantics::karel_for_synthesis();
+        let w = World::new(3, 3).unwrap();
+        let turns = |n: usize| KarelProgram { body: vec![Stmt::Action(Action::TurnLeft); n] };
+        let ex = execute(&turns(999), &w, &sem, false);
+        assert_eq!(ex.outcome, Outcome::Finished);
+        let ex = execute(&turns(1000), &w, &sem, false);
+        assert_eq!(ex.outcome, Outcome::Limit(Counting::Events));
+        assert_eq!(ex.final_world.direction(), crate::Direction::E, "1000 left turns applied");
+        sem.budget = None;
+        assert_eq!(execute(&turns(5000), &w, &sem, false).outcome, Outcome::Finished);
+    }
+
+    #[test]
+    fn marker_cap_and_overflow() {
+        let w = World::new(1, 1).unwrap();
+        let puts = |n: u8| KarelProgram { body: vec![Stmt::Repeat(n, vec![Stmt::Action(Action::PutMarker)])] };
+        let ex = execute(&puts(10), &w, &Semantics::karel_for_synthesis(), false);
+        assert_eq!(ex.outcome, Outcome::Crashed(Crash::CellFull));
+        assert_eq!(ex.final_world.markers(), &[9]);
+        let mut sem = Semantics::karel();
+        sem.budget = None;
+        let ex = execute(&puts(255), &w, &sem, false);
+        assert_eq!((ex.outcome, ex.final_world.markers()[0]), (Outcome::Finished, 255));
+        let twice = KarelProgram { body: vec![Stmt::Repeat(255, vec![Stmt::Action(Action::PutMarker)]), Stmt::Action(Action::PutMarker)] };
+        assert_eq!(execute(&twice, &w, &sem, false).outcome, Outcome::Crashed(Crash::MarkerOverflow));
+    }
+
+    #[test]
+    fn untraced_run_matches_traced_final_state() {
+        let p = parse("(move; WHILE(frontIsClear, (putMarker; move)))", &KarelGrammar::by_name("thesis").unwrap()).unwrap();
+        let w = World::from_ascii("######\n#>...#\n######\nbag: 2\n").unwrap();
+        let a = execute(&p, &w, &Semantics::thesis(), true);
+        let b = execute(&p, &w, &Semantics::thesis(), false);
+        assert_eq!(a.final_world, b.final_world);
+        assert_eq!(a.trace.last(), Some(&a.final_world));
+        assert!(b.trace.is_empty());
+        assert_eq!(a.final_world.markers(), &[0, 1, 1, 0]);
+    }
+}

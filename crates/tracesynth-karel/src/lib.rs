@@ -1,0 +1,43 @@
+//! The Karel world of tracesynth.
+//!
+//! - [`World`]: walls, markers, hero and bag; the ASCII format ([`World::to_ascii`],
+//!   [`World::from_ascii`]), JSON through serde, seeded random worlds ([`World::random`]) and
+//!   the observation tensor ([`World::observation`]).
+//! - [`Semantics`]: what failures, the bag and loop limits do, with one named preset per
+//!   implementation in the field.
+//! - [`KarelGrammar`]: the thesis' grammar and the standard Karel grammar, as generic
+//!   [`tracesynth_grammar::Grammar`]s the synthesis engine can enumerate.
+//! - [`parse`] and printing (`Display`, [`KarelProgram::to_tokens`]) for the thesis syntax
+//!   and the token syntax of the `karel` packages.
+//! - [`execute`] and [`run_in_place`]: the interpreter, with the thesis' traces.
+//!
+//! ```
+//! use tracesynth_karel::{execute, parse, KarelGrammar, Semantics, World};
+//! let grammar = KarelGrammar::by_name("thesis").unwrap();
+//! let program = parse("(pickMarker; move; putMarker)", &grammar).unwrap();
+//! let world = World::from_ascii("#####\n#>..#\n#####\nmarkers: (0,0)=1\n").unwrap();
+//! let run = execute(&program, &world, &Semantics::thesis(), true);
+//! assert_eq!(run.trace.len(), 4);
+//! assert_eq!(run.final_world.to_ascii(), "#####\n#.>.#\n#####\nbag: 0\nmarkers: (0,1)=1\n");
+//! ```
+
+mod ascii;
+mod ast;
+mod error;
+mod grammar;
+mod interp;
+mod obs;
+mod random;
+mod semantics;
+mod syntax;
+mod world;
+
+pub use ast::{Action, Block, Cond, KarelProgram, Stmt, Test};
+pub use error::{KarelError, ParseError, Position};
+pub use grammar::{GrammarStyle, KarelGrammar};
+pub use interp::{execute, run_in_place, Crash, Execution, NoTrace, Observer, Outcome, RunStats};
+pub use obs::channels;
+pub use random::random_program;
+pub use semantics::{BagRule, Budget, Counting, FailureRule, Semantics, WhileCap};
+pub use syntax::parse;
+pub use world::{Direction, RandomWorld, World, MAX_SIDE};

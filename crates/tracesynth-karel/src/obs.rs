@@ -1,0 +1,98 @@
+//! The observation tensor: the world as channels-first `uint8` planes.
+//!
+//! Shape `(C, rows + 2, cols + 2)`: the border is included, so the wall plane shows it.
+//!
+//! | channel | meaning (1 where true, else 0) |
+//! |---|---|
+//! | 0 | the hero is here facing North |
+//! | 1 | the hero is here facing East |
+//! | 2 | the hero is here facing South |
+//! | 3 | the hero is here facing West |
+//! | 4 | wall (border or interior) |
+//! | 5 + k, k = 0..=9 | exactly k markers (wall cells hold 0) |
+//! | 15 | 10 or more markers |
+//! | 16 | only with a finite bag: every cell holds `min(bag, 255)` |
+//!
+//! Channels 0-15 are the LEAPS / `prog_policies` layout. Channel 16 makes the state fully
+//! observable under semantics whose bag matters (the thesis'); with an unlimited bag the
+//! tensor has 16 channels.
+
+use crate::world::World;
+
+/// Number of channels: 16, plus one for the bag when `bag_channel`.
+pub fn channels(bag_channel: bool) -> usize {
+    16 + usize::from(bag_channel)
+}
+
+impl World {
+    /// `(channels, rows + 2, cols + 2)` of [`World::observation`].
+    pub fn observation_shape(&self, bag_channel: bool) -> (usize, usize, usize) {
+        (channels(bag_channel), self.rows() + 2, self.cols() + 2)
+    }
+
+    /// The observation tensor of this module, flattened in C order.
+    pub fn observation(&self, bag_channel: bool) -> Vec<u8> {
+        let (c, h, w) = self.observation_shape(bag_channel);
+        let mut out = vec![0; c * h * w];
+        self.write_observation(bag_channel, &mut out);
+        out
+    }
+
+    /// Writes the observation into `out`, which must hold exactly `C * (rows + 2) * (cols + 2)`
+    /// bytes; returns `false` (writing nothing) when it does not.
+    pub fn write_observation(&self, bag_channel: bool, out: &mut [u8]) -> bool {
+        let (c, h, w) = self.observation_shape(bag_channel);
+        if out.len() != c * h * w {
+            return false;
+        }
+        out.fill(0);
+        let plane = h * w;
+        for r in 0..h {
+            for col in 0..w {
+                let cell = r * w + col;
+                let (ir, ic) = (r as isize - 1, col as isize - 1);
+                if self.is_wall(ir, ic) {
+                    out[4 * plane + cell] = 1;
+                    out[5 * plane + cell] = 1;
+                    continue;
+                }
+                let m = self.markers_at(ir as usize, ic as usize).min(10) as usize;
+                out[(5 + m) * plane + cell] = 1;
+            }
+        }
+        let (hr, hc) = self.hero();
+        out[self.direction().index() * plane + (hr + 1) * w + hc + 1] = 1;
+        if bag_channel {
+            out[16 * plane..].fill(self.bag().min(255) as u8);
+        }
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn planes_follow_the_documented_layout() {
+        let w = World::from_ascii("#####\n#v2*#\n#####\nbag: 300\nmarkers: (0,2)=12\n").unwrap();
+        let obs = w.observation(true);
+        let (c, h, wd) = w.observation_shape(true);
+        assert_eq!((c, h, wd), (17, 3, 5));
+        let at = |ch: usize, r: usize, col: usize| obs[ch * h * wd + r * wd + col];
+        assert_eq!(at(2, 1, 1), 1, "hero facing South at interior (0, 0)");
+        assert_eq!((0..4).map(|d| at(d, 1, 1)).sum::<u8>(), 1);
+        assert_eq!(at(4, 0, 0), 1);
+        assert_eq!(at(4, 1, 1), 0);
+        assert_eq!(at(5, 1, 1), 1, "the hero's cell holds no marker");
+        assert_eq!(at(7, 1, 2), 1, "two markers");
+        assert_eq!(at(15, 1, 3), 1, "12 markers fall in the 10-or-more plane");
+        assert_eq!(at(16, 2, 4), 255, "the bag saturates at 255");
+        for r in 0..h {
+            for col in 0..wd {
+                assert_eq!((4..16).map(|ch| at(ch, r, col)).filter(|&v| v == 1).count(), 1 + usize::from(at(4, r, col) == 1));
+            }
+        }
+        assert_eq!(w.observation(false).len(), 16 * 15);
+    }
+}
