@@ -1,1 +1,380 @@
+//! `tracesynth._core`: the Python binding of the tracesynth crates.
+//!
+//! This is the only crate that knows about Python. Every entry point runs under [`guard`],
+//! so a Rust panic (a bug) arrives as a `RuntimeError` naming it rather than unwinding into
+//! the interpreter; bad input arrives as `ValueError` with the Rust error's message.
 
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray2};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use tracesynth_karel::{
+    execute, parse, random_program, Direction, Execution, KarelError, KarelGrammar, KarelProgram,
+    RandomWorld, Semantics, World,
+};
+
+/// Runs `f`, turning a panic into `RuntimeError` so that no panic reaches Python.
+fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|payload| {
+        let what = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".into());
+        Err(PyRuntimeError::new_err(format!(
+            "internal error in tracesynth (please report it): {what}"
+        )))
+    })
+}
+
+fn value_error(e: KarelError) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+fn grammar(name: &str) -> PyResult<KarelGrammar> {
+    KarelGrammar::by_name(name).map_err(value_error)
+}
+
+fn semantics(name: &str) -> PyResult<Semantics> {
+    Semantics::by_name(name).map_err(value_error)
+}
+
+/// Reads a 2-D grid given as a numpy array or nested sequences of integers or booleans.
+fn grid(value: &Bound<'_, PyAny>, rows: usize, cols: usize, name: &str, max: i64) -> PyResult<Vec<i64>> {
+    let nested: Vec<Vec<i64>> = if let Ok(a) = value.extract::<PyReadonlyArray2<'_, bool>>() {
+        a.as_array().rows().into_iter().map(|r| r.iter().map(|&b| i64::from(b)).collect()).collect()
+    } else {
+        let np = value.py().import("numpy")?;
+        let array = np.call_method1("asarray", (value, "int64"))?;
+        array
+            .call_method0("tolist")?
+            .extract()
+            .map_err(|_| PyValueError::new_err(format!("{name} must be a {rows} x {cols} grid of integers")))?
+    };
+    if nested.len() != rows || nested.iter().any(|r| r.len() != cols) {
+        return Err(PyValueError::new_err(format!("{name} must be a {rows} x {cols} grid")));
+    }
+    let flat: Vec<i64> = nested.into_iter().flatten().collect();
+    if let Some(v) = flat.iter().find(|&&v| !(0..=max).contains(&v)) {
+        return Err(PyValueError::new_err(format!("{name} values must be in 0..={max}, got {v}")));
+    }
+    Ok(flat)
+}
+
+/// A Karel world: interior walls, markers per cell, the hero and its marker bag.
+///
+/// `rows` and `cols` count interior cells; the border walls are always there and are not in
+/// `walls`. Row 0 is the top and North is up.
+#[pyclass(module = "tracesynth._core", name = "World", frozen, eq, hash)]
+#[derive(Clone, PartialEq, Eq, Hash)]
+struct PyWorld {
+    inner: World,
+}
+
+#[pymethods]
+impl PyWorld {
+    #[new]
+    #[pyo3(signature = (rows, cols, *, walls=None, markers=None, hero=(0, 0), direction="E", bag=0))]
+    fn new(
+        rows: usize,
+        cols: usize,
+        walls: Option<&Bound<'_, PyAny>>,
+        markers: Option<&Bound<'_, PyAny>>,
+        hero: (usize, usize),
+        direction: &str,
+        bag: u32,
+    ) -> PyResult<PyWorld> {
+        guard(|| {
+            let empty = World::new(rows, cols).map_err(value_error)?;
+            let walls = match walls {
+                Some(w) => grid(w, rows, cols, "walls", 1)?.into_iter().map(|v| v == 1).collect(),
+                None => empty.walls().to_vec(),
+            };
+            let markers = match markers {
+                Some(m) => grid(m, rows, cols, "markers", 255)?.into_iter().map(|v| v as u8).collect(),
+                None => empty.markers().to_vec(),
+            };
+            let dir = Direction::parse(direction).map_err(value_error)?;
+            let inner = World::from_parts(rows, cols, walls, markers, hero, dir, bag).map_err(value_error)?;
+            Ok(PyWorld { inner })
+        })
+    }
+
+    /// Reads the ASCII format (`#` wall, `.` empty, `o` one marker, `2`-`9`, `*` ten or more,
+    /// `^ > v <` the hero, then optional `bag:` and `markers:` lines).
+    #[staticmethod]
+    fn from_ascii(text: &str) -> PyResult<PyWorld> {
+        guard(|| World::from_ascii(text).map(|inner| PyWorld { inner }).map_err(value_error))
+    }
+
+    /// A seeded random world (interior size `rows x cols`); hero and markers never on walls.
+    #[staticmethod]
+    #[pyo3(signature = (rows=6, cols=6, wall_prob=0.1, markers=(1, 5), seed=0))]
+    fn random(rows: usize, cols: usize, wall_prob: f64, markers: (u32, u32), seed: u64) -> PyResult<PyWorld> {
+        guard(|| {
+            let params = RandomWorld {
+                rows,
+                cols,
+                wall_prob,
+                markers,
+            };
+            World::random(&params, seed).map(|inner| PyWorld { inner }).map_err(value_error)
+        })
+    }
+
+    /// Reads the JSON form written by `to_json`.
+    #[staticmethod]
+    fn from_json(text: &str) -> PyResult<PyWorld> {
+        guard(|| {
+            serde_json::from_str(text)
+                .map(|inner| PyWorld { inner })
+                .map_err(|e| PyValueError::new_err(format!("invalid world JSON: {e}")))
+        })
+    }
+
+    /// The world as JSON (`rows`, `cols`, `walls`, `markers`, `hero`, `direction`, `bag`).
+    fn to_json(&self) -> PyResult<String> {
+        guard(|| serde_json::to_string(&self.inner).map_err(|e| PyRuntimeError::new_err(e.to_string())))
+    }
+
+    /// The world in the ASCII format; `World.from_ascii(w.to_ascii()) == w`.
+    fn to_ascii(&self) -> String {
+        self.inner.to_ascii()
+    }
+
+    /// The observation tensor, `uint8` of shape `(C, rows + 2, cols + 2)`: channels 0-15 in the
+    /// LEAPS layout, plus channel 16 (the bag) when `semantics` has a finite bag.
+    #[pyo3(signature = (semantics="thesis"))]
+    fn observation<'py>(&self, py: Python<'py>, semantics: &str) -> PyResult<Bound<'py, PyArray3<u8>>> {
+        let bag = self::semantics(semantics)?.bag == tracesynth_karel::BagRule::Finite;
+        let shape = self.inner.observation_shape(bag);
+        let flat = guard(|| Ok(self.inner.observation(bag)))?;
+        flat.into_pyarray(py).reshape([shape.0, shape.1, shape.2])
+    }
+
+    /// Interior rows.
+    #[getter]
+    fn rows(&self) -> usize {
+        self.inner.rows()
+    }
+
+    /// Interior columns.
+    #[getter]
+    fn cols(&self) -> usize {
+        self.inner.cols()
+    }
+
+    /// The hero's `(row, col)`.
+    #[getter]
+    fn hero(&self) -> (usize, usize) {
+        self.inner.hero()
+    }
+
+    /// The hero's direction: `"N"`, `"E"`, `"S"` or `"W"`.
+    #[getter]
+    fn direction(&self) -> String {
+        self.inner.direction().to_string()
+    }
+
+    /// Markers in the bag.
+    #[getter]
+    fn bag(&self) -> u32 {
+        self.inner.bag()
+    }
+
+    /// Interior walls, a new `bool` array of shape `(rows, cols)`.
+    #[getter]
+    fn walls<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<bool>>> {
+        let w = &self.inner;
+        let a = Array2::from_shape_vec((w.rows(), w.cols()), w.walls().to_vec())
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        Ok(a.into_pyarray(py))
+    }
+
+    /// Markers per interior cell, a new `uint8` array of shape `(rows, cols)`.
+    #[getter]
+    fn markers<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<u8>>> {
+        let w = &self.inner;
+        let a = Array2::from_shape_vec((w.rows(), w.cols()), w.markers().to_vec())
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        Ok(a.into_pyarray(py))
+    }
+
+    fn __str__(&self) -> String {
+        self.inner.to_ascii()
+    }
+
+    fn __repr__(&self) -> String {
+        format!("World.from_ascii({:?})", self.inner.to_ascii())
+    }
+
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let ctor = py.get_type::<PyWorld>().getattr("from_json")?;
+        Ok((ctor, PyTuple::new(py, [self.to_json()?])?))
+    }
+}
+
+/// A Karel program of a named grammar. `str(p)` is the thesis syntax.
+#[pyclass(module = "tracesynth._core", name = "Program", frozen, eq, hash)]
+#[derive(Clone, PartialEq, Eq, Hash)]
+struct PyProgram {
+    inner: KarelProgram,
+    grammar: String,
+}
+
+#[pymethods]
+impl PyProgram {
+    /// The name of the grammar the program was parsed in.
+    #[getter]
+    fn grammar(&self) -> String {
+        self.grammar.clone()
+    }
+
+    /// The program in the token syntax of the `karel` packages (`DEF run m( ... m)`).
+    fn to_tokens(&self) -> String {
+        self.inner.to_tokens()
+    }
+
+    /// Number of nodes of the program's grammar tree.
+    #[getter]
+    fn size(&self) -> PyResult<usize> {
+        guard(|| Ok(self.tree()?.size()))
+    }
+
+    /// Height of the program's grammar tree (a single node has depth 1; Herb.jl's depth).
+    #[getter]
+    fn depth(&self) -> PyResult<usize> {
+        guard(|| Ok(self.tree()?.height()))
+    }
+
+    fn __str__(&self) -> String {
+        self.inner.to_string()
+    }
+
+    fn __repr__(&self) -> String {
+        format!("parse({:?}, grammar={:?})", self.inner.to_string(), self.grammar)
+    }
+
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let module = py.import("tracesynth._core")?;
+        let args = (self.inner.to_string(), self.grammar.clone()).into_pyobject(py)?;
+        Ok((module.getattr("parse")?, args))
+    }
+}
+
+impl PyProgram {
+    fn tree(&self) -> PyResult<tracesynth_grammar::Program> {
+        grammar(&self.grammar)?.to_tree(&self.inner).map_err(value_error)
+    }
+}
+
+/// The result of `run`: the final world, the trace, the outcome and the counts.
+#[pyclass(module = "tracesynth._core", name = "Execution", frozen)]
+struct PyExecution {
+    inner: Execution,
+}
+
+#[pymethods]
+impl PyExecution {
+    /// The world when the run ended.
+    #[getter]
+    fn r#final(&self) -> PyWorld {
+        PyWorld {
+            inner: self.inner.final_world.clone(),
+        }
+    }
+
+    /// The initial world, then a snapshot after every action that changed the world (empty
+    /// when `run` was called with `trace=False`).
+    #[getter]
+    fn trace(&self) -> Vec<PyWorld> {
+        self.inner.trace.iter().map(|w| PyWorld { inner: w.clone() }).collect()
+    }
+
+    /// `"finished"`, `"crashed"` or `"limit"`.
+    #[getter]
+    fn outcome(&self) -> &'static str {
+        self.inner.outcome.kind()
+    }
+
+    /// Why the run crashed or hit a limit (`None` when it finished).
+    #[getter]
+    fn reason(&self) -> Option<String> {
+        self.inner.outcome.reason()
+    }
+
+    /// Primitive actions executed, failed ones included.
+    #[getter]
+    fn actions(&self) -> u64 {
+        self.inner.actions
+    }
+
+    /// Conditions evaluated.
+    #[getter]
+    fn condition_checks(&self) -> u64 {
+        self.inner.condition_checks
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Execution(outcome={:?}, reason={:?}, actions={}, condition_checks={}, trace_len={})",
+            self.inner.outcome.kind(),
+            self.inner.outcome.reason(),
+            self.inner.actions,
+            self.inner.condition_checks,
+            self.inner.trace.len()
+        )
+    }
+}
+
+/// Parses a program in the thesis syntax or the token syntax (detected by a leading `DEF`)
+/// and checks it against `grammar` (`"thesis"`, `"karel"`/`"standard"`, `"karel-for-synthesis"`).
+#[pyfunction(name = "parse")]
+#[pyo3(signature = (text, grammar="thesis"))]
+fn py_parse(text: &str, grammar: &str) -> PyResult<PyProgram> {
+    guard(|| {
+        let g = self::grammar(grammar)?;
+        let inner = parse(text, &g).map_err(value_error)?;
+        Ok(PyProgram {
+            inner,
+            grammar: g.name().to_string(),
+        })
+    })
+}
+
+/// Runs `program` on `world` under a semantics preset; the input world is not changed.
+#[pyfunction(name = "run")]
+#[pyo3(signature = (program, world, semantics="thesis", trace=true))]
+fn py_run(py: Python<'_>, program: &PyProgram, world: &PyWorld, semantics: &str, trace: bool) -> PyResult<PyExecution> {
+    let sem = self::semantics(semantics)?;
+    let (p, w) = (&program.inner, &world.inner);
+    py.detach(|| guard(|| Ok(execute(p, w, &sem, trace)))).map(|inner| PyExecution { inner })
+}
+
+/// A seeded random program of the grammar with tree height at most `max_depth`.
+#[pyfunction(name = "random_program")]
+#[pyo3(signature = (grammar="thesis", max_depth=8, seed=0))]
+fn py_random_program(grammar: &str, max_depth: usize, seed: u64) -> PyResult<PyProgram> {
+    guard(|| {
+        let g = self::grammar(grammar)?;
+        let inner = random_program(&g, max_depth, seed).map_err(value_error)?;
+        Ok(PyProgram {
+            inner,
+            grammar: g.name().to_string(),
+        })
+    })
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyWorld>()?;
+    m.add_class::<PyProgram>()?;
+    m.add_class::<PyExecution>()?;
+    m.add_function(wrap_pyfunction!(py_parse, m)?)?;
+    m.add_function(wrap_pyfunction!(py_run, m)?)?;
+    m.add_function(wrap_pyfunction!(py_random_program, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

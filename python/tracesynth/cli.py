@@ -1,0 +1,184 @@
+"""The ``tracesynth`` command line.
+
+``tracesynth karel run`` parses a Karel program, runs it on a world and prints the trace;
+with no arguments it uses the embedded example below, offline. ``tracesynth karel parse``
+converts between the thesis syntax and the token syntax; ``tracesynth karel world`` prints a
+seeded random world.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from tracesynth import __version__, karel
+
+DEFAULT_PROGRAM = "WHILE(frontIsClear, (move; IF(markersPresent, pickMarker)))"
+DEFAULT_WORLD = """\
+########
+#>.o.2.#
+#......#
+########
+"""
+
+
+def _read_text(value: str) -> str:
+    """``@path`` reads a file, ``-`` reads standard input, anything else is the text itself."""
+    if value == "-":
+        return sys.stdin.read()
+    if value.startswith("@"):
+        return Path(value[1:]).read_text()
+    return value
+
+
+def _world(args: argparse.Namespace) -> karel.World:
+    if args.world is not None:
+        text = _read_text(args.world)
+        if text.lstrip().startswith("{"):
+            return karel.World.from_json(text)
+        return karel.World.from_ascii(text)
+    if args.random:
+        return karel.World.random(
+            args.rows,
+            args.cols,
+            wall_prob=args.wall_prob,
+            markers=tuple(args.markers),
+            seed=args.seed,
+        )
+    return karel.World.from_ascii(DEFAULT_WORLD)
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    program = karel.parse(_read_text(args.program), grammar=args.grammar)
+    world = _world(args)
+    execution = karel.run(program, world, semantics=args.semantics, trace=True)
+    if args.json:
+        print(
+            json.dumps(
+                {
+                    "program": str(program),
+                    "grammar": program.grammar,
+                    "semantics": args.semantics,
+                    "outcome": execution.outcome,
+                    "reason": execution.reason,
+                    "actions": execution.actions,
+                    "condition_checks": execution.condition_checks,
+                    "trace": [json.loads(w.to_json()) for w in execution.trace],
+                },
+                indent=2,
+            )
+        )
+        return 0
+    print(f"program:   {program}")
+    print(f"grammar:   {program.grammar}    semantics: {args.semantics}")
+    for step, state in enumerate(execution.trace):
+        label = "initial state" if step == 0 else f"state {step}"
+        print(f"\n-- {label} --")
+        print(state.to_ascii(), end="")
+    reason = f" ({execution.reason})" if execution.reason else ""
+    print(
+        f"\noutcome: {execution.outcome}{reason}; {execution.actions} actions, "
+        f"{execution.condition_checks} condition checks, {len(execution.trace)} trace states"
+    )
+    return 0
+
+
+def _cmd_parse(args: argparse.Namespace) -> int:
+    program = karel.parse(_read_text(args.program), grammar=args.grammar)
+    print(program.to_tokens() if args.to == "tokens" else str(program))
+    return 0
+
+
+def _cmd_world(args: argparse.Namespace) -> int:
+    world = karel.World.random(
+        args.rows, args.cols, wall_prob=args.wall_prob, markers=tuple(args.markers), seed=args.seed
+    )
+    print(world.to_json() if args.json else world.to_ascii(), end="\n" if args.json else "")
+    return 0
+
+
+def _random_world_flags(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--rows", type=int, default=6, help="interior rows (default 6: 8x8 with border)")
+    p.add_argument("--cols", type=int, default=6, help="interior columns (default 6)")
+    p.add_argument("--wall-prob", type=float, default=0.1, help="wall probability (default 0.1)")
+    p.add_argument(
+        "--markers",
+        type=int,
+        nargs=2,
+        default=(1, 5),
+        metavar=("MIN", "MAX"),
+        help="marker count range (default 1 5)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="tracesynth",
+        description="Robot behaviour learned from demonstrations by program synthesis.",
+    )
+    parser.add_argument("--version", action="version", version=f"tracesynth {__version__}")
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    karel_cmd = commands.add_parser(
+        "karel", help="the Karel world: run, parse, make worlds", description="The Karel world."
+    )
+    karel_sub = karel_cmd.add_subparsers(dest="karel_command", required=True, metavar="COMMAND")
+
+    run = karel_sub.add_parser(
+        "run",
+        help="run a program on a world and print the trace",
+        description="Parse a Karel program, run it on a world and print the trace "
+        "(the initial state, then a snapshot after each action that changed it). "
+        "Without arguments, runs an embedded example.",
+    )
+    run.add_argument(
+        "--program",
+        default=DEFAULT_PROGRAM,
+        help="program text, @FILE or - for stdin (default: an embedded example)",
+    )
+    run.add_argument("--grammar", default="thesis", choices=karel.GRAMMARS)
+    run.add_argument("--semantics", default="thesis", choices=karel.SEMANTICS)
+    run.add_argument("--world", help="world as ASCII or JSON text, @FILE or - (default: embedded)")
+    run.add_argument("--random", action="store_true", help="use a seeded random world instead")
+    run.add_argument("--json", action="store_true", help="print the result as JSON")
+    _random_world_flags(run)
+    run.set_defaults(func=_cmd_run)
+
+    parse = karel_sub.add_parser(
+        "parse",
+        help="check a program and print it in either syntax",
+        description="Parse a program (thesis syntax or DEF run m( ... m) token syntax) "
+        "and print it.",
+    )
+    parse.add_argument("program", help="program text, @FILE or - for stdin")
+    parse.add_argument("--grammar", default="thesis", choices=karel.GRAMMARS)
+    parse.add_argument("--to", default="thesis", choices=("thesis", "tokens"))
+    parse.set_defaults(func=_cmd_parse)
+
+    world = karel_sub.add_parser(
+        "world", help="print a seeded random world", description="Print a seeded random world."
+    )
+    _random_world_flags(world)
+    world.add_argument("--json", action="store_true", help="print JSON instead of ASCII")
+    world.set_defaults(func=_cmd_world)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except BrokenPipeError:
+        sys.stdout = None  # the reader left (e.g. `| head`): nothing more to print
+        return 0
+    except (ValueError, OSError) as error:
+        print(f"tracesynth: error: {error}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

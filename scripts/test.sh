@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The whole test suite, Rust and Python: formatting, lints, Rust tests (unit, property, doc,
+# bench smoke), the package built and installed from source, the Python tests.
+# Installs what it needs itself (the package, its test extras and the Karel oracles).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+step() { printf '\n==> %s\n' "$*"; }
+
+step "cargo fmt --check"
+cargo fmt --all --check
+
+step "cargo clippy"
+cargo clippy --workspace --all-targets --locked -- -D warnings
+
+step "cargo test"
+cargo test --workspace --all-targets --locked
+cargo test --workspace --doc --locked
+
+step "install the package and the test dependencies"
+python -m pip install --quiet --disable-pip-version-check ".[test]"
+python -m pip install --quiet --disable-pip-version-check -r tests/requirements-oracles.txt
+python -m pip install --quiet --disable-pip-version-check --no-deps \
+    karel==1.3.0 karel-for-synthesis==1.4.0
+
+step "ruff"
+python -m ruff check python tests scripts
+python -m ruff format --check python tests scripts
+
+step "pytest"
+python -m pytest -q
