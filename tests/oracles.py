@@ -56,15 +56,13 @@ import contextlib
 import io
 import random
 from dataclasses import dataclass, field
-from typing import List, Optional, Tuple
-
-import numpy as np
 
 # Fail loudly (not skip) when the oracles are missing: CI installs them.
 import karel as _cm  # carpedm20/karel 1.3.0
 import karel.karel as _cm_karel
 import karel.utils as _cm_utils
 import karel_for_synthesis as _kfs
+import numpy as np
 from karel_for_synthesis import errors as _kfs_errors
 from karel_for_synthesis.executor import KarelExecutor as _KfsExecutor
 from karel_for_synthesis.runtime import KarelRuntime as _KfsRuntime
@@ -87,7 +85,7 @@ class PlainWorld:
     cols: int
     walls: np.ndarray  # bool (rows, cols)
     markers: np.ndarray  # int (rows, cols)
-    hero: Tuple[int, int]
+    hero: tuple[int, int]
     direction: str
 
     def __post_init__(self):
@@ -99,14 +97,16 @@ class PlainWorld:
         assert 0 <= r < self.rows and 0 <= c < self.cols
         assert self.direction in DIRECTIONS
 
-    def snap(self) -> "Snap":
+    def snap(self) -> Snap:
         return Snap(tuple(int(v) for v in self.hero), self.direction, _mtuple(self.markers))
 
     def ascii(self) -> str:
-        return ascii_world(self.rows, self.cols, self.walls, self.markers, self.hero, self.direction)
+        return ascii_world(
+            self.rows, self.cols, self.walls, self.markers, self.hero, self.direction
+        )
 
 
-def _mtuple(markers) -> Tuple[Tuple[int, ...], ...]:
+def _mtuple(markers) -> tuple[tuple[int, ...], ...]:
     return tuple(tuple(int(v) for v in row) for row in np.asarray(markers).tolist())
 
 
@@ -114,15 +114,21 @@ def _mtuple(markers) -> Tuple[Tuple[int, ...], ...]:
 class Snap:
     """The mutable part of a Karel state (walls never change)."""
 
-    hero: Tuple[int, int]
+    hero: tuple[int, int]
     direction: str
-    markers: Tuple[Tuple[int, ...], ...]
+    markers: tuple[tuple[int, ...], ...]
 
     def ascii(self, walls) -> str:
         walls = np.asarray(walls, dtype=bool)
         rows, cols = walls.shape
-        return ascii_world(rows, cols, walls, np.array(self.markers, dtype=np.int64).reshape(rows, cols),
-                           self.hero, self.direction)
+        return ascii_world(
+            rows,
+            cols,
+            walls,
+            np.array(self.markers, dtype=np.int64).reshape(rows, cols),
+            self.hero,
+            self.direction,
+        )
 
 
 def snap_of(world) -> Snap:
@@ -157,13 +163,13 @@ def ascii_world(rows, cols, walls, markers, hero, direction) -> str:
 @dataclass
 class OracleResult:
     outcome: str  # "finished" | "crashed" | "limit"
-    reason: Optional[str]
+    reason: str | None
     final: Snap
-    trace: List[Snap]  # initial, then after each state-changing action
+    trace: list[Snap]  # initial, then after each state-changing action
     actions: int  # primitive action calls that took place (a failing one included)
     condition_checks: int  # primitive condition evaluations (`not` is free)
     noop_actions: int = 0  # carpedm20: actions that changed nothing
-    failed_action: Optional[str] = None  # karel-for-synthesis: the action that crashed
+    failed_action: str | None = None  # karel-for-synthesis: the action that crashed
     stdout: str = ""
     extra: dict = field(default_factory=dict)
 
@@ -185,7 +191,7 @@ def to_carpedm20_state(w: PlainWorld) -> np.ndarray:
     s[0, :, 4] = s[-1, :, 4] = s[:, 0, 4] = s[:, -1, 4] = 1
     s[1:-1, 1:-1, 4] = w.walls
     s[:, :, 5] = 1
-    for r, c in zip(*np.nonzero(w.markers)):
+    for r, c in zip(*np.nonzero(w.markers), strict=False):
         n = int(w.markers[r, c])
         s[r + 1, c + 1, 5] = 0
         s[r + 1, c + 1, 5 + n] = 1
@@ -275,7 +281,9 @@ class OracleSyntaxError(Exception):
     pass
 
 
-def run_carpedm20(program: str, world: PlainWorld, max_func_call: int = CARPEDM20_MAX_FUNC_CALL) -> OracleResult:
+def run_carpedm20(
+    program: str, world: PlainWorld, max_func_call: int = CARPEDM20_MAX_FUNC_CALL
+) -> OracleResult:
     """Run token-syntax `program` on `world` with karel 1.3.0's KarelForSynthesisParser."""
     parser = _cm_parser()
     parser.max_func_call = max_func_call
@@ -291,7 +299,9 @@ def run_carpedm20(program: str, world: PlainWorld, max_func_call: int = CARPEDM2
         except _cm_utils.TimeoutError:
             outcome, reason = "limit", "statement-call limit"
         except TypeError as e:  # p_error only prints; run() then calls None
-            raise OracleSyntaxError(f"carpedm20 rejected {program!r}: {out.getvalue().strip()} ({e})")
+            raise OracleSyntaxError(
+                f"carpedm20 rejected {program!r}: {out.getvalue().strip()} ({e})"
+            ) from e
     text = out.getvalue()
     if text.strip():  # 'Illegal character' / 'Syntax error' are printed, not raised
         raise OracleSyntaxError(f"carpedm20 complained about {program!r}: {text.strip()}")
@@ -328,7 +338,7 @@ def to_kfs_grid(w: PlainWorld) -> np.ndarray:
     g[5, 0, :] = g[5, -1, :] = g[5, :, 0] = g[5, :, -1] = True
     # our row r (0 = top) is Bunel row rows - r (row 0 = bottom border)
     g[4, 1:-1, 1:-1] = w.walls[::-1, :]
-    for r, c in zip(*np.nonzero(w.markers)):
+    for r, c in zip(*np.nonzero(w.markers), strict=False):
         g[5 + int(w.markers[r, c]), w.rows - r, c + 1] = True
     g[_KFS_CHANNEL[w.direction], w.rows - w.hero[0], w.hero[1] + 1] = True
     return g
@@ -438,7 +448,9 @@ def run_kfs(program: str, world: PlainWorld) -> OracleResult:
         final = kfs_grid_snap(res.result, world.rows, world.cols)
         assert final == tap.t_snap()
     except _kfs.ExecutorSyntaxException as e:
-        raise OracleSyntaxError(f"karel-for-synthesis rejected {program!r}: {e.__context__!r}")
+        raise OracleSyntaxError(
+            f"karel-for-synthesis rejected {program!r}: {e.__context__!r}"
+        ) from e
     except _kfs.ExecutorRuntimeException as e:
         if isinstance(e.__context__, _kfs_errors.TimeoutError):
             outcome, reason = "limit", "event limit"
@@ -468,18 +480,29 @@ ACTIONS = ("move", "turnLeft", "turnRight", "pickMarker", "putMarker")
 @dataclass
 class Dialect:
     name: str
-    repeat_range: Tuple[int, int]
+    repeat_range: tuple[int, int]
     allow_empty: bool
     max_markers: int
 
 
 CARPEDM20 = Dialect("karel", CARPEDM20_REPEAT_RANGE, allow_empty=False, max_markers=10)
-KFS = Dialect("karel-for-synthesis", KFS_REPEAT_RANGE, allow_empty=True, max_markers=KFS_MAX_MARKERS)
+KFS = Dialect(
+    "karel-for-synthesis", KFS_REPEAT_RANGE, allow_empty=True, max_markers=KFS_MAX_MARKERS
+)
 
 
-def random_program(rng: random.Random, dialect: Dialect, max_depth: int = 4, max_len: int = 4,
-                   p_control: float = 0.45, p_not: float = 0.3, p_empty: float = 0.08) -> str:
-    """A random token-syntax program valid for `dialect`'s oracle parser."""
+def random_program(
+    rng: random.Random,
+    dialect: Dialect,
+    max_depth: int = 4,
+    max_len: int = 4,
+    p_control: float = 0.45,
+    p_not: float = 0.3,
+    p_empty: float = 0.08,
+    actions: tuple[str, ...] = ACTIONS + ("move", "move"),
+) -> str:
+    """A random token-syntax program valid for `dialect`'s oracle parser. `actions` is the
+    multiset primitive actions are drawn from (default: biased towards move, to bump walls)."""
 
     def cond():
         c = rng.choice(CONDITIONS)
@@ -498,14 +521,24 @@ def random_program(rng: random.Random, dialect: Dialect, max_depth: int = 4, max
 
     def stmt(depth):
         if depth >= max_depth or rng.random() >= p_control:
-            # bias towards move so walls get bumped
-            return [rng.choice(ACTIONS + ("move", "move"))]
+            return [rng.choice(actions)]
         kind = rng.choice(("IF", "IFELSE", "WHILE", "REPEAT", "REPEAT"))
         if kind == "IF":
             return ["IF", "c(", *cond(), "c)", "i(", *block(depth + 1), "i)"]
         if kind == "IFELSE":
-            return ["IFELSE", "c(", *cond(), "c)", "i(", *block(depth + 1), "i)",
-                    "ELSE", "e(", *block(depth + 1), "e)"]
+            return [
+                "IFELSE",
+                "c(",
+                *cond(),
+                "c)",
+                "i(",
+                *block(depth + 1),
+                "i)",
+                "ELSE",
+                "e(",
+                *block(depth + 1),
+                "e)",
+            ]
         if kind == "WHILE":
             return ["WHILE", "c(", *cond(), "c)", "w(", *block(depth + 1), "w)"]
         lo, hi = dialect.repeat_range
@@ -518,7 +551,9 @@ def random_program(rng: random.Random, dialect: Dialect, max_depth: int = 4, max
 
 def random_world(rng: random.Random, dialect: Dialect, rows: int, cols: int) -> PlainWorld:
     wall_p = rng.choice((0.0, 0.1, 0.2, 0.3))
-    walls = np.array([[rng.random() < wall_p for _ in range(cols)] for _ in range(rows)], dtype=bool)
+    walls = np.array(
+        [[rng.random() < wall_p for _ in range(cols)] for _ in range(rows)], dtype=bool
+    )
     hero = (rng.randrange(rows), rng.randrange(cols))
     walls[hero] = False
     markers = np.zeros((rows, cols), dtype=np.int64)
@@ -535,7 +570,7 @@ def random_world(rng: random.Random, dialect: Dialect, rows: int, cols: int) -> 
     return PlainWorld(rows, cols, walls, markers, hero, rng.choice(DIRECTIONS))
 
 
-def random_size(rng: random.Random) -> Tuple[int, int]:
+def random_size(rng: random.Random) -> tuple[int, int]:
     u = rng.random()
     if u < 0.15:
         return rng.randint(1, 2), rng.randint(1, 3)

@@ -28,7 +28,14 @@
 //! Test = frontIsClear | leftIsClear | rightIsClear | markersPresent | noMarkersPresent
 //! ```
 //! Named instances: `karel` (alias `standard`) with REPEAT 0..19 as PyPI `karel` 1.3.0
-//! accepts, and `karel-for-synthesis` with REPEAT 2..10 as Bunel et al.'s runtime accepts.
+//! accepts, and `karel-for-synthesis` with REPEAT 2..10 and empty bodies, as Bunel et al.'s
+//! runtime accepts. A grammar with empty bodies puts a `Body` between each body position and
+//! its statements:
+//! ```text
+//! Start = Body
+//! Body = () | Stmts
+//! Stmt = ... | IF(Cond, Body) | IFELSE(Cond, Body, Body) | WHILE(Cond, Body) | REPEAT(R=INT, Body)
+//! ```
 
 use crate::ast::{Action, Block, Cond, KarelProgram, Stmt, Test};
 use crate::error::KarelError;
@@ -58,6 +65,7 @@ pub enum GrammarStyle {
 pub struct KarelGrammar {
     style: GrammarStyle,
     repeat: (u8, u8),
+    empty_blocks: bool,
     grammar: Grammar,
     ids: Ids,
 }
@@ -82,20 +90,32 @@ struct Ids {
     not: RuleId,
     /// `Cond = Test` (standard only; equal to `not` in the thesis grammar, never used there).
     cond_test: RuleId,
+    /// `Body = ()` and `Body = Stmts`, in grammars with empty bodies.
+    body: Option<(RuleId, RuleId)>,
 }
 
 impl KarelGrammar {
-    /// The grammar of the given shape with REPEAT counts `lo..=hi`.
-    pub fn new(name: &str, style: GrammarStyle, lo: u8, hi: u8) -> Result<KarelGrammar, KarelError> {
+    /// The grammar of the given shape with REPEAT counts `lo..=hi`, and empty bodies when
+    /// `empty_blocks` (standard shape only).
+    pub fn new(
+        name: &str,
+        style: GrammarStyle,
+        (lo, hi): (u8, u8),
+        empty_blocks: bool,
+    ) -> Result<KarelGrammar, KarelError> {
         if lo > hi {
             return Err(KarelError::invalid(format!(
                 "REPEAT range must have lo <= hi, got {lo}..{hi}"
             )));
         }
-        let (grammar, ids) = build(name, style, lo, hi);
+        if empty_blocks && style == GrammarStyle::Thesis {
+            return Err(KarelError::invalid("the thesis grammar has no empty bodies"));
+        }
+        let (grammar, ids) = build(name, style, lo, hi, empty_blocks);
         Ok(KarelGrammar {
             style,
             repeat: (lo, hi),
+            empty_blocks,
             grammar,
             ids,
         })
@@ -104,10 +124,12 @@ impl KarelGrammar {
     /// The named grammars: `thesis`, `karel` (alias `standard`), `karel-for-synthesis`.
     pub fn by_name(name: &str) -> Result<KarelGrammar, KarelError> {
         match name {
-            "thesis" => KarelGrammar::new("thesis", GrammarStyle::Thesis, 1, 5),
-            "karel" | "standard" => KarelGrammar::new("karel", GrammarStyle::Standard, 0, 19),
+            "thesis" => KarelGrammar::new("thesis", GrammarStyle::Thesis, (1, 5), false),
+            "karel" | "standard" => {
+                KarelGrammar::new("karel", GrammarStyle::Standard, (0, 19), false)
+            }
             "karel-for-synthesis" => {
-                KarelGrammar::new("karel-for-synthesis", GrammarStyle::Standard, 2, 10)
+                KarelGrammar::new("karel-for-synthesis", GrammarStyle::Standard, (2, 10), true)
             }
             _ => Err(KarelError::invalid(format!(
                 "unknown grammar {name:?}; known: thesis, karel (standard), karel-for-synthesis"
@@ -130,6 +152,11 @@ impl KarelGrammar {
         self.repeat
     }
 
+    /// Whether bodies (and the program) may be empty.
+    pub fn empty_blocks(&self) -> bool {
+        self.empty_blocks
+    }
+
     /// The generic grammar the synthesis engine enumerates.
     pub fn grammar(&self) -> &Grammar {
         &self.grammar
@@ -142,7 +169,7 @@ impl KarelGrammar {
 
     /// The derivation tree of `program` in this grammar.
     pub fn to_tree(&self, program: &KarelProgram) -> Result<Program, KarelError> {
-        Ok(Program::new(self.ids.start, vec![self.block(&program.body)?]))
+        Ok(Program::new(self.ids.start, vec![self.body(&program.body)?]))
     }
 
     /// The program a derivation tree of this grammar denotes.
@@ -150,15 +177,27 @@ impl KarelGrammar {
         self.grammar
             .check(tree)
             .map_err(|e| KarelError::invalid(format!("not a {} tree: {e}", self.name())))?;
-        let mut body = Vec::new();
-        self.read_block(&tree.children[0], &mut body);
-        Ok(KarelProgram { body })
+        Ok(KarelProgram {
+            body: self.read_body(&tree.children[0]),
+        })
+    }
+
+    /// The tree of a body position: a `Body` in grammars with empty bodies, else a block.
+    fn body(&self, stmts: &[Stmt]) -> Result<Program, KarelError> {
+        match (self.ids.body, stmts) {
+            (Some((empty, _)), []) => Ok(Program::leaf(empty)),
+            (Some((_, nonempty)), _) => Ok(Program::new(nonempty, vec![self.block(stmts)?])),
+            (None, _) => self.block(stmts),
+        }
     }
 
     fn block(&self, stmts: &[Stmt]) -> Result<Program, KarelError> {
         let ids = &self.ids;
         match stmts {
-            [] => Err(KarelError::invalid("a block must hold at least one statement")),
+            [] => Err(KarelError::invalid(format!(
+                "the {} grammar has no empty bodies",
+                self.name()
+            ))),
             [only] => {
                 let rule = match (self.style, only) {
                     (GrammarStyle::Thesis, Stmt::Action(_)) | (GrammarStyle::Standard, _) => ids.single,
@@ -188,12 +227,12 @@ impl KarelGrammar {
                     GrammarStyle::Standard => Program::new(ids.wrap, vec![leaf]),
                 }
             }
-            Stmt::If(c, b) => Program::new(ids.if_, vec![self.cond(c)?, self.block(b)?]),
+            Stmt::If(c, b) => Program::new(ids.if_, vec![self.cond(c)?, self.body(b)?]),
             Stmt::IfElse(c, t, e) => {
-                Program::new(ids.ifelse, vec![self.cond(c)?, self.block(t)?, self.block(e)?])
+                Program::new(ids.ifelse, vec![self.cond(c)?, self.body(t)?, self.body(e)?])
             }
-            Stmt::While(c, b) => Program::new(ids.while_, vec![self.cond(c)?, self.block(b)?]),
-            Stmt::Repeat(n, b) => Program::new(ids.repeat, vec![self.int(*n)?, self.block(b)?]),
+            Stmt::While(c, b) => Program::new(ids.while_, vec![self.cond(c)?, self.body(b)?]),
+            Stmt::Repeat(n, b) => Program::new(ids.repeat, vec![self.int(*n)?, self.body(b)?]),
         })
     }
 
@@ -223,6 +262,17 @@ impl KarelGrammar {
         }
     }
 
+    /// The statements of a checked body-position tree.
+    fn read_body(&self, tree: &Program) -> Block {
+        let mut out = Vec::new();
+        match self.ids.body {
+            Some((empty, _)) if tree.rule == empty => {}
+            Some(_) => self.read_block(&tree.children[0], &mut out),
+            None => self.read_block(tree, &mut out),
+        }
+        out
+    }
+
     /// Appends the statements of a checked `Block`/`Stmts` tree to `out`.
     fn read_block(&self, tree: &Program, out: &mut Block) {
         let mut node = tree;
@@ -239,11 +289,7 @@ impl KarelGrammar {
         if let Some(a) = ids.actions.iter().position(|&r| r == tree.rule) {
             return Stmt::Action(Action::ALL[a]);
         }
-        let body = |i: usize| {
-            let mut b = Vec::new();
-            self.read_block(&tree.children[i], &mut b);
-            b
-        };
+        let body = |i: usize| self.read_body(&tree.children[i]);
         let r = tree.rule;
         if r == ids.repeat {
             let n = ids.ints.iter().position(|&i| i == tree.children[0].rule).unwrap_or(0);
@@ -274,7 +320,7 @@ impl KarelGrammar {
     }
 }
 
-fn build(name: &str, style: GrammarStyle, lo: u8, hi: u8) -> (Grammar, Ids) {
+fn build(name: &str, style: GrammarStyle, lo: u8, hi: u8, empty_blocks: bool) -> (Grammar, Ids) {
     let thesis = style == GrammarStyle::Thesis;
     let mut g = Grammar::builder(name, "Start");
     let start_nt = g.nonterminal("Start");
@@ -286,7 +332,9 @@ fn build(name: &str, style: GrammarStyle, lo: u8, hi: u8) -> (Grammar, Ids) {
     let action = g.nonterminal("Action");
     let int = g.nonterminal("INT");
     let test = if thesis { cond } else { g.nonterminal("Test") };
-    let start = g.rule("Start", start_nt, &[block]);
+    let body_nt = if empty_blocks { g.nonterminal("Body") } else { block };
+    let start = g.rule("Start", start_nt, &[body_nt]);
+    let body = empty_blocks.then(|| (g.rule("Body=()", body_nt, &[]), g.rule("Body=Stmts", body_nt, &[block])));
     let (single, seq, wrap) = if thesis {
         (
             g.rule("Block=Action", block, &[action]),
@@ -301,10 +349,10 @@ fn build(name: &str, style: GrammarStyle, lo: u8, hi: u8) -> (Grammar, Ids) {
         )
     };
     let actions = Action::ALL.map(|a| g.rule(a.name(), action, &[]));
-    let if_ = g.rule("IF", stmt, &[cond, block]);
-    let ifelse = g.rule("IFELSE", stmt, &[cond, block, block]);
-    let while_ = g.rule("WHILE", stmt, &[cond, block]);
-    let repeat = g.rule("REPEAT", stmt, &[int, block]);
+    let if_ = g.rule("IF", stmt, &[cond, body_nt]);
+    let ifelse = g.rule("IFELSE", stmt, &[cond, body_nt, body_nt]);
+    let while_ = g.rule("WHILE", stmt, &[cond, body_nt]);
+    let repeat = g.rule("REPEAT", stmt, &[int, body_nt]);
     let ints = (lo..=hi).map(|n| g.rule(&format!("R={n}"), int, &[])).collect();
     let (not, cond_test, tests);
     if thesis {
@@ -333,6 +381,7 @@ fn build(name: &str, style: GrammarStyle, lo: u8, hi: u8) -> (Grammar, Ids) {
             tests,
             not,
             cond_test,
+            body,
         },
     )
 }
@@ -359,7 +408,9 @@ mod tests {
         assert_eq!(b.repeat_range(), (2, 10));
         // Start, 2 Stmts, Stmt=Action + 4 control, 5 actions, ints, Cond=Test + NOT, 5 tests.
         assert_eq!(k.grammar().len(), 1 + 2 + 5 + 5 + 20 + 2 + 5);
-        assert_eq!(b.grammar().len(), 1 + 2 + 5 + 5 + 9 + 2 + 5);
+        // ... and two Body rules for the empty bodies Bunel et al.'s runtime allows.
+        assert_eq!(b.grammar().len(), 1 + 2 + 5 + 5 + 9 + 2 + 5 + 2);
+        assert!(b.empty_blocks() && !k.empty_blocks());
     }
 
     #[test]

@@ -41,3 +41,8 @@ pub use random::random_program;
 pub use semantics::{BagRule, Budget, Counting, FailureRule, Semantics, WhileCap};
 pub use syntax::parse;
 pub use world::{Direction, RandomWorld, World, MAX_SIDE};
+
+/// The Rust examples of the README, compiled and run as doctests.
+#[doc = include_str!("../../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -156,6 +156,9 @@ impl<'a> Parser<'a, '_> {
         if self.peek().is_none() {
             return self.error("a program");
         }
+        if let Some(empty) = self.empty_body()? {
+            return self.finish(KarelProgram { body: empty });
+        }
         let mut body = Vec::new();
         self.thesis_item(&mut body)?;
         while self.eat(";") {
@@ -193,7 +196,25 @@ impl<'a> Parser<'a, '_> {
         Ok(())
     }
 
+    /// `()` as a whole body: an empty block where the grammar allows it, an error elsewhere.
+    fn empty_body(&mut self) -> Parsed<Option<Block>> {
+        let empty = self.peek().is_some_and(|t| t.text == "(")
+            && self.tokens.get(self.next + 1).is_some_and(|t| t.text == ")");
+        if !empty {
+            return Ok(None);
+        }
+        if !self.grammar.empty_blocks() {
+            self.next += 1;
+            return self.error("a statement (empty bodies are not in the grammar)");
+        }
+        self.next += 2;
+        Ok(Some(Vec::new()))
+    }
+
     fn thesis_block(&mut self) -> Parsed<Block> {
+        if let Some(empty) = self.empty_body()? {
+            return Ok(empty);
+        }
         let mut block = Vec::new();
         self.thesis_item(&mut block)?;
         Ok(block)
@@ -290,7 +311,7 @@ impl<'a> Parser<'a, '_> {
         let mut body = Vec::new();
         loop {
             if self.eat(close) {
-                if body.is_empty() {
+                if body.is_empty() && !self.grammar.empty_blocks() {
                     return Err(KarelError::parse(self.tokens[self.next - 1].position, "a statement (empty bodies are not in the grammar)", format!("'{close}'")));
                 }
                 return Ok(body);
@@ -361,6 +382,9 @@ impl fmt::Display for KarelProgram {
 fn write_block(f: &mut impl Write, block: &Block) -> fmt::Result {
     if let [only] = block.as_slice() {
         return write_stmt(f, only);
+    }
+    if block.is_empty() {
+        return f.write_str("()");
     }
     f.write_char('(')?;
     for (i, s) in block.iter().enumerate() {
@@ -524,6 +548,19 @@ mod tests {
         assert!(e.expected.contains("empty bodies"), "{e}");
         assert!(parse("", &g("thesis")).is_err());
         assert!(parse("move)", &g("thesis")).is_err());
+    }
+
+    #[test]
+    fn empty_bodies_only_where_the_grammar_has_them() {
+        let bunel = g("karel-for-synthesis");
+        let p = parse("DEF run m( WHILE c( frontIsClear c) w( w) IF c( markersPresent c) i( i) m)", &bunel).unwrap();
+        assert_eq!(p.to_string(), "(WHILE(frontIsClear, ()); IF(markersPresent, ()))");
+        assert_eq!(parse(&p.to_string(), &bunel).unwrap(), p);
+        assert_eq!(parse("DEF run m( m)", &bunel).unwrap().body, vec![]);
+        assert_eq!(parse("()", &bunel).unwrap().to_tokens(), "DEF run m( m)");
+        assert!(parse("(move; ())", &bunel).is_err());
+        assert!(parse("WHILE(frontIsClear, ())", &g("karel")).is_err());
+        assert!(parse("()", &g("thesis")).is_err());
     }
 
     #[test]
