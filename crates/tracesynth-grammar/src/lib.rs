@@ -30,6 +30,8 @@
 //! assert_eq!(depths, vec![0, 1, 1, 2, 2]);
 //! ```
 
+#![deny(missing_docs)]
+
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -180,7 +182,12 @@ fn min_heights(rules: &[Rule], n: usize) -> Vec<usize> {
     loop {
         let mut changed = false;
         for r in rules {
-            let deepest = r.children.iter().map(|c| h[c.0 as usize]).max().unwrap_or(0);
+            let deepest = r
+                .children
+                .iter()
+                .map(|c| h[c.0 as usize])
+                .max()
+                .unwrap_or(0);
             if deepest != usize::MAX && deepest + 1 < h[r.lhs.0 as usize] {
                 h[r.lhs.0 as usize] = deepest + 1;
                 changed = true;
@@ -309,7 +316,11 @@ impl Grammar {
     /// At every node a rule is chosen uniformly among the rules of the node's nonterminal
     /// that can still complete within the remaining height. Returns `None` only when no
     /// program of that height exists. Deterministic for a given RNG state.
-    pub fn random_program<R: Rng + ?Sized>(&self, rng: &mut R, max_height: usize) -> Option<Program> {
+    pub fn random_program<R: Rng + ?Sized>(
+        &self,
+        rng: &mut R,
+        max_height: usize,
+    ) -> Option<Program> {
         self.random_at(rng, self.start, max_height)
     }
 
@@ -459,14 +470,26 @@ mod tests {
         let (g, x, plus) = toy();
         assert!(g.check(&Program::leaf(plus)).is_err());
         assert!(g.check(&Program::new(x, vec![Program::leaf(x)])).is_err());
-        assert_eq!(g.check(&Program::leaf(RuleId(9))), Err(GrammarError::UnknownRule(9)));
+        assert_eq!(
+            g.check(&Program::leaf(RuleId(9))),
+            Err(GrammarError::UnknownRule(9))
+        );
     }
 
     #[test]
     fn rule_counts_by_depth_matches_hand_count() {
         let (g, x, plus) = toy();
-        let p = Program::new(plus, vec![Program::leaf(x), Program::new(plus, vec![Program::leaf(x), Program::leaf(x)])]);
-        assert_eq!(g.rule_counts_by_depth(&p), vec![vec![0, 1], vec![1, 1], vec![2, 0]]);
+        let p = Program::new(
+            plus,
+            vec![
+                Program::leaf(x),
+                Program::new(plus, vec![Program::leaf(x), Program::leaf(x)]),
+            ],
+        );
+        assert_eq!(
+            g.rule_counts_by_depth(&p),
+            vec![vec![0, 1], vec![1, 1], vec![2, 0]]
+        );
     }
 
     #[test]

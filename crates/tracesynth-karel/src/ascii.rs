@@ -121,7 +121,11 @@ struct Cells {
 
 fn read_grid(grid: &[(usize, &str)], total_lines: usize) -> Result<Cells, KarelError> {
     let Some(&(first_line, top)) = grid.first() else {
-        return Err(KarelError::parse(at(total_lines.max(1), 1), "a grid line of '#'", "no grid"));
+        return Err(KarelError::parse(
+            at(total_lines.max(1), 1),
+            "a grid line of '#'",
+            "no grid",
+        ));
     };
     let width = top.chars().count();
     if grid.len() < 3 || width < 3 {
@@ -161,7 +165,11 @@ fn read_grid(grid: &[(usize, &str)], total_lines: usize) -> Result<Cells, KarelE
             let border = r == 0 || r == rows + 1 || c == 0 || c == cols + 1;
             if border {
                 if ch != '#' {
-                    return Err(KarelError::parse(at(line, c + 1), "'#' (border wall)", found_char(Some(ch))));
+                    return Err(KarelError::parse(
+                        at(line, c + 1),
+                        "'#' (border wall)",
+                        found_char(Some(ch)),
+                    ));
                 }
                 continue;
             }
@@ -182,9 +190,16 @@ impl Cells {
             '*' => self.starred.push(i),
             '^' | '>' | 'v' | '<' => {
                 if self.hero.is_some() {
-                    return Err(KarelError::parse(pos, "one hero only", found_char(Some(ch))));
+                    return Err(KarelError::parse(
+                        pos,
+                        "one hero only",
+                        found_char(Some(ch)),
+                    ));
                 }
-                let dir = Direction::ALL.into_iter().find(|d| d.glyph() == ch).unwrap_or(Direction::N);
+                let dir = Direction::ALL
+                    .into_iter()
+                    .find(|d| d.glyph() == ch)
+                    .unwrap_or(Direction::N);
                 self.hero = Some((i, dir));
             }
             _ => {
@@ -200,10 +215,14 @@ impl Cells {
 
     fn into_world(mut self, extra: Trailer) -> Result<World, KarelError> {
         let Some((hero, dir)) = self.hero else {
-            return Err(KarelError::parse(at(self.first_line, 1), "a hero ('^', '>', 'v' or '<') in the grid", "none"));
+            return Err(KarelError::parse(
+                at(self.first_line, 1),
+                "a hero ('^', '>', 'v' or '<') in the grid",
+                "none",
+            ));
         };
         for &(line, column, r, c, n) in &extra.counts {
-            let i = r * self.cols + c;
+            let i = r.saturating_mul(self.cols).saturating_add(c);
             let shown_elsewhere = !(self.starred.contains(&i) || i == hero);
             if r >= self.rows || c >= self.cols || shown_elsewhere {
                 return Err(KarelError::parse(
@@ -213,7 +232,11 @@ impl Cells {
                 ));
             }
             if self.starred.contains(&i) && n < 10 {
-                return Err(KarelError::parse(at(line, column), "a count of 10 or more for a '*' cell", n.to_string()));
+                return Err(KarelError::parse(
+                    at(line, column),
+                    "a count of 10 or more for a '*' cell",
+                    n.to_string(),
+                ));
             }
             self.markers[i] = n;
         }
@@ -224,7 +247,15 @@ impl Cells {
                 "none",
             ));
         }
-        World::from_parts(self.rows, self.cols, self.walls, self.markers, (hero / self.cols, hero % self.cols), dir, extra.bag)
+        World::from_parts(
+            self.rows,
+            self.cols,
+            self.walls,
+            self.markers,
+            (hero / self.cols, hero % self.cols),
+            dir,
+            extra.bag,
+        )
     }
 }
 
@@ -240,14 +271,21 @@ impl Trailer {
     fn read_line(&mut self, line: usize, content: &str) -> Result<(), KarelError> {
         if let Some(rest) = content.strip_prefix("bag:") {
             let column = content.len() - rest.trim_start().len() + 1;
-            self.bag = rest
-                .trim()
-                .parse()
-                .map_err(|_| KarelError::parse(at(line, column), "a bag count (0 to 4294967295)", format!("{:?}", rest.trim())))?;
+            self.bag = rest.trim().parse().map_err(|_| {
+                KarelError::parse(
+                    at(line, column),
+                    "a bag count (0 to 4294967295)",
+                    format!("{:?}", rest.trim()),
+                )
+            })?;
             return Ok(());
         }
         let Some(rest) = content.strip_prefix("markers:") else {
-            return Err(KarelError::parse(at(line, 1), "a grid row, 'bag: N' or 'markers: (row,col)=N ...'", format!("{content:?}")));
+            return Err(KarelError::parse(
+                at(line, 1),
+                "a grid row, 'bag: N' or 'markers: (row,col)=N ...'",
+                format!("{content:?}"),
+            ));
         };
         let mut offset = "markers:".len();
         for entry in rest.split(' ') {
@@ -256,9 +294,15 @@ impl Trailer {
             if entry.is_empty() {
                 continue;
             }
-            let parsed = parse_entry(entry)
-                .ok_or_else(|| KarelError::parse(at(line, column), "an entry '(row,col)=N' with N at most 255", format!("{entry:?}")))?;
-            self.counts.push((line, column, parsed.0, parsed.1, parsed.2));
+            let parsed = parse_entry(entry).ok_or_else(|| {
+                KarelError::parse(
+                    at(line, column),
+                    "an entry '(row,col)=N' with N at most 255",
+                    format!("{entry:?}"),
+                )
+            })?;
+            self.counts
+                .push((line, column, parsed.0, parsed.1, parsed.2));
         }
         Ok(())
     }
@@ -267,7 +311,11 @@ impl Trailer {
 fn parse_entry(entry: &str) -> Option<(usize, usize, u8)> {
     let (cell, count) = entry.split_once('=')?;
     let (r, c) = cell.strip_prefix('(')?.strip_suffix(')')?.split_once(',')?;
-    Some((r.trim().parse().ok()?, c.trim().parse().ok()?, count.parse().ok()?))
+    Some((
+        r.trim().parse().ok()?,
+        c.trim().parse().ok()?,
+        count.parse().ok()?,
+    ))
 }
 
 #[cfg(test)]
@@ -293,13 +341,22 @@ mod tests {
     #[test]
     fn errors_name_line_and_column() {
         let err = World::from_ascii("####\n#>x#\n####\n").unwrap_err();
-        let KarelError::Parse(e) = err else { panic!("{err}") };
+        let KarelError::Parse(e) = err else {
+            panic!("{err}")
+        };
         assert_eq!((e.position.line, e.position.column), (2, 3));
-        let KarelError::Parse(e) = World::from_ascii("####\n#>.#\n#.#\n####\n").unwrap_err() else { panic!() };
+        let KarelError::Parse(e) = World::from_ascii("####\n#>.#\n#.#\n####\n").unwrap_err() else {
+            panic!()
+        };
         assert_eq!(e.position.line, 3);
-        let KarelError::Parse(e) = World::from_ascii("###\n#*#\n###\n").unwrap_err() else { panic!() };
+        let KarelError::Parse(e) = World::from_ascii("###\n#*#\n###\n").unwrap_err() else {
+            panic!()
+        };
         assert!(e.expected.contains("hero"), "{e}");
-        let KarelError::Parse(e) = World::from_ascii("####\n#>*#\n####\nbag: x\n").unwrap_err() else { panic!() };
+        let KarelError::Parse(e) = World::from_ascii("####\n#>*#\n####\nbag: x\n").unwrap_err()
+        else {
+            panic!()
+        };
         assert_eq!((e.position.line, e.position.column), (4, 6));
     }
 

@@ -105,11 +105,21 @@ impl Cond {
     pub fn test(test: Test) -> Cond {
         Cond { test, negations: 0 }
     }
+}
+
+impl std::ops::Not for Cond {
+    type Output = Cond;
 
     /// `NOT(self)`.
-    pub fn not(self) -> Cond {
+    ///
+    /// # Panics
+    /// Past 255 negations (the parser stops far earlier, at [`crate::MAX_NESTING`] levels).
+    fn not(self) -> Cond {
         Cond {
-            negations: self.negations + 1,
+            negations: self
+                .negations
+                .checked_add(1)
+                .expect("at most 255 negations"),
             ..self
         }
     }

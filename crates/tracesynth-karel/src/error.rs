@@ -48,7 +48,11 @@ impl KarelError {
         KarelError::Invalid(message.into())
     }
 
-    pub(crate) fn parse(position: Position, expected: impl Into<String>, found: impl Into<String>) -> KarelError {
+    pub(crate) fn parse(
+        position: Position,
+        expected: impl Into<String>,
+        found: impl Into<String>,
+    ) -> KarelError {
         KarelError::Parse(ParseError {
             position,
             expected: expected.into(),

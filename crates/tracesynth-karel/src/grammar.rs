@@ -109,7 +109,9 @@ impl KarelGrammar {
             )));
         }
         if empty_blocks && style == GrammarStyle::Thesis {
-            return Err(KarelError::invalid("the thesis grammar has no empty bodies"));
+            return Err(KarelError::invalid(
+                "the thesis grammar has no empty bodies",
+            ));
         }
         let (grammar, ids) = build(name, style, lo, hi, empty_blocks);
         Ok(KarelGrammar {
@@ -169,7 +171,10 @@ impl KarelGrammar {
 
     /// The derivation tree of `program` in this grammar.
     pub fn to_tree(&self, program: &KarelProgram) -> Result<Program, KarelError> {
-        Ok(Program::new(self.ids.start, vec![self.body(&program.body)?]))
+        Ok(Program::new(
+            self.ids.start,
+            vec![self.body(&program.body)?],
+        ))
     }
 
     /// The program a derivation tree of this grammar denotes.
@@ -200,7 +205,9 @@ impl KarelGrammar {
             ))),
             [only] => {
                 let rule = match (self.style, only) {
-                    (GrammarStyle::Thesis, Stmt::Action(_)) | (GrammarStyle::Standard, _) => ids.single,
+                    (GrammarStyle::Thesis, Stmt::Action(_)) | (GrammarStyle::Standard, _) => {
+                        ids.single
+                    }
                     (GrammarStyle::Thesis, _) => ids.wrap,
                 };
                 Ok(Program::new(rule, vec![self.stmt(only)?]))
@@ -211,7 +218,10 @@ impl KarelGrammar {
                         "in the thesis grammar a sequence must start with an action (Block = (Action; Block))",
                     ));
                 }
-                Ok(Program::new(ids.seq, vec![self.stmt(first)?, self.block(rest)?]))
+                Ok(Program::new(
+                    ids.seq,
+                    vec![self.stmt(first)?, self.block(rest)?],
+                ))
             }
         }
     }
@@ -228,9 +238,10 @@ impl KarelGrammar {
                 }
             }
             Stmt::If(c, b) => Program::new(ids.if_, vec![self.cond(c)?, self.body(b)?]),
-            Stmt::IfElse(c, t, e) => {
-                Program::new(ids.ifelse, vec![self.cond(c)?, self.body(t)?, self.body(e)?])
-            }
+            Stmt::IfElse(c, t, e) => Program::new(
+                ids.ifelse,
+                vec![self.cond(c)?, self.body(t)?, self.body(e)?],
+            ),
             Stmt::While(c, b) => Program::new(ids.while_, vec![self.cond(c)?, self.body(b)?]),
             Stmt::Repeat(n, b) => Program::new(ids.repeat, vec![self.int(*n)?, self.body(b)?]),
         })
@@ -285,14 +296,22 @@ impl KarelGrammar {
 
     fn read_stmt(&self, tree: &Program) -> Stmt {
         let ids = &self.ids;
-        let tree = if tree.rule == ids.wrap { &tree.children[0] } else { tree };
+        let tree = if tree.rule == ids.wrap {
+            &tree.children[0]
+        } else {
+            tree
+        };
         if let Some(a) = ids.actions.iter().position(|&r| r == tree.rule) {
             return Stmt::Action(Action::ALL[a]);
         }
         let body = |i: usize| self.read_body(&tree.children[i]);
         let r = tree.rule;
         if r == ids.repeat {
-            let n = ids.ints.iter().position(|&i| i == tree.children[0].rule).unwrap_or(0);
+            let n = ids
+                .ints
+                .iter()
+                .position(|&i| i == tree.children[0].rule)
+                .unwrap_or(0);
             return Stmt::Repeat(self.repeat.0 + n as u8, body(1));
         }
         let cond = self.read_cond(&tree.children[0]);
@@ -308,11 +327,18 @@ impl KarelGrammar {
     fn read_cond(&self, tree: &Program) -> Cond {
         let mut node = tree;
         let mut negations = 0u8;
-        while node.rule == self.ids.not || (node.rule == self.ids.cond_test && self.style == GrammarStyle::Standard) {
+        while node.rule == self.ids.not
+            || (node.rule == self.ids.cond_test && self.style == GrammarStyle::Standard)
+        {
             negations += u8::from(node.rule == self.ids.not);
             node = &node.children[0];
         }
-        let t = self.ids.tests.iter().position(|&r| r == node.rule).unwrap_or(0);
+        let t = self
+            .ids
+            .tests
+            .iter()
+            .position(|&r| r == node.rule)
+            .unwrap_or(0);
         Cond {
             test: Test::ALL[t],
             negations,
@@ -325,16 +351,33 @@ fn build(name: &str, style: GrammarStyle, lo: u8, hi: u8, empty_blocks: bool) ->
     let mut g = Grammar::builder(name, "Start");
     let start_nt = g.nonterminal("Start");
     let (block, stmt, cond) = if thesis {
-        (g.nonterminal("Block"), g.nonterminal("ControlFlow"), g.nonterminal("Condition"))
+        (
+            g.nonterminal("Block"),
+            g.nonterminal("ControlFlow"),
+            g.nonterminal("Condition"),
+        )
     } else {
-        (g.nonterminal("Stmts"), g.nonterminal("Stmt"), g.nonterminal("Cond"))
+        (
+            g.nonterminal("Stmts"),
+            g.nonterminal("Stmt"),
+            g.nonterminal("Cond"),
+        )
     };
     let action = g.nonterminal("Action");
     let int = g.nonterminal("INT");
     let test = if thesis { cond } else { g.nonterminal("Test") };
-    let body_nt = if empty_blocks { g.nonterminal("Body") } else { block };
+    let body_nt = if empty_blocks {
+        g.nonterminal("Body")
+    } else {
+        block
+    };
     let start = g.rule("Start", start_nt, &[body_nt]);
-    let body = empty_blocks.then(|| (g.rule("Body=()", body_nt, &[]), g.rule("Body=Stmts", body_nt, &[block])));
+    let body = empty_blocks.then(|| {
+        (
+            g.rule("Body=()", body_nt, &[]),
+            g.rule("Body=Stmts", body_nt, &[block]),
+        )
+    });
     let (single, seq, wrap) = if thesis {
         (
             g.rule("Block=Action", block, &[action]),
@@ -353,7 +396,9 @@ fn build(name: &str, style: GrammarStyle, lo: u8, hi: u8, empty_blocks: bool) ->
     let ifelse = g.rule("IFELSE", stmt, &[cond, body_nt, body_nt]);
     let while_ = g.rule("WHILE", stmt, &[cond, body_nt]);
     let repeat = g.rule("REPEAT", stmt, &[int, body_nt]);
-    let ints = (lo..=hi).map(|n| g.rule(&format!("R={n}"), int, &[])).collect();
+    let ints = (lo..=hi)
+        .map(|n| g.rule(&format!("R={n}"), int, &[]))
+        .collect();
     let (not, cond_test, tests);
     if thesis {
         tests = Test::ALL.map(|t| g.rule(t.name(), cond, &[]));
@@ -364,7 +409,9 @@ fn build(name: &str, style: GrammarStyle, lo: u8, hi: u8, empty_blocks: bool) ->
         not = g.rule("NOT", cond, &[test]);
         tests = Test::ALL.map(|t| g.rule(t.name(), test, &[]));
     }
-    let grammar = g.build().expect("the Karel grammars are productive by construction");
+    let grammar = g
+        .build()
+        .expect("the Karel grammars are productive by construction");
     (
         grammar,
         Ids {
@@ -393,9 +440,25 @@ mod tests {
     #[test]
     fn thesis_grammar_has_the_24_rules_of_appendix_a() {
         let g = KarelGrammar::by_name("thesis").unwrap();
-        let names: Vec<&str> = g.grammar().rules().iter().map(|r| r.name.as_str()).collect();
+        let names: Vec<&str> = g
+            .grammar()
+            .rules()
+            .iter()
+            .map(|r| r.name.as_str())
+            .collect();
         assert_eq!(names.len(), 24);
-        for n in ["Start", "Block=Action", "Block=(Action; Block)", "Block=ControlFlow", "move", "IFELSE", "R=1", "R=5", "NOT", "noMarkersPresent"] {
+        for n in [
+            "Start",
+            "Block=Action",
+            "Block=(Action; Block)",
+            "Block=ControlFlow",
+            "move",
+            "IFELSE",
+            "R=1",
+            "R=5",
+            "NOT",
+            "noMarkersPresent",
+        ] {
             assert!(names.contains(&n), "{n} missing from {names:?}");
         }
     }
@@ -418,7 +481,10 @@ mod tests {
         let g = KarelGrammar::by_name("thesis").unwrap();
         let p = KarelProgram {
             body: vec![
-                Stmt::While(Cond::test(Test::FrontIsClear), vec![Stmt::Action(Action::Move)]),
+                Stmt::While(
+                    Cond::test(Test::FrontIsClear),
+                    vec![Stmt::Action(Action::Move)],
+                ),
                 Stmt::Action(Action::TurnLeft),
             ],
         };

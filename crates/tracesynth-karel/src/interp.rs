@@ -36,6 +36,8 @@ pub enum Crash {
     PickFromEmptyCell,
     /// `putMarker` with an empty finite bag.
     PutWithEmptyBag,
+    /// `pickMarker` with a finite bag already holding `u32::MAX` markers.
+    BagFull,
     /// `putMarker` onto a cell at the semantics' marker cap.
     CellFull,
     /// `putMarker` onto a cell holding 255 markers, the storage limit (any semantics).
@@ -48,6 +50,7 @@ impl fmt::Display for Crash {
             Crash::MoveIntoWall => "move into wall",
             Crash::PickFromEmptyCell => "pick from empty cell",
             Crash::PutWithEmptyBag => "put with empty bag",
+            Crash::BagFull => "pick into a full bag",
             Crash::CellFull => "too many markers on a cell",
             Crash::MarkerOverflow => "more than 255 markers on a cell",
         })
@@ -144,7 +147,12 @@ pub struct Execution {
 }
 
 /// Runs `program` on a copy of `world`; with `trace`, records the thesis' trace.
-pub fn execute(program: &KarelProgram, world: &World, semantics: &Semantics, trace: bool) -> Execution {
+pub fn execute(
+    program: &KarelProgram,
+    world: &World,
+    semantics: &Semantics,
+    trace: bool,
+) -> Execution {
     let mut final_world = world.clone();
     let mut snapshots = Vec::new();
     let stats = if trace {
@@ -174,15 +182,35 @@ pub fn run_in_place<O: Observer>(
     let (counting, max) = semantics
         .budget
         .map_or((None, u64::MAX), |b| (Some(b.counting), b.max));
-    let mut m = Machine {
-        while_cap: semantics.while_iterations(world.rows(), world.cols()).unwrap_or(u64::MAX),
+    match counting {
+        Some(Counting::StatementCalls) => {
+            run_machine::<O, true>(program, world, semantics, observer, false, max)
+        }
+        events => {
+            run_machine::<O, false>(program, world, semantics, observer, events.is_some(), max)
+        }
+    }
+}
+
+/// The run, with statement-call counting compiled in or out (it costs a branch per statement).
+fn run_machine<O: Observer, const CALLS: bool>(
+    program: &KarelProgram,
+    world: &mut World,
+    semantics: &Semantics,
+    observer: &mut O,
+    events: bool,
+    max: u64,
+) -> RunStats {
+    let mut m = Machine::<O, CALLS> {
+        while_cap: semantics
+            .while_iterations(world.rows(), world.cols())
+            .unwrap_or(u64::MAX),
         world,
         observer,
         crash: semantics.failures == FailureRule::Crash,
         finite_bag: semantics.bag == BagRule::Finite,
         marker_cap: semantics.marker_cap.unwrap_or(u8::MAX),
-        calls: counting == Some(Counting::StatementCalls),
-        events: counting == Some(Counting::Events),
+        events,
         max,
         count: 0,
         actions: 0,
@@ -207,15 +235,13 @@ enum Stop {
 
 type Step = Result<(), Stop>;
 
-struct Machine<'a, O> {
+struct Machine<'a, O, const CALLS: bool> {
     world: &'a mut World,
     observer: &'a mut O,
     crash: bool,
     finite_bag: bool,
     marker_cap: u8,
     while_cap: u64,
-    /// Counting statement calls (PyPI `karel`).
-    calls: bool,
     /// Counting events (Bunel et al., the thesis' safety bound).
     events: bool,
     max: u64,
@@ -225,15 +251,15 @@ struct Machine<'a, O> {
     checks: u64,
 }
 
-impl<O: Observer> Machine<'_, O> {
+impl<O: Observer, const CALLS: bool> Machine<'_, O, CALLS> {
     /// A statement call of PyPI `karel`: checked when it starts, counted when it returns.
     #[inline(always)]
     fn call(&mut self, f: impl FnOnce(&mut Self) -> Step) -> Step {
-        if self.calls && self.count > self.max {
+        if CALLS && self.count > self.max {
             return Err(Stop::Limit(Counting::StatementCalls));
         }
         f(self)?;
-        self.count += u64::from(self.calls);
+        self.count += u64::from(CALLS);
         Ok(())
     }
 
@@ -251,7 +277,7 @@ impl<O: Observer> Machine<'_, O> {
     /// A block, as the right-nested sequence PyPI `karel` parses it into.
     fn block(&mut self, stmts: &[Stmt]) -> Step {
         match stmts {
-            [] => Ok(()),
+            [] => self.call(|_| Ok(())), // an empty body is one call, so empty WHILEs stop
             [only] => self.stmt(only),
             [first, rest @ ..] => self.call(|m| {
                 m.call(|m| {
@@ -334,7 +360,7 @@ impl<O: Observer> Machine<'_, O> {
         let w = &mut *self.world;
         match action {
             Action::Move => match w.open_neighbour(w.direction()) {
-                Some(i) => w.set_hero_index(i),
+                Some(cell) => w.set_hero(cell),
                 None => return self.fail(Crash::MoveIntoWall),
             },
             Action::TurnLeft => w.set_direction(w.direction().left()),
@@ -344,9 +370,12 @@ impl<O: Observer> Machine<'_, O> {
                 if w.markers()[i] == 0 {
                     return self.fail(Crash::PickFromEmptyCell);
                 }
+                if self.finite_bag && w.bag() == u32::MAX {
+                    return self.fail(Crash::BagFull);
+                }
                 w.markers_mut()[i] -= 1;
                 if self.finite_bag {
-                    *w.bag_mut() = w.bag().saturating_add(1);
+                    *w.bag_mut() += 1;
                 }
             }
             Action::PutMarker => {
@@ -386,11 +415,25 @@ mod tests {
 
     #[test]
     fn failures_are_no_ops_or_crashes_by_semantics() {
-        let ex = run("(move; move; move; turnLeft)", "thesis", ROW, Semantics::thesis());
+        let ex = run(
+            "(move; move; move; turnLeft)",
+            "thesis",
+            ROW,
+            Semantics::thesis(),
+        );
         assert_eq!(ex.outcome, Outcome::Finished);
         assert_eq!(ex.actions, 4);
-        assert_eq!(ex.trace.len(), 4, "the failed third move leaves no snapshot");
-        let ex = run("(move; move; move; turnLeft)", "karel", ROW, Semantics::karel_for_synthesis());
+        assert_eq!(
+            ex.trace.len(),
+            4,
+            "the failed third move leaves no snapshot"
+        );
+        let ex = run(
+            "(move; move; move; turnLeft)",
+            "karel",
+            ROW,
+            Semantics::karel_for_synthesis(),
+        );
         assert_eq!(ex.outcome, Outcome::Crashed(Crash::MoveIntoWall));
         assert_eq!(ex.final_world.hero(), (0, 2));
         assert_eq!(ex.final_world.direction(), crate::Direction::E);
@@ -399,12 +442,22 @@ mod tests {
     #[test]
     fn finite_bag_moves_markers_between_cell_and_bag() {
         let w = "#####\n#>o.#\n#####\n";
-        let ex = run("(putMarker; move; pickMarker; pickMarker; move; putMarker; putMarker)", "thesis", w, Semantics::thesis());
+        let ex = run(
+            "(putMarker; move; pickMarker; pickMarker; move; putMarker; putMarker)",
+            "thesis",
+            w,
+            Semantics::thesis(),
+        );
         assert_eq!(ex.final_world.markers(), &[0, 0, 1]);
         assert_eq!(ex.final_world.bag(), 0);
         // put (empty bag), second pick (empty cell) and second put fail: 4 changes + start.
         assert_eq!(ex.trace.len(), 5);
-        let ex = run("(putMarker; move; pickMarker)", "thesis", w, Semantics::karel());
+        let ex = run(
+            "(putMarker; move; pickMarker)",
+            "thesis",
+            w,
+            Semantics::karel(),
+        );
         assert_eq!(ex.final_world.markers(), &[1, 0, 0]);
         assert_eq!(ex.final_world.bag(), 0, "an unlimited bag is never touched");
     }
@@ -412,14 +465,24 @@ mod tests {
     #[test]
     fn thesis_while_stops_silently_at_twice_the_bordered_side() {
         // 1 x 3 interior: the longer bordered side is 5, so the cap is 10 iterations.
-        let ex = run("WHILE(noMarkersPresent, turnLeft)", "thesis", ROW, Semantics::thesis());
+        let ex = run(
+            "WHILE(noMarkersPresent, turnLeft)",
+            "thesis",
+            ROW,
+            Semantics::thesis(),
+        );
         assert_eq!(ex.outcome, Outcome::Finished);
         assert_eq!(ex.actions, 10);
     }
 
     #[test]
     fn karel_statement_call_limit_allows_51_turns() {
-        let ex = run("WHILE(frontIsClear, turnLeft)", "karel", "#####\n#...#\n#.>.#\n#...#\n#####\n", Semantics::karel());
+        let ex = run(
+            "WHILE(frontIsClear, turnLeft)",
+            "karel",
+            "#####\n#...#\n#.>.#\n#...#\n#####\n",
+            Semantics::karel(),
+        );
         assert_eq!(ex.outcome, Outcome::Limit(Counting::StatementCalls));
         assert_eq!(ex.actions, 51);
     }
@@ -428,34 +491,60 @@ mod tests {
     fn bunel_event_limit_lets_the_thousandth_event_take_effect() {
         let mut sem = Semantics::karel_for_synthesis();
         let w = World::new(3, 3).unwrap();
-        let turns = |n: usize| KarelProgram { body: vec![Stmt::Action(Action::TurnLeft); n] };
+        let turns = |n: usize| KarelProgram {
+            body: vec![Stmt::Action(Action::TurnLeft); n],
+        };
         let ex = execute(&turns(999), &w, &sem, false);
         assert_eq!(ex.outcome, Outcome::Finished);
         let ex = execute(&turns(1000), &w, &sem, false);
         assert_eq!(ex.outcome, Outcome::Limit(Counting::Events));
-        assert_eq!(ex.final_world.direction(), crate::Direction::E, "1000 left turns applied");
+        assert_eq!(
+            ex.final_world.direction(),
+            crate::Direction::E,
+            "1000 left turns applied"
+        );
         sem.budget = None;
-        assert_eq!(execute(&turns(5000), &w, &sem, false).outcome, Outcome::Finished);
+        assert_eq!(
+            execute(&turns(5000), &w, &sem, false).outcome,
+            Outcome::Finished
+        );
     }
 
     #[test]
     fn marker_cap_and_overflow() {
         let w = World::new(1, 1).unwrap();
-        let puts = |n: u8| KarelProgram { body: vec![Stmt::Repeat(n, vec![Stmt::Action(Action::PutMarker)])] };
+        let puts = |n: u8| KarelProgram {
+            body: vec![Stmt::Repeat(n, vec![Stmt::Action(Action::PutMarker)])],
+        };
         let ex = execute(&puts(10), &w, &Semantics::karel_for_synthesis(), false);
         assert_eq!(ex.outcome, Outcome::Crashed(Crash::CellFull));
         assert_eq!(ex.final_world.markers(), &[9]);
         let mut sem = Semantics::karel();
         sem.budget = None;
         let ex = execute(&puts(255), &w, &sem, false);
-        assert_eq!((ex.outcome, ex.final_world.markers()[0]), (Outcome::Finished, 255));
-        let twice = KarelProgram { body: vec![Stmt::Repeat(255, vec![Stmt::Action(Action::PutMarker)]), Stmt::Action(Action::PutMarker)] };
-        assert_eq!(execute(&twice, &w, &sem, false).outcome, Outcome::Crashed(Crash::MarkerOverflow));
+        assert_eq!(
+            (ex.outcome, ex.final_world.markers()[0]),
+            (Outcome::Finished, 255)
+        );
+        let twice = KarelProgram {
+            body: vec![
+                Stmt::Repeat(255, vec![Stmt::Action(Action::PutMarker)]),
+                Stmt::Action(Action::PutMarker),
+            ],
+        };
+        assert_eq!(
+            execute(&twice, &w, &sem, false).outcome,
+            Outcome::Crashed(Crash::MarkerOverflow)
+        );
     }
 
     #[test]
     fn untraced_run_matches_traced_final_state() {
-        let p = parse("(move; WHILE(frontIsClear, (putMarker; move)))", &KarelGrammar::by_name("thesis").unwrap()).unwrap();
+        let p = parse(
+            "(move; WHILE(frontIsClear, (putMarker; move)))",
+            &KarelGrammar::by_name("thesis").unwrap(),
+        )
+        .unwrap();
         let w = World::from_ascii("######\n#>...#\n######\nbag: 2\n").unwrap();
         let a = execute(&p, &w, &Semantics::thesis(), true);
         let b = execute(&p, &w, &Semantics::thesis(), false);

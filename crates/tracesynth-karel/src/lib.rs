@@ -21,6 +21,8 @@
 //! assert_eq!(run.final_world.to_ascii(), "#####\n#.>.#\n#####\nbag: 0\nmarkers: (0,1)=1\n");
 //! ```
 
+#![deny(missing_docs)]
+
 mod ascii;
 mod ast;
 mod error;
@@ -37,9 +39,9 @@ pub use error::{KarelError, ParseError, Position};
 pub use grammar::{GrammarStyle, KarelGrammar};
 pub use interp::{execute, run_in_place, Crash, Execution, NoTrace, Observer, Outcome, RunStats};
 pub use obs::channels;
-pub use random::random_program;
+pub use random::{random_program, MAX_RANDOM_HEIGHT};
 pub use semantics::{BagRule, Budget, Counting, FailureRule, Semantics, WhileCap};
-pub use syntax::parse;
+pub use syntax::{parse, MAX_NESTING};
 pub use world::{Direction, RandomWorld, World, MAX_SIDE};
 
 /// The Rust examples of the README, compiled and run as doctests.

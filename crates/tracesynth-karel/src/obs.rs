@@ -90,7 +90,10 @@ mod tests {
         assert_eq!(at(16, 2, 4), 255, "the bag saturates at 255");
         for r in 0..h {
             for col in 0..wd {
-                assert_eq!((4..16).map(|ch| at(ch, r, col)).filter(|&v| v == 1).count(), 1 + usize::from(at(4, r, col) == 1));
+                assert_eq!(
+                    (4..16).map(|ch| at(ch, r, col)).filter(|&v| v == 1).count(),
+                    1 + usize::from(at(4, r, col) == 1)
+                );
             }
         }
         assert_eq!(w.observation(false).len(), 16 * 15);

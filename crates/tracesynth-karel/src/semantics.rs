@@ -16,7 +16,7 @@ use crate::error::KarelError;
 use serde::{Deserialize, Serialize};
 
 /// What an action that cannot be carried out does (a move into a wall, a pick from an empty
-/// cell, a put with an empty bag or onto a full cell).
+/// cell or into a full bag, a put with an empty bag or onto a full cell).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum FailureRule {
     /// Nothing happens and the run goes on.

@@ -41,8 +41,13 @@ pub fn parse(text: &str, grammar: &KarelGrammar) -> Result<KarelProgram, KarelEr
         next: 0,
         grammar,
         end: end_position(text),
+        depth: 0,
     };
-    let program = if token_syntax { p.token_program()? } else { p.thesis_program()? };
+    let program = if token_syntax {
+        p.token_program()?
+    } else {
+        p.thesis_program()?
+    };
     grammar.validate(&program)?;
     Ok(program)
 }
@@ -62,7 +67,10 @@ fn lex(text: &str) -> Result<Vec<Token<'_>>, KarelError> {
         let mut column = 0;
         while let Some((start, ch)) = chars.next() {
             column += 1;
-            let position = Position { line: l + 1, column };
+            let position = Position {
+                line: l + 1,
+                column,
+            };
             if ch.is_whitespace() {
                 continue;
             }
@@ -85,7 +93,11 @@ fn lex(text: &str) -> Result<Vec<Token<'_>>, KarelError> {
                     }
                 }
             } else if !"(),;=".contains(ch) {
-                return Err(KarelError::parse(position, "a name, a number or one of ( ) , ; =", format!("{ch:?}")));
+                return Err(KarelError::parse(
+                    position,
+                    "a name, a number or one of ( ) , ; =",
+                    format!("{ch:?}"),
+                ));
             }
             tokens.push(Token {
                 text: &line[start..end],
@@ -107,7 +119,13 @@ struct Parser<'a, 'g> {
     next: usize,
     grammar: &'g KarelGrammar,
     end: Position,
+    /// Current nesting of blocks, parentheses and `NOT`s, bounded by [`MAX_NESTING`].
+    depth: usize,
 }
+
+/// The deepest nesting of blocks, parentheses and `NOT`s a program text may have; deeper
+/// text is a parse error rather than a risk to the stack.
+pub const MAX_NESTING: usize = 200;
 
 type Parsed<T> = Result<T, KarelError>;
 
@@ -121,7 +139,9 @@ impl<'a> Parser<'a, '_> {
     }
 
     fn error<T>(&self, expected: &str) -> Parsed<T> {
-        let found = self.peek().map_or("end of input".to_string(), |t| format!("{:?}", t.text));
+        let found = self
+            .peek()
+            .map_or("end of input".to_string(), |t| format!("{:?}", t.text));
         Err(KarelError::parse(self.position(), expected, found))
     }
 
@@ -143,6 +163,19 @@ impl<'a> Parser<'a, '_> {
         } else {
             self.error(&format!("'{text}'"))
         }
+    }
+
+    /// Runs `f` one nesting level deeper, failing past [`MAX_NESTING`].
+    fn nested<T>(&mut self, f: impl FnOnce(&mut Self) -> Parsed<T>) -> Parsed<T> {
+        if self.depth >= MAX_NESTING {
+            return self.error(&format!(
+                "at most {MAX_NESTING} nested blocks, parentheses and NOTs"
+            ));
+        }
+        self.depth += 1;
+        let result = f(self);
+        self.depth -= 1;
+        result
     }
 
     fn finish(&self, program: KarelProgram) -> Parsed<KarelProgram> {
@@ -170,7 +203,9 @@ impl<'a> Parser<'a, '_> {
 
     /// In the thesis grammar only the last element of a sequence may be other than an action.
     fn check_sequence_head(&self, seen: &Block) -> Parsed<()> {
-        if self.grammar.style() == GrammarStyle::Thesis && !matches!(seen.last(), Some(Stmt::Action(_))) {
+        if self.grammar.style() == GrammarStyle::Thesis
+            && !matches!(seen.last(), Some(Stmt::Action(_)))
+        {
             let at = self.tokens[self.next - 1].position;
             return Err(KarelError::parse(
                 at,
@@ -183,6 +218,10 @@ impl<'a> Parser<'a, '_> {
 
     /// One element of a sequence: a statement, or a parenthesised sequence spliced in.
     fn thesis_item(&mut self, out: &mut Block) -> Parsed<()> {
+        self.nested(|p| p.thesis_item_at_depth(out))
+    }
+
+    fn thesis_item_at_depth(&mut self, out: &mut Block) -> Parsed<()> {
         if self.eat("(") {
             self.thesis_item(out)?;
             while self.eat(";") {
@@ -199,7 +238,10 @@ impl<'a> Parser<'a, '_> {
     /// `()` as a whole body: an empty block where the grammar allows it, an error elsewhere.
     fn empty_body(&mut self) -> Parsed<Option<Block>> {
         let empty = self.peek().is_some_and(|t| t.text == "(")
-            && self.tokens.get(self.next + 1).is_some_and(|t| t.text == ")");
+            && self
+                .tokens
+                .get(self.next + 1)
+                .is_some_and(|t| t.text == ")");
         if !empty {
             return Ok(None);
         }
@@ -256,6 +298,10 @@ impl<'a> Parser<'a, '_> {
     }
 
     fn thesis_cond(&mut self) -> Parsed<Cond> {
+        self.nested(|p| p.thesis_cond_at_depth())
+    }
+
+    fn thesis_cond_at_depth(&mut self) -> Parsed<Cond> {
         let start = self.position();
         if self.eat("NOT") {
             self.expect("(")?;
@@ -268,9 +314,13 @@ impl<'a> Parser<'a, '_> {
 
     fn negate(&self, inner: Cond, start: Position) -> Parsed<Cond> {
         if self.grammar.style() == GrammarStyle::Standard && inner.negations > 0 {
-            return Err(KarelError::parse(start, "a test: this grammar allows NOT only on a test", "a nested NOT"));
+            return Err(KarelError::parse(
+                start,
+                "a test: this grammar allows NOT only on a test",
+                "a nested NOT",
+            ));
         }
-        Ok(inner.not())
+        Ok(!inner)
     }
 
     fn test(&mut self) -> Parsed<Cond> {
@@ -288,7 +338,10 @@ impl<'a> Parser<'a, '_> {
         self.expect("R")?;
         self.expect("=")?;
         let (lo, hi) = self.grammar.repeat_range();
-        let expected = format!("a REPEAT count from {lo} to {hi} (the {} grammar)", self.grammar.name());
+        let expected = format!(
+            "a REPEAT count from {lo} to {hi} (the {} grammar)",
+            self.grammar.name()
+        );
         let n = self.peek().and_then(|t| t.text.parse::<u8>().ok());
         match n {
             Some(n) if (lo..=hi).contains(&n) => {
@@ -308,11 +361,19 @@ impl<'a> Parser<'a, '_> {
     }
 
     fn token_block(&mut self, close: &str) -> Parsed<Block> {
+        self.nested(|p| p.token_block_at_depth(close))
+    }
+
+    fn token_block_at_depth(&mut self, close: &str) -> Parsed<Block> {
         let mut body = Vec::new();
         loop {
             if self.eat(close) {
                 if body.is_empty() && !self.grammar.empty_blocks() {
-                    return Err(KarelError::parse(self.tokens[self.next - 1].position, "a statement (empty bodies are not in the grammar)", format!("'{close}'")));
+                    return Err(KarelError::parse(
+                        self.tokens[self.next - 1].position,
+                        "a statement (empty bodies are not in the grammar)",
+                        format!("'{close}'"),
+                    ));
                 }
                 return Ok(body);
             }
@@ -354,11 +415,17 @@ impl<'a> Parser<'a, '_> {
                 self.expect("e(")?;
                 Ok(Stmt::IfElse(c, then, self.token_block("e)")?))
             }
-            _ => self.error(&format!("an action, IF, IFELSE, WHILE, REPEAT or '{close}'")),
+            _ => self.error(&format!(
+                "an action, IF, IFELSE, WHILE, REPEAT or '{close}'"
+            )),
         }
     }
 
     fn token_cond(&mut self) -> Parsed<Cond> {
+        self.nested(|p| p.token_cond_at_depth())
+    }
+
+    fn token_cond_at_depth(&mut self) -> Parsed<Cond> {
         self.expect("c(")?;
         let start = self.position();
         let c = if self.eat("not") {
@@ -400,7 +467,11 @@ fn write_stmt(f: &mut impl Write, stmt: &Stmt) -> fmt::Result {
     match stmt {
         Stmt::Action(a) => f.write_str(a.name()),
         Stmt::If(c, b) | Stmt::While(c, b) => {
-            let word = if matches!(stmt, Stmt::If(..)) { "IF" } else { "WHILE" };
+            let word = if matches!(stmt, Stmt::If(..)) {
+                "IF"
+            } else {
+                "WHILE"
+            };
             write!(f, "{word}({}, ", CondText(c))?;
             write_block(f, b)?;
             f.write_char(')')
@@ -425,7 +496,13 @@ struct CondText<'a>(&'a Cond);
 impl fmt::Display for CondText<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let n = self.0.negations as usize;
-        write!(f, "{}{}{}", "NOT(".repeat(n), self.0.test.name(), ")".repeat(n))
+        write!(
+            f,
+            "{}{}{}",
+            "NOT(".repeat(n),
+            self.0.test.name(),
+            ")".repeat(n)
+        )
     }
 }
 
@@ -525,8 +602,16 @@ mod tests {
     fn repeat_counts_follow_the_grammar() {
         assert!(parse("REPEAT(R=6, move)", &g("thesis")).is_err());
         assert!(parse("REPEAT(R=6, move)", &g("karel")).is_ok());
-        assert!(parse("DEF run m( REPEAT R=1 r( move r) m)", &g("karel-for-synthesis")).is_err());
-        assert!(parse("DEF run m( REPEAT R=10 r( move r) m)", &g("karel-for-synthesis")).is_ok());
+        assert!(parse(
+            "DEF run m( REPEAT R=1 r( move r) m)",
+            &g("karel-for-synthesis")
+        )
+        .is_err());
+        assert!(parse(
+            "DEF run m( REPEAT R=10 r( move r) m)",
+            &g("karel-for-synthesis")
+        )
+        .is_ok());
     }
 
     #[test]
@@ -539,12 +624,19 @@ mod tests {
 
     #[test]
     fn errors_give_line_column_and_expectation() {
-        let KarelError::Parse(e) = parse("IF(frontIsClear,\n   jump)", &g("thesis")).unwrap_err() else { panic!() };
+        let KarelError::Parse(e) = parse("IF(frontIsClear,\n   jump)", &g("thesis")).unwrap_err()
+        else {
+            panic!()
+        };
         assert_eq!((e.position.line, e.position.column), (2, 4));
         assert!(e.expected.contains("an action"), "{e}");
-        let KarelError::Parse(e) = parse("DEF run m( move", &g("karel")).unwrap_err() else { panic!() };
+        let KarelError::Parse(e) = parse("DEF run m( move", &g("karel")).unwrap_err() else {
+            panic!()
+        };
         assert_eq!(e.found, "end of input");
-        let KarelError::Parse(e) = parse("DEF run m( m)", &g("karel")).unwrap_err() else { panic!() };
+        let KarelError::Parse(e) = parse("DEF run m( m)", &g("karel")).unwrap_err() else {
+            panic!()
+        };
         assert!(e.expected.contains("empty bodies"), "{e}");
         assert!(parse("", &g("thesis")).is_err());
         assert!(parse("move)", &g("thesis")).is_err());
@@ -553,14 +645,45 @@ mod tests {
     #[test]
     fn empty_bodies_only_where_the_grammar_has_them() {
         let bunel = g("karel-for-synthesis");
-        let p = parse("DEF run m( WHILE c( frontIsClear c) w( w) IF c( markersPresent c) i( i) m)", &bunel).unwrap();
-        assert_eq!(p.to_string(), "(WHILE(frontIsClear, ()); IF(markersPresent, ()))");
+        let p = parse(
+            "DEF run m( WHILE c( frontIsClear c) w( w) IF c( markersPresent c) i( i) m)",
+            &bunel,
+        )
+        .unwrap();
+        assert_eq!(
+            p.to_string(),
+            "(WHILE(frontIsClear, ()); IF(markersPresent, ()))"
+        );
         assert_eq!(parse(&p.to_string(), &bunel).unwrap(), p);
         assert_eq!(parse("DEF run m( m)", &bunel).unwrap().body, vec![]);
         assert_eq!(parse("()", &bunel).unwrap().to_tokens(), "DEF run m( m)");
         assert!(parse("(move; ())", &bunel).is_err());
         assert!(parse("WHILE(frontIsClear, ())", &g("karel")).is_err());
         assert!(parse("()", &g("thesis")).is_err());
+    }
+
+    #[test]
+    fn nesting_is_bounded() {
+        let deep = |n: usize| format!("{}move{}", "IF(frontIsClear, ".repeat(n), ")".repeat(n));
+        assert!(parse(&deep(100), &g("thesis")).is_ok());
+        let KarelError::Parse(e) = parse(&deep(100_000), &g("thesis")).unwrap_err() else {
+            panic!()
+        };
+        assert!(e.expected.contains("nested"), "{e}");
+        let nots = format!(
+            "IF({}frontIsClear{}, move)",
+            "NOT(".repeat(300),
+            ")".repeat(300)
+        );
+        assert!(parse(&nots, &g("thesis")).is_err());
+        let parens = format!("{}move{}", "(".repeat(1_000_000), ")".repeat(1_000_000));
+        assert!(parse(&parens, &g("karel")).is_err());
+        let tokens = format!(
+            "DEF run m( {} move {} m)",
+            "WHILE c( frontIsClear c) w( ".repeat(50_000),
+            "w) ".repeat(50_000)
+        );
+        assert!(parse(&tokens, &g("karel")).is_err());
     }
 
     #[test]

@@ -132,9 +132,16 @@ impl TryFrom<WorldData> for World {
     }
 }
 
-fn flatten<T>(name: &str, grid: Vec<Vec<T>>, rows: usize, cols: usize) -> Result<Vec<T>, KarelError> {
+fn flatten<T>(
+    name: &str,
+    grid: Vec<Vec<T>>,
+    rows: usize,
+    cols: usize,
+) -> Result<Vec<T>, KarelError> {
     if grid.len() != rows || grid.iter().any(|r| r.len() != cols) {
-        return Err(KarelError::invalid(format!("{name} must be a {rows} x {cols} grid")));
+        return Err(KarelError::invalid(format!(
+            "{name} must be a {rows} x {cols} grid"
+        )));
     }
     Ok(grid.into_iter().flatten().collect())
 }
@@ -270,7 +277,15 @@ impl World {
                 KarelError::invalid("too many markers for the world: a cell would exceed 255")
             })?;
         }
-        World::from_parts(rows, cols, walls, counts, (hero / cols, hero % cols), dir, 0)
+        World::from_parts(
+            rows,
+            cols,
+            walls,
+            counts,
+            (hero / cols, hero % cols),
+            dir,
+            0,
+        )
     }
 
     /// Interior rows.
@@ -331,7 +346,12 @@ impl World {
     }
 
     /// The same world with the hero moved to `(row, col)` facing `dir`.
-    pub fn with_hero(mut self, row: usize, col: usize, dir: Direction) -> Result<World, KarelError> {
+    pub fn with_hero(
+        mut self,
+        row: usize,
+        col: usize,
+        dir: Direction,
+    ) -> Result<World, KarelError> {
         if row >= self.rows || col >= self.cols {
             return Err(KarelError::invalid(format!(
                 "hero ({row}, {col}) is outside the {} x {} interior",
@@ -391,16 +411,23 @@ impl World {
     }
 
     fn index(&self, row: isize, col: isize) -> Option<usize> {
-        let inside = row >= 0 && col >= 0 && (row as usize) < self.rows && (col as usize) < self.cols;
+        let inside =
+            row >= 0 && col >= 0 && (row as usize) < self.rows && (col as usize) < self.cols;
         inside.then(|| row as usize * self.cols + col as usize)
     }
 
-    /// Index of the cell next to the hero in direction `dir`, if it is inside and not a wall.
+    /// The cell next to the hero in direction `dir`, if it is inside and not a wall.
     #[inline]
-    pub(crate) fn open_neighbour(&self, dir: Direction) -> Option<usize> {
-        let (dr, dc) = dir.delta();
-        let i = self.index(self.hero.0 as isize + dr, self.hero.1 as isize + dc)?;
-        (!self.walls[i]).then_some(i)
+    pub(crate) fn open_neighbour(&self, dir: Direction) -> Option<(usize, usize)> {
+        let (r, c) = self.hero;
+        let next = match dir {
+            Direction::N => (r.wrapping_sub(1), c),
+            Direction::E => (r, c + 1),
+            Direction::S => (r + 1, c),
+            Direction::W => (r, c.wrapping_sub(1)),
+        };
+        let inside = next.0 < self.rows && next.1 < self.cols;
+        (inside && !self.walls[next.0 * self.cols + next.1]).then_some(next)
     }
 
     #[inline]
@@ -409,8 +436,8 @@ impl World {
     }
 
     #[inline]
-    pub(crate) fn set_hero_index(&mut self, i: usize) {
-        self.hero = (i / self.cols, i % self.cols);
+    pub(crate) fn set_hero(&mut self, cell: (usize, usize)) {
+        self.hero = cell;
     }
 
     #[inline]

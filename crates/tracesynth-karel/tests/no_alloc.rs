@@ -1,0 +1,57 @@
+//! The interpreter's inner loop allocates nothing when tracing is off.
+//!
+//! A counting global allocator wraps the system one; `run_in_place` with `NoTrace` must not
+//! touch it, whatever the program does, under every preset.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use tracesynth_karel::{parse, run_in_place, KarelGrammar, NoTrace, RandomWorld, Semantics, World};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn untraced_runs_do_not_allocate() {
+    let programs = [
+        ("thesis", "WHILE(noMarkersPresent, (move; IF(frontIsClear, turnLeft)))"),
+        ("thesis", "REPEAT(R=5, (putMarker; (pickMarker; IFELSE(NOT(rightIsClear), turnRight, WHILE(frontIsClear, move)))))"),
+        ("karel", "DEF run m( WHILE c( frontIsClear c) w( move putMarker w) REPEAT R=19 r( turnLeft r) m)"),
+        ("karel-for-synthesis", "DEF run m( REPEAT R=10 r( REPEAT R=10 r( turnLeft move r) r) m)"),
+    ];
+    let presets = [
+        Semantics::thesis(),
+        Semantics::karel(),
+        Semantics::karel_for_synthesis(),
+    ];
+    for (grammar, text) in programs {
+        let program = parse(text, &KarelGrammar::by_name(grammar).unwrap()).unwrap();
+        for seed in 0..20 {
+            let start = World::random(&RandomWorld::default(), seed)
+                .unwrap()
+                .with_bag(3);
+            for semantics in &presets {
+                let mut world = start.clone();
+                let before = ALLOCATIONS.load(Ordering::SeqCst);
+                let stats = run_in_place(&program, &mut world, semantics, &mut NoTrace);
+                let after = ALLOCATIONS.load(Ordering::SeqCst);
+                assert_eq!(after, before, "{text} allocated under {}", semantics.name);
+                assert!(stats.actions > 0);
+            }
+        }
+    }
+}
