@@ -115,8 +115,8 @@ struct Cells {
     /// Cells whose count must come from the `markers:` line (`*` cells).
     starred: Vec<usize>,
     hero: Option<(usize, Direction)>,
-    /// Line of the first grid row, for error positions.
-    first_line: usize,
+    /// Line of each grid row, border rows included, for error positions.
+    lines: Vec<usize>,
 }
 
 fn read_grid(grid: &[(usize, &str)], total_lines: usize) -> Result<Cells, KarelError> {
@@ -150,7 +150,7 @@ fn read_grid(grid: &[(usize, &str)], total_lines: usize) -> Result<Cells, KarelE
         markers: vec![0; rows * cols],
         starred: Vec::new(),
         hero: None,
-        first_line,
+        lines: grid.iter().map(|&(line, _)| line).collect(),
     };
     for (r, &(line, content)) in grid.iter().enumerate() {
         let chars: Vec<char> = content.chars().collect();
@@ -216,7 +216,7 @@ impl Cells {
     fn into_world(mut self, extra: Trailer) -> Result<World, KarelError> {
         let Some((hero, dir)) = self.hero else {
             return Err(KarelError::parse(
-                at(self.first_line, 1),
+                at(self.lines[0], 1),
                 "a hero ('^', '>', 'v' or '<') in the grid",
                 "none",
             ));
@@ -242,7 +242,7 @@ impl Cells {
         }
         if let Some(&i) = self.starred.iter().find(|&&i| self.markers[i] == 0) {
             return Err(KarelError::parse(
-                at(self.first_line + 1 + i / self.cols, i % self.cols + 2),
+                at(self.lines[1 + i / self.cols], i % self.cols + 2),
                 "a 'markers:' entry giving this '*' cell's count",
                 "none",
             ));
@@ -270,7 +270,7 @@ struct Trailer {
 impl Trailer {
     fn read_line(&mut self, line: usize, content: &str) -> Result<(), KarelError> {
         if let Some(rest) = content.strip_prefix("bag:") {
-            let column = content.len() - rest.trim_start().len() + 1;
+            let column = content.chars().count() - rest.trim_start().chars().count() + 1;
             self.bag = rest.trim().parse().map_err(|_| {
                 KarelError::parse(
                     at(line, column),
@@ -290,7 +290,7 @@ impl Trailer {
         let mut offset = "markers:".len();
         for entry in rest.split(' ') {
             let column = offset + 2;
-            offset += entry.len() + 1;
+            offset += entry.chars().count() + 1; // columns count characters, not bytes
             if entry.is_empty() {
                 continue;
             }

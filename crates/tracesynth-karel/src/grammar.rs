@@ -183,7 +183,7 @@ impl KarelGrammar {
             .check(tree)
             .map_err(|e| KarelError::invalid(format!("not a {} tree: {e}", self.name())))?;
         Ok(KarelProgram {
-            body: self.read_body(&tree.children[0]),
+            body: self.read_body(&tree.children[0])?,
         })
     }
 
@@ -274,27 +274,28 @@ impl KarelGrammar {
     }
 
     /// The statements of a checked body-position tree.
-    fn read_body(&self, tree: &Program) -> Block {
+    fn read_body(&self, tree: &Program) -> Result<Block, KarelError> {
         let mut out = Vec::new();
         match self.ids.body {
             Some((empty, _)) if tree.rule == empty => {}
-            Some(_) => self.read_block(&tree.children[0], &mut out),
-            None => self.read_block(tree, &mut out),
+            Some(_) => self.read_block(&tree.children[0], &mut out)?,
+            None => self.read_block(tree, &mut out)?,
         }
-        out
+        Ok(out)
     }
 
     /// Appends the statements of a checked `Block`/`Stmts` tree to `out`.
-    fn read_block(&self, tree: &Program, out: &mut Block) {
+    fn read_block(&self, tree: &Program, out: &mut Block) -> Result<(), KarelError> {
         let mut node = tree;
         while node.rule == self.ids.seq {
-            out.push(self.read_stmt(&node.children[0]));
+            out.push(self.read_stmt(&node.children[0])?);
             node = &node.children[1];
         }
-        out.push(self.read_stmt(&node.children[0]));
+        out.push(self.read_stmt(&node.children[0])?);
+        Ok(())
     }
 
-    fn read_stmt(&self, tree: &Program) -> Stmt {
+    fn read_stmt(&self, tree: &Program) -> Result<Stmt, KarelError> {
         let ids = &self.ids;
         let tree = if tree.rule == ids.wrap {
             &tree.children[0]
@@ -302,7 +303,7 @@ impl KarelGrammar {
             tree
         };
         if let Some(a) = ids.actions.iter().position(|&r| r == tree.rule) {
-            return Stmt::Action(Action::ALL[a]);
+            return Ok(Stmt::Action(Action::ALL[a]));
         }
         let body = |i: usize| self.read_body(&tree.children[i]);
         let r = tree.rule;
@@ -312,25 +313,29 @@ impl KarelGrammar {
                 .iter()
                 .position(|&i| i == tree.children[0].rule)
                 .unwrap_or(0);
-            return Stmt::Repeat(self.repeat.0 + n as u8, body(1));
+            return Ok(Stmt::Repeat(self.repeat.0 + n as u8, body(1)?));
         }
-        let cond = self.read_cond(&tree.children[0]);
-        if r == ids.if_ {
-            Stmt::If(cond, body(1))
+        let cond = self.read_cond(&tree.children[0])?;
+        Ok(if r == ids.if_ {
+            Stmt::If(cond, body(1)?)
         } else if r == ids.ifelse {
-            Stmt::IfElse(cond, body(1), body(2))
+            Stmt::IfElse(cond, body(1)?, body(2)?)
         } else {
-            Stmt::While(cond, body(1))
-        }
+            Stmt::While(cond, body(1)?)
+        })
     }
 
-    fn read_cond(&self, tree: &Program) -> Cond {
+    fn read_cond(&self, tree: &Program) -> Result<Cond, KarelError> {
         let mut node = tree;
         let mut negations = 0u8;
         while node.rule == self.ids.not
             || (node.rule == self.ids.cond_test && self.style == GrammarStyle::Standard)
         {
-            negations += u8::from(node.rule == self.ids.not);
+            if node.rule == self.ids.not {
+                negations = negations
+                    .checked_add(1)
+                    .ok_or_else(|| KarelError::invalid("a condition may have at most 255 NOTs"))?;
+            }
             node = &node.children[0];
         }
         let t = self
@@ -339,10 +344,10 @@ impl KarelGrammar {
             .iter()
             .position(|&r| r == node.rule)
             .unwrap_or(0);
-        Cond {
+        Ok(Cond {
             test: Test::ALL[t],
             negations,
-        }
+        })
     }
 }
 

@@ -52,7 +52,9 @@ pub enum Counting {
     /// counted when it returns (an action statement is 1 call; IF, IFELSE, WHILE, REPEAT and
     /// each link of a statement sequence are 2: the statement and the node; the program is 1,
     /// and sequences nest to the right). A call that *starts* when more than `max` calls have
-    /// returned ends the run. Conditions and loop iterations are free.
+    /// returned ends the run. Conditions and loop iterations are free. An empty body (only in
+    /// grammars with empty bodies, which PyPI `karel` does not accept) counts as one call, so
+    /// an empty WHILE still ends.
     StatementCalls,
     /// Bunel et al.'s events: each successful action (counted after it took effect), each
     /// condition evaluation of IF, IFELSE and WHILE (the final false check included), and
@@ -91,7 +93,8 @@ pub struct Semantics {
     pub marker_cap: Option<u8>,
     /// The per-loop WHILE cap, if any.
     pub while_cap: Option<WhileCap>,
-    /// The per-run budget, if any.
+    /// The per-run budget, if any. Every preset has one; a semantics with neither a budget
+    /// nor a WHILE cap runs a WHILE whose condition stays true forever.
     pub budget: Option<Budget>,
 }
 

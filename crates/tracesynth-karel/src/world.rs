@@ -97,7 +97,7 @@ impl fmt::Display for Direction {
 ///
 /// Invariants, enforced by every constructor: `1 <= rows, cols <= MAX_SIDE`, the hero is
 /// inside and not on a wall, and wall cells hold no markers.
-#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(try_from = "WorldData", into = "WorldData")]
 pub struct World {
     rows: usize,
@@ -107,6 +107,28 @@ pub struct World {
     hero: (usize, usize),
     dir: Direction,
     bag: u32,
+}
+
+impl Clone for World {
+    fn clone(&self) -> World {
+        World {
+            walls: self.walls.clone(),
+            markers: self.markers.clone(),
+            ..*self
+        }
+    }
+
+    /// Copies `source` into `self` reusing `self`'s buffers: resetting a scratch world to a
+    /// start state allocates nothing once the buffers are large enough.
+    fn clone_from(&mut self, source: &World) {
+        self.walls.clone_from(&source.walls);
+        self.markers.clone_from(&source.markers);
+        self.rows = source.rows;
+        self.cols = source.cols;
+        self.hero = source.hero;
+        self.dir = source.dir;
+        self.bag = source.bag;
+    }
 }
 
 /// The serialized form of a [`World`]: validated into a `World` on deserialization.

@@ -1,7 +1,8 @@
 //! The interpreter's inner loop allocates nothing when tracing is off.
 //!
-//! A counting global allocator wraps the system one; `run_in_place` with `NoTrace` must not
-//! touch it, whatever the program does, under every preset.
+//! A counting global allocator wraps the system one; resetting a scratch world with
+//! `clone_from` and running `run_in_place` with `NoTrace` must not touch it, whatever the
+//! program does, under every preset. (One test per binary: a parallel test would allocate.)
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -44,9 +45,10 @@ fn untraced_runs_do_not_allocate() {
             let start = World::random(&RandomWorld::default(), seed)
                 .unwrap()
                 .with_bag(3);
+            let mut world = start.clone();
             for semantics in &presets {
-                let mut world = start.clone();
                 let before = ALLOCATIONS.load(Ordering::SeqCst);
+                world.clone_from(&start); // resetting a scratch world reuses its buffers
                 let stats = run_in_place(&program, &mut world, semantics, &mut NoTrace);
                 let after = ALLOCATIONS.load(Ordering::SeqCst);
                 assert_eq!(after, before, "{text} allocated under {}", semantics.name);

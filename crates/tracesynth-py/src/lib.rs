@@ -42,23 +42,36 @@ fn semantics(name: &str) -> PyResult<Semantics> {
 }
 
 /// Reads a 2-D grid given as a numpy array or nested sequences of integers or booleans.
-fn grid(value: &Bound<'_, PyAny>, rows: usize, cols: usize, name: &str, max: i64) -> PyResult<Vec<i64>> {
+fn grid(
+    value: &Bound<'_, PyAny>,
+    rows: usize,
+    cols: usize,
+    name: &str,
+    max: i64,
+) -> PyResult<Vec<i64>> {
     let nested: Vec<Vec<i64>> = if let Ok(a) = value.extract::<PyReadonlyArray2<'_, bool>>() {
-        a.as_array().rows().into_iter().map(|r| r.iter().map(|&b| i64::from(b)).collect()).collect()
+        a.as_array()
+            .rows()
+            .into_iter()
+            .map(|r| r.iter().map(|&b| i64::from(b)).collect())
+            .collect()
     } else {
         let np = value.py().import("numpy")?;
         let array = np.call_method1("asarray", (value, "int64"))?;
-        array
-            .call_method0("tolist")?
-            .extract()
-            .map_err(|_| PyValueError::new_err(format!("{name} must be a {rows} x {cols} grid of integers")))?
+        array.call_method0("tolist")?.extract().map_err(|_| {
+            PyValueError::new_err(format!("{name} must be a {rows} x {cols} grid of integers"))
+        })?
     };
     if nested.len() != rows || nested.iter().any(|r| r.len() != cols) {
-        return Err(PyValueError::new_err(format!("{name} must be a {rows} x {cols} grid")));
+        return Err(PyValueError::new_err(format!(
+            "{name} must be a {rows} x {cols} grid"
+        )));
     }
     let flat: Vec<i64> = nested.into_iter().flatten().collect();
     if let Some(v) = flat.iter().find(|&&v| !(0..=max).contains(&v)) {
-        return Err(PyValueError::new_err(format!("{name} values must be in 0..={max}, got {v}")));
+        return Err(PyValueError::new_err(format!(
+            "{name} values must be in 0..={max}, got {v}"
+        )));
     }
     Ok(flat)
 }
@@ -89,15 +102,22 @@ impl PyWorld {
         guard(|| {
             let empty = World::new(rows, cols).map_err(value_error)?;
             let walls = match walls {
-                Some(w) => grid(w, rows, cols, "walls", 1)?.into_iter().map(|v| v == 1).collect(),
+                Some(w) => grid(w, rows, cols, "walls", 1)?
+                    .into_iter()
+                    .map(|v| v == 1)
+                    .collect(),
                 None => empty.walls().to_vec(),
             };
             let markers = match markers {
-                Some(m) => grid(m, rows, cols, "markers", 255)?.into_iter().map(|v| v as u8).collect(),
+                Some(m) => grid(m, rows, cols, "markers", 255)?
+                    .into_iter()
+                    .map(|v| v as u8)
+                    .collect(),
                 None => empty.markers().to_vec(),
             };
             let dir = Direction::parse(direction).map_err(value_error)?;
-            let inner = World::from_parts(rows, cols, walls, markers, hero, dir, bag).map_err(value_error)?;
+            let inner = World::from_parts(rows, cols, walls, markers, hero, dir, bag)
+                .map_err(value_error)?;
             Ok(PyWorld { inner })
         })
     }
@@ -106,13 +126,23 @@ impl PyWorld {
     /// `^ > v <` the hero, then optional `bag:` and `markers:` lines).
     #[staticmethod]
     fn from_ascii(text: &str) -> PyResult<PyWorld> {
-        guard(|| World::from_ascii(text).map(|inner| PyWorld { inner }).map_err(value_error))
+        guard(|| {
+            World::from_ascii(text)
+                .map(|inner| PyWorld { inner })
+                .map_err(value_error)
+        })
     }
 
     /// A seeded random world (interior size `rows x cols`); hero and markers never on walls.
     #[staticmethod]
     #[pyo3(signature = (rows=6, cols=6, wall_prob=0.1, markers=(1, 5), seed=0))]
-    fn random(rows: usize, cols: usize, wall_prob: f64, markers: (u32, u32), seed: u64) -> PyResult<PyWorld> {
+    fn random(
+        rows: usize,
+        cols: usize,
+        wall_prob: f64,
+        markers: (u32, u32),
+        seed: u64,
+    ) -> PyResult<PyWorld> {
         guard(|| {
             let params = RandomWorld {
                 rows,
@@ -120,7 +150,9 @@ impl PyWorld {
                 wall_prob,
                 markers,
             };
-            World::random(&params, seed).map(|inner| PyWorld { inner }).map_err(value_error)
+            World::random(&params, seed)
+                .map(|inner| PyWorld { inner })
+                .map_err(value_error)
         })
     }
 
@@ -136,7 +168,9 @@ impl PyWorld {
 
     /// The world as JSON (`rows`, `cols`, `walls`, `markers`, `hero`, `direction`, `bag`).
     fn to_json(&self) -> PyResult<String> {
-        guard(|| serde_json::to_string(&self.inner).map_err(|e| PyRuntimeError::new_err(e.to_string())))
+        guard(|| {
+            serde_json::to_string(&self.inner).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+        })
     }
 
     /// The world in the ASCII format; `World.from_ascii(w.to_ascii()) == w`.
@@ -147,7 +181,11 @@ impl PyWorld {
     /// The observation tensor, `uint8` of shape `(C, rows + 2, cols + 2)`: channels 0-15 in the
     /// LEAPS layout, plus channel 16 (the bag) when `semantics` has a finite bag.
     #[pyo3(signature = (semantics="thesis"))]
-    fn observation<'py>(&self, py: Python<'py>, semantics: &str) -> PyResult<Bound<'py, PyArray3<u8>>> {
+    fn observation<'py>(
+        &self,
+        py: Python<'py>,
+        semantics: &str,
+    ) -> PyResult<Bound<'py, PyArray3<u8>>> {
         let bag = self::semantics(semantics)?.bag == tracesynth_karel::BagRule::Finite;
         let shape = self.inner.observation_shape(bag);
         let flat = guard(|| Ok(self.inner.observation(bag)))?;
@@ -210,7 +248,10 @@ impl PyWorld {
         format!("World.from_ascii({:?})", self.inner.to_ascii())
     }
 
-    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let ctor = py.get_type::<PyWorld>().getattr("from_json")?;
         Ok((ctor, PyTuple::new(py, [self.to_json()?])?))
     }
@@ -254,10 +295,17 @@ impl PyProgram {
     }
 
     fn __repr__(&self) -> String {
-        format!("parse({:?}, grammar={:?})", self.inner.to_string(), self.grammar)
+        format!(
+            "parse({:?}, grammar={:?})",
+            self.inner.to_string(),
+            self.grammar
+        )
     }
 
-    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let module = py.import("tracesynth._core")?;
         let args = (self.inner.to_string(), self.grammar.clone()).into_pyobject(py)?;
         Ok((module.getattr("parse")?, args))
@@ -266,7 +314,9 @@ impl PyProgram {
 
 impl PyProgram {
     fn tree(&self) -> PyResult<tracesynth_grammar::Program> {
-        grammar(&self.grammar)?.to_tree(&self.inner).map_err(value_error)
+        grammar(&self.grammar)?
+            .to_tree(&self.inner)
+            .map_err(value_error)
     }
 }
 
@@ -290,7 +340,11 @@ impl PyExecution {
     /// when `run` was called with `trace=False`).
     #[getter]
     fn trace(&self) -> Vec<PyWorld> {
-        self.inner.trace.iter().map(|w| PyWorld { inner: w.clone() }).collect()
+        self.inner
+            .trace
+            .iter()
+            .map(|w| PyWorld { inner: w.clone() })
+            .collect()
     }
 
     /// `"finished"`, `"crashed"` or `"limit"`.
@@ -347,10 +401,17 @@ fn py_parse(text: &str, grammar: &str) -> PyResult<PyProgram> {
 /// Runs `program` on `world` under a semantics preset; the input world is not changed.
 #[pyfunction(name = "run")]
 #[pyo3(signature = (program, world, semantics="thesis", trace=true))]
-fn py_run(py: Python<'_>, program: &PyProgram, world: &PyWorld, semantics: &str, trace: bool) -> PyResult<PyExecution> {
+fn py_run(
+    py: Python<'_>,
+    program: &PyProgram,
+    world: &PyWorld,
+    semantics: &str,
+    trace: bool,
+) -> PyResult<PyExecution> {
     let sem = self::semantics(semantics)?;
     let (p, w) = (&program.inner, &world.inner);
-    py.detach(|| guard(|| Ok(execute(p, w, &sem, trace)))).map(|inner| PyExecution { inner })
+    py.detach(|| guard(|| Ok(execute(p, w, &sem, trace))))
+        .map(|inner| PyExecution { inner })
 }
 
 /// A seeded random program of the grammar with tree height at most `max_depth`.
