@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import statistics
 import subprocess
 import sys
 import time
@@ -65,13 +66,12 @@ def plain(world: karel.World) -> oracles.PlainWorld:
 
 
 def rate(run_once, total_actions: int, min_seconds: float) -> float:
-    """Actions per second of the best pass; ``run_once()`` runs one pass, returns its seconds."""
+    """Actions per second at the median pass; ``run_once()`` runs one pass, returns its seconds."""
     run_once()  # warm-up: both oracles compile and cache each program on first sight
-    best, spent = float("inf"), 0.0
-    while spent < min_seconds:
-        elapsed = run_once()
-        best, spent = min(best, elapsed), spent + elapsed
-    return total_actions / best
+    passes: list[float] = []
+    while sum(passes) < min_seconds or len(passes) < 5:
+        passes.append(run_once())
+    return total_actions / statistics.median(passes)
 
 
 def carpedm20_pass(pairs):
@@ -125,12 +125,14 @@ def criterion(quick: bool) -> dict[str, tuple[float, int]]:
     command = ["cargo", "bench", "-p", "tracesynth-karel", "--bench", "interpreter", "--"]
     if quick:
         command += ["--warm-up-time", "0.5", "--measurement-time", "1"]
-    subprocess.run(command, cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
+    done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise SystemExit(f"cargo bench failed:\n{done.stderr}")
     results = {}
     for estimates in (ROOT / "target" / "criterion").glob("*/*/new/estimates.json"):
         bench = json.loads((estimates.parent / "benchmark.json").read_text())
         elements = bench["throughput"]["Elements"]
-        seconds = json.loads(estimates.read_text())["mean"]["point_estimate"] * 1e-9
+        seconds = json.loads(estimates.read_text())["median"]["point_estimate"] * 1e-9
         results[bench["full_id"]] = (elements / seconds, elements)
     return results
 
@@ -183,7 +185,7 @@ def main() -> int:
 
     print(
         f"Workloads: {PAIRS} random programs (max depth {MAX_DEPTH}) on 8x8 worlds, each with "
-        f">= {MIN_ACTIONS} actions; actions per second, best pass.\n"
+        f">= {MIN_ACTIONS} actions; actions per second at the median pass.\n"
     )
     print("| workload | interpreter | actions/s | vs baseline |")
     print("|---|---|---:|---:|")

@@ -21,9 +21,9 @@ cargo test --workspace --all-targets --locked
 cargo test --workspace --doc --locked
 
 step "install the package and the test dependencies"
-python -m pip install --quiet --disable-pip-version-check ".[test]"
-python -m pip install --quiet --disable-pip-version-check -r tests/requirements-oracles.txt
-python -m pip install --quiet --disable-pip-version-check --no-deps \
+python -m pip install --quiet --disable-pip-version-check --root-user-action=ignore ".[test]"
+python -m pip install --quiet --disable-pip-version-check --root-user-action=ignore -r tests/requirements-oracles.txt
+python -m pip install --quiet --disable-pip-version-check --root-user-action=ignore --no-deps \
     karel==1.3.0 karel-for-synthesis==1.4.0
 
 step "ruff"

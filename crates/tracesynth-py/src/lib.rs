@@ -1,6 +1,6 @@
 //! `tracesynth._core`: the Python binding of the tracesynth crates.
 //!
-//! This is the only crate that knows about Python. Every entry point runs under [`guard`],
+//! This is the only crate that knows about Python. Every entry point runs under `guard`,
 //! so a Rust panic (a bug) arrives as a `RuntimeError` naming it rather than unwinding into
 //! the interpreter; bad input arrives as `ValueError` with the Rust error's message.
 
