@@ -5,7 +5,9 @@
 //!   and kernel smoothing;
 //! - [`enumerate`]: the program bank, one cost-ordered stream per (nonterminal, root offset),
 //!   so that depth-aware costs are charged exactly and candidates come out in nondecreasing
-//!   cost.
+//!   cost;
+//! - [`mod@search`]: the loop over candidates with a budget, height and size limits, a time
+//!   limit and a stop reason, through the [`Domain`] trait that domains implement.
 //!
 //! Observational equivalence, beams, trace fit and Probe updates build on them.
 
@@ -13,6 +15,10 @@
 
 pub mod cost;
 pub mod enumerate;
+pub mod search;
 
 pub use cost::{CostError, CostModel, Normalisation, PriorParams, RuleCounts};
 pub use enumerate::Enumerator;
+pub use search::{
+    search, solves, Domain, Example, Limits, MatchMode, Problem, SearchResult, StopReason,
+};

@@ -10,6 +10,7 @@
 //! - [`parse`] and printing (`Display`, [`KarelProgram::to_tokens`]) for the thesis syntax
 //!   and the token syntax of the `karel` packages.
 //! - [`execute`] and [`run_in_place`]: the interpreter, with the thesis' traces.
+//! - [`KarelDomain`]: Karel as a domain of the synthesis engine.
 //!
 //! ```
 //! use tracesynth_karel::{execute, parse, KarelGrammar, Semantics, World};
@@ -25,6 +26,7 @@
 
 mod ascii;
 mod ast;
+mod domain;
 mod error;
 mod grammar;
 mod interp;
@@ -35,6 +37,7 @@ mod syntax;
 mod world;
 
 pub use ast::{Action, Block, Cond, KarelProgram, Stmt, Test};
+pub use domain::KarelDomain;
 pub use error::{KarelError, ParseError, Position};
 pub use grammar::{GrammarStyle, KarelGrammar};
 pub use interp::{execute, run_in_place, Crash, Execution, NoTrace, Observer, Outcome, RunStats};

@@ -1,0 +1,145 @@
+//! The engine's search on Karel problems built from reference programs.
+
+use tracesynth_engine::{search, CostModel, Example, Limits, MatchMode, Problem, StopReason};
+use tracesynth_karel::{
+    execute, parse, KarelDomain, KarelGrammar, KarelProgram, RandomWorld, Semantics, World,
+};
+
+fn domain() -> KarelDomain {
+    KarelDomain {
+        grammar: KarelGrammar::by_name("thesis").unwrap(),
+        semantics: Semantics::thesis(),
+    }
+}
+
+/// The problem of reproducing `reference` on the worlds of `seeds`.
+fn problem(reference: &str, seeds: &[u64], mode: MatchMode) -> (KarelProgram, Problem<World>) {
+    let d = domain();
+    let p = parse(reference, &d.grammar).unwrap();
+    let examples = seeds
+        .iter()
+        .map(|&seed| {
+            let input = World::random(&RandomWorld::default(), seed)
+                .unwrap()
+                .with_bag(2);
+            let run = execute(&p, &input, &d.semantics, true);
+            Example {
+                input,
+                trace: run.trace,
+                output: run.final_world,
+            }
+        })
+        .collect();
+    (p, Problem::new(examples, mode))
+}
+
+/// Whether `program` reproduces every example of `problem` exactly, by the interpreter itself.
+fn reproduces(program: &KarelProgram, problem: &Problem<World>) -> bool {
+    problem.examples.iter().all(|e| {
+        let run = execute(program, &e.input, &Semantics::thesis(), true);
+        run.trace == e.trace && run.final_world == e.output
+    })
+}
+
+#[test]
+fn finds_programs_that_reproduce_the_demonstrations() {
+    let d = domain();
+    for reference in [
+        "(move; (move; turnLeft))",
+        "WHILE(frontIsClear, move)",
+        "(putMarker; (move; putMarker))",
+        "IFELSE(markersPresent, pickMarker, turnRight)",
+    ] {
+        let (_, problem) = problem(reference, &[1, 2, 3, 4, 5], MatchMode::Exact);
+        let result = search(&d, &problem, &CostModel::uniform(), &Limits::default());
+        assert_eq!(result.stop, StopReason::Solved, "{reference}: {result:?}");
+        let found = d
+            .grammar
+            .from_tree(result.program.as_ref().unwrap())
+            .unwrap();
+        assert!(reproduces(&found, &problem), "{reference}: found {found}");
+        assert!(result.enumerated >= 1 && result.enumerated <= Limits::default().budget);
+    }
+}
+
+#[test]
+fn the_cheapest_solution_comes_first_and_the_search_is_deterministic() {
+    let d = domain();
+    let (reference, problem) = problem("(move; (move; turnLeft))", &[7, 8, 9], MatchMode::Exact);
+    let a = search(&d, &problem, &CostModel::uniform(), &Limits::default());
+    let b = search(&d, &problem, &CostModel::uniform(), &Limits::default());
+    assert_eq!(
+        (&a.program, a.enumerated, a.cost),
+        (&b.program, b.enumerated, b.cost)
+    );
+    let reference_cost = d.grammar.to_tree(&reference).unwrap().size() as f64;
+    assert!(
+        a.cost.unwrap() <= reference_cost,
+        "uniform cost is the tree size"
+    );
+}
+
+#[test]
+fn output_mode_ignores_the_trace() {
+    let d = domain();
+    // Three left turns end facing where one right turn does.
+    let (_, mut problem) = problem(
+        "(turnLeft; (turnLeft; turnLeft))",
+        &[1, 2],
+        MatchMode::Output,
+    );
+    let result = search(&d, &problem, &CostModel::uniform(), &Limits::default());
+    let found = d
+        .grammar
+        .from_tree(result.program.as_ref().unwrap())
+        .unwrap();
+    assert_eq!(
+        found.to_string(),
+        "turnRight",
+        "the output is one right turn"
+    );
+    problem.match_mode = MatchMode::Exact;
+    let exact = search(&d, &problem, &CostModel::uniform(), &Limits::default());
+    let found = d
+        .grammar
+        .from_tree(exact.program.as_ref().unwrap())
+        .unwrap();
+    assert!(reproduces(&found, &problem), "{found}");
+}
+
+#[test]
+fn stop_reasons_say_why_the_search_ended() {
+    let d = domain();
+    let (_, hard) = problem(
+        "REPEAT(R=4, (putMarker; (move; (turnLeft; move))))",
+        &[3, 4],
+        MatchMode::Exact,
+    );
+    let limits = Limits {
+        budget: 50,
+        ..Limits::default()
+    };
+    let result = search(&d, &hard, &CostModel::uniform(), &limits);
+    assert_eq!(
+        (result.stop, result.enumerated, result.program),
+        (StopReason::BudgetSpent, 50, None)
+    );
+    let tiny = Limits {
+        max_height: 3,
+        ..Limits::default()
+    };
+    let result = search(&d, &hard, &CostModel::uniform(), &tiny);
+    assert_eq!(result.stop, StopReason::SpaceExhausted);
+    assert_eq!(
+        result.enumerated, 5,
+        "height 3 holds only the five single actions"
+    );
+    let timed = Limits {
+        time_limit: Some(std::time::Duration::ZERO),
+        ..Limits::default()
+    };
+    assert_eq!(
+        search(&d, &hard, &CostModel::uniform(), &timed).stop,
+        StopReason::TimeLimit
+    );
+}
