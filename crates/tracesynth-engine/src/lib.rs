@@ -7,18 +7,22 @@
 //!   so that depth-aware costs are charged exactly and candidates come out in nondecreasing
 //!   cost;
 //! - [`mod@search`]: the loop over candidates with a budget, height and size limits, a time
-//!   limit and a stop reason, through the [`Domain`] trait that domains implement.
+//!   limit and a stop reason, through the [`Domain`] trait that domains implement;
+//! - [`fit`]: trace fit (demonstrated states reached in order, with the RQ3 cap on
+//!   intermediate states) and IO fit, the signals of Probe's partial solutions.
 //!
-//! Observational equivalence, beams, trace fit and Probe updates build on them.
+//! Observational equivalence, beams and Probe updates build on them.
 
 #![deny(missing_docs)]
 
 pub mod cost;
 pub mod enumerate;
+pub mod fit;
 pub mod search;
 
 pub use cost::{CostError, CostModel, Normalisation, PriorParams, RuleCounts};
 pub use enumerate::Enumerator;
+pub use fit::{io_fit, trace_fit, TraceFit};
 pub use search::{
     search, solves, Domain, Example, Limits, MatchMode, Problem, SearchResult, StopReason,
 };

@@ -143,3 +143,47 @@ fn stop_reasons_say_why_the_search_ended() {
         StopReason::TimeLimit
     );
 }
+
+#[test]
+fn trace_fit_rewards_programs_that_follow_the_demonstration() {
+    use tracesynth_engine::trace_fit;
+    let d = domain();
+    let reference = parse("(move; (turnLeft; (move; putMarker)))", &d.grammar).unwrap();
+    // Open worlds, so that every move of the reference changes the state.
+    let worlds = [
+        "######\n#....#\n#>...#\n######\nbag: 1\n",
+        "#####\n#...#\n#...#\n#.^.#\n#####\nbag: 3\n",
+    ];
+    let examples = worlds
+        .iter()
+        .map(|text| {
+            let input = World::from_ascii(text).unwrap();
+            let run = execute(&reference, &input, &d.semantics, true);
+            Example {
+                input,
+                trace: run.trace,
+                output: run.final_world,
+            }
+        })
+        .collect();
+    let problem = Problem::new(examples, MatchMode::Exact);
+    let tree = |text: &str| {
+        d.grammar
+            .to_tree(&parse(text, &d.grammar).unwrap())
+            .unwrap()
+    };
+    let full = trace_fit(&d, &problem, &d.grammar.to_tree(&reference).unwrap(), None);
+    assert_eq!(full.reached, full.total);
+    assert_eq!(full.extra, 0);
+    let prefix = trace_fit(&d, &problem, &tree("(move; turnLeft)"), None);
+    let wrong_start = trace_fit(&d, &problem, &tree("(turnLeft; move)"), None);
+    assert!(
+        prefix.reached > 0 && prefix.reached < full.total,
+        "{prefix:?}"
+    );
+    assert_eq!(
+        wrong_start.reached, 0,
+        "a run that misses the first state reaches none"
+    );
+    assert!(prefix.better_than(&wrong_start));
+}
