@@ -9,20 +9,24 @@
 //! - [`mod@search`]: the loop over candidates with a budget, height and size limits, a time
 //!   limit and a stop reason, through the [`Domain`] trait that domains implement;
 //! - [`fit`]: trace fit (demonstrated states reached in order, with the RQ3 cap on
-//!   intermediate states) and IO fit, the signals of Probe's partial solutions.
+//!   intermediate states) and IO fit, the signals of Probe's partial solutions;
+//! - [`probe`]: the Probe update of rule costs from the best fits of partial solutions,
+//!   depth-aware or flat.
 //!
-//! Observational equivalence, beams and Probe updates build on them.
+//! Observational equivalence, beams and the Probe schedules build on them.
 
 #![deny(missing_docs)]
 
 pub mod cost;
 pub mod enumerate;
 pub mod fit;
+pub mod probe;
 pub mod search;
 
 pub use cost::{CostError, CostModel, Normalisation, PriorParams, RuleCounts};
 pub use enumerate::Enumerator;
 pub use fit::{io_fit, trace_fit, TraceFit};
+pub use probe::{probe_update, RuleFits};
 pub use search::{
     search, solves, Domain, Example, Limits, MatchMode, Problem, SearchResult, StopReason,
 };
