@@ -98,7 +98,7 @@ struct Stream {
 #[derive(Debug)]
 pub struct Enumerator<'a> {
     grammar: &'a Grammar,
-    costs: &'a CostModel,
+    costs: CostModel,
     max_height: usize,
     max_size: usize,
     /// `streams[offset][nonterminal]`.
@@ -108,10 +108,10 @@ pub struct Enumerator<'a> {
 
 impl<'a> Enumerator<'a> {
     /// Enumerates programs from the start symbol of height at most `max_height` and at most
-    /// `max_size` nodes.
+    /// `max_size` nodes, under (a copy of) `costs`.
     pub fn new(
         grammar: &'a Grammar,
-        costs: &'a CostModel,
+        costs: &CostModel,
         max_height: usize,
         max_size: usize,
     ) -> Enumerator<'a> {
@@ -124,7 +124,7 @@ impl<'a> Enumerator<'a> {
             .collect();
         Enumerator {
             grammar,
-            costs,
+            costs: costs.clone(),
             max_height,
             max_size,
             streams,

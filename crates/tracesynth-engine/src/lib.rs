@@ -28,5 +28,6 @@ pub use enumerate::Enumerator;
 pub use fit::{io_fit, trace_fit, TraceFit};
 pub use probe::{probe_update, RuleFits};
 pub use search::{
-    search, solves, Domain, Example, Limits, MatchMode, Problem, SearchResult, StopReason,
+    search, search_with, solves, Domain, Example, FitSignal, Limits, MatchMode, Probe, Problem,
+    Schedule, SearchResult, StopReason,
 };

@@ -41,7 +41,10 @@
 
 use crate::cost::CostModel;
 use crate::enumerate::Enumerator;
+use crate::fit::{io_fit, trace_fit};
+use crate::probe::{probe_update, RuleFits};
 use serde::{Deserialize, Serialize};
+use std::cmp::Reverse;
 use std::time::{Duration, Instant};
 use tracesynth_grammar::{Grammar, Program};
 
@@ -137,8 +140,67 @@ pub enum StopReason {
     BudgetSpent,
     /// Every program within the height and size limits was tried.
     SpaceExhausted,
+    /// A Probe cycle ended without a better partial solution (the thesis' schedule).
+    NoImprovement,
     /// The time limit passed.
     TimeLimit,
+}
+
+/// What Probe measures a partial solution by.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FitSignal {
+    /// Demonstrated states reached in order ([`crate::trace_fit`]), using at most
+    /// `max_states` intermediate states of each trace (the thesis' RQ3; `None`: all).
+    Trace {
+        /// The cap on intermediate states.
+        max_states: Option<usize>,
+    },
+    /// Examples whose output is matched ([`crate::io_fit`]): the original Probe.
+    Io,
+}
+
+/// What Probe does when a cycle ends without a better partial solution.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Schedule {
+    /// Stop with [`StopReason::NoImprovement`] (the thesis' schedule).
+    StopWithoutImprovement,
+    /// Keep enumerating under the current costs until the budget is spent.
+    KeepSearching,
+}
+
+/// Probe: learn rule costs from partial solutions while searching.
+///
+/// Every candidate that reaches part of the demonstrations is a partial solution; each rule
+/// keeps the best fit of a partial solution using it (per depth). Every `cycle` candidates
+/// since the last reset, if the best partial solution improved, the bank is reset and the
+/// search restarts under [`crate::probe_update`] of the *initial* costs with those fits (at
+/// most `max_resets` times; after that it goes on without resetting).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Probe {
+    /// What a partial solution is measured by.
+    pub fit: FitSignal,
+    /// Update costs per node depth, or per rule.
+    pub depth_aware: bool,
+    /// Candidates per cycle (the thesis: 20,000).
+    pub cycle: u64,
+    /// What happens after a cycle without improvement.
+    pub schedule: Schedule,
+    /// The most resets of one search (the thesis: 100).
+    pub max_resets: u32,
+}
+
+impl Probe {
+    /// The thesis' Probe with traces: trace fit on all states, depth-aware or not, cycles of
+    /// 20,000 candidates, stop without improvement, at most 100 resets.
+    pub fn thesis(depth_aware: bool) -> Probe {
+        Probe {
+            fit: FitSignal::Trace { max_states: None },
+            depth_aware,
+            cycle: 20_000,
+            schedule: Schedule::StopWithoutImprovement,
+            max_resets: 100,
+        }
+    }
 }
 
 /// What a search found and what it cost.
@@ -146,12 +208,16 @@ pub enum StopReason {
 pub struct SearchResult {
     /// The solution, when one was found.
     pub program: Option<Program>,
-    /// Its cost under the search's cost model.
+    /// Its cost under the costs in force when it was found.
     pub cost: Option<f64>,
     /// Why the search stopped.
     pub stop: StopReason,
     /// Candidates enumerated and evaluated (the thesis' "steps"), the solution included.
     pub enumerated: u64,
+    /// Bank resets by Probe.
+    pub resets: u32,
+    /// The best partial-solution fit seen (in `[0, 1]`; 1 for a solved problem), with Probe.
+    pub best_fit: Option<f64>,
     /// Wall time of the search.
     pub seconds: f64,
 }
@@ -163,34 +229,174 @@ pub fn search<D: Domain>(
     costs: &CostModel,
     limits: &Limits,
 ) -> SearchResult {
+    search_with(domain, problem, costs, limits, None)
+}
+
+/// [`search`], with Probe updating the costs from partial solutions when `probe` is given.
+pub fn search_with<D: Domain>(
+    domain: &D,
+    problem: &Problem<D::State>,
+    costs: &CostModel,
+    limits: &Limits,
+    probe: Option<&Probe>,
+) -> SearchResult {
     let started = Instant::now();
-    let mut candidates =
-        Enumerator::new(domain.grammar(), costs, limits.max_height, limits.max_size);
+    let grammar = domain.grammar();
+    let mut learner = probe.map(|p| Learner::new(*p, grammar.len()));
+    let mut candidates = Enumerator::new(grammar, costs, limits.max_height, limits.max_size);
     let mut enumerated = 0;
-    let finish = |program: Option<Program>, cost, stop, enumerated| SearchResult {
-        program,
-        cost,
-        stop,
-        enumerated,
-        seconds: started.elapsed().as_secs_f64(),
-    };
-    loop {
+    let stop = loop {
         if enumerated >= limits.budget {
-            return finish(None, None, StopReason::BudgetSpent, enumerated);
+            break StopReason::BudgetSpent;
         }
-        let timed_out = limits
+        if limits
             .time_limit
-            .is_some_and(|t| enumerated % 256 == 0 && started.elapsed() >= t);
-        if timed_out {
-            return finish(None, None, StopReason::TimeLimit, enumerated);
+            .is_some_and(|t| enumerated % 256 == 0 && started.elapsed() >= t)
+        {
+            break StopReason::TimeLimit;
         }
         let Some((program, cost)) = candidates.next() else {
-            return finish(None, None, StopReason::SpaceExhausted, enumerated);
+            break StopReason::SpaceExhausted;
         };
         enumerated += 1;
         if solves(domain, problem, &program) {
-            return finish(Some(program), Some(cost), StopReason::Solved, enumerated);
+            return SearchResult {
+                program: Some(program),
+                cost: Some(cost),
+                stop: StopReason::Solved,
+                enumerated,
+                resets: learner.as_ref().map_or(0, |l| l.resets),
+                best_fit: learner.as_ref().map(|_| 1.0),
+                seconds: started.elapsed().as_secs_f64(),
+            };
         }
+        let Some(learner) = learner.as_mut() else {
+            continue;
+        };
+        learner.observe(domain, problem, &program);
+        match learner.end_of_cycle(costs, grammar, limits.max_height) {
+            Cycle::Continue => {}
+            Cycle::Reset(updated) => {
+                candidates = Enumerator::new(grammar, &updated, limits.max_height, limits.max_size)
+            }
+            Cycle::Stop => break StopReason::NoImprovement,
+        }
+    };
+    SearchResult {
+        program: None,
+        cost: None,
+        stop,
+        enumerated,
+        resets: learner.as_ref().map_or(0, |l| l.resets),
+        best_fit: learner.as_ref().map(|l| l.best.map_or(0.0, |b| b.fraction)),
+        seconds: started.elapsed().as_secs_f64(),
+    }
+}
+
+/// The best partial solution's measure, ordered as the thesis orders partial solutions.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Progress {
+    /// Demonstrated states reached (trace fit) or examples matched (IO fit).
+    hits: usize,
+    /// States of the runs that matched nothing (0 for IO fit).
+    extra: usize,
+    size: usize,
+    fraction: f64,
+}
+
+impl Progress {
+    /// More hits; then fewer extra states; then a smaller program.
+    fn better_than(&self, other: &Progress) -> bool {
+        (self.hits, Reverse(self.extra), Reverse(self.size))
+            > (other.hits, Reverse(other.extra), Reverse(other.size))
+    }
+}
+
+/// Probe's state during one search.
+struct Learner {
+    probe: Probe,
+    fits: RuleFits,
+    best: Option<Progress>,
+    improved: bool,
+    since_reset: u64,
+    resets: u32,
+}
+
+enum Cycle {
+    Continue,
+    Reset(CostModel),
+    Stop,
+}
+
+impl Learner {
+    fn new(probe: Probe, rules: usize) -> Learner {
+        Learner {
+            probe,
+            fits: RuleFits::new(rules),
+            best: None,
+            improved: false,
+            since_reset: 0,
+            resets: 0,
+        }
+    }
+
+    /// Measures a candidate that is not a solution, and learns from it if it is partial.
+    fn observe<D: Domain>(&mut self, domain: &D, problem: &Problem<D::State>, program: &Program) {
+        self.since_reset += 1;
+        let progress = match self.probe.fit {
+            FitSignal::Trace { max_states } => {
+                let fit = trace_fit(domain, problem, program, max_states);
+                Progress {
+                    hits: fit.reached,
+                    extra: fit.extra,
+                    size: program.size(),
+                    fraction: fit.fraction(),
+                }
+            }
+            FitSignal::Io => {
+                let fraction = io_fit(domain, problem, program);
+                let hits = (fraction * problem.examples.len() as f64).round() as usize;
+                Progress {
+                    hits,
+                    extra: 0,
+                    size: program.size(),
+                    fraction,
+                }
+            }
+        };
+        if progress.hits == 0 {
+            return;
+        }
+        self.fits.record(program, progress.fraction);
+        if self.best.is_none_or(|b| progress.better_than(&b)) {
+            self.best = Some(progress);
+            self.improved = true;
+        }
+    }
+
+    /// At the end of a cycle: reset under updated costs, stop, or go on.
+    fn end_of_cycle(&mut self, base: &CostModel, grammar: &Grammar, max_height: usize) -> Cycle {
+        if self.since_reset < self.probe.cycle {
+            return Cycle::Continue;
+        }
+        self.since_reset = 0;
+        if !std::mem::take(&mut self.improved) {
+            return match self.probe.schedule {
+                Schedule::StopWithoutImprovement => Cycle::Stop,
+                Schedule::KeepSearching => Cycle::Continue,
+            };
+        }
+        if self.resets >= self.probe.max_resets {
+            return Cycle::Continue;
+        }
+        self.resets += 1;
+        Cycle::Reset(probe_update(
+            base,
+            &self.fits,
+            grammar,
+            self.probe.depth_aware,
+            max_height,
+        ))
     }
 }
 

@@ -187,3 +187,73 @@ fn trace_fit_rewards_programs_that_follow_the_demonstration() {
     );
     assert!(prefix.better_than(&wrong_start));
 }
+
+#[test]
+fn probe_learns_from_partial_solutions_and_its_schedules_stop_as_documented() {
+    use tracesynth_engine::{search_with, Probe, Schedule};
+    let d = domain();
+    let (_, easy) = problem(
+        "WHILE(frontIsClear, (putMarker; move))",
+        &[21, 22, 23],
+        MatchMode::Exact,
+    );
+    let run = |probe: &Probe, problem: &Problem<World>, limits: &Limits| {
+        let a = search_with(&d, problem, &CostModel::uniform(), limits, Some(probe));
+        let b = search_with(&d, problem, &CostModel::uniform(), limits, Some(probe));
+        assert_eq!(
+            (&a.program, a.enumerated, a.resets),
+            (&b.program, b.enumerated, b.resets),
+            "deterministic"
+        );
+        a
+    };
+    // Flat Probe: the first cycle improves, the bank is reset under updated costs, and the
+    // search goes on to a solution.
+    let flat = Probe {
+        cycle: 500,
+        ..Probe::thesis(false)
+    };
+    let solved = run(&flat, &easy, &Limits::default());
+    assert_eq!(
+        (solved.stop, solved.resets, solved.best_fit),
+        (StopReason::Solved, 1, Some(1.0)),
+        "{solved:?}"
+    );
+    let found = d
+        .grammar
+        .from_tree(solved.program.as_ref().unwrap())
+        .unwrap();
+    assert!(reproduces(&found, &easy), "{found}");
+    // The thesis' schedule: a cycle that improves resets, the next one that does not stops,
+    // so the search ends after exactly two cycles.
+    let (_, hard) = problem(
+        "REPEAT(R=4, (putMarker; (move; (turnLeft; move))))",
+        &[3, 4],
+        MatchMode::Exact,
+    );
+    let impatient = Probe {
+        cycle: 40,
+        ..Probe::thesis(true)
+    };
+    let stopped = run(&impatient, &hard, &Limits::default());
+    assert_eq!(
+        (stopped.stop, stopped.resets, stopped.enumerated),
+        (StopReason::NoImprovement, 1, 80),
+        "{stopped:?}"
+    );
+    assert!(stopped.best_fit.unwrap() > 0.0);
+    // Keep searching instead: the budget ends the search.
+    let patient = Probe {
+        schedule: Schedule::KeepSearching,
+        ..impatient
+    };
+    let limits = Limits {
+        budget: 300,
+        ..Limits::default()
+    };
+    let spent = run(&patient, &hard, &limits);
+    assert_eq!(
+        (spent.stop, spent.enumerated),
+        (StopReason::BudgetSpent, 300)
+    );
+}
