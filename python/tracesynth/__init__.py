@@ -3,10 +3,12 @@
 The Rust core lives in :mod:`tracesynth._core`; this package adds the Pythonic layer:
 
 - :mod:`tracesynth.karel` -- the Karel world, its grammars, parser and interpreter.
+- :class:`Problem`, :func:`synthesize`, :func:`configs` -- the synthesis engine on Karel
+  demonstrations.
 - ``tracesynth`` -- the command line (:mod:`tracesynth.cli`).
 """
 
 from tracesynth import karel
-from tracesynth._core import __version__
+from tracesynth._core import Problem, SynthesisResult, __version__, configs, synthesize
 
-__all__ = ["__version__", "karel"]
+__all__ = ["Problem", "SynthesisResult", "__version__", "configs", "karel", "synthesize"]

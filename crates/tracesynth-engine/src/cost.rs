@@ -74,6 +74,7 @@ pub enum Normalisation {
 
 /// How counts become probabilities.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PriorParams {
     /// Laplace smoothing added to every count (the thesis: 1).
     pub alpha: f64,

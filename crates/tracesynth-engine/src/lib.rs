@@ -11,18 +11,22 @@
 //! - [`fit`]: trace fit (demonstrated states reached in order, with the RQ3 cap on
 //!   intermediate states) and IO fit, the signals of Probe's partial solutions;
 //! - [`probe`]: the Probe update of rule costs from the best fits of partial solutions,
-//!   depth-aware or flat.
+//!   depth-aware or flat (its schedules live in the search loop);
+//! - [`config`]: the thesis' rows (baseline, HYSYNTH, Probe, Probe + traces, with and without
+//!   depth and smoothing, and their combinations) as named, serializable configurations.
 //!
-//! Observational equivalence, beams and the Probe schedules build on them.
+//! Observational equivalence and the thesis' beam are still to come.
 
 #![deny(missing_docs)]
 
+pub mod config;
 pub mod cost;
 pub mod enumerate;
 pub mod fit;
 pub mod probe;
 pub mod search;
 
+pub use config::{run_config, Config, ConfigError, PriorUse};
 pub use cost::{CostError, CostModel, Normalisation, PriorParams, RuleCounts};
 pub use enumerate::Enumerator;
 pub use fit::{io_fit, trace_fit, TraceFit};

@@ -176,6 +176,7 @@ pub enum Schedule {
 /// search restarts under [`crate::probe_update`] of the *initial* costs with those fits (at
 /// most `max_resets` times; after that it goes on without resetting).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Probe {
     /// What a partial solution is measured by.
     pub fit: FitSignal,

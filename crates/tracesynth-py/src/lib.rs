@@ -10,9 +10,10 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use tracesynth_engine::{run_config, Config, Example, Limits, MatchMode, Problem, StopReason};
 use tracesynth_karel::{
-    execute, parse, random_program, Direction, Execution, KarelError, KarelGrammar, KarelProgram,
-    RandomWorld, Semantics, World,
+    execute, parse, random_program, Direction, Execution, KarelDomain, KarelError, KarelGrammar,
+    KarelProgram, RandomWorld, Semantics, World,
 };
 
 /// Runs `f`, turning a panic into `RuntimeError` so that no panic reaches Python.
@@ -190,6 +191,13 @@ impl PyWorld {
         let shape = self.inner.observation_shape(bag);
         let flat = guard(|| Ok(self.inner.observation(bag)))?;
         flat.into_pyarray(py).reshape([shape.0, shape.1, shape.2])
+    }
+
+    /// The same world with `bag` markers in the hero's bag.
+    fn with_bag(&self, bag: u32) -> PyWorld {
+        PyWorld {
+            inner: self.inner.clone().with_bag(bag),
+        }
     }
 
     /// Interior rows.
@@ -428,6 +436,242 @@ fn py_random_program(grammar: &str, max_depth: usize, seed: u64) -> PyResult<PyP
     })
 }
 
+/// A synthesis problem over Karel worlds: demonstrations and how a program must match them.
+#[pyclass(module = "tracesynth._core", name = "Problem", frozen)]
+struct PyProblem {
+    domain: KarelDomain,
+    problem: Problem<World>,
+}
+
+fn match_mode(name: &str) -> PyResult<MatchMode> {
+    match name {
+        "exact" => Ok(MatchMode::Exact),
+        "output" => Ok(MatchMode::Output),
+        _ => Err(PyValueError::new_err(format!(
+            "match must be \"exact\" or \"output\", got {name:?}"
+        ))),
+    }
+}
+
+type PyExample<'py> = (
+    Bound<'py, PyWorld>,
+    Vec<Bound<'py, PyWorld>>,
+    Bound<'py, PyWorld>,
+);
+
+#[pymethods]
+impl PyProblem {
+    /// `examples`: `(input_world, trace, output_world)` triples, the trace a list of worlds
+    /// from the input to the output (the thesis' trace). `match` is `"exact"` (output and
+    /// whole trace) or `"output"` (output only; the trace guides Probe).
+    #[new]
+    #[pyo3(signature = (examples, grammar="thesis", semantics="thesis", r#match="exact"))]
+    fn new(
+        examples: Vec<PyExample<'_>>,
+        grammar: &str,
+        semantics: &str,
+        r#match: &str,
+    ) -> PyResult<PyProblem> {
+        let domain = KarelDomain {
+            grammar: self::grammar(grammar)?,
+            semantics: self::semantics(semantics)?,
+        };
+        if examples.is_empty() {
+            return Err(PyValueError::new_err(
+                "a problem needs at least one example",
+            ));
+        }
+        let examples = examples
+            .iter()
+            .enumerate()
+            .map(|(i, (input, trace, output))| {
+                let trace: Vec<World> = trace.iter().map(|w| w.get().inner.clone()).collect();
+                let (input, output) = (input.get().inner.clone(), output.get().inner.clone());
+                if trace.first() != Some(&input) || trace.last() != Some(&output) {
+                    return Err(PyValueError::new_err(format!(
+                        "example {i}: the trace must start with the input world and end with the output world"
+                    )));
+                }
+                Ok(Example { input, trace, output })
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        Ok(PyProblem {
+            domain,
+            problem: Problem::new(examples, match_mode(r#match)?),
+        })
+    }
+
+    /// The grammar programs are searched in.
+    #[getter]
+    fn grammar(&self) -> String {
+        self.domain.grammar.name().to_string()
+    }
+
+    /// The semantics candidates run under.
+    #[getter]
+    fn semantics(&self) -> String {
+        self.domain.semantics.name.clone()
+    }
+
+    fn __len__(&self) -> usize {
+        self.problem.examples.len()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Problem({} examples, grammar={:?}, semantics={:?}, match={:?})",
+            self.problem.examples.len(),
+            self.grammar(),
+            self.semantics(),
+            format!("{:?}", self.problem.match_mode).to_lowercase()
+        )
+    }
+}
+
+/// The result of `synthesize`: whether it solved the problem, the program, the statistics.
+#[pyclass(module = "tracesynth._core", name = "SynthesisResult", frozen)]
+struct PySynthesisResult {
+    program: Option<PyProgram>,
+    stats: Py<PyAny>,
+}
+
+#[pymethods]
+impl PySynthesisResult {
+    /// Whether a program matching every example was found.
+    #[getter]
+    fn solved(&self) -> bool {
+        self.program.is_some()
+    }
+
+    /// The program found, or `None`.
+    #[getter]
+    fn program(&self) -> Option<PyProgram> {
+        self.program.clone()
+    }
+
+    /// `enumerated`, `resets`, `best_fit`, `seconds`, `stop`, `cost` and the `config` that ran.
+    #[getter]
+    fn stats(&self, py: Python<'_>) -> Py<PyAny> {
+        self.stats.clone_ref(py)
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let program = match &self.program {
+            Some(p) => format!("{:?}", p.inner.to_string()),
+            None => "None".into(),
+        };
+        let solved = if self.solved() { "True" } else { "False" };
+        let stats = self.stats.bind(py).repr()?;
+        Ok(format!(
+            "SynthesisResult(solved={solved}, program={program}, stats={stats})"
+        ))
+    }
+}
+
+fn stop_name(stop: StopReason) -> &'static str {
+    match stop {
+        StopReason::Solved => "solved",
+        StopReason::BudgetSpent => "budget_spent",
+        StopReason::SpaceExhausted => "space_exhausted",
+        StopReason::NoImprovement => "no_improvement",
+        StopReason::TimeLimit => "time_limit",
+    }
+}
+
+/// The configuration `synthesize` runs when given none: the thesis' best without an LLM prior.
+const DEFAULT_CONFIG: &str = "probe+traces+depth";
+
+fn config(value: Option<&Bound<'_, PyAny>>) -> PyResult<Config> {
+    let Some(value) = value else {
+        return Config::named(DEFAULT_CONFIG).map_err(|e| PyValueError::new_err(e.to_string()));
+    };
+    if let Ok(name) = value.extract::<String>() {
+        return Config::named(&name).map_err(|e| PyValueError::new_err(e.to_string()));
+    }
+    let text: String = value
+        .py()
+        .import("json")?
+        .call_method1("dumps", (value,))?
+        .extract()?;
+    serde_json::from_str(&text)
+        .map_err(|e| PyValueError::new_err(format!("invalid configuration: {e}")))
+}
+
+/// Searches for a program that reproduces the problem's demonstrations.
+///
+/// `config` is a configuration name (see `configs()`), a configuration dict (the `config` of
+/// a result's stats), or `None` for `"probe+traces+depth"`. The GIL is released while it runs.
+#[pyfunction(name = "synthesize")]
+#[pyo3(signature = (problem, config=None, budget=100_000, max_depth=8, max_size=12, time_limit=None))]
+fn py_synthesize(
+    py: Python<'_>,
+    problem: &PyProblem,
+    config: Option<&Bound<'_, PyAny>>,
+    budget: u64,
+    max_depth: usize,
+    max_size: usize,
+    time_limit: Option<f64>,
+) -> PyResult<PySynthesisResult> {
+    let config = self::config(config)?;
+    let time_limit = time_limit
+        .map(|s| {
+            std::time::Duration::try_from_secs_f64(s)
+                .map_err(|e| PyValueError::new_err(format!("time_limit: {e}")))
+        })
+        .transpose()?;
+    let limits = Limits {
+        budget,
+        max_height: max_depth,
+        max_size,
+        time_limit,
+    };
+    let result = py
+        .detach(|| {
+            guard(|| {
+                Ok(run_config(
+                    &problem.domain,
+                    &problem.problem,
+                    &config,
+                    None,
+                    &limits,
+                ))
+            })
+        })?
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let program = match &result.program {
+        Some(tree) => Some(PyProgram {
+            inner: problem
+                .domain
+                .grammar
+                .from_tree(tree)
+                .map_err(value_error)?,
+            grammar: problem.domain.grammar.name().to_string(),
+        }),
+        None => None,
+    };
+    let json = py.import("json")?;
+    let config_json =
+        serde_json::to_string(&config).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    let stats = pyo3::types::PyDict::new(py);
+    stats.set_item("stop", stop_name(result.stop))?;
+    stats.set_item("enumerated", result.enumerated)?;
+    stats.set_item("resets", result.resets)?;
+    stats.set_item("best_fit", result.best_fit)?;
+    stats.set_item("cost", result.cost)?;
+    stats.set_item("seconds", result.seconds)?;
+    stats.set_item("config", json.call_method1("loads", (config_json,))?)?;
+    Ok(PySynthesisResult {
+        program,
+        stats: stats.into_any().unbind(),
+    })
+}
+
+/// The names of the configurations `synthesize` accepts.
+#[pyfunction(name = "configs")]
+fn py_configs() -> Vec<&'static str> {
+    Config::names().to_vec()
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyWorld>()?;
@@ -436,6 +680,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(py_parse, m)?)?;
     m.add_function(wrap_pyfunction!(py_run, m)?)?;
     m.add_function(wrap_pyfunction!(py_random_program, m)?)?;
+    m.add_class::<PyProblem>()?;
+    m.add_class::<PySynthesisResult>()?;
+    m.add_function(wrap_pyfunction!(py_synthesize, m)?)?;
+    m.add_function(wrap_pyfunction!(py_configs, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -1,0 +1,90 @@
+"""tracesynth.synthesize on Karel demonstrations, checked by the interpreter itself."""
+
+import json
+
+import pytest
+import tracesynth
+from tracesynth import karel
+
+
+def demonstrations(reference, seeds, bag=10, grammar="thesis"):
+    program = karel.parse(reference, grammar=grammar)
+    examples = []
+    for seed in seeds:
+        world = karel.World.random(6, 6, seed=seed).with_bag(bag)
+        run = karel.run(program, world)
+        examples.append((world, run.trace, run.final))
+    return examples
+
+
+def reproduces(program, examples):
+    return all(
+        karel.run(program, world).trace == trace and karel.run(program, world).final == output
+        for world, trace, output in examples
+    )
+
+
+@pytest.mark.parametrize("config", tracesynth.configs()[:5])
+@pytest.mark.parametrize(
+    "reference",
+    ["WHILE(frontIsClear, (putMarker; move))", "(move; (turnLeft; move))", "REPEAT(R=2, move)"],
+)
+def test_every_prior_free_configuration_solves_small_problems(config, reference):
+    examples = demonstrations(reference, range(5))
+    result = tracesynth.synthesize(tracesynth.Problem(examples), config=config)
+    assert result.solved, result
+    assert result.stats["stop"] == "solved"
+    assert reproduces(result.program, examples), str(result.program)
+    assert 1 <= result.stats["enumerated"] <= 100_000
+    assert result.stats["config"]["name"] == config
+
+
+def test_default_configuration_and_config_objects_round_trip():
+    examples = demonstrations("(putMarker; (move; putMarker))", range(3))
+    problem = tracesynth.Problem(examples)
+    default = tracesynth.synthesize(problem)
+    assert default.stats["config"]["name"] == "probe+traces+depth"
+    again = tracesynth.synthesize(problem, config=default.stats["config"])
+    assert str(again.program) == str(default.program)
+    assert again.stats["enumerated"] == default.stats["enumerated"], "deterministic"
+    assert json.dumps(default.stats["config"])
+
+
+def test_budget_and_stop_reasons():
+    examples = demonstrations("REPEAT(R=4, (putMarker; (move; (turnLeft; move))))", [3, 4])
+    problem = tracesynth.Problem(examples)
+    result = tracesynth.synthesize(problem, config="baseline", budget=50)
+    assert not result.solved and result.program is None
+    assert (result.stats["stop"], result.stats["enumerated"]) == ("budget_spent", 50)
+    tiny = tracesynth.synthesize(problem, config="baseline", max_depth=3)
+    assert tiny.stats["stop"] == "space_exhausted"
+    timed = tracesynth.synthesize(problem, config="baseline", time_limit=0.0)
+    assert timed.stats["stop"] == "time_limit"
+
+
+def test_output_mode_accepts_a_different_path():
+    examples = demonstrations("(turnLeft; (turnLeft; turnLeft))", [1, 2])
+    result = tracesynth.synthesize(tracesynth.Problem(examples, match="output"), config="baseline")
+    assert str(result.program) == "turnRight"
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda ex: tracesynth.Problem([]),
+        lambda ex: tracesynth.Problem([(ex[0][0], ex[0][1][1:], ex[0][2])]),
+        lambda ex: tracesynth.Problem([(ex[0][0], ex[0][1][:-1], ex[0][2])]),
+        lambda ex: tracesynth.Problem(ex, grammar="lisp"),
+        lambda ex: tracesynth.Problem(ex, match="fuzzy"),
+        lambda ex: tracesynth.synthesize(tracesynth.Problem(ex), config="nope"),
+        lambda ex: tracesynth.synthesize(tracesynth.Problem(ex), config="hysynth"),
+        lambda ex: tracesynth.synthesize(
+            tracesynth.Problem(ex), config={"name": "x", "probee": None}
+        ),
+        lambda ex: tracesynth.synthesize(tracesynth.Problem(ex), time_limit=-1.0),
+    ],
+)
+def test_bad_input_raises_value_error(make):
+    examples = demonstrations("(move; putMarker)", [1])
+    with pytest.raises(ValueError):
+        make(examples)
