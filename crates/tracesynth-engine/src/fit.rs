@@ -71,19 +71,10 @@ pub fn trace_fit<D: Domain>(
     let mut fit = TraceFit::default();
     for example in &problem.examples {
         let wanted = used_states(example, max_states);
-        let mut next = 0;
-        let mut extra = 0;
-        let mut step = |state: &D::State| {
-            if wanted.get(next).is_some_and(|w| *w == state) {
-                next += 1;
-            } else {
-                extra += 1;
-            }
-        };
-        domain.run(program, &example.input, &mut step);
-        fit.reached += next;
+        let m = measure(domain, example, &wanted, program);
+        fit.reached += m.reached;
         fit.total += wanted.len();
-        fit.extra += extra;
+        fit.extra += m.extra;
     }
     fit
 }
@@ -96,9 +87,56 @@ pub fn io_fit<D: Domain>(domain: &D, problem: &Problem<D::State>, program: &Prog
     let hits = problem
         .examples
         .iter()
-        .filter(|e| domain.run(program, &e.input, &mut |_| {}).as_ref() == Some(&e.output))
+        .filter(|e| measure(domain, e, &[], program).output_equal)
         .count();
     hits as f64 / problem.examples.len() as f64
+}
+
+/// One run of a candidate on one example, measured for every purpose at once.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Measure {
+    /// The run finished and its whole trace equals the demonstrated one.
+    pub trace_equal: bool,
+    /// The run finished in the demonstrated output.
+    pub output_equal: bool,
+    /// States of `wanted` reached in order.
+    pub reached: usize,
+    /// States of the run that matched none of `wanted`.
+    pub extra: usize,
+}
+
+/// Runs `program` once on `example`, matching its states against the demonstrated trace and,
+/// for trace fit, against `wanted` (from [`used_states`]).
+pub(crate) fn measure<D: Domain>(
+    domain: &D,
+    example: &Example<D::State>,
+    wanted: &[&D::State],
+    program: &Program,
+) -> Measure {
+    let demo = &example.trace;
+    // `next_demo` is the index of the demonstrated state the run must reach next for the
+    // traces to be equal; a departure sets it past the end.
+    let (mut next_demo, mut next_wanted, mut extra) = (1, 0, 0);
+    let mut step = |state: &D::State| {
+        next_demo = if demo.get(next_demo) == Some(state) {
+            next_demo + 1
+        } else {
+            usize::MAX
+        };
+        if wanted.get(next_wanted).is_some_and(|w| *w == state) {
+            next_wanted += 1;
+        } else {
+            extra += 1;
+        }
+    };
+    let output = domain.run(program, &example.input, &mut step);
+    let finished = output.is_some();
+    Measure {
+        trace_equal: finished && next_demo == demo.len() && demo.first() == Some(&example.input),
+        output_equal: output.as_ref() == Some(&example.output),
+        reached: next_wanted,
+        extra,
+    }
 }
 
 #[cfg(test)]

@@ -41,7 +41,7 @@
 
 use crate::cost::CostModel;
 use crate::enumerate::Enumerator;
-use crate::fit::{io_fit, trace_fit};
+use crate::fit::{measure, used_states, Measure};
 use crate::probe::{probe_update, RuleFits};
 use serde::{Deserialize, Serialize};
 use std::cmp::Reverse;
@@ -260,7 +260,11 @@ pub fn search_with<D: Domain>(
             break StopReason::SpaceExhausted;
         };
         enumerated += 1;
-        if solves(domain, problem, &program) {
+        let solved = match learner.as_mut() {
+            None => solves(domain, problem, &program),
+            Some(learner) => learner.evaluate(domain, problem, &program),
+        };
+        if solved {
             return SearchResult {
                 program: Some(program),
                 cost: Some(cost),
@@ -274,7 +278,6 @@ pub fn search_with<D: Domain>(
         let Some(learner) = learner.as_mut() else {
             continue;
         };
-        learner.observe(domain, problem, &program);
         match learner.end_of_cycle(costs, grammar, limits.max_height) {
             Cycle::Continue => {}
             Cycle::Reset(updated) => {
@@ -291,6 +294,14 @@ pub fn search_with<D: Domain>(
         resets: learner.as_ref().map_or(0, |l| l.resets),
         best_fit: learner.as_ref().map(|l| l.best.map_or(0.0, |b| b.fraction)),
         seconds: started.elapsed().as_secs_f64(),
+    }
+}
+
+fn share(part: usize, whole: usize) -> f64 {
+    if whole == 0 {
+        0.0
+    } else {
+        part as f64 / whole as f64
     }
 }
 
@@ -341,38 +352,49 @@ impl Learner {
         }
     }
 
-    /// Measures a candidate that is not a solution, and learns from it if it is partial.
-    fn observe<D: Domain>(&mut self, domain: &D, problem: &Problem<D::State>, program: &Program) {
+    /// Runs a candidate once per example; learns from it if it is a partial solution, and
+    /// says whether it solves the problem.
+    fn evaluate<D: Domain>(
+        &mut self,
+        domain: &D,
+        problem: &Problem<D::State>,
+        program: &Program,
+    ) -> bool {
         self.since_reset += 1;
-        let progress = match self.probe.fit {
-            FitSignal::Trace { max_states } => {
-                let fit = trace_fit(domain, problem, program, max_states);
-                Progress {
-                    hits: fit.reached,
-                    extra: fit.extra,
-                    size: program.size(),
-                    fraction: fit.fraction(),
-                }
-            }
-            FitSignal::Io => {
-                let fraction = io_fit(domain, problem, program);
-                let hits = (fraction * problem.examples.len() as f64).round() as usize;
-                Progress {
-                    hits,
-                    extra: 0,
-                    size: program.size(),
-                    fraction,
-                }
-            }
+        let max_states = match self.probe.fit {
+            FitSignal::Trace { max_states } => max_states,
+            FitSignal::Io => Some(0),
         };
-        if progress.hits == 0 {
-            return;
+        let (mut solved, mut reached, mut total, mut extra, mut outputs) = (true, 0, 0, 0, 0);
+        for example in &problem.examples {
+            let wanted = used_states(example, max_states);
+            let m = measure(domain, example, &wanted, program);
+            solved &= matched(problem.match_mode, &m);
+            (reached, total, extra) = (reached + m.reached, total + wanted.len(), extra + m.extra);
+            outputs += usize::from(m.output_equal);
         }
-        self.fits.record(program, progress.fraction);
-        if self.best.is_none_or(|b| progress.better_than(&b)) {
-            self.best = Some(progress);
-            self.improved = true;
+        let progress = match self.probe.fit {
+            FitSignal::Trace { .. } => Progress {
+                hits: reached,
+                extra,
+                size: program.size(),
+                fraction: share(reached, total),
+            },
+            FitSignal::Io => Progress {
+                hits: outputs,
+                extra: 0,
+                size: program.size(),
+                fraction: share(outputs, problem.examples.len()),
+            },
+        };
+        if !solved && progress.hits > 0 {
+            self.fits.record(program, progress.fraction);
+            if self.best.is_none_or(|b| progress.better_than(&b)) {
+                self.best = Some(progress);
+                self.improved = true;
+            }
         }
+        solved
     }
 
     /// At the end of a cycle: reset under updated costs, stop, or go on.
@@ -406,30 +428,10 @@ pub fn solves<D: Domain>(domain: &D, problem: &Problem<D::State>, program: &Prog
     problem
         .examples
         .iter()
-        .all(|example| matches(domain, example, problem.match_mode, program))
+        .all(|example| matched(problem.match_mode, &measure(domain, example, &[], program)))
 }
 
-fn matches<D: Domain>(
-    domain: &D,
-    example: &Example<D::State>,
-    mode: MatchMode,
-    program: &Program,
-) -> bool {
-    // The trace is checked as it is produced: `next` is the index of the demonstrated state
-    // the run must reach next, and any departure sets it past the end.
-    let mut next = 1;
-    let demo = &example.trace;
-    let mut step = |state: &D::State| {
-        next = if demo.get(next) == Some(state) {
-            next + 1
-        } else {
-            usize::MAX
-        };
-    };
-    let Some(output) = domain.run(program, &example.input, &mut step) else {
-        return false;
-    };
-    let trace_ok =
-        mode == MatchMode::Output || (next == demo.len() && demo.first() == Some(&example.input));
-    trace_ok && output == example.output
+/// Whether one measured run matches its example under `mode`.
+fn matched(mode: MatchMode, m: &Measure) -> bool {
+    m.output_equal && (mode == MatchMode::Output || m.trace_equal)
 }
