@@ -7,7 +7,9 @@
 //! `cost_o(p) = cost(rule(p), o) + sum of cost_{o+1}(child)`. A stream is built bottom-up
 //! from the streams at offset `o + 1` and only as far as asked (the lazy k-best merge of
 //! Huang and Chiang, 2005): each rule keeps a frontier of child-index combinations, and
-//! taking a combination offers its successors (one child index advanced). Candidates for the
+//! taking a combination offers its successors (one child index advanced). Only positions at
+//! or after the last nonzero index are advanced, so every combination has exactly one
+//! predecessor and is offered once, without a set of those seen. Candidates for the
 //! whole program are the stream `(Start, 0)`, so they come out in exactly nondecreasing
 //! float cost, with no discretisation into cost levels.
 //!
@@ -37,7 +39,7 @@
 
 use crate::cost::CostModel;
 use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashSet};
+use std::collections::BinaryHeap;
 use tracesynth_grammar::{Grammar, NonterminalId, Program, RuleId};
 
 /// One program of a stream: a rule over items of the child streams one offset deeper.
@@ -88,7 +90,6 @@ struct Stream {
     started: bool,
     items: Vec<Item>,
     frontier: BinaryHeap<Candidate>,
-    offered: HashSet<(RuleId, Vec<u32>)>,
 }
 
 /// Enumerates the programs of a grammar in nondecreasing cost under a [`CostModel`].
@@ -160,7 +161,8 @@ impl<'a> Enumerator<'a> {
             let Some(best) = self.streams[offset][lhs.0 as usize].frontier.pop() else {
                 return false;
             };
-            for j in 0..best.children.len() {
+            let last_nonzero = best.children.iter().rposition(|&i| i > 0).unwrap_or(0);
+            for j in last_nonzero..best.children.len() {
                 let mut next = best.children.clone();
                 next[j] += 1;
                 self.offer(lhs, offset, best.rule, next);
@@ -186,30 +188,24 @@ impl<'a> Enumerator<'a> {
             .sum()
     }
 
-    /// Puts `rule` over child items `children` into the frontier, once, if all children exist.
+    /// Puts `rule` over child items `children` into the frontier if all children exist.
     fn offer(&mut self, lhs: NonterminalId, offset: usize, rule: RuleId, children: Vec<u32>) {
-        if self.streams[offset][lhs.0 as usize]
-            .offered
-            .contains(&(rule, children.clone()))
-        {
-            return;
-        }
-        let rhs = self.grammar.rule(rule).children.clone();
+        let grammar = self.grammar;
         let mut cost = self.costs.cost(rule, offset);
-        for (nt, &i) in rhs.iter().zip(&children) {
+        for (nt, &i) in grammar.rule(rule).children.iter().zip(&children) {
             match self.item(*nt, offset + 1, i as usize) {
                 Some((c, _)) => cost += c,
                 None => return,
             }
         }
-        let stream = &mut self.streams[offset][lhs.0 as usize];
-        stream.offered.insert((rule, children.clone()));
         if cost.is_finite() {
-            stream.frontier.push(Candidate {
-                cost,
-                rule,
-                children,
-            });
+            self.streams[offset][lhs.0 as usize]
+                .frontier
+                .push(Candidate {
+                    cost,
+                    rule,
+                    children,
+                });
         }
     }
 

@@ -69,11 +69,13 @@ pub fn trace_fit<D: Domain>(
     max_states: Option<usize>,
 ) -> TraceFit {
     let mut fit = TraceFit::default();
+    let compiled = domain.compile(program);
     for example in &problem.examples {
         let wanted = used_states(example, max_states);
-        let m = measure(domain, example, &wanted, program);
-        fit.reached += m.reached;
         fit.total += wanted.len();
+        let Some(compiled) = &compiled else { continue };
+        let m = measure(domain, example, &wanted, compiled);
+        fit.reached += m.reached;
         fit.extra += m.extra;
     }
     fit
@@ -81,13 +83,16 @@ pub fn trace_fit<D: Domain>(
 
 /// The fraction of examples of `problem` whose output `program` produces.
 pub fn io_fit<D: Domain>(domain: &D, problem: &Problem<D::State>, program: &Program) -> f64 {
-    if problem.examples.is_empty() {
+    let Some(compiled) = domain
+        .compile(program)
+        .filter(|_| !problem.examples.is_empty())
+    else {
         return 0.0;
-    }
+    };
     let hits = problem
         .examples
         .iter()
-        .filter(|e| measure(domain, e, &[], program).output_equal)
+        .filter(|e| measure(domain, e, &[], &compiled).output_equal)
         .count();
     hits as f64 / problem.examples.len() as f64
 }
@@ -111,7 +116,7 @@ pub(crate) fn measure<D: Domain>(
     domain: &D,
     example: &Example<D::State>,
     wanted: &[&D::State],
-    program: &Program,
+    program: &D::Compiled,
 ) -> Measure {
     let demo = &example.trace;
     // `next_demo` is the index of the demonstrated state the run must reach next for the
@@ -150,8 +155,12 @@ mod tests {
 
     impl Domain for Emitter {
         type State = u32;
+        type Compiled = Program;
         fn grammar(&self) -> &Grammar {
             &self.0
+        }
+        fn compile(&self, p: &Program) -> Option<Program> {
+            Some(p.clone())
         }
         fn run(&self, p: &Program, input: &u32, step: &mut dyn FnMut(&u32)) -> Option<u32> {
             let mut last = *input;

@@ -13,7 +13,9 @@
 //! struct Counter(Grammar);
 //! impl Domain for Counter {
 //!     type State = i64;
+//!     type Compiled = Program;
 //!     fn grammar(&self) -> &Grammar { &self.0 }
+//!     fn compile(&self, p: &Program) -> Option<Program> { Some(p.clone()) }
 //!     fn run(&self, p: &Program, input: &i64, step: &mut dyn FnMut(&i64)) -> Option<i64> {
 //!         let mut x = *input;
 //!         fn go(p: &Program, x: &mut i64, step: &mut dyn FnMut(&i64)) {
@@ -49,19 +51,30 @@ use std::time::{Duration, Instant};
 use tracesynth_grammar::{Grammar, Program};
 
 /// A domain the engine can search.
+///
+/// A candidate is compiled once ([`Domain::compile`]) and then run on every example
+/// ([`Domain::run`]), so a domain can turn grammar trees into whatever runs fastest.
 pub trait Domain {
     /// A world state: what examples and traces are made of.
     type State: PartialEq;
 
+    /// A candidate in the form the domain runs.
+    type Compiled;
+
     /// The grammar whose programs the engine enumerates.
     fn grammar(&self) -> &Grammar;
 
-    /// Runs `program` from `input`, calling `step` with the state after every change (the
-    /// thesis' trace without its initial state). Returns the final state, or `None` when the
-    /// program cannot run to a final state (a crash or a limit, as the domain defines them).
+    /// The runnable form of `program`, or `None` when it is not a program of the domain
+    /// (such a candidate matches nothing).
+    fn compile(&self, program: &Program) -> Option<Self::Compiled>;
+
+    /// Runs a compiled candidate from `input`, calling `step` with the state after every
+    /// change (the thesis' trace without its initial state). Returns the final state, or
+    /// `None` when the program cannot run to a final state (a crash or a limit, as the domain
+    /// defines them).
     fn run(
         &self,
-        program: &Program,
+        program: &Self::Compiled,
         input: &Self::State,
         step: &mut dyn FnMut(&Self::State),
     ) -> Option<Self::State>;
@@ -365,10 +378,13 @@ impl Learner {
             FitSignal::Trace { max_states } => max_states,
             FitSignal::Io => Some(0),
         };
+        let Some(compiled) = domain.compile(program) else {
+            return false;
+        };
         let (mut solved, mut reached, mut total, mut extra, mut outputs) = (true, 0, 0, 0, 0);
         for example in &problem.examples {
             let wanted = used_states(example, max_states);
-            let m = measure(domain, example, &wanted, program);
+            let m = measure(domain, example, &wanted, &compiled);
             solved &= matched(problem.match_mode, &m);
             (reached, total, extra) = (reached + m.reached, total + wanted.len(), extra + m.extra);
             outputs += usize::from(m.output_equal);
@@ -425,10 +441,15 @@ impl Learner {
 
 /// Whether `program` matches every example of `problem`.
 pub fn solves<D: Domain>(domain: &D, problem: &Problem<D::State>, program: &Program) -> bool {
-    problem
-        .examples
-        .iter()
-        .all(|example| matched(problem.match_mode, &measure(domain, example, &[], program)))
+    let Some(compiled) = domain.compile(program) else {
+        return false;
+    };
+    problem.examples.iter().all(|example| {
+        matched(
+            problem.match_mode,
+            &measure(domain, example, &[], &compiled),
+        )
+    })
 }
 
 /// Whether one measured run matches its example under `mode`.

@@ -1,6 +1,7 @@
 //! Karel as a [`tracesynth_engine::Domain`]: the engine searches a Karel grammar and runs its
 //! candidates under a semantics preset.
 
+use crate::ast::KarelProgram;
 use crate::grammar::KarelGrammar;
 use crate::interp::{run_in_place, Observer, Outcome};
 use crate::semantics::Semantics;
@@ -31,15 +32,24 @@ impl Observer for Steps<'_> {
 
 impl Domain for KarelDomain {
     type State = World;
+    type Compiled = KarelProgram;
 
     fn grammar(&self) -> &Grammar {
         self.grammar.grammar()
     }
 
-    fn run(&self, program: &Program, input: &World, step: &mut dyn FnMut(&World)) -> Option<World> {
-        let program = self.grammar.from_tree(program).ok()?;
+    fn compile(&self, program: &Program) -> Option<KarelProgram> {
+        self.grammar.from_tree(program).ok()
+    }
+
+    fn run(
+        &self,
+        program: &KarelProgram,
+        input: &World,
+        step: &mut dyn FnMut(&World),
+    ) -> Option<World> {
         let mut world = input.clone();
-        let stats = run_in_place(&program, &mut world, &self.semantics, &mut Steps(step));
+        let stats = run_in_place(program, &mut world, &self.semantics, &mut Steps(step));
         (stats.outcome == Outcome::Finished).then_some(world)
     }
 }
