@@ -82,6 +82,8 @@ def test_output_mode_accepts_a_different_path():
             tracesynth.Problem(ex), config={"name": "x", "probee": None}
         ),
         lambda ex: tracesynth.synthesize(tracesynth.Problem(ex), time_limit=-1.0),
+        lambda ex: tracesynth.synthesize(tracesynth.Problem(ex), max_depth=0),
+        lambda ex: tracesynth.synthesize(tracesynth.Problem(ex), max_depth=100_000),
     ],
 )
 def test_bad_input_raises_value_error(make):

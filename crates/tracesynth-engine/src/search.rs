@@ -124,7 +124,8 @@ impl<S> Problem<S> {
 pub struct Limits {
     /// At most this many candidates are enumerated and evaluated.
     pub budget: u64,
-    /// Candidates have height at most this (a single node has height 1).
+    /// Candidates have height at most this (a single node has height 1). The enumerator
+    /// recurses once per level, so keep it modest (the thesis: 8; the Python API allows 64).
     pub max_height: usize,
     /// Candidates have at most this many nodes.
     pub max_size: usize,

@@ -578,6 +578,10 @@ fn stop_name(stop: StopReason) -> &'static str {
     }
 }
 
+/// The deepest programs `synthesize` searches: the enumerator recurses once per level, and
+/// the thesis' programs have depth 8, so 64 leaves room without risking the stack.
+const MAX_DEPTH: usize = 64;
+
 /// The configuration `synthesize` runs when given none: the thesis' best without an LLM prior.
 const DEFAULT_CONFIG: &str = "probe+traces+depth";
 
@@ -613,6 +617,11 @@ fn py_synthesize(
     time_limit: Option<f64>,
 ) -> PyResult<PySynthesisResult> {
     let config = self::config(config)?;
+    if !(1..=MAX_DEPTH).contains(&max_depth) {
+        return Err(PyValueError::new_err(format!(
+            "max_depth must be between 1 and {MAX_DEPTH}, got {max_depth}"
+        )));
+    }
     let time_limit = time_limit
         .map(|s| {
             std::time::Duration::try_from_secs_f64(s)
