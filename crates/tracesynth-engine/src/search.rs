@@ -258,6 +258,15 @@ pub fn search_with<D: Domain>(
     let started = Instant::now();
     let grammar = domain.grammar();
     let mut learner = probe.map(|p| Learner::new(*p, grammar.len()));
+    // The demonstrated states trace fit looks for, per example, gathered once per search.
+    let wanted: Vec<Vec<&D::State>> = match probe.map(|p| p.fit) {
+        Some(FitSignal::Trace { max_states }) => problem
+            .examples
+            .iter()
+            .map(|e| used_states(e, max_states))
+            .collect(),
+        _ => vec![Vec::new(); problem.examples.len()],
+    };
     let mut candidates = Enumerator::new(grammar, costs, limits.max_height, limits.max_size);
     let mut enumerated = 0;
     let stop = loop {
@@ -276,7 +285,7 @@ pub fn search_with<D: Domain>(
         enumerated += 1;
         let solved = match learner.as_mut() {
             None => solves(domain, problem, &program),
-            Some(learner) => learner.evaluate(domain, problem, &program),
+            Some(learner) => learner.evaluate(domain, problem, &wanted, &program),
         };
         if solved {
             return SearchResult {
@@ -372,20 +381,16 @@ impl Learner {
         &mut self,
         domain: &D,
         problem: &Problem<D::State>,
+        wanted: &[Vec<&D::State>],
         program: &Program,
     ) -> bool {
         self.since_reset += 1;
-        let max_states = match self.probe.fit {
-            FitSignal::Trace { max_states } => max_states,
-            FitSignal::Io => Some(0),
-        };
         let Some(compiled) = domain.compile(program) else {
             return false;
         };
         let (mut solved, mut reached, mut total, mut extra, mut outputs) = (true, 0, 0, 0, 0);
-        for example in &problem.examples {
-            let wanted = used_states(example, max_states);
-            let m = measure(domain, example, &wanted, &compiled);
+        for (example, wanted) in problem.examples.iter().zip(wanted) {
+            let m = measure(domain, example, wanted, &compiled);
             solved &= matched(problem.match_mode, &m);
             (reached, total, extra) = (reached + m.reached, total + wanted.len(), extra + m.extra);
             outputs += usize::from(m.output_equal);
