@@ -122,7 +122,9 @@ pub(crate) fn measure<D: Domain>(
     // `next_demo` is the index of the demonstrated state the run must reach next for the
     // traces to be equal; a departure sets it past the end.
     let (mut next_demo, mut next_wanted, mut extra) = (1, 0, 0);
+    let mut at_output = example.input == example.output;
     let mut step = |state: &D::State| {
+        at_output = *state == example.output;
         next_demo = if demo.get(next_demo) == Some(state) {
             next_demo + 1
         } else {
@@ -134,11 +136,10 @@ pub(crate) fn measure<D: Domain>(
             extra += 1;
         }
     };
-    let output = domain.run(program, &example.input, &mut step);
-    let finished = output.is_some();
+    let finished = domain.run(program, &example.input, &mut step);
     Measure {
         trace_equal: finished && next_demo == demo.len() && demo.first() == Some(&example.input),
-        output_equal: output.as_ref() == Some(&example.output),
+        output_equal: finished && at_output,
         reached: next_wanted,
         extra,
     }
@@ -162,15 +163,13 @@ mod tests {
         fn compile(&self, p: &Program) -> Option<Program> {
             Some(p.clone())
         }
-        fn run(&self, p: &Program, input: &u32, step: &mut dyn FnMut(&u32)) -> Option<u32> {
-            let mut last = *input;
+        fn run(&self, p: &Program, _: &u32, step: &mut dyn FnMut(&u32)) -> bool {
             let mut node = Some(p);
             while let Some(n) = node {
-                last = n.rule.0 as u32;
-                step(&last);
+                step(&(n.rule.0 as u32));
                 node = n.children.first();
             }
-            Some(last)
+            true
         }
     }
 

@@ -16,7 +16,7 @@
 //!     type Compiled = Program;
 //!     fn grammar(&self) -> &Grammar { &self.0 }
 //!     fn compile(&self, p: &Program) -> Option<Program> { Some(p.clone()) }
-//!     fn run(&self, p: &Program, input: &i64, step: &mut dyn FnMut(&i64)) -> Option<i64> {
+//!     fn run(&self, p: &Program, input: &i64, step: &mut dyn FnMut(&i64)) -> bool {
 //!         let mut x = *input;
 //!         fn go(p: &Program, x: &mut i64, step: &mut dyn FnMut(&i64)) {
 //!             match p.rule.0 {
@@ -26,7 +26,7 @@
 //!             }
 //!         }
 //!         go(p, &mut x, step);
-//!         Some(x)
+//!         true
 //!     }
 //! }
 //! let mut b = Grammar::builder("counter", "C");
@@ -69,15 +69,16 @@ pub trait Domain {
     fn compile(&self, program: &Program) -> Option<Self::Compiled>;
 
     /// Runs a compiled candidate from `input`, calling `step` with the state after every
-    /// change (the thesis' trace without its initial state). Returns the final state, or
-    /// `None` when the program cannot run to a final state (a crash or a limit, as the domain
-    /// defines them).
+    /// change (the thesis' trace without its initial state), so that the final state is the
+    /// last one passed to `step`, or `input` when there was none. Returns whether the program
+    /// ran to its end (`false` for a crash or a limit, as the domain defines them). Nothing
+    /// is returned by value, so a domain can run in a reused buffer without allocating.
     fn run(
         &self,
         program: &Self::Compiled,
         input: &Self::State,
         step: &mut dyn FnMut(&Self::State),
-    ) -> Option<Self::State>;
+    ) -> bool;
 }
 
 /// One demonstration: an input state, the demonstrated trace and the output state.

@@ -100,13 +100,15 @@ impl fmt::Display for Direction {
 #[derive(Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(try_from = "WorldData", into = "WorldData")]
 pub struct World {
+    // Field order is comparison order: the hero, direction and bag differ between most pairs
+    // of states a trace is matched against, and are cheaper to compare than the grids.
+    hero: (usize, usize),
+    dir: Direction,
+    bag: u32,
     rows: usize,
     cols: usize,
     walls: Vec<bool>,
     markers: Vec<u8>,
-    hero: (usize, usize),
-    dir: Direction,
-    bag: u32,
 }
 
 impl Clone for World {
