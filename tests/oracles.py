@@ -26,7 +26,7 @@ karel 1.3.0 (carpedm20/karel; ``karel.KarelForSynthesisParser``) -- preset "kare
       ``while``, ``repeat`` node call checks ``counter > 50`` (raise) on entry and does
       ``counter += 1`` on return; sequences nest to the right. Conditions and actions themselves
       are not counted. Raises ``karel.utils.TimeoutError``; the world is left partially
-      executed. (See /tmp/oracle_semantics.md, section A4, for the exact algorithm.)
+      executed. (See tests/ORACLES.md, section A4, for the exact algorithm.)
     * Gotcha: ``Parser.run`` uses the globally last-built ply lexer unless ``lexer=`` is given.
 
 karel-for-synthesis 1.4.0 (Bunel et al. 2018 runtime; ``karel_for_synthesis``) -- preset
