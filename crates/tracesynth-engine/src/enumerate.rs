@@ -133,8 +133,9 @@ impl<'a> Enumerator<'a> {
         }
     }
 
-    /// Item `index` of stream `(lhs, offset)`, producing it if needed; `None` past the end.
-    fn item(&mut self, lhs: NonterminalId, offset: usize, index: usize) -> Option<(f64, usize)> {
+    /// The cost of item `index` of stream `(lhs, offset)`, producing it if needed; `None` past
+    /// the end.
+    fn item(&mut self, lhs: NonterminalId, offset: usize, index: usize) -> Option<f64> {
         if offset >= self.max_height {
             return None;
         }
@@ -144,7 +145,7 @@ impl<'a> Enumerator<'a> {
             }
         }
         let item = &self.streams[offset][lhs.0 as usize].items[index];
-        Some((item.cost, item.size))
+        Some(item.cost)
     }
 
     /// Moves the cheapest admissible candidate of a stream into its items; `false` when the
@@ -194,7 +195,7 @@ impl<'a> Enumerator<'a> {
         let mut cost = self.costs.cost(rule, offset);
         for (nt, &i) in grammar.rule(rule).children.iter().zip(&children) {
             match self.item(*nt, offset + 1, i as usize) {
-                Some((c, _)) => cost += c,
+                Some(c) => cost += c,
                 None => return,
             }
         }
@@ -227,7 +228,7 @@ impl Iterator for Enumerator<'_> {
 
     fn next(&mut self) -> Option<(Program, f64)> {
         let start = self.grammar.start();
-        let (cost, _) = self.item(start, 0, self.next_root)?;
+        let cost = self.item(start, 0, self.next_root)?;
         let program = self.tree(start, 0, self.next_root);
         self.next_root += 1;
         Some((program, cost))
