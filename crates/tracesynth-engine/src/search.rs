@@ -270,18 +270,18 @@ pub fn search_with<D: Domain>(
     };
     let mut candidates = Enumerator::new(grammar, costs, limits.max_height, limits.max_size);
     let mut enumerated = 0;
-    let stop = loop {
+    let (stop, found) = loop {
         if enumerated >= limits.budget {
-            break StopReason::BudgetSpent;
+            break (StopReason::BudgetSpent, None);
         }
         if limits
             .time_limit
             .is_some_and(|t| enumerated % 256 == 0 && started.elapsed() >= t)
         {
-            break StopReason::TimeLimit;
+            break (StopReason::TimeLimit, None);
         }
         let Some((program, cost)) = candidates.next() else {
-            break StopReason::SpaceExhausted;
+            break (StopReason::SpaceExhausted, None);
         };
         enumerated += 1;
         let solved = match learner.as_mut() {
@@ -289,15 +289,7 @@ pub fn search_with<D: Domain>(
             Some(learner) => learner.evaluate(domain, problem, &wanted, &program),
         };
         if solved {
-            return SearchResult {
-                program: Some(program),
-                cost: Some(cost),
-                stop: StopReason::Solved,
-                enumerated,
-                resets: learner.as_ref().map_or(0, |l| l.resets),
-                best_fit: learner.as_ref().map(|_| 1.0),
-                seconds: started.elapsed().as_secs_f64(),
-            };
+            break (StopReason::Solved, Some((program, cost)));
         }
         let Some(learner) = learner.as_mut() else {
             continue;
@@ -307,16 +299,24 @@ pub fn search_with<D: Domain>(
             Cycle::Reset(updated) => {
                 candidates = Enumerator::new(grammar, &updated, limits.max_height, limits.max_size)
             }
-            Cycle::Stop => break StopReason::NoImprovement,
+            Cycle::Stop => break (StopReason::NoImprovement, None),
         }
     };
+    let solved = found.is_some();
+    let (program, cost) = found.unzip();
     SearchResult {
-        program: None,
-        cost: None,
+        program,
+        cost,
         stop,
         enumerated,
         resets: learner.as_ref().map_or(0, |l| l.resets),
-        best_fit: learner.as_ref().map(|l| l.best.map_or(0.0, |b| b.fraction)),
+        best_fit: learner.as_ref().map(|l| {
+            if solved {
+                1.0
+            } else {
+                l.best.map_or(0.0, |b| b.fraction)
+            }
+        }),
         seconds: started.elapsed().as_secs_f64(),
     }
 }
