@@ -43,10 +43,9 @@
 
 use crate::cost::CostModel;
 use crate::enumerate::Enumerator;
-use crate::fit::{measure, used_states, Measure};
+use crate::fit::{measure, used_states, Measure, TraceFit};
 use crate::probe::{probe_update, RuleFits};
 use serde::{Deserialize, Serialize};
-use std::cmp::Reverse;
 use std::time::{Duration, Instant};
 use tracesynth_grammar::{Grammar, Program};
 
@@ -314,37 +313,26 @@ pub fn search_with<D: Domain>(
             if solved {
                 1.0
             } else {
-                l.best.map_or(0.0, |b| b.fraction)
+                l.best.map_or(0.0, |b| b.fit.fraction())
             }
         }),
         seconds: started.elapsed().as_secs_f64(),
     }
 }
 
-fn share(part: usize, whole: usize) -> f64 {
-    if whole == 0 {
-        0.0
-    } else {
-        part as f64 / whole as f64
-    }
-}
-
 /// The best partial solution's measure, ordered as the thesis orders partial solutions.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Progress {
-    /// Demonstrated states reached (trace fit) or examples matched (IO fit).
-    hits: usize,
-    /// States of the runs that matched nothing (0 for IO fit).
-    extra: usize,
+    /// Trace fit, or for IO fit the examples matched out of all (with no extra states).
+    fit: TraceFit,
     size: usize,
-    fraction: f64,
 }
 
 impl Progress {
-    /// More hits; then fewer extra states; then a smaller program.
+    /// A better fit ([`TraceFit::better_than`]); at an equal fit, a smaller program.
     fn better_than(&self, other: &Progress) -> bool {
-        (self.hits, Reverse(self.extra), Reverse(self.size))
-            > (other.hits, Reverse(other.extra), Reverse(other.size))
+        let same_fit = (self.fit.reached, self.fit.extra) == (other.fit.reached, other.fit.extra);
+        self.fit.better_than(&other.fit) || (same_fit && self.size < other.size)
     }
 }
 
@@ -389,29 +377,30 @@ impl Learner {
         let Some(compiled) = domain.compile(program) else {
             return false;
         };
-        let (mut solved, mut reached, mut total, mut extra, mut outputs) = (true, 0, 0, 0, 0);
+        let mut solved = true;
+        let (mut trace, mut outputs) = (TraceFit::default(), 0);
         for (example, wanted) in problem.examples.iter().zip(wanted) {
             let m = measure(domain, example, wanted, &compiled);
             solved &= matched(problem.match_mode, &m);
-            (reached, total, extra) = (reached + m.reached, total + wanted.len(), extra + m.extra);
+            trace.reached += m.reached;
+            trace.total += wanted.len();
+            trace.extra += m.extra;
             outputs += usize::from(m.output_equal);
         }
-        let progress = match self.probe.fit {
-            FitSignal::Trace { .. } => Progress {
-                hits: reached,
-                extra,
-                size: program.size(),
-                fraction: share(reached, total),
-            },
-            FitSignal::Io => Progress {
-                hits: outputs,
+        let fit = match self.probe.fit {
+            FitSignal::Trace { .. } => trace,
+            FitSignal::Io => TraceFit {
+                reached: outputs,
+                total: problem.examples.len(),
                 extra: 0,
-                size: program.size(),
-                fraction: share(outputs, problem.examples.len()),
             },
         };
-        if !solved && progress.hits > 0 {
-            self.fits.record(program, progress.fraction);
+        let progress = Progress {
+            fit,
+            size: program.size(),
+        };
+        if !solved && progress.fit.reached > 0 {
+            self.fits.record(program, progress.fit.fraction());
             if self.best.is_none_or(|b| progress.better_than(&b)) {
                 self.best = Some(progress);
                 self.improved = true;
