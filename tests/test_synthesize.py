@@ -62,6 +62,31 @@ def test_budget_and_stop_reasons():
     assert timed.stats["stop"] == "time_limit"
 
 
+def test_thesis_beam_and_observational_equivalence():
+    examples = demonstrations("(turnLeft; (turnLeft; WHILE(frontIsClear, move)))", range(5))
+    problem = tracesynth.Problem(examples)
+    plain = tracesynth.synthesize(problem, config="baseline")
+    beam = tracesynth.synthesize(problem, config="baseline", beam=10)
+    assert beam.stats["config"]["beam"] == {"width": 10, "rules_per_height": 2}
+    same = tracesynth.synthesize(problem, config=beam.stats["config"])
+    assert (str(same.program), same.stats["enumerated"]) == (
+        str(beam.program),
+        beam.stats["enumerated"],
+    )
+    pruned = tracesynth.synthesize(problem, config="baseline", equivalence=True)
+    assert pruned.stats["config"]["equivalence"] == "Observational"
+    assert plain.stats["config"]["equivalence"] == "Off"
+    assert (plain.stats["equivalent"], plain.stats["pruned"]) == (0, 0)
+    for result in (plain, beam, pruned):
+        assert result.solved and reproduces(result.program, examples), result
+    assert pruned.stats["pruned"] > 0
+    assert pruned.stats["enumerated"] < plain.stats["enumerated"]
+    # A beam of one shape per step drops too much to find a loop-free 9-action program.
+    hard = tracesynth.Problem(demonstrations("REPEAT(R=3, (putMarker; (move; turnLeft)))", [3, 4]))
+    narrow = tracesynth.synthesize(hard, config="baseline", beam=1)
+    assert narrow.stats["stop"] == "space_exhausted"
+
+
 def test_output_mode_accepts_a_different_path():
     examples = demonstrations("(turnLeft; (turnLeft; turnLeft))", [1, 2])
     result = tracesynth.synthesize(tracesynth.Problem(examples, match="output"), config="baseline")
@@ -84,6 +109,7 @@ def test_output_mode_accepts_a_different_path():
         lambda ex: tracesynth.synthesize(tracesynth.Problem(ex), time_limit=-1.0),
         lambda ex: tracesynth.synthesize(tracesynth.Problem(ex), max_depth=0),
         lambda ex: tracesynth.synthesize(tracesynth.Problem(ex), max_depth=100_000),
+        lambda ex: tracesynth.synthesize(tracesynth.Problem(ex), beam=0),
     ],
 )
 def test_bad_input_raises_value_error(make):

@@ -16,8 +16,11 @@
 //! assert_eq!(serde_json::from_str::<Config>(&json).unwrap(), c);
 //! ```
 
+use crate::beam::ShapeBeam;
 use crate::cost::{CostError, CostModel, PriorParams, RuleCounts};
-use crate::search::{search_with, Domain, FitSignal, Limits, Probe, Problem, SearchResult};
+use crate::search::{
+    search_with, Domain, Equivalence, FitSignal, Limits, Options, Probe, Problem, SearchResult,
+};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -41,6 +44,13 @@ pub struct Config {
     pub prior: Option<PriorUse>,
     /// Probe cost updates, or none.
     pub probe: Option<Probe>,
+    /// Observational equivalence (off in every named row, as in the thesis' code).
+    #[serde(default)]
+    pub equivalence: Equivalence,
+    /// The thesis' shape beam, or `None` for exact cost-ordered enumeration (see
+    /// [`Config::thesis`]).
+    #[serde(default)]
+    pub beam: Option<ShapeBeam>,
 }
 
 /// Why a configuration could not run.
@@ -122,6 +132,17 @@ impl Config {
             name: name.to_string(),
             prior,
             probe,
+            equivalence: Equivalence::Off,
+            beam: None,
+        })
+    }
+
+    /// The row called `name` as the thesis ran it: [`Config::named`] with the thesis' shape
+    /// beam of width 10 ([`ShapeBeam::thesis`]).
+    pub fn thesis(name: &str) -> Result<Config, ConfigError> {
+        Ok(Config {
+            beam: Some(ShapeBeam::thesis()),
+            ..Config::named(name)?
         })
     }
 
@@ -160,13 +181,12 @@ pub fn run_config<D: Domain>(
     limits: &Limits,
 ) -> Result<SearchResult, ConfigError> {
     let costs = config.costs(domain.grammar().len(), prior, limits.max_height)?;
-    Ok(search_with(
-        domain,
-        problem,
-        &costs,
-        limits,
-        config.probe.as_ref(),
-    ))
+    let options = Options {
+        probe: config.probe,
+        equivalence: config.equivalence,
+        beam: config.beam,
+    };
+    Ok(search_with(domain, problem, &costs, limits, &options))
 }
 
 #[cfg(test)]

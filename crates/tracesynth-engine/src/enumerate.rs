@@ -42,21 +42,45 @@ use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use tracesynth_grammar::{Grammar, NonterminalId, Program, RuleId};
 
-/// One program of a stream: a rule over items of the child streams one offset deeper.
-#[derive(Clone, Debug)]
-struct Item {
-    rule: RuleId,
-    children: Vec<u32>,
-    cost: f64,
-    size: usize,
+/// Decides which produced programs join the bank: the hook through which a search compiles
+/// each program from its children as it is made, and prunes equivalent ones.
+pub trait Admit {
+    /// Called once for each program the enumerator produces for stream `(lhs, offset)`
+    /// before it joins the stream: `rule` over, for each child position `i`, item
+    /// `children[i]` of the stream of the rule's `i`-th child nonterminal at `offset + 1`.
+    /// Returning `false` leaves it out: it is then neither a candidate nor a child of later
+    /// programs (successor combinations are still offered, so nothing behind it is lost).
+    fn admit(&mut self, lhs: NonterminalId, offset: usize, rule: RuleId, children: &[u32]) -> bool;
 }
 
-/// A combination waiting in a stream's frontier.
-#[derive(Clone, Debug)]
+/// Admits every program.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct AdmitAll;
+
+impl Admit for AdmitAll {
+    fn admit(&mut self, _: NonterminalId, _: usize, _: RuleId, _: &[u32]) -> bool {
+        true
+    }
+}
+
+/// One program of a stream: a rule over items of the child streams one offset deeper, whose
+/// indices are `Stream::kids[at..at + arity]`.
+#[derive(Clone, Copy, Debug)]
+struct Item {
+    rule: RuleId,
+    at: u32,
+    cost: f64,
+    size: u32,
+}
+
+/// A combination waiting in a stream's frontier; its child indices are
+/// `Stream::pending[at..at + arity]`, and `order` (when it was offered) breaks ties.
+#[derive(Clone, Copy, Debug)]
 struct Candidate {
     cost: f64,
     rule: RuleId,
-    children: Vec<u32>,
+    order: u32,
+    at: u32,
 }
 
 impl PartialEq for Candidate {
@@ -74,30 +98,37 @@ impl PartialOrd for Candidate {
 }
 
 impl Ord for Candidate {
-    /// Reversed, so that `BinaryHeap` pops the cheapest first (then lowest rule, indices).
+    /// Reversed, so that `BinaryHeap` pops the cheapest first (then lowest rule, then first
+    /// offered).
     fn cmp(&self, other: &Self) -> Ordering {
         other
             .cost
             .total_cmp(&self.cost)
             .then_with(|| other.rule.cmp(&self.rule))
-            .then_with(|| other.children.cmp(&self.children))
+            .then_with(|| other.order.cmp(&self.order))
     }
 }
 
-/// The programs rooted at one nonterminal, at one root offset, in cost order.
+/// The programs rooted at one nonterminal, at one root offset, in cost order. Child indices
+/// live in two pools that only grow, so producing an item allocates nothing once they have
+/// grown.
 #[derive(Debug, Default)]
 struct Stream {
     started: bool,
     items: Vec<Item>,
+    kids: Vec<u32>,
     frontier: BinaryHeap<Candidate>,
+    pending: Vec<u32>,
+    offered: u32,
 }
 
 /// Enumerates the programs of a grammar in nondecreasing cost under a [`CostModel`].
 ///
-/// An iterator of `(program, cost)`; see the [module documentation](self) for how depth-aware
-/// costs are charged exactly.
+/// As an iterator it yields `(program, cost)`; a search that compiles programs as they are
+/// made uses [`Enumerator::next_candidate`] and an [`Admit`] hook instead, and never builds a
+/// tree. See the [module documentation](self) for how depth-aware costs are charged exactly.
 #[derive(Debug)]
-pub struct Enumerator<'a> {
+pub struct Enumerator<'a, A: Admit = AdmitAll> {
     grammar: &'a Grammar,
     costs: CostModel,
     max_height: usize,
@@ -105,6 +136,10 @@ pub struct Enumerator<'a> {
     /// `streams[offset][nonterminal]`.
     streams: Vec<Vec<Stream>>,
     next_root: usize,
+    admit: A,
+    /// Child indices being worked on, per offset (producing an item can produce items of
+    /// deeper streams, never of its own offset), reused so that producing allocates nothing.
+    scratch: Vec<Vec<u32>>,
 }
 
 impl<'a> Enumerator<'a> {
@@ -116,6 +151,19 @@ impl<'a> Enumerator<'a> {
         max_height: usize,
         max_size: usize,
     ) -> Enumerator<'a> {
+        Enumerator::with_admit(grammar, costs, max_height, max_size, AdmitAll)
+    }
+}
+
+impl<'a, A: Admit> Enumerator<'a, A> {
+    /// [`Enumerator::new`], asking `admit` about every program before it joins the bank.
+    pub fn with_admit(
+        grammar: &'a Grammar,
+        costs: &CostModel,
+        max_height: usize,
+        max_size: usize,
+        admit: A,
+    ) -> Enumerator<'a, A> {
         let streams = (0..max_height)
             .map(|_| {
                 (0..grammar.nonterminals().len())
@@ -130,7 +178,62 @@ impl<'a> Enumerator<'a> {
             max_size,
             streams,
             next_root: 0,
+            admit,
+            scratch: vec![Vec::new(); max_height],
         }
+    }
+
+    /// The hook.
+    pub fn admitter(&self) -> &A {
+        &self.admit
+    }
+
+    /// The next whole program: its index in the stream `(start, 0)` and its cost.
+    pub fn next_candidate(&mut self) -> Option<(usize, f64)> {
+        let cost = self.item(self.grammar.start(), 0, self.next_root)?;
+        self.next_root += 1;
+        Some((self.next_root - 1, cost))
+    }
+
+    /// The tree of whole program `index` (from [`Enumerator::next_candidate`]).
+    pub fn program(&self, index: usize) -> Program {
+        self.tree(self.grammar.start(), 0, index)
+    }
+
+    /// The number of nodes of whole program `index`.
+    pub fn size(&self, index: usize) -> usize {
+        self.stream(self.grammar.start(), 0).items[index].size as usize
+    }
+
+    /// Replaces `out` with the (rule, node depth) of every node of whole program `index`.
+    pub fn nodes(&self, index: usize, out: &mut Vec<(RuleId, usize)>) {
+        out.clear();
+        self.collect_nodes(self.grammar.start(), 0, index, out);
+    }
+
+    fn collect_nodes(
+        &self,
+        lhs: NonterminalId,
+        offset: usize,
+        index: usize,
+        out: &mut Vec<(RuleId, usize)>,
+    ) {
+        let stream = self.stream(lhs, offset);
+        let item = stream.items[index];
+        out.push((item.rule, offset));
+        let rhs = &self.grammar.rule(item.rule).children;
+        for (i, nt) in rhs.iter().enumerate() {
+            let child = stream.kids[item.at as usize + i] as usize;
+            self.collect_nodes(*nt, offset + 1, child, out);
+        }
+    }
+
+    fn stream(&self, lhs: NonterminalId, offset: usize) -> &Stream {
+        &self.streams[offset][lhs.0 as usize]
+    }
+
+    fn stream_mut(&mut self, lhs: NonterminalId, offset: usize) -> &mut Stream {
+        &mut self.streams[offset][lhs.0 as usize]
     }
 
     /// The cost of item `index` of stream `(lhs, offset)`, producing it if needed; `None` past
@@ -139,173 +242,123 @@ impl<'a> Enumerator<'a> {
         if offset >= self.max_height {
             return None;
         }
-        while self.streams[offset][lhs.0 as usize].items.len() <= index {
+        while self.stream(lhs, offset).items.len() <= index {
             if !self.produce(lhs, offset) {
                 return None;
             }
         }
-        let item = &self.streams[offset][lhs.0 as usize].items[index];
-        Some(item.cost)
+        Some(self.stream(lhs, offset).items[index].cost)
     }
 
     /// Moves the cheapest admissible candidate of a stream into its items; `false` when the
     /// stream is exhausted.
     fn produce(&mut self, lhs: NonterminalId, offset: usize) -> bool {
-        if !self.streams[offset][lhs.0 as usize].started {
-            self.streams[offset][lhs.0 as usize].started = true;
+        if !self.stream(lhs, offset).started {
+            self.stream_mut(lhs, offset).started = true;
+            let mut zeros = std::mem::take(&mut self.scratch[offset]);
             for &rule in self.grammar.rules_for(lhs) {
-                let arity = self.grammar.rule(rule).children.len();
-                self.offer(lhs, offset, rule, vec![0; arity]);
+                zeros.clear();
+                zeros.resize(self.grammar.rule(rule).children.len(), 0);
+                self.offer(lhs, offset, rule, &zeros);
             }
+            self.scratch[offset] = zeros;
         }
-        loop {
-            let Some(best) = self.streams[offset][lhs.0 as usize].frontier.pop() else {
-                return false;
+        let mut children = std::mem::take(&mut self.scratch[offset]);
+        let produced = loop {
+            let Some(best) = self.stream_mut(lhs, offset).frontier.pop() else {
+                break false;
             };
-            let last_nonzero = best.children.iter().rposition(|&i| i > 0).unwrap_or(0);
-            for j in last_nonzero..best.children.len() {
-                let mut next = best.children.clone();
-                next[j] += 1;
-                self.offer(lhs, offset, best.rule, next);
+            let arity = self.grammar.rule(best.rule).children.len();
+            let at = best.at as usize;
+            children.clear();
+            children.extend_from_slice(&self.stream(lhs, offset).pending[at..at + arity]);
+            let last_nonzero = children.iter().rposition(|&i| i > 0).unwrap_or(0);
+            for j in last_nonzero..arity {
+                children[j] += 1;
+                self.offer(lhs, offset, best.rule, &children);
+                children[j] -= 1;
             }
-            let size = 1 + self.child_sizes(best.rule, offset, &best.children);
-            if size <= self.max_size {
-                self.streams[offset][lhs.0 as usize].items.push(Item {
+            let size = 1 + self.child_sizes(best.rule, offset, &children);
+            if size <= self.max_size && self.admit.admit(lhs, offset, best.rule, &children) {
+                let stream = self.stream_mut(lhs, offset);
+                let at = stream.kids.len() as u32;
+                stream.kids.extend_from_slice(&children);
+                stream.items.push(Item {
                     rule: best.rule,
-                    children: best.children,
+                    at,
                     cost: best.cost,
-                    size,
+                    size: size as u32,
                 });
-                return true;
+                break true;
             }
-        }
+        };
+        self.scratch[offset] = children;
+        produced
     }
 
     fn child_sizes(&self, rule: RuleId, offset: usize, children: &[u32]) -> usize {
         let rhs = &self.grammar.rule(rule).children;
         rhs.iter()
             .zip(children)
-            .map(|(nt, &i)| self.streams[offset + 1][nt.0 as usize].items[i as usize].size)
+            .map(|(nt, &i)| self.stream(*nt, offset + 1).items[i as usize].size as usize)
             .sum()
     }
 
     /// Puts `rule` over child items `children` into the frontier if all children exist.
-    fn offer(&mut self, lhs: NonterminalId, offset: usize, rule: RuleId, children: Vec<u32>) {
+    fn offer(&mut self, lhs: NonterminalId, offset: usize, rule: RuleId, children: &[u32]) {
         let grammar = self.grammar;
         let mut cost = self.costs.cost(rule, offset);
-        for (nt, &i) in grammar.rule(rule).children.iter().zip(&children) {
+        for (nt, &i) in grammar.rule(rule).children.iter().zip(children) {
             match self.item(*nt, offset + 1, i as usize) {
                 Some(c) => cost += c,
                 None => return,
             }
         }
         if cost.is_finite() {
-            self.streams[offset][lhs.0 as usize]
-                .frontier
-                .push(Candidate {
-                    cost,
-                    rule,
-                    children,
-                });
+            let stream = self.stream_mut(lhs, offset);
+            let at = stream.pending.len() as u32;
+            stream.pending.extend_from_slice(children);
+            stream.frontier.push(Candidate {
+                cost,
+                rule,
+                order: stream.offered,
+                at,
+            });
+            stream.offered += 1;
         }
     }
 
     /// The program tree of item `index` of stream `(lhs, offset)`.
     fn tree(&self, lhs: NonterminalId, offset: usize, index: usize) -> Program {
-        let item = &self.streams[offset][lhs.0 as usize].items[index];
+        let stream = self.stream(lhs, offset);
+        let item = stream.items[index];
         let rhs = &self.grammar.rule(item.rule).children;
         let children = rhs
             .iter()
-            .zip(&item.children)
-            .map(|(nt, &i)| self.tree(*nt, offset + 1, i as usize))
+            .enumerate()
+            .map(|(i, nt)| {
+                let child = stream.kids[item.at as usize + i] as usize;
+                self.tree(*nt, offset + 1, child)
+            })
             .collect();
         Program::new(item.rule, children)
     }
 }
 
-impl Iterator for Enumerator<'_> {
+impl<A: Admit> Iterator for Enumerator<'_, A> {
     type Item = (Program, f64);
 
     fn next(&mut self) -> Option<(Program, f64)> {
-        let start = self.grammar.start();
-        let cost = self.item(start, 0, self.next_root)?;
-        let program = self.tree(start, 0, self.next_root);
-        self.next_root += 1;
-        Some((program, cost))
+        let (index, cost) = self.next_candidate()?;
+        Some((self.program(index), cost))
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::testing::{all, costs, grammar};
     use proptest::prelude::*;
-
-    /// Every program of height at most `h` rooted at `lhs`, by brute force.
-    fn all(g: &Grammar, lhs: NonterminalId, h: usize) -> Vec<Program> {
-        if h == 0 {
-            return Vec::new();
-        }
-        let mut out = Vec::new();
-        for &rule in g.rules_for(lhs) {
-            let mut partial = vec![Vec::new()];
-            for &child in &g.rule(rule).children {
-                let options = all(g, child, h - 1);
-                partial = partial
-                    .iter()
-                    .flat_map(|prefix| {
-                        options.iter().map(move |o| {
-                            let mut p = prefix.clone();
-                            p.push(o.clone());
-                            p
-                        })
-                    })
-                    .collect();
-            }
-            out.extend(
-                partial
-                    .into_iter()
-                    .map(|children| Program::new(rule, children)),
-            );
-        }
-        out
-    }
-
-    /// A random grammar: (arity, child nonterminals) per rule, per nonterminal.
-    fn grammar() -> impl Strategy<Value = Option<Grammar>> {
-        let rule = (0usize..3).prop_flat_map(|arity| proptest::collection::vec(0u16..3, arity));
-        let nt = proptest::collection::vec(rule, 1..4);
-        proptest::collection::vec(nt, 1..4).prop_map(|nts| {
-            let mut b = Grammar::builder("random", "N0");
-            let ids: Vec<_> = (0..nts.len())
-                .map(|i| b.nonterminal(&format!("N{i}")))
-                .collect();
-            for (i, rules) in nts.iter().enumerate() {
-                for (j, children) in rules.iter().enumerate() {
-                    let kids: Vec<_> = children
-                        .iter()
-                        .map(|&c| ids[c as usize % ids.len()])
-                        .collect();
-                    b.rule(&format!("r{i}_{j}"), ids[i], &kids);
-                }
-            }
-            b.build().ok()
-        })
-    }
-
-    fn costs(rules: usize, depth_aware: bool, seed: Vec<f64>) -> CostModel {
-        let at = |i: usize| seed[i % seed.len()];
-        if depth_aware {
-            CostModel::DepthPcfg {
-                cost: (0..5)
-                    .map(|d| (0..rules).map(|r| at(d * rules + r)).collect())
-                    .collect(),
-            }
-        } else {
-            CostModel::Pcfg {
-                cost: (0..rules).map(at).collect(),
-            }
-        }
-    }
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(200))]

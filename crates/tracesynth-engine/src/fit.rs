@@ -14,8 +14,9 @@
 //! **IO fit** (the original Probe): the fraction of examples whose output the candidate
 //! produces.
 
-use crate::search::{Domain, Example, Problem};
+use crate::search::{compile, Domain, Example, Problem, ResultHasher};
 use serde::{Deserialize, Serialize};
+use std::hash::Hasher;
 use tracesynth_grammar::Program;
 
 /// A candidate's trace fit on a problem.
@@ -69,12 +70,13 @@ pub fn trace_fit<D: Domain>(
     max_states: Option<usize>,
 ) -> TraceFit {
     let mut fit = TraceFit::default();
-    let compiled = domain.compile(program);
+    let mut arena = D::Arena::default();
+    let compiled = compile(domain, &mut arena, program);
     for example in &problem.examples {
         let wanted = used_states(example, max_states);
         fit.total += wanted.len();
-        let Some(compiled) = &compiled else { continue };
-        let m = measure(domain, example, &wanted, compiled);
+        let Some(part) = compiled else { continue };
+        let m = measure(domain, &arena, part, example, &wanted, None);
         fit.reached += m.reached;
         fit.extra += m.extra;
     }
@@ -83,16 +85,15 @@ pub fn trace_fit<D: Domain>(
 
 /// The fraction of examples of `problem` whose output `program` produces.
 pub fn io_fit<D: Domain>(domain: &D, problem: &Problem<D::State>, program: &Program) -> f64 {
-    let Some(compiled) = domain
-        .compile(program)
-        .filter(|_| !problem.examples.is_empty())
+    let mut arena = D::Arena::default();
+    let Some(part) = compile(domain, &mut arena, program).filter(|_| !problem.examples.is_empty())
     else {
         return 0.0;
     };
     let hits = problem
         .examples
         .iter()
-        .filter(|e| measure(domain, e, &[], &compiled).output_equal)
+        .filter(|e| measure(domain, &arena, part, e, &[], None).output_equal)
         .count();
     hits as f64 / problem.examples.len() as f64
 }
@@ -111,19 +112,27 @@ pub(crate) struct Measure {
 }
 
 /// Runs `program` once on `example`, matching its states against the demonstrated trace and,
-/// for trace fit, against `wanted` (from [`used_states`]).
+/// for trace fit, against `wanted` (from [`used_states`]); feeds `signature` the run's
+/// results (every state, how many, and whether it finished) when given.
 pub(crate) fn measure<D: Domain>(
     domain: &D,
+    arena: &D::Arena,
+    program: D::Part,
     example: &Example<D::State>,
     wanted: &[&D::State],
-    program: &D::Compiled,
+    mut signature: Option<&mut ResultHasher>,
 ) -> Measure {
     let demo = &example.trace;
     // `next_demo` is the index of the demonstrated state the run must reach next for the
     // traces to be equal; a departure sets it past the end.
     let (mut next_demo, mut next_wanted, mut extra) = (1, 0, 0);
     let mut at_output = example.input == example.output;
+    let mut steps = 0u64;
     let mut step = |state: &D::State| {
+        if let Some(h) = signature.as_deref_mut() {
+            domain.fingerprint(state, h);
+        }
+        steps += 1;
         at_output = *state == example.output;
         next_demo = if demo.get(next_demo) == Some(state) {
             next_demo + 1
@@ -136,7 +145,11 @@ pub(crate) fn measure<D: Domain>(
             extra += 1;
         }
     };
-    let finished = domain.run(program, &example.input, &mut step);
+    let finished = domain.run(arena, program, &example.input, &mut step);
+    if let Some(h) = signature {
+        h.write_u64(steps);
+        h.write_u8(u8::from(finished));
+    }
     Measure {
         trace_equal: finished && next_demo == demo.len() && demo.first() == Some(&example.input),
         output_equal: finished && at_output,
@@ -156,15 +169,19 @@ mod tests {
 
     impl Domain for Emitter {
         type State = u32;
-        type Compiled = Program;
+        /// The index of the program's tree in the arena.
+        type Part = usize;
+        type Arena = Vec<Program>;
         fn grammar(&self) -> &Grammar {
             &self.0
         }
-        fn compile(&self, p: &Program) -> Option<Program> {
-            Some(p.clone())
+        fn compose(&self, trees: &mut Vec<Program>, rule: RuleId, kids: &[usize]) -> Option<usize> {
+            let children = kids.iter().map(|&k| trees[k].clone()).collect();
+            trees.push(Program::new(rule, children));
+            Some(trees.len() - 1)
         }
-        fn run(&self, p: &Program, _: &u32, step: &mut dyn FnMut(&u32)) -> bool {
-            let mut node = Some(p);
+        fn run(&self, trees: &Vec<Program>, p: usize, _: &u32, step: &mut dyn FnMut(&u32)) -> bool {
+            let mut node = Some(&trees[p]);
             while let Some(n) = node {
                 step(&(n.rule.0 as u32));
                 node = n.children.first();

@@ -19,19 +19,23 @@
 
 #![deny(missing_docs)]
 
+pub mod beam;
 pub mod config;
 pub mod cost;
 pub mod enumerate;
 pub mod fit;
 pub mod probe;
 pub mod search;
+#[cfg(test)]
+mod testing;
 
+pub use beam::{ShapeBeam, ShapeEnumerator};
 pub use config::{run_config, Config, ConfigError, PriorUse};
 pub use cost::{CostError, CostModel, Normalisation, PriorParams, RuleCounts};
-pub use enumerate::Enumerator;
+pub use enumerate::{Admit, AdmitAll, Enumerator};
 pub use fit::{io_fit, trace_fit, TraceFit};
 pub use probe::{probe_update, RuleFits};
 pub use search::{
-    search, search_with, solves, Domain, Example, FitSignal, Limits, MatchMode, Probe, Problem,
-    Schedule, SearchResult, StopReason,
+    compile, search, search_with, solves, Domain, Equivalence, Example, FitSignal, Limits,
+    MatchMode, Options, Probe, Problem, Schedule, SearchResult, StopReason,
 };

@@ -9,7 +9,7 @@
 
 use crate::cost::CostModel;
 use serde::{Deserialize, Serialize};
-use tracesynth_grammar::{Grammar, NonterminalId, Program, RuleId};
+use tracesynth_grammar::{Grammar, NonterminalId, RuleId};
 
 /// The best fit seen per rule and node depth among partial solutions.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -28,11 +28,12 @@ impl RuleFits {
         }
     }
 
-    /// Records a partial solution with fit `fit` (clamped to `[0, 1]`): every rule it uses, at
-    /// the depth it uses it, keeps the best fit seen.
-    pub fn record(&mut self, program: &Program, fit: f64) {
+    /// Records a partial solution with fit `fit` (clamped to `[0, 1]`), given as the
+    /// (rule, node depth) of each of its nodes (for a tree: [`tracesynth_grammar::Program::nodes_with_depth`]):
+    /// every rule it uses, at the depth it uses it, keeps the best fit seen.
+    pub fn record(&mut self, nodes: impl IntoIterator<Item = (RuleId, usize)>, fit: f64) {
         let fit = fit.clamp(0.0, 1.0);
-        for (rule, depth) in program.nodes_with_depth() {
+        for (rule, depth) in nodes {
             if self.by_depth.len() <= depth {
                 self.by_depth.resize(depth + 1, vec![0.0; self.rules]);
             }
@@ -104,6 +105,7 @@ fn updated_row(grammar: &Grammar, inputs: impl Fn(RuleId) -> (f64, f64)) -> Vec<
 #[cfg(test)]
 mod tests {
     use super::*;
+    use tracesynth_grammar::Program;
 
     /// S = a | b | f(S)
     fn grammar() -> Grammar {
@@ -126,7 +128,7 @@ mod tests {
         let mut fits = RuleFits::new(3);
         // f(a) reached half the states: f at depth 0 and a at depth 1 get fit 0.5.
         fits.record(
-            &Program::new(RuleId(2), vec![Program::leaf(RuleId(0))]),
+            Program::new(RuleId(2), vec![Program::leaf(RuleId(0))]).nodes_with_depth(),
             0.5,
         );
         let base = CostModel::uniform();
@@ -168,10 +170,10 @@ mod tests {
         let g = grammar();
         let mut fits = RuleFits::new(3);
         fits.record(
-            &Program::new(RuleId(2), vec![Program::leaf(RuleId(0))]),
+            Program::new(RuleId(2), vec![Program::leaf(RuleId(0))]).nodes_with_depth(),
             0.25,
         );
-        fits.record(&Program::leaf(RuleId(0)), 0.75);
+        fits.record(Program::leaf(RuleId(0)).nodes_with_depth(), 0.75);
         assert_eq!(fits.anywhere(RuleId(0)), 0.75);
         assert_eq!(fits.at(RuleId(0), 1), 0.25);
         let m = probe_update(&CostModel::uniform(), &fits, &g, false, 3);
@@ -187,7 +189,7 @@ mod tests {
     fn a_perfect_fit_makes_a_rule_the_likeliest_and_fits_are_clamped() {
         let g = grammar();
         let mut fits = RuleFits::new(3);
-        fits.record(&Program::leaf(RuleId(1)), 7.0);
+        fits.record(Program::leaf(RuleId(1)).nodes_with_depth(), 7.0);
         assert_eq!(fits.at(RuleId(1), 0), 1.0);
         let m = probe_update(&CostModel::uniform(), &fits, &g, true, 1);
         // b = (1, 0, 1): P(b) = 1 / (1 + 2 * 0.5) = 0.5.

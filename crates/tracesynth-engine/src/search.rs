@@ -7,25 +7,29 @@
 //!
 //! ```
 //! use tracesynth_engine::{search, CostModel, Domain, Example, Limits, MatchMode, Problem, StopReason};
-//! use tracesynth_grammar::{Grammar, Program};
+//! use tracesynth_grammar::{Grammar, RuleId};
 //!
-//! /// Counter = inc | dbl | (Counter; Counter): programs on integers.
+//! /// Counter = inc | dbl | (Counter; Counter): programs on integers, compiled to op lists.
 //! struct Counter(Grammar);
 //! impl Domain for Counter {
 //!     type State = i64;
-//!     type Compiled = Program;
+//!     type Part = (usize, usize); // a range of the op buffer
+//!     type Arena = Vec<u16>; // ops: rule ids of inc and dbl
 //!     fn grammar(&self) -> &Grammar { &self.0 }
-//!     fn compile(&self, p: &Program) -> Option<Program> { Some(p.clone()) }
-//!     fn run(&self, p: &Program, input: &i64, step: &mut dyn FnMut(&i64)) -> bool {
-//!         let mut x = *input;
-//!         fn go(p: &Program, x: &mut i64, step: &mut dyn FnMut(&i64)) {
-//!             match p.rule.0 {
-//!                 0 => { *x += 1; step(x) }
-//!                 1 => { *x *= 2; step(x) }
-//!                 _ => p.children.iter().for_each(|c| go(c, x, step)),
-//!             }
+//!     fn compose(&self, ops: &mut Vec<u16>, rule: RuleId, kids: &[(usize, usize)]) -> Option<(usize, usize)> {
+//!         let start = ops.len();
+//!         match kids {
+//!             [] => ops.push(rule.0),
+//!             _ => for &(a, b) in kids { ops.extend_from_within(a..b) },
 //!         }
-//!         go(p, &mut x, step);
+//!         Some((start, ops.len()))
+//!     }
+//!     fn run(&self, ops: &Vec<u16>, (a, b): (usize, usize), input: &i64, step: &mut dyn FnMut(&i64)) -> bool {
+//!         let mut x = *input;
+//!         for &op in &ops[a..b] {
+//!             if op == 0 { x += 1 } else { x *= 2 }
+//!             step(&x);
+//!         }
 //!         true
 //!     }
 //! }
@@ -41,43 +45,138 @@
 //! assert_eq!(result.program.unwrap().display(domain.grammar()).to_string(), "seq(inc, dbl)");
 //! ```
 
+use crate::beam::{ShapeBeam, ShapeEnumerator};
 use crate::cost::CostModel;
-use crate::enumerate::Enumerator;
+use crate::enumerate::{Admit, Enumerator};
 use crate::fit::{measure, used_states, Measure, TraceFit};
 use crate::probe::{probe_update, RuleFits};
 use serde::{Deserialize, Serialize};
+use std::collections::HashSet;
+use std::hash::{BuildHasherDefault, Hash, Hasher};
 use std::time::{Duration, Instant};
-use tracesynth_grammar::{Grammar, Program};
+use tracesynth_grammar::{Grammar, NonterminalId, Program, RuleId};
 
 /// A domain the engine can search.
 ///
-/// A candidate is compiled once ([`Domain::compile`]) and then run on every example
-/// ([`Domain::run`]), so a domain can turn grammar trees into whatever runs fastest.
+/// The engine never builds candidate trees: each program the bank admits is compiled at once
+/// from its children's compiled [`Part`](Domain::Part)s ([`Domain::compose`]), so a sequence
+/// reuses its parts' code, and whole programs are run from their parts ([`Domain::run`]).
 pub trait Domain {
     /// A world state: what examples and traces are made of.
-    type State: PartialEq;
+    type State: PartialEq + Hash;
 
-    /// A candidate in the form the domain runs.
-    type Compiled;
+    /// A compiled subprogram as the bank keeps it: a small handle, typically a range of the
+    /// arena.
+    type Part: Copy;
+
+    /// Where compiled parts live (for example one code buffer); each bank starts a fresh one.
+    type Arena: Default;
 
     /// The grammar whose programs the engine enumerates.
     fn grammar(&self) -> &Grammar;
 
-    /// The runnable form of `program`, or `None` when it is not a program of the domain
-    /// (such a candidate matches nothing).
-    fn compile(&self, program: &Program) -> Option<Self::Compiled>;
+    /// Compiles `rule` over its children's parts (in the rule's child order) into `arena`, or
+    /// `None` when the result is not a program of the domain (it then joins no stream).
+    fn compose(
+        &self,
+        arena: &mut Self::Arena,
+        rule: RuleId,
+        children: &[Self::Part],
+    ) -> Option<Self::Part>;
 
-    /// Runs a compiled candidate from `input`, calling `step` with the state after every
-    /// change (the thesis' trace without its initial state), so that the final state is the
-    /// last one passed to `step`, or `input` when there was none. Returns whether the program
-    /// ran to its end (`false` for a crash or a limit, as the domain defines them). Nothing
-    /// is returned by value, so a domain can run in a reused buffer without allocating.
+    /// Runs a whole program from `input`, calling `step` with the state after every change
+    /// (the thesis' trace without its initial state), so that the final state is the last one
+    /// passed to `step`, or `input` when there was none. Returns whether the program ran to
+    /// its end (`false` for a crash or a limit, as the domain defines them). Nothing is
+    /// returned by value, so a domain can run in a reused buffer without allocating.
     fn run(
         &self,
-        program: &Self::Compiled,
+        arena: &Self::Arena,
+        program: Self::Part,
         input: &Self::State,
         step: &mut dyn FnMut(&Self::State),
     ) -> bool;
+
+    /// Feeds `hasher` what tells `state`, reached by one step of a run, apart from any other
+    /// state a run from the same start can reach by one step from the same previous state.
+    /// Observational equivalence hashes every step of a run this way. The default hashes the
+    /// whole state; a domain whose steps change little can hash only what a step can change.
+    fn fingerprint(&self, state: &Self::State, hasher: &mut dyn Hasher) {
+        state.hash(&mut &mut *hasher);
+    }
+
+    /// Empties `arena` for reuse (the thesis' beam compiles each candidate afresh). The
+    /// default replaces it with a new one; a domain can keep its buffers instead.
+    fn reset(&self, arena: &mut Self::Arena) {
+        *arena = Self::Arena::default();
+    }
+
+    /// For observational equivalence of subprograms: feeds `hasher` everything `part` does
+    /// when run (or evaluated) from each of `contexts`, and returns `true`; or returns `false`
+    /// when parts of this kind are not compared (they are then never discarded). The default
+    /// compares nothing.
+    fn observe(
+        &self,
+        arena: &Self::Arena,
+        part: Self::Part,
+        contexts: &[&Self::State],
+        hasher: &mut dyn Hasher,
+    ) -> bool {
+        let _ = (arena, part, contexts, hasher);
+        false
+    }
+}
+
+/// Compiles a whole tree into `arena`, bottom-up through [`Domain::compose`].
+pub fn compile<D: Domain>(domain: &D, arena: &mut D::Arena, program: &Program) -> Option<D::Part> {
+    let children = program
+        .children
+        .iter()
+        .map(|c| compile(domain, arena, c))
+        .collect::<Option<Vec<_>>>()?;
+    domain.compose(arena, program.rule, &children)
+}
+
+/// Observational equivalence: which candidates and subprograms are discarded because they
+/// behave like an earlier one.
+///
+/// With [`Equivalence::Observational`]:
+/// - a **candidate** whose results on all examples (outcome, every state of its trace and its
+///   final state) equal an earlier candidate's is discarded: it counts as enumerated and as
+///   equivalent, and Probe does not learn from it again;
+/// - a **subprogram** is left out of the bank when, from every *context* (each example's input
+///   and every demonstrated state), it does what an earlier, no dearer subprogram of the same
+///   stream does ([`Domain::observe`]).
+///
+/// In the `exact` match mode with whole traces, every subprogram of a solution starts from a
+/// demonstrated state (the thesis' traces record every change of state), so the pruning loses
+/// no solution, only dearer copies; it can lose one when the domain's run limits bind (two
+/// subprograms that behave alike may use up different amounts of a work limit), with `output`
+/// matching, or with a cap on the states used, where a solution may pass through undemonstrated
+/// states. Results are compared by 64-bit hashes, so a hash collision (about one in 2^64 per
+/// pair) could discard a distinct program. The thesis' own code had none of this, so it is off
+/// in the thesis' rows.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Equivalence {
+    /// Every program is kept (the thesis).
+    #[default]
+    Off,
+    /// Candidates and subprograms equivalent on the examples are discarded.
+    Observational,
+}
+
+/// How one search runs, besides its costs and limits.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Options {
+    /// Probe cost updates, or none.
+    pub probe: Option<Probe>,
+    /// Observational equivalence.
+    #[serde(default)]
+    pub equivalence: Equivalence,
+    /// The thesis' shape beam, or `None` for exact cost-ordered enumeration.
+    #[serde(default)]
+    pub beam: Option<ShapeBeam>,
 }
 
 /// One demonstration: an input state, the demonstrated trace and the output state.
@@ -227,8 +326,13 @@ pub struct SearchResult {
     pub cost: Option<f64>,
     /// Why the search stopped.
     pub stop: StopReason,
-    /// Candidates enumerated and evaluated (the thesis' "steps"), the solution included.
+    /// Candidates enumerated and evaluated (the thesis' "steps"), the solution and those
+    /// discarded as equivalent included.
     pub enumerated: u64,
+    /// Candidates discarded as equivalent to an earlier one ([`Equivalence`]).
+    pub equivalent: u64,
+    /// Subprograms left out of the bank as equivalent to an earlier one ([`Equivalence`]).
+    pub pruned: u64,
     /// Bank resets by Probe.
     pub resets: u32,
     /// The best partial-solution fit seen (in `[0, 1]`; 1 for a solved problem), with Probe.
@@ -244,31 +348,27 @@ pub fn search<D: Domain>(
     costs: &CostModel,
     limits: &Limits,
 ) -> SearchResult {
-    search_with(domain, problem, costs, limits, None)
+    search_with(domain, problem, costs, limits, &Options::default())
 }
 
-/// [`search`], with Probe updating the costs from partial solutions when `probe` is given.
+/// [`search`], with Probe updating the costs from partial solutions and observational
+/// equivalence as `options` say.
 pub fn search_with<D: Domain>(
     domain: &D,
     problem: &Problem<D::State>,
     costs: &CostModel,
     limits: &Limits,
-    probe: Option<&Probe>,
+    options: &Options,
 ) -> SearchResult {
     let started = Instant::now();
     let grammar = domain.grammar();
-    let mut learner = probe.map(|p| Learner::new(*p, grammar.len()));
-    // The demonstrated states trace fit looks for, per example, gathered once per search.
-    let wanted: Vec<Vec<&D::State>> = match probe.map(|p| p.fit) {
-        Some(FitSignal::Trace { max_states }) => problem
-            .examples
-            .iter()
-            .map(|e| used_states(e, max_states))
-            .collect(),
-        _ => vec![Vec::new(); problem.examples.len()],
-    };
-    let mut candidates = Enumerator::new(grammar, costs, limits.max_height, limits.max_size);
-    let mut enumerated = 0;
+    let mut learner = options.probe.map(|p| Learner::new(p, grammar.len()));
+    let evaluator = Evaluator::new(problem, options);
+    let contexts = contexts(problem);
+    let mut candidates = Candidates::new(domain, &contexts, costs, limits, options);
+    let mut seen = Seen::default();
+    let (mut enumerated, mut equivalent, mut pruned) = (0, 0, 0);
+    let mut nodes = Vec::new();
     let (stop, found) = loop {
         if enumerated >= limits.budget {
             break (StopReason::BudgetSpent, None);
@@ -279,24 +379,33 @@ pub fn search_with<D: Domain>(
         {
             break (StopReason::TimeLimit, None);
         }
-        let Some((program, cost)) = candidates.next() else {
+        let Some(cost) = candidates.next(domain) else {
             break (StopReason::SpaceExhausted, None);
         };
         enumerated += 1;
-        let solved = match learner.as_mut() {
-            None => solves(domain, problem, &program),
-            Some(learner) => learner.evaluate(domain, problem, &wanted, &program),
+        let run = match candidates.compiled() {
+            (arena, Some(part)) => evaluator.evaluate(domain, arena, part),
+            (_, None) => Run::nothing(),
         };
-        if solved {
-            break (StopReason::Solved, Some((program, cost)));
+        if run.solved {
+            break (StopReason::Solved, Some((candidates.program(), cost)));
         }
+        let fresh = run.signature.is_none_or(|h| seen.insert(h));
+        equivalent += u64::from(!fresh);
         let Some(learner) = learner.as_mut() else {
             continue;
         };
+        learner.since_reset += 1;
+        if fresh && run.fit.reached > 0 {
+            candidates.nodes(&mut nodes);
+            learner.learn(&nodes, run.fit, candidates.size());
+        }
         match learner.end_of_cycle(costs, grammar, limits.max_height) {
             Cycle::Continue => {}
             Cycle::Reset(updated) => {
-                candidates = Enumerator::new(grammar, &updated, limits.max_height, limits.max_size)
+                pruned += candidates.pruned();
+                candidates = Candidates::new(domain, &contexts, &updated, limits, options);
+                seen.clear();
             }
             Cycle::Stop => break (StopReason::NoImprovement, None),
         }
@@ -308,6 +417,8 @@ pub fn search_with<D: Domain>(
         cost,
         stop,
         enumerated,
+        equivalent,
+        pruned: pruned + candidates.pruned(),
         resets: learner.as_ref().map_or(0, |l| l.resets),
         best_fit: learner.as_ref().map(|l| {
             if solved {
@@ -320,10 +431,384 @@ pub fn search_with<D: Domain>(
     }
 }
 
+/// Where candidates come from: the exact cost-ordered bank, or the thesis' shape beam.
+enum Candidates<'p, D: Domain> {
+    /// The bank compiles every program it admits; the current candidate is item `index` of
+    /// the start stream.
+    Exact {
+        bank: Enumerator<'p, Bank<'p, D>>,
+        index: usize,
+    },
+    /// Each candidate is compiled afresh into `arena` from its nodes, children first.
+    Beam {
+        shapes: ShapeEnumerator<'p>,
+        arena: D::Arena,
+        parts: Vec<Option<D::Part>>,
+        children: Vec<D::Part>,
+    },
+}
+
+impl<'p, D: Domain> Candidates<'p, D> {
+    fn new(
+        domain: &'p D,
+        contexts: &'p [&'p D::State],
+        costs: &CostModel,
+        limits: &Limits,
+        options: &Options,
+    ) -> Candidates<'p, D> {
+        let (grammar, height, size) = (domain.grammar(), limits.max_height, limits.max_size);
+        match options.beam {
+            None => {
+                let admit = Bank::new(domain, contexts, options.equivalence, height);
+                Candidates::Exact {
+                    bank: Enumerator::with_admit(grammar, costs, height, size, admit),
+                    index: 0,
+                }
+            }
+            Some(beam) => Candidates::Beam {
+                shapes: ShapeEnumerator::new(grammar, costs, height, size, beam),
+                arena: D::Arena::default(),
+                parts: Vec::new(),
+                children: Vec::new(),
+            },
+        }
+    }
+
+    /// Makes the next candidate current; its cost.
+    fn next(&mut self, domain: &D) -> Option<f64> {
+        match self {
+            Candidates::Exact { bank, index } => {
+                let (i, cost) = bank.next_candidate()?;
+                *index = i;
+                Some(cost)
+            }
+            Candidates::Beam {
+                shapes,
+                arena,
+                parts,
+                children,
+            } => {
+                let cost = shapes.next_candidate()?;
+                domain.reset(arena);
+                parts.clear();
+                parts.resize(shapes.size(), None);
+                for at in (0..shapes.size()).rev() {
+                    let (rule, _, kids) = shapes.node(at);
+                    children.clear();
+                    children.extend(kids.iter().filter_map(|&k| parts[k]));
+                    if children.len() == kids.len() {
+                        parts[at] = domain.compose(arena, rule, children);
+                    }
+                }
+                Some(cost)
+            }
+        }
+    }
+
+    /// The current candidate's arena and part (`None` when it did not compile).
+    fn compiled(&self) -> (&D::Arena, Option<D::Part>) {
+        match self {
+            Candidates::Exact { bank, index } => {
+                let admitted = bank.admitter();
+                let start = admitted.domain.grammar().start();
+                (
+                    &admitted.arena,
+                    Some(admitted.parts[0][start.0 as usize][*index]),
+                )
+            }
+            Candidates::Beam { arena, parts, .. } => (arena, parts.first().copied().flatten()),
+        }
+    }
+
+    fn program(&self) -> Program {
+        match self {
+            Candidates::Exact { bank, index } => bank.program(*index),
+            Candidates::Beam { shapes, .. } => shapes.program(),
+        }
+    }
+
+    fn nodes(&self, out: &mut Vec<(RuleId, usize)>) {
+        match self {
+            Candidates::Exact { bank, index } => bank.nodes(*index, out),
+            Candidates::Beam { shapes, .. } => {
+                out.clear();
+                out.extend(shapes.nodes().map(|(rule, depth, _)| (rule, depth)));
+            }
+        }
+    }
+
+    fn size(&self) -> usize {
+        match self {
+            Candidates::Exact { bank, index } => bank.size(*index),
+            Candidates::Beam { shapes, .. } => shapes.size(),
+        }
+    }
+
+    /// Subprograms left out of the bank as equivalent.
+    fn pruned(&self) -> u64 {
+        match self {
+            Candidates::Exact { bank, .. } => bank.admitter().pruned,
+            Candidates::Beam { .. } => 0,
+        }
+    }
+}
+
+/// The states a subprogram can start from in a solution: every input and demonstrated state,
+/// each once.
+fn contexts<S: PartialEq>(problem: &Problem<S>) -> Vec<&S> {
+    let mut out: Vec<&S> = Vec::new();
+    for example in &problem.examples {
+        for state in std::iter::once(&example.input).chain(&example.trace) {
+            if !out.contains(&state) {
+                out.push(state);
+            }
+        }
+    }
+    out
+}
+
+/// A hasher for keys that are already hashes.
+#[derive(Default)]
+struct Prehashed(u64);
+
+impl Hasher for Prehashed {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 << 8) ^ u64::from(b);
+        }
+    }
+    fn write_u64(&mut self, h: u64) {
+        self.0 = h;
+    }
+}
+
+/// Result hashes seen.
+type Seen = HashSet<u64, BuildHasherDefault<Prehashed>>;
+
+/// A fast non-cryptographic hasher (FxHash's multiply-rotate) for observed results.
+#[derive(Default)]
+pub(crate) struct ResultHasher(u64);
+
+impl Hasher for ResultHasher {
+    fn finish(&self) -> u64 {
+        // A final avalanche, so that nearby inputs spread over the table.
+        let mut h = self.0;
+        h ^= h >> 33;
+        h = h.wrapping_mul(0xff51_afd7_ed55_8ccd);
+        h ^ (h >> 33)
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        let mut chunks = bytes.chunks_exact(8);
+        for c in &mut chunks {
+            self.mix(u64::from_le_bytes(c.try_into().expect("8 bytes")));
+        }
+        for &b in chunks.remainder() {
+            self.mix(u64::from(b));
+        }
+    }
+    fn write_u8(&mut self, i: u8) {
+        self.mix(u64::from(i));
+    }
+    fn write_u32(&mut self, i: u32) {
+        self.mix(u64::from(i));
+    }
+    fn write_u64(&mut self, i: u64) {
+        self.mix(i);
+    }
+    fn write_usize(&mut self, i: usize) {
+        self.mix(i as u64);
+    }
+}
+
+impl ResultHasher {
+    #[inline]
+    fn mix(&mut self, word: u64) {
+        self.0 = (self.0.rotate_left(5) ^ word).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+}
+
+/// The contexts subprograms are observed from, and the results seen per stream
+/// (`seen[offset][nonterminal]`).
+struct Observed<'p, S> {
+    contexts: &'p [&'p S],
+    seen: Vec<Vec<Seen>>,
+}
+
+/// The bank's compiled side: every admitted program's part, aligned with the enumerator's
+/// streams, and the equivalence sets of subprograms.
+struct Bank<'p, D: Domain> {
+    domain: &'p D,
+    arena: D::Arena,
+    /// `parts[offset][nonterminal][item]`.
+    parts: Vec<Vec<Vec<D::Part>>>,
+    children: Vec<D::Part>,
+    /// With observational equivalence: the contexts and each stream's results seen.
+    equivalence: Option<Observed<'p, D::State>>,
+    /// `N` when the start symbol's only rule is `Start = N`.
+    wrapped: Option<NonterminalId>,
+    pruned: u64,
+}
+
+impl<'p, D: Domain> Bank<'p, D> {
+    fn new(
+        domain: &'p D,
+        contexts: &'p [&'p D::State],
+        equivalence: Equivalence,
+        max_height: usize,
+    ) -> Bank<'p, D> {
+        let per_offset = |_| vec![Default::default(); domain.grammar().nonterminals().len()];
+        Bank {
+            domain,
+            arena: D::Arena::default(),
+            parts: (0..max_height).map(per_offset).collect(),
+            children: Vec::new(),
+            equivalence: (equivalence == Equivalence::Observational).then(|| {
+                let sets = (0..max_height)
+                    .map(|_| {
+                        (0..domain.grammar().nonterminals().len())
+                            .map(|_| Seen::default())
+                            .collect()
+                    })
+                    .collect();
+                Observed {
+                    contexts,
+                    seen: sets,
+                }
+            }),
+            wrapped: match domain.grammar().rules_for(domain.grammar().start()) {
+                &[only] => match domain.grammar().rule(only).children[..] {
+                    [n] => Some(n),
+                    _ => None,
+                },
+                _ => None,
+            },
+            pruned: 0,
+        }
+    }
+}
+
+impl<D: Domain> Admit for Bank<'_, D> {
+    fn admit(&mut self, lhs: NonterminalId, offset: usize, rule: RuleId, children: &[u32]) -> bool {
+        let rhs = &self.domain.grammar().rule(rule).children;
+        self.children.clear();
+        for (nt, &i) in rhs.iter().zip(children) {
+            self.children
+                .push(self.parts[offset + 1][nt.0 as usize][i as usize]);
+        }
+        let Some(part) = self.domain.compose(&mut self.arena, rule, &self.children) else {
+            return false;
+        };
+        // Whole candidates are compared by their results (offset 0), and so is the child of
+        // a start rule that only wraps one nonterminal: it runs as the whole program.
+        let whole = offset == 0 || (offset == 1 && self.wrapped == Some(lhs));
+        if let Some(observed) = self.equivalence.as_mut().filter(|_| !whole) {
+            let mut hasher = ResultHasher::default();
+            if self
+                .domain
+                .observe(&self.arena, part, observed.contexts, &mut hasher)
+                && !observed.seen[offset][lhs.0 as usize].insert(hasher.finish())
+            {
+                self.pruned += 1;
+                return false;
+            }
+        }
+        self.parts[offset][lhs.0 as usize].push(part);
+        true
+    }
+}
+
+/// Runs candidates on the examples and measures what every purpose needs, once.
+struct Evaluator<'p, S> {
+    problem: &'p Problem<S>,
+    /// The demonstrated states trace fit looks for, per example (empty without trace fit).
+    wanted: Vec<Vec<&'p S>>,
+    fit: Option<FitSignal>,
+    equivalence: bool,
+}
+
+/// What one candidate did on all examples.
+struct Run {
+    solved: bool,
+    /// Trace fit, or for IO fit the examples matched out of all (with no extra states).
+    fit: TraceFit,
+    /// The hash of its results, with observational equivalence.
+    signature: Option<u64>,
+}
+
+impl Run {
+    /// The run of a candidate that is not a program of the domain: it matches nothing.
+    fn nothing() -> Run {
+        Run {
+            solved: false,
+            fit: TraceFit::default(),
+            signature: None,
+        }
+    }
+}
+
+impl<'p, S: PartialEq + Hash> Evaluator<'p, S> {
+    fn new(problem: &'p Problem<S>, options: &Options) -> Evaluator<'p, S> {
+        let fit = options.probe.map(|p| p.fit);
+        let wanted = problem
+            .examples
+            .iter()
+            .map(|e| match fit {
+                Some(FitSignal::Trace { max_states }) => used_states(e, max_states),
+                _ => Vec::new(),
+            })
+            .collect();
+        Evaluator {
+            problem,
+            wanted,
+            fit,
+            equivalence: options.equivalence == Equivalence::Observational,
+        }
+    }
+
+    /// Runs `program` on the examples; without Probe or equivalence, only until one fails.
+    fn evaluate<D: Domain<State = S>>(
+        &self,
+        domain: &D,
+        arena: &D::Arena,
+        program: D::Part,
+    ) -> Run {
+        let every = self.fit.is_some() || self.equivalence;
+        let mut hasher = self.equivalence.then(ResultHasher::default);
+        let mut solved = true;
+        let (mut trace, mut outputs) = (TraceFit::default(), 0);
+        for (example, wanted) in self.problem.examples.iter().zip(&self.wanted) {
+            let m = measure(domain, arena, program, example, wanted, hasher.as_mut());
+            solved &= matched(self.problem.match_mode, &m);
+            trace.reached += m.reached;
+            trace.total += wanted.len();
+            trace.extra += m.extra;
+            outputs += usize::from(m.output_equal);
+            if !solved && !every {
+                break;
+            }
+        }
+        let fit = match self.fit {
+            Some(FitSignal::Io) => TraceFit {
+                reached: outputs,
+                total: self.problem.examples.len(),
+                extra: 0,
+            },
+            _ => trace,
+        };
+        Run {
+            solved,
+            fit,
+            signature: hasher.map(|h| h.finish()),
+        }
+    }
+}
+
 /// The best partial solution's measure, ordered as the thesis orders partial solutions.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Progress {
-    /// Trace fit, or for IO fit the examples matched out of all (with no extra states).
     fit: TraceFit,
     size: usize,
 }
@@ -364,49 +849,14 @@ impl Learner {
         }
     }
 
-    /// Runs a candidate once per example; learns from it if it is a partial solution, and
-    /// says whether it solves the problem.
-    fn evaluate<D: Domain>(
-        &mut self,
-        domain: &D,
-        problem: &Problem<D::State>,
-        wanted: &[Vec<&D::State>],
-        program: &Program,
-    ) -> bool {
-        self.since_reset += 1;
-        let Some(compiled) = domain.compile(program) else {
-            return false;
-        };
-        let mut solved = true;
-        let (mut trace, mut outputs) = (TraceFit::default(), 0);
-        for (example, wanted) in problem.examples.iter().zip(wanted) {
-            let m = measure(domain, example, wanted, &compiled);
-            solved &= matched(problem.match_mode, &m);
-            trace.reached += m.reached;
-            trace.total += wanted.len();
-            trace.extra += m.extra;
-            outputs += usize::from(m.output_equal);
+    /// Learns from a partial solution: its rules at their depths, and whether it is the best.
+    fn learn(&mut self, nodes: &[(RuleId, usize)], fit: TraceFit, size: usize) {
+        self.fits.record(nodes.iter().copied(), fit.fraction());
+        let progress = Progress { fit, size };
+        if self.best.is_none_or(|b| progress.better_than(&b)) {
+            self.best = Some(progress);
+            self.improved = true;
         }
-        let fit = match self.probe.fit {
-            FitSignal::Trace { .. } => trace,
-            FitSignal::Io => TraceFit {
-                reached: outputs,
-                total: problem.examples.len(),
-                extra: 0,
-            },
-        };
-        let progress = Progress {
-            fit,
-            size: program.size(),
-        };
-        if !solved && progress.fit.reached > 0 {
-            self.fits.record(program, progress.fit.fraction());
-            if self.best.is_none_or(|b| progress.better_than(&b)) {
-                self.best = Some(progress);
-                self.improved = true;
-            }
-        }
-        solved
     }
 
     /// At the end of a cycle: reset under updated costs, stop, or go on.
@@ -437,13 +887,14 @@ impl Learner {
 
 /// Whether `program` matches every example of `problem`.
 pub fn solves<D: Domain>(domain: &D, problem: &Problem<D::State>, program: &Program) -> bool {
-    let Some(compiled) = domain.compile(program) else {
+    let mut arena = D::Arena::default();
+    let Some(part) = compile(domain, &mut arena, program) else {
         return false;
     };
     problem.examples.iter().all(|example| {
         matched(
             problem.match_mode,
-            &measure(domain, example, &[], &compiled),
+            &measure(domain, &arena, part, example, &[], None),
         )
     })
 }
@@ -451,4 +902,106 @@ pub fn solves<D: Domain>(domain: &D, problem: &Problem<D::State>, program: &Prog
 /// Whether one measured run matches its example under `mode`.
 fn matched(mode: MatchMode, m: &Measure) -> bool {
     m.output_equal && (mode == MatchMode::Output || m.trace_equal)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// C = inc | dbl | (C; C) on integers, compiled to op lists; observes nothing, so only
+    /// whole candidates are compared.
+    struct Counter(Grammar);
+
+    impl Domain for Counter {
+        type State = i64;
+        type Part = (usize, usize);
+        type Arena = Vec<u16>;
+        fn grammar(&self) -> &Grammar {
+            &self.0
+        }
+        fn compose(
+            &self,
+            ops: &mut Vec<u16>,
+            rule: RuleId,
+            kids: &[(usize, usize)],
+        ) -> Option<(usize, usize)> {
+            let start = ops.len();
+            match kids {
+                [] => ops.push(rule.0),
+                _ => kids.iter().for_each(|&(a, b)| ops.extend_from_within(a..b)),
+            }
+            Some((start, ops.len()))
+        }
+        fn run(
+            &self,
+            ops: &Vec<u16>,
+            (a, b): (usize, usize),
+            input: &i64,
+            step: &mut dyn FnMut(&i64),
+        ) -> bool {
+            let mut x = *input;
+            for &op in &ops[a..b] {
+                x = if op == 0 { x + 1 } else { x * 2 };
+                step(&x);
+            }
+            true
+        }
+    }
+
+    fn counter() -> Counter {
+        let mut b = Grammar::builder("counter", "C");
+        let c = b.nonterminal("C");
+        b.rule("inc", c, &[]);
+        b.rule("dbl", c, &[]);
+        b.rule("seq", c, &[c, c]);
+        Counter(b.build().unwrap())
+    }
+
+    #[test]
+    fn candidates_with_equal_results_are_discarded_and_counted() {
+        let d = counter();
+        // Unreachable: 5 -> 1000 exactly is not in the small space, so the budget ends both.
+        let problem = Problem::new(
+            vec![Example {
+                input: 5,
+                trace: vec![5, 1000],
+                output: 1000,
+            }],
+            MatchMode::Exact,
+        );
+        let limits = Limits {
+            budget: 500,
+            max_height: 4,
+            ..Limits::default()
+        };
+        let run = |equivalence| {
+            let options = Options {
+                equivalence,
+                ..Options::default()
+            };
+            search_with(&d, &problem, &CostModel::uniform(), &limits, &options)
+        };
+        let (off, on) = (run(Equivalence::Off), run(Equivalence::Observational));
+        assert_eq!((off.enumerated, on.enumerated), (500, 500));
+        assert_eq!(off.equivalent, 0);
+        // seq(seq(a, b), c) and seq(a, seq(b, c)) run the same ops: each such pair is one
+        // discard, so there are many.
+        assert!(on.equivalent > 100, "{on:?}");
+        assert_eq!(on.pruned, 0, "Counter observes no subprogram");
+        // Every distinct op list up to 8 ops is enumerated exactly once among the others.
+        let limits = Limits {
+            budget: 1_000_000,
+            max_height: 4,
+            max_size: 7,
+            ..Limits::default()
+        };
+        let options = Options {
+            equivalence: Equivalence::Observational,
+            ..Options::default()
+        };
+        let all = search_with(&d, &problem, &CostModel::uniform(), &limits, &options);
+        assert_eq!(all.stop, StopReason::SpaceExhausted);
+        // Programs of size 1, 3, 5, 7 are 1, 2, 3, 4 ops; 2 + 4 + 8 + 16 distinct op lists.
+        assert_eq!(all.enumerated - all.equivalent, 2 + 4 + 8 + 16);
+    }
 }

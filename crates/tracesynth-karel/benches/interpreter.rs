@@ -14,7 +14,7 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
 use std::time::Duration;
 use tracesynth_karel::{
-    execute, random_program, run_in_place, KarelGrammar, KarelProgram, NoTrace, RandomWorld,
+    execute, random_program, run_in_place, KarelGrammar, KarelProgram, NoTrace, Op, RandomWorld,
     Semantics, World,
 };
 
@@ -24,7 +24,7 @@ const MAX_HEIGHT: usize = 10;
 
 struct Workload {
     semantics: Semantics,
-    pairs: Vec<(KarelProgram, World)>,
+    pairs: Vec<(Vec<Op>, KarelProgram, World)>,
     actions: u64,
 }
 
@@ -40,7 +40,7 @@ fn workload(preset: &str) -> Workload {
         let ran = execute(&program, &world, &semantics, false).actions;
         if ran >= MIN_ACTIONS {
             actions += ran;
-            pairs.push((program, world));
+            pairs.push((program.compile(), program, world));
         }
         seed += 1;
     }
@@ -55,24 +55,19 @@ fn untraced(c: &mut Criterion, preset: &str) {
     let w = workload(preset);
     let mut group = c.benchmark_group(preset);
     group.throughput(Throughput::Elements(w.actions));
-    let mut scratch = w.pairs[0].1.clone();
+    let mut scratch = w.pairs[0].2.clone();
     group.bench_function("no_trace", |b| {
         b.iter(|| {
-            for (program, world) in &w.pairs {
+            for (code, _, world) in &w.pairs {
                 scratch.clone_from(world);
-                black_box(run_in_place(
-                    program,
-                    &mut scratch,
-                    &w.semantics,
-                    &mut NoTrace,
-                ));
+                black_box(run_in_place(code, &mut scratch, &w.semantics, &mut NoTrace));
             }
         })
     });
     if preset == "thesis" {
         group.bench_function("trace", |b| {
             b.iter(|| {
-                for (program, world) in &w.pairs {
+                for (_, program, world) in &w.pairs {
                     black_box(execute(program, world, &w.semantics, true));
                 }
             })

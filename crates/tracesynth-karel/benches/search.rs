@@ -2,14 +2,18 @@
 //! interior), the thesis grammar and semantics, one core.
 //!
 //! The problem's reference program lies beyond the budget, so every run enumerates and
-//! evaluates exactly `BUDGET` candidates; criterion's throughput is candidates/s.
-//! `baseline` is uniform costs without Probe; `probe+traces+depth` adds trace fit for every
-//! candidate and Probe's bank resets.
+//! evaluates `BUDGET` candidates (or fewer, when the thesis' beam runs out of shapes first);
+//! criterion's throughput is candidates/s. `baseline` is uniform costs without Probe;
+//! `probe+traces+depth` adds trace fit for every candidate and Probe's bank resets (kept
+//! searching, so that the whole budget runs); "thesis beam" enumerates with the thesis'
+//! shape beam of width 10 instead of exactly; "equivalence" adds observational equivalence.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
 use std::time::Duration;
-use tracesynth_engine::{run_config, Config, Example, Limits, MatchMode, Problem, Schedule};
+use tracesynth_engine::{
+    run_config, Config, Equivalence, Example, Limits, MatchMode, Problem, Schedule, StopReason,
+};
 use tracesynth_karel::{execute, parse, KarelDomain, KarelGrammar, RandomWorld, Semantics, World};
 
 const BUDGET: u64 = 20_000;
@@ -47,14 +51,37 @@ fn candidates(c: &mut Criterion) {
         ..Limits::default()
     };
     let mut group = c.benchmark_group("search");
-    group.throughput(Throughput::Elements(BUDGET));
-    for name in ["baseline", "probe+traces+depth"] {
-        let mut config = Config::named(name).expect("a named configuration");
+    let beam = |name: &str| Config::thesis(name).expect("a named configuration");
+    let mut observed = Config::named("baseline").expect("a named configuration");
+    observed.equivalence = Equivalence::Observational;
+    let configs = [
+        (
+            "baseline",
+            Config::named("baseline").expect("a named configuration"),
+        ),
+        ("baseline, thesis beam", beam("baseline")),
+        ("baseline, equivalence", observed),
+        (
+            "probe+traces+depth",
+            Config::named("probe+traces+depth").expect("named"),
+        ),
+        (
+            "probe+traces+depth, thesis beam",
+            beam("probe+traces+depth"),
+        ),
+    ];
+    for (name, mut config) in configs {
         if let Some(probe) = config.probe.as_mut() {
             probe.schedule = Schedule::KeepSearching;
         }
         let run = run_config(&domain, &problem, &config, None, &limits).expect("prior-free");
-        assert_eq!(run.enumerated, BUDGET, "{name} must spend the whole budget");
+        assert_ne!(
+            run.stop,
+            StopReason::Solved,
+            "{name} must not solve the problem"
+        );
+        // The beam can run out of shapes before the budget: throughput counts what ran.
+        group.throughput(Throughput::Elements(run.enumerated));
         group.bench_function(name, |b| {
             b.iter(|| black_box(run_config(&domain, &problem, &config, None, &limits)))
         });

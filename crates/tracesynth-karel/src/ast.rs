@@ -3,6 +3,7 @@
 //! The synthesis engine sees programs as grammar trees ([`tracesynth_grammar::Program`]);
 //! [`crate::KarelGrammar`] converts between the two.
 
+use crate::world::World;
 use serde::{Deserialize, Serialize};
 
 /// A primitive action.
@@ -104,6 +105,20 @@ impl Cond {
     /// The bare test.
     pub fn test(test: Test) -> Cond {
         Cond { test, negations: 0 }
+    }
+
+    /// Whether the condition holds in `world` (a test reads, never changes, the world).
+    #[inline]
+    pub fn holds(&self, world: &World) -> bool {
+        let d = world.direction();
+        let value = match self.test {
+            Test::FrontIsClear => world.open_neighbour(d).is_some(),
+            Test::LeftIsClear => world.open_neighbour(d.left()).is_some(),
+            Test::RightIsClear => world.open_neighbour(d.right()).is_some(),
+            Test::MarkersPresent => world.markers()[world.hero_index()] > 0,
+            Test::NoMarkersPresent => world.markers()[world.hero_index()] == 0,
+        };
+        value ^ (self.negations & 1 == 1)
     }
 }
 

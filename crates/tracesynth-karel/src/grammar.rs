@@ -38,6 +38,7 @@
 //! ```
 
 use crate::ast::{Action, Block, Cond, KarelProgram, Stmt, Test};
+use crate::compose::{kinds, Kind};
 use crate::error::KarelError;
 use serde::{Deserialize, Serialize};
 use tracesynth_grammar::{Grammar, Program, RuleId};
@@ -68,30 +69,32 @@ pub struct KarelGrammar {
     empty_blocks: bool,
     grammar: Grammar,
     ids: Ids,
+    /// What each rule does when compiling, by rule id.
+    kinds: Vec<Kind>,
 }
 
 /// Rule ids of the grammar, so conversion needs no lookups by name.
 #[derive(Clone, Debug, PartialEq)]
-struct Ids {
-    start: RuleId,
+pub(crate) struct Ids {
+    pub(crate) start: RuleId,
     /// `Block = Action` / `Stmts = Stmt`.
-    single: RuleId,
+    pub(crate) single: RuleId,
     /// `Block = (Action; Block)` / `Stmts = (Stmt; Stmts)`.
-    seq: RuleId,
+    pub(crate) seq: RuleId,
     /// `Block = ControlFlow` (thesis) / `Stmt = Action` (standard).
-    wrap: RuleId,
-    actions: [RuleId; 5],
-    if_: RuleId,
-    ifelse: RuleId,
-    while_: RuleId,
-    repeat: RuleId,
-    ints: Vec<RuleId>,
-    tests: [RuleId; 5],
-    not: RuleId,
+    pub(crate) wrap: RuleId,
+    pub(crate) actions: [RuleId; 5],
+    pub(crate) if_: RuleId,
+    pub(crate) ifelse: RuleId,
+    pub(crate) while_: RuleId,
+    pub(crate) repeat: RuleId,
+    pub(crate) ints: Vec<RuleId>,
+    pub(crate) tests: [RuleId; 5],
+    pub(crate) not: RuleId,
     /// `Cond = Test` (standard only; equal to `not` in the thesis grammar, never used there).
-    cond_test: RuleId,
+    pub(crate) cond_test: RuleId,
     /// `Body = ()` and `Body = Stmts`, in grammars with empty bodies.
-    body: Option<(RuleId, RuleId)>,
+    pub(crate) body: Option<(RuleId, RuleId)>,
 }
 
 impl KarelGrammar {
@@ -114,12 +117,14 @@ impl KarelGrammar {
             ));
         }
         let (grammar, ids) = build(name, style, lo, hi, empty_blocks);
+        let kinds = kinds(style, lo, &grammar, &ids);
         Ok(KarelGrammar {
             style,
             repeat: (lo, hi),
             empty_blocks,
             grammar,
             ids,
+            kinds,
         })
     }
 
@@ -162,6 +167,11 @@ impl KarelGrammar {
     /// The generic grammar the synthesis engine enumerates.
     pub fn grammar(&self) -> &Grammar {
         &self.grammar
+    }
+
+    /// What `rule` does when compiling ([`KarelGrammar::compose`]).
+    pub(crate) fn kind(&self, rule: RuleId) -> Kind {
+        self.kinds[rule.0 as usize]
     }
 
     /// Checks that `program` belongs to this grammar, with a message saying where it does not.

@@ -21,7 +21,8 @@
 //! assert_eq!(ex.condition_checks, 3);
 //! ```
 
-use crate::ast::{Action, Cond, KarelProgram, Stmt, Test};
+use crate::ast::{Action, Cond, KarelProgram};
+use crate::code::Op;
 use crate::semantics::{BagRule, Counting, FailureRule, Semantics};
 use crate::world::World;
 use serde::{Deserialize, Serialize};
@@ -153,13 +154,14 @@ pub fn execute(
     semantics: &Semantics,
     trace: bool,
 ) -> Execution {
+    let code = program.compile();
     let mut final_world = world.clone();
     let mut snapshots = Vec::new();
     let stats = if trace {
         snapshots.push(world.clone());
-        run_in_place(program, &mut final_world, semantics, &mut snapshots)
+        run_in_place(&code, &mut final_world, semantics, &mut snapshots)
     } else {
-        run_in_place(program, &mut final_world, semantics, &mut NoTrace)
+        run_in_place(&code, &mut final_world, semantics, &mut NoTrace)
     };
     Execution {
         final_world,
@@ -170,11 +172,12 @@ pub fn execute(
     }
 }
 
-/// Runs `program` on `world` in place, reporting each change to `observer`.
+/// Runs the flat `code` of a program ([`KarelProgram::compile`]) on `world` in place,
+/// reporting each change to `observer`.
 ///
 /// Allocation-free: all state lives in the world and on the stack.
 pub fn run_in_place<O: Observer>(
-    program: &KarelProgram,
+    code: &[Op],
     world: &mut World,
     semantics: &Semantics,
     observer: &mut O,
@@ -184,17 +187,15 @@ pub fn run_in_place<O: Observer>(
         .map_or((None, u64::MAX), |b| (Some(b.counting), b.max));
     match counting {
         Some(Counting::StatementCalls) => {
-            run_machine::<O, true>(program, world, semantics, observer, false, max)
+            run_machine::<O, true>(code, world, semantics, observer, false, max)
         }
-        events => {
-            run_machine::<O, false>(program, world, semantics, observer, events.is_some(), max)
-        }
+        events => run_machine::<O, false>(code, world, semantics, observer, events.is_some(), max),
     }
 }
 
 /// The run, with statement-call counting compiled in or out (it costs a branch per statement).
 fn run_machine<O: Observer, const CALLS: bool>(
-    program: &KarelProgram,
+    code: &[Op],
     world: &mut World,
     semantics: &Semantics,
     observer: &mut O,
@@ -216,7 +217,7 @@ fn run_machine<O: Observer, const CALLS: bool>(
         actions: 0,
         checks: 0,
     };
-    let result = m.call(|m| m.block(&program.body));
+    let result = m.call(|m| m.block(code));
     RunStats {
         outcome: match result {
             Ok(()) => Outcome::Finished,
@@ -274,55 +275,73 @@ impl<O: Observer, const CALLS: bool> Machine<'_, O, CALLS> {
         Ok(())
     }
 
-    /// A block, as the right-nested sequence PyPI `karel` parses it into.
-    fn block(&mut self, stmts: &[Stmt]) -> Step {
-        match stmts {
-            [] => self.call(|_| Ok(())), // an empty body is one call, so empty WHILEs stop
-            [only] => self.stmt(only),
-            [first, rest @ ..] => self.call(|m| {
-                m.call(|m| {
-                    m.stmt(first)?;
-                    m.block(rest)
-                })
-            }),
+    /// A block, as the right-nested sequence PyPI `karel` parses it into: each link of
+    /// `(first; rest)` is two nested calls around `first` and `rest`. Walked as a loop, not
+    /// by recursion, so long blocks need no stack: the links' calls are checked as they
+    /// start and counted, all together, when the last statement returns.
+    fn block(&mut self, code: &[Op]) -> Step {
+        if code.is_empty() {
+            return self.call(|_| Ok(())); // an empty body is one call, so empty WHILEs stop
+        }
+        let mut rest = code;
+        let mut links = 0;
+        loop {
+            let (first, tail) = rest.split_at(rest[0].span());
+            if tail.is_empty() {
+                self.stmt(first)?;
+                break;
+            }
+            if CALLS && self.count > self.max {
+                return Err(Stop::Limit(Counting::StatementCalls));
+            }
+            self.stmt(first)?;
+            links += 1;
+            rest = tail;
+        }
+        if CALLS {
+            self.count += 2 * links;
+        }
+        Ok(())
+    }
+
+    /// One statement: its op and its bodies.
+    fn stmt(&mut self, code: &[Op]) -> Step {
+        match code[0] {
+            Op::Act(a) => self.call(|m| m.act(a)),
+            _ => self.call(|m| m.call(|m| m.control(code))),
         }
     }
 
-    fn stmt(&mut self, stmt: &Stmt) -> Step {
-        match stmt {
-            Stmt::Action(a) => self.call(|m| m.act(*a)),
-            _ => self.call(|m| m.call(|m| m.control(stmt))),
-        }
-    }
-
-    fn control(&mut self, stmt: &Stmt) -> Step {
-        match stmt {
-            Stmt::Action(a) => self.act(*a),
-            Stmt::If(c, body) => {
-                if self.test(c)? {
-                    self.block(body)?;
+    fn control(&mut self, code: &[Op]) -> Step {
+        let bodies = &code[1..];
+        match code[0] {
+            Op::Act(a) => self.act(a),
+            Op::If { cond, then } => {
+                if self.test(&cond)? {
+                    self.block(&bodies[..then as usize])?;
                 }
                 Ok(())
             }
-            Stmt::IfElse(c, then, other) => {
-                if self.test(c)? {
+            Op::IfElse { cond, then, .. } => {
+                let (then, other) = bodies.split_at(then as usize);
+                if self.test(&cond)? {
                     self.block(then)
                 } else {
                     self.block(other)
                 }
             }
-            Stmt::While(c, body) => {
+            Op::While { cond, .. } => {
                 let mut iterations = 0;
-                while iterations < self.while_cap && self.test(c)? {
-                    self.block(body)?;
+                while iterations < self.while_cap && self.test(&cond)? {
+                    self.block(bodies)?;
                     iterations += 1;
                 }
                 Ok(())
             }
-            Stmt::Repeat(n, body) => {
-                for _ in 0..*n {
+            Op::Repeat { times, .. } => {
+                for _ in 0..times {
                     self.event()?;
-                    self.block(body)?;
+                    self.block(bodies)?;
                 }
                 self.event()
             }
@@ -332,17 +351,9 @@ impl<O: Observer, const CALLS: bool> Machine<'_, O, CALLS> {
     #[inline]
     fn test(&mut self, c: &Cond) -> Result<bool, Stop> {
         self.checks += 1;
-        let w = &*self.world;
-        let d = w.direction();
-        let value = match c.test {
-            Test::FrontIsClear => w.open_neighbour(d).is_some(),
-            Test::LeftIsClear => w.open_neighbour(d.left()).is_some(),
-            Test::RightIsClear => w.open_neighbour(d.right()).is_some(),
-            Test::MarkersPresent => w.markers()[w.hero_index()] > 0,
-            Test::NoMarkersPresent => w.markers()[w.hero_index()] == 0,
-        };
+        let value = c.holds(self.world);
         self.event()?;
-        Ok(value ^ (c.negations & 1 == 1))
+        Ok(value)
     }
 
     #[inline]
@@ -404,7 +415,7 @@ impl<O: Observer, const CALLS: bool> Machine<'_, O, CALLS> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{parse, KarelGrammar};
+    use crate::{parse, KarelGrammar, Stmt};
 
     fn run(src: &str, grammar: &str, world: &str, sem: Semantics) -> Execution {
         let p = parse(src, &KarelGrammar::by_name(grammar).unwrap()).unwrap();

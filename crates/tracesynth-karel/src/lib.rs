@@ -26,6 +26,8 @@
 
 mod ascii;
 mod ast;
+mod code;
+mod compose;
 mod domain;
 mod error;
 mod grammar;
@@ -37,6 +39,8 @@ mod syntax;
 mod world;
 
 pub use ast::{Action, Block, Cond, KarelProgram, Stmt, Test};
+pub use code::Op;
+pub use compose::Part;
 pub use domain::KarelDomain;
 pub use error::{KarelError, ParseError, Position};
 pub use grammar::{GrammarStyle, KarelGrammar};

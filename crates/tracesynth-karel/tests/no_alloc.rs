@@ -40,7 +40,9 @@ fn untraced_runs_do_not_allocate() {
         Semantics::karel_for_synthesis(),
     ];
     for (grammar, text) in programs {
-        let program = parse(text, &KarelGrammar::by_name(grammar).unwrap()).unwrap();
+        let program = parse(text, &KarelGrammar::by_name(grammar).unwrap())
+            .unwrap()
+            .compile();
         for seed in 0..20 {
             let start = World::random(&RandomWorld::default(), seed)
                 .unwrap()

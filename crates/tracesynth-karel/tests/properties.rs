@@ -706,7 +706,8 @@ fn check_run(p: &KarelProgram, w: &World, sem: &Semantics) -> Result<(), TestCas
         context()
     );
     let mut scratch = w.clone();
-    let stats = tracesynth_karel::run_in_place(p, &mut scratch, sem, &mut NoTrace);
+    let code = p.compile();
+    let stats = tracesynth_karel::run_in_place(&code, &mut scratch, sem, &mut NoTrace);
     prop_assert_eq!(&scratch, &ex.final_world);
     prop_assert_eq!(
         (stats.outcome, stats.actions, stats.condition_checks),
@@ -714,7 +715,7 @@ fn check_run(p: &KarelProgram, w: &World, sem: &Semantics) -> Result<(), TestCas
     );
     let mut snapshots: Vec<World> = Vec::new();
     let mut scratch = w.clone();
-    tracesynth_karel::run_in_place(p, &mut scratch, sem, &mut snapshots);
+    tracesynth_karel::run_in_place(&code, &mut scratch, sem, &mut snapshots);
     prop_assert_eq!(&snapshots[..], &trace[1..]);
     prop_assert_eq!(
         execute(p, w, sem, true),
@@ -1160,8 +1161,9 @@ proptest! {
         for sem in presets() {
             execute_or_hang(&p, &w, &sem)?;
             let mut scratch = w.clone();
+            let code = p.compile();
             let before = allocations();
-            let stats = tracesynth_karel::run_in_place(&p, &mut scratch, &sem, &mut NoTrace);
+            let stats = tracesynth_karel::run_in_place(&code, &mut scratch, &sem, &mut NoTrace);
             let allocated = allocations() - before;
             prop_assert_eq!(allocated, 0, "{} allocations running {} under {}", allocated, p, sem.name);
             prop_assert_eq!(stats.actions, execute(&p, &w, &sem, false).actions);

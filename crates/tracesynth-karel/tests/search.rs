@@ -190,7 +190,7 @@ fn trace_fit_rewards_programs_that_follow_the_demonstration() {
 
 #[test]
 fn probe_learns_from_partial_solutions_and_its_schedules_stop_as_documented() {
-    use tracesynth_engine::{search_with, Probe, Schedule};
+    use tracesynth_engine::{search_with, Options, Probe, Schedule};
     let d = domain();
     let (_, easy) = problem(
         "WHILE(frontIsClear, (putMarker; move))",
@@ -198,8 +198,12 @@ fn probe_learns_from_partial_solutions_and_its_schedules_stop_as_documented() {
         MatchMode::Exact,
     );
     let run = |probe: &Probe, problem: &Problem<World>, limits: &Limits| {
-        let a = search_with(&d, problem, &CostModel::uniform(), limits, Some(probe));
-        let b = search_with(&d, problem, &CostModel::uniform(), limits, Some(probe));
+        let options = Options {
+            probe: Some(*probe),
+            ..Options::default()
+        };
+        let a = search_with(&d, problem, &CostModel::uniform(), limits, &options);
+        let b = search_with(&d, problem, &CostModel::uniform(), limits, &options);
         assert_eq!(
             (&a.program, a.enumerated, a.resets),
             (&b.program, b.enumerated, b.resets),
@@ -256,4 +260,84 @@ fn probe_learns_from_partial_solutions_and_its_schedules_stop_as_documented() {
         (spent.stop, spent.enumerated),
         (StopReason::BudgetSpent, 300)
     );
+}
+
+#[test]
+fn observational_equivalence_keeps_solutions_and_saves_candidates() {
+    use tracesynth_engine::{search_with, Equivalence, Options};
+    let d = domain();
+    let (mut saved, mut pruned) = (0, 0);
+    for reference in [
+        "WHILE(frontIsClear, (putMarker; move))",
+        "(turnLeft; (turnLeft; WHILE(frontIsClear, move)))",
+        "IFELSE(NOT(markersPresent), (putMarker; turnLeft), (pickMarker; move))",
+        "REPEAT(R=3, (move; turnRight))",
+    ] {
+        let (_, problem) = problem(reference, &[7, 8, 9, 10, 11], MatchMode::Exact);
+        let run = |equivalence| {
+            let options = Options {
+                equivalence,
+                ..Options::default()
+            };
+            search_with(
+                &d,
+                &problem,
+                &CostModel::uniform(),
+                &Limits::default(),
+                &options,
+            )
+        };
+        let (off, on) = (run(Equivalence::Off), run(Equivalence::Observational));
+        assert_eq!(
+            (off.stop, on.stop),
+            (StopReason::Solved, StopReason::Solved)
+        );
+        assert_eq!((off.equivalent, off.pruned), (0, 0));
+        let found = d.grammar.from_tree(on.program.as_ref().unwrap()).unwrap();
+        assert!(reproduces(&found, &problem), "{reference}: found {found}");
+        assert!(
+            on.cost <= off.cost && on.enumerated <= off.enumerated,
+            "{reference}: {on:?} vs {off:?}"
+        );
+        saved += off.enumerated - on.enumerated;
+        pruned += on.pruned;
+    }
+    assert!(saved > 0 && pruned > 0, "saved {saved}, pruned {pruned}");
+}
+
+#[test]
+fn the_thesis_beam_solves_small_problems_and_can_run_out_of_shapes() {
+    use tracesynth_engine::{run_config, Config, ShapeBeam};
+    let d = domain();
+    for reference in [
+        "(move; (move; turnLeft))",
+        "WHILE(frontIsClear, (putMarker; move))",
+        "REPEAT(R=3, (move; turnRight))",
+    ] {
+        let (_, problem) = problem(reference, &[7, 8, 9, 10, 11], MatchMode::Exact);
+        for name in ["baseline", "probe+traces+depth"] {
+            let config = Config::thesis(name).unwrap();
+            let a = run_config(&d, &problem, &config, None, &Limits::default()).unwrap();
+            let b = run_config(&d, &problem, &config, None, &Limits::default()).unwrap();
+            assert_eq!((&a.program, a.enumerated), (&b.program, b.enumerated));
+            assert_eq!(a.stop, StopReason::Solved, "{reference} {name}: {a:?}");
+            let found = d.grammar.from_tree(a.program.as_ref().unwrap()).unwrap();
+            assert!(reproduces(&found, &problem), "{reference}: found {found}");
+        }
+    }
+    // A beam of one shape per step gives up long before the budget: every shape it drops is
+    // gone for good.
+    let (_, hard) = problem(
+        "REPEAT(R=4, (putMarker; (move; (turnLeft; move))))",
+        &[3, 4],
+        MatchMode::Exact,
+    );
+    let mut config = Config::named("baseline").unwrap();
+    config.beam = Some(ShapeBeam {
+        width: 1,
+        rules_per_height: Some(2),
+    });
+    let narrow = run_config(&d, &hard, &config, None, &Limits::default()).unwrap();
+    assert_eq!(narrow.stop, StopReason::SpaceExhausted, "{narrow:?}");
+    assert!(narrow.enumerated < 100_000);
 }

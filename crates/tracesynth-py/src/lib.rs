@@ -10,7 +10,9 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use tracesynth_engine::{run_config, Config, Example, Limits, MatchMode, Problem, StopReason};
+use tracesynth_engine::{
+    run_config, Config, Equivalence, Example, Limits, MatchMode, Problem, ShapeBeam, StopReason,
+};
 use tracesynth_karel::{
     execute, parse, random_program, Direction, Execution, KarelDomain, KarelError, KarelGrammar,
     KarelProgram, RandomWorld, Semantics, World,
@@ -549,7 +551,9 @@ impl PySynthesisResult {
         self.program.clone()
     }
 
-    /// `enumerated`, `resets`, `best_fit`, `seconds`, `stop`, `cost` and the `config` that ran.
+    /// `enumerated` (candidates, those discarded as equivalent included), `equivalent`,
+    /// `pruned` (subprograms left out of the bank as equivalent), `resets`, `best_fit`,
+    /// `seconds`, `stop`, `cost` and the `config` that ran.
     #[getter]
     fn stats(&self, py: Python<'_>) -> Py<PyAny> {
         self.stats.clone_ref(py)
@@ -604,9 +608,12 @@ fn config(value: Option<&Bound<'_, PyAny>>) -> PyResult<Config> {
 /// Searches for a program that reproduces the problem's demonstrations.
 ///
 /// `config` is a configuration name (see `configs()`), a configuration dict (the `config` of
-/// a result's stats), or `None` for `"probe+traces+depth"`. The GIL is released while it runs.
+/// a result's stats), or `None` for `"probe+traces+depth"`. `beam` (a width) switches to the
+/// thesis' shape beam and `equivalence` turns observational equivalence on or off, over
+/// what the configuration says. The GIL is released while it runs.
 #[pyfunction(name = "synthesize")]
-#[pyo3(signature = (problem, config=None, budget=100_000, max_depth=8, max_size=12, time_limit=None))]
+#[pyo3(signature = (problem, config=None, budget=100_000, max_depth=8, max_size=12, time_limit=None, beam=None, equivalence=None))]
+#[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
 fn py_synthesize(
     py: Python<'_>,
     problem: &PyProblem,
@@ -615,8 +622,26 @@ fn py_synthesize(
     max_depth: usize,
     max_size: usize,
     time_limit: Option<f64>,
+    beam: Option<usize>,
+    equivalence: Option<bool>,
 ) -> PyResult<PySynthesisResult> {
-    let config = self::config(config)?;
+    let mut config = self::config(config)?;
+    if let Some(width) = beam {
+        if width == 0 {
+            return Err(PyValueError::new_err("beam must be a width of at least 1"));
+        }
+        config.beam = Some(ShapeBeam {
+            width,
+            ..ShapeBeam::thesis()
+        });
+    }
+    if let Some(on) = equivalence {
+        config.equivalence = if on {
+            Equivalence::Observational
+        } else {
+            Equivalence::Off
+        };
+    }
     if !(1..=MAX_DEPTH).contains(&max_depth) {
         return Err(PyValueError::new_err(format!(
             "max_depth must be between 1 and {MAX_DEPTH}, got {max_depth}"
@@ -664,6 +689,8 @@ fn py_synthesize(
     let stats = pyo3::types::PyDict::new(py);
     stats.set_item("stop", stop_name(result.stop))?;
     stats.set_item("enumerated", result.enumerated)?;
+    stats.set_item("equivalent", result.equivalent)?;
+    stats.set_item("pruned", result.pruned)?;
     stats.set_item("resets", result.resets)?;
     stats.set_item("best_fit", result.best_fit)?;
     stats.set_item("cost", result.cost)?;
