@@ -5,10 +5,29 @@ The Rust core lives in :mod:`tracesynth._core`; this package adds the Pythonic l
 - :mod:`tracesynth.karel` -- the Karel world, its grammars, parser and interpreter.
 - :class:`Problem`, :func:`synthesize`, :func:`configs` -- the synthesis engine on Karel
   demonstrations.
+- :class:`Dataset`, :class:`BenchmarkProblem` -- benchmark sets: the thesis' generator and the
+  versioned JSON format.
 - ``tracesynth`` -- the command line (:mod:`tracesynth.cli`).
 """
 
 from tracesynth import karel
-from tracesynth._core import Problem, SynthesisResult, __version__, configs, synthesize
+from tracesynth._core import (
+    BenchmarkProblem,
+    Dataset,
+    Problem,
+    SynthesisResult,
+    __version__,
+    configs,
+    synthesize,
+)
 
-__all__ = ["Problem", "SynthesisResult", "__version__", "configs", "karel", "synthesize"]
+__all__ = [
+    "BenchmarkProblem",
+    "Dataset",
+    "Problem",
+    "SynthesisResult",
+    "__version__",
+    "configs",
+    "karel",
+    "synthesize",
+]

@@ -3,7 +3,8 @@
 ``tracesynth karel run`` parses a Karel program, runs it on a world and prints the trace;
 with no arguments it uses the embedded example below, offline. ``tracesynth karel parse``
 converts between the thesis syntax and the token syntax; ``tracesynth karel world`` prints a
-seeded random world.
+seeded random world. ``tracesynth dataset generate`` makes a benchmark set with the thesis'
+generator and ``tracesynth dataset check`` validates one and summarises it.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import json
 import sys
 from pathlib import Path
 
-from tracesynth import __version__, karel
+from tracesynth import Dataset, __version__, karel
 
 DEFAULT_PROGRAM = "WHILE(frontIsClear, (move; IF(markersPresent, pickMarker)))"
 DEFAULT_WORLD = """\
@@ -99,6 +100,40 @@ def _cmd_world(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_dataset_generate(args: argparse.Namespace) -> int:
+    data = Dataset.generate(
+        depths=args.depths,
+        per_depth=args.per_depth,
+        worlds=args.worlds,
+        held_out=args.held_out,
+        rows=args.rows,
+        cols=args.cols,
+        wall_prob=args.wall_prob,
+        markers=tuple(args.markers),
+        bag=args.bag,
+        actions=args.actions,
+        pick_then_drop=not args.no_pick_then_drop,
+        max_size=args.max_size,
+        seed=args.seed,
+        max_attempts=args.max_attempts,
+        grammar=args.grammar,
+        semantics=args.semantics,
+    )
+    data.save(args.out)
+    print(f"wrote {len(data)} problems to {args.out}")
+    return 0
+
+
+def _cmd_dataset_check(args: argparse.Namespace) -> int:
+    data = Dataset.load(args.path)
+    depths: dict[int, int] = {}
+    for i in range(len(data)):
+        depths[data[i].depth] = depths.get(data[i].depth, 0) + 1
+    per_depth = ", ".join(f"depth {d}: {n}" for d, n in sorted(depths.items()))
+    print(f"{args.path}: {len(data)} valid problems ({per_depth})")
+    return 0
+
+
 def _random_world_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--rows", type=int, default=6, help="interior rows (default 6: 8x8 with border)")
     p.add_argument("--cols", type=int, default=6, help="interior columns (default 6)")
@@ -164,6 +199,52 @@ def build_parser() -> argparse.ArgumentParser:
     _random_world_flags(world)
     world.add_argument("--json", action="store_true", help="print JSON instead of ASCII")
     world.set_defaults(func=_cmd_world)
+
+    dataset = commands.add_parser(
+        "dataset",
+        help="benchmark datasets: generate, check",
+        description="Karel benchmark datasets in the versioned JSON format "
+        "(envs/karel/dataset.schema.json).",
+    )
+    dataset_sub = dataset.add_subparsers(dest="dataset_command", required=True, metavar="COMMAND")
+    generate = dataset_sub.add_parser(
+        "generate",
+        help="generate a dataset with the thesis' generator",
+        description="Draw programs of each target depth uniformly (at most --max-size nodes), "
+        "run them on random worlds, keep those that pass the filters (a pick-then-drop and "
+        "exactly --actions actions on some world), deduplicate, and add held-out worlds. "
+        "Seeded and deterministic; the defaults make the thesis' set.",
+    )
+    generate.add_argument("--out", type=Path, required=True, help="the dataset file to write")
+    generate.add_argument(
+        "--depths", type=int, nargs="+", default=[6, 7, 8], help="target depths (default 6 7 8)"
+    )
+    generate.add_argument("--per-depth", type=int, default=50, help="problems per depth (50)")
+    generate.add_argument("--worlds", type=int, default=5, help="worlds per problem (default 5)")
+    generate.add_argument("--held-out", type=int, default=5, help="held-out worlds (default 5)")
+    generate.add_argument("--bag", type=int, default=0, help="markers in the bag (default 0)")
+    generate.add_argument(
+        "--actions", type=int, default=5, help="exact actions on some world (default 5)"
+    )
+    generate.add_argument(
+        "--no-pick-then-drop", action="store_true", help="drop the pick-then-drop filter"
+    )
+    generate.add_argument("--max-size", type=int, default=14, help="most program nodes (14)")
+    generate.add_argument(
+        "--max-attempts", type=int, default=2_000_000, help="attempts per depth (2000000)"
+    )
+    generate.add_argument("--grammar", default="thesis", choices=karel.GRAMMARS)
+    generate.add_argument("--semantics", default="thesis", choices=karel.SEMANTICS)
+    _random_world_flags(generate)
+    generate.set_defaults(func=_cmd_dataset_generate)
+    check = dataset_sub.add_parser(
+        "check",
+        help="validate a dataset and summarise it",
+        description="Read a dataset, check every problem (the error names the problem and "
+        "field) and print how many problems it has per depth.",
+    )
+    check.add_argument("path", type=Path)
+    check.set_defaults(func=_cmd_dataset_check)
     return parser
 
 

@@ -138,8 +138,8 @@ struct Slot {
 #[derive(Clone, Copy, Debug)]
 struct Choice {
     cost: f64,
-    order: u32,
-    at: u32,
+    order: u64,
+    at: usize,
 }
 
 impl PartialEq for Choice {
@@ -173,7 +173,7 @@ struct Expansion {
     slots: Vec<Slot>,
     frontier: BinaryHeap<Choice>,
     pending: Vec<u16>,
-    offered: u32,
+    offered: u64,
     /// The choice of the current program, per slot.
     current: Vec<u16>,
 }
@@ -189,7 +189,7 @@ impl Expansion {
         if !cost.is_finite() {
             return;
         }
-        let at = self.pending.len() as u32;
+        let at = self.pending.len();
         self.pending.extend_from_slice(choice);
         self.frontier.push(Choice {
             cost,
@@ -203,7 +203,7 @@ impl Expansion {
     fn advance(&mut self) -> Option<f64> {
         let best = self.frontier.pop()?;
         let n = self.slots.len();
-        let at = best.at as usize;
+        let at = best.at;
         let mut choice = std::mem::take(&mut self.current);
         choice.clear();
         choice.extend_from_slice(&self.pending[at..at + n]);

@@ -19,7 +19,8 @@
 use crate::beam::ShapeBeam;
 use crate::cost::{CostError, CostModel, PriorParams, RuleCounts};
 use crate::search::{
-    search_with, Domain, Equivalence, FitSignal, Limits, Options, Probe, Problem, SearchResult,
+    search_with, Domain, Equivalence, FitSignal, Limits, Options, Probe, Problem, Schedule,
+    SearchResult,
 };
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -105,12 +106,18 @@ impl Config {
         &NAMES
     }
 
-    /// The configuration called `name` (one of [`Config::names`]).
+    /// The configuration called `name`: one of [`Config::names`], or a row with Probe followed
+    /// by `+keep`, which keeps searching to the budget after a cycle without improvement
+    /// ([`Schedule::KeepSearching`]) instead of stopping.
     pub fn named(name: &str) -> Result<Config, ConfigError> {
-        if !NAMES.contains(&name) {
+        let (row, keep) = match name.strip_suffix("+keep") {
+            Some(row) if row.contains("probe") => (row, true),
+            _ => (name, false),
+        };
+        if !NAMES.contains(&row) {
             return Err(ConfigError::UnknownName(name.to_string()));
         }
-        let parts: Vec<&str> = name.split('+').collect();
+        let parts: Vec<&str> = row.split('+').collect();
         let has = |p: &str| parts.contains(&p);
         let depth = has("depth");
         let prior = has("hysynth").then(|| PriorUse {
@@ -125,6 +132,11 @@ impl Config {
                 FitSignal::Trace { max_states: None }
             } else {
                 FitSignal::Io
+            },
+            schedule: if keep {
+                Schedule::KeepSearching
+            } else {
+                Schedule::StopWithoutImprovement
             },
             ..Probe::thesis(depth)
         });
@@ -212,6 +224,14 @@ mod tests {
             Config::named("probe+baseline"),
             Err(ConfigError::UnknownName(_))
         ));
+        let keep = c("probe+traces+depth+keep");
+        assert_eq!(keep.probe.unwrap().schedule, Schedule::KeepSearching);
+        assert_eq!(
+            c("probe+traces+depth").probe.unwrap().schedule,
+            Schedule::StopWithoutImprovement
+        );
+        assert_eq!(keep.name, "probe+traces+depth+keep");
+        assert!(Config::named("baseline+keep").is_err(), "keep needs Probe");
         for name in Config::names() {
             assert_eq!(&c(name).name, name);
         }

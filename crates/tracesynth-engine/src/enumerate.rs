@@ -68,7 +68,7 @@ impl Admit for AdmitAll {
 #[derive(Clone, Copy, Debug)]
 struct Item {
     rule: RuleId,
-    at: u32,
+    at: usize,
     cost: f64,
     size: u32,
 }
@@ -79,8 +79,8 @@ struct Item {
 struct Candidate {
     cost: f64,
     rule: RuleId,
-    order: u32,
-    at: u32,
+    order: u64,
+    at: usize,
 }
 
 impl PartialEq for Candidate {
@@ -119,7 +119,7 @@ struct Stream {
     kids: Vec<u32>,
     frontier: BinaryHeap<Candidate>,
     pending: Vec<u32>,
-    offered: u32,
+    offered: u64,
 }
 
 /// Enumerates the programs of a grammar in nondecreasing cost under a [`CostModel`].
@@ -223,7 +223,7 @@ impl<'a, A: Admit> Enumerator<'a, A> {
         out.push((item.rule, offset));
         let rhs = &self.grammar.rule(item.rule).children;
         for (i, nt) in rhs.iter().enumerate() {
-            let child = stream.kids[item.at as usize + i] as usize;
+            let child = stream.kids[item.at + i] as usize;
             self.collect_nodes(*nt, offset + 1, child, out);
         }
     }
@@ -269,7 +269,7 @@ impl<'a, A: Admit> Enumerator<'a, A> {
                 break false;
             };
             let arity = self.grammar.rule(best.rule).children.len();
-            let at = best.at as usize;
+            let at = best.at;
             children.clear();
             children.extend_from_slice(&self.stream(lhs, offset).pending[at..at + arity]);
             let last_nonzero = children.iter().rposition(|&i| i > 0).unwrap_or(0);
@@ -281,7 +281,7 @@ impl<'a, A: Admit> Enumerator<'a, A> {
             let size = 1 + self.child_sizes(best.rule, offset, &children);
             if size <= self.max_size && self.admit.admit(lhs, offset, best.rule, &children) {
                 let stream = self.stream_mut(lhs, offset);
-                let at = stream.kids.len() as u32;
+                let at = stream.kids.len();
                 stream.kids.extend_from_slice(&children);
                 stream.items.push(Item {
                     rule: best.rule,
@@ -316,7 +316,7 @@ impl<'a, A: Admit> Enumerator<'a, A> {
         }
         if cost.is_finite() {
             let stream = self.stream_mut(lhs, offset);
-            let at = stream.pending.len() as u32;
+            let at = stream.pending.len();
             stream.pending.extend_from_slice(children);
             stream.frontier.push(Candidate {
                 cost,
@@ -337,7 +337,7 @@ impl<'a, A: Admit> Enumerator<'a, A> {
             .iter()
             .enumerate()
             .map(|(i, nt)| {
-                let child = stream.kids[item.at as usize + i] as usize;
+                let child = stream.kids[item.at + i] as usize;
                 self.tree(*nt, offset + 1, child)
             })
             .collect();

@@ -223,8 +223,10 @@ impl<S> Problem<S> {
 pub struct Limits {
     /// At most this many candidates are enumerated and evaluated.
     pub budget: u64,
-    /// Candidates have height at most this (a single node has height 1). The enumerator
-    /// recurses once per level, so keep it modest (the thesis: 8; the Python API allows 64).
+    /// Candidates have height at most this (a single node has height 1, so a program of depth
+    /// `d`, its deepest node at depth `d` from the root, has height `d + 1`). The enumerator
+    /// recurses once per level, so keep it modest (the thesis' max depth 8 is height 9; the
+    /// Python API allows depth 64).
     pub max_height: usize,
     /// Candidates have at most this many nodes.
     pub max_size: usize,
@@ -233,11 +235,12 @@ pub struct Limits {
 }
 
 impl Default for Limits {
-    /// The thesis' setting: 100,000 programs, max depth 8; 12 nodes as its shape pruning.
+    /// The thesis' setting: 100,000 programs, max depth 8 (height 9); 12 nodes as its shape
+    /// pruning.
     fn default() -> Self {
         Limits {
             budget: 100_000,
-            max_height: 8,
+            max_height: 9,
             max_size: 12,
             time_limit: None,
         }

@@ -6,13 +6,14 @@
 //! which domain (Karel, robot-and-ball, SyGuS) a grammar describes.
 //!
 //! # Depth
-//! Two depth notions appear in the thesis and both are provided:
-//! - the **node depth** of a rule application, counted from the program's root (the root is
-//!   at depth 0). Depth-aware costs `cost(rule, depth)` use this one;
-//!   see [`Program::nodes_with_depth`].
-//! - the **height** of a program, the number of nodes on its longest root-to-leaf path, so a
-//!   single-node program has height 1 (Herb.jl's `depth`, used for "max depth 8" and for the
-//!   benchmark's depth 6, 7 and 8 problems); see [`Program::height`].
+//! The thesis counts depth from the root, which is at depth 0, and two measures follow:
+//! - the **node depth** of a rule application, which depth-aware costs `cost(rule, depth)`
+//!   use; see [`Program::nodes_with_depth`];
+//! - the **depth** of a program, the node depth of its deepest node ([`Program::depth`]): the
+//!   benchmark's depth 6, 7 and 8 problems and the search's "max depth 8" use this one.
+//!
+//! The engine bounds programs by [`Program::height`], the number of nodes on the longest path
+//! (`depth + 1`, Herb.jl's `depth`), because that is what the bank's streams are indexed by.
 //!
 //! ```
 //! use tracesynth_grammar::{Grammar, Program};
@@ -26,6 +27,7 @@
 //! g.check(&p).unwrap();
 //! assert_eq!(p.size(), 5);
 //! assert_eq!(p.height(), 3);
+//! assert_eq!(p.depth(), 2);
 //! let depths: Vec<usize> = p.nodes_with_depth().map(|(_, d)| d).collect();
 //! assert_eq!(depths, vec![0, 1, 1, 2, 2]);
 //! ```
@@ -35,6 +37,9 @@
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 use std::fmt;
+
+mod sample;
+pub use sample::ProgramCounts;
 
 /// Index of a nonterminal in its [`Grammar`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -385,6 +390,12 @@ impl Program {
     /// Number of nodes on the longest root-to-leaf path; a leaf has height 1.
     pub fn height(&self) -> usize {
         1 + self.children.iter().map(Program::height).max().unwrap_or(0)
+    }
+
+    /// The depth of the deepest node, the root at depth 0 (the thesis' depth of a program;
+    /// `height() - 1`).
+    pub fn depth(&self) -> usize {
+        self.height() - 1
     }
 
     /// Every node's rule with its depth from the root (root = 0), in pre-order.

@@ -28,8 +28,10 @@ mod ascii;
 mod ast;
 mod code;
 mod compose;
+mod dataset;
 mod domain;
 mod error;
+mod generate;
 mod grammar;
 mod interp;
 mod obs;
@@ -41,8 +43,12 @@ mod world;
 pub use ast::{Action, Block, Cond, KarelProgram, Stmt, Test};
 pub use code::Op;
 pub use compose::Part;
+pub use dataset::{
+    write_atomically, BenchmarkProblem, Dataset, HeldOut, DATASET_FORMAT, DATASET_VERSION,
+};
 pub use domain::KarelDomain;
 pub use error::{KarelError, ParseError, Position};
+pub use generate::{generate, pick_then_drop, Generator};
 pub use grammar::{GrammarStyle, KarelGrammar};
 pub use interp::{execute, run_in_place, Crash, Execution, NoTrace, Observer, Outcome, RunStats};
 pub use obs::channels;

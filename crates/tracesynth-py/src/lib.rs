@@ -10,6 +10,8 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use std::panic::{catch_unwind, AssertUnwindSafe};
+
+mod dataset;
 use tracesynth_engine::{
     run_config, Config, Equivalence, Example, Limits, MatchMode, Problem, ShapeBeam, StopReason,
 };
@@ -85,8 +87,8 @@ fn grid(
 /// `walls`. Row 0 is the top and North is up.
 #[pyclass(module = "tracesynth._core", name = "World", frozen, eq, hash)]
 #[derive(Clone, PartialEq, Eq, Hash)]
-struct PyWorld {
-    inner: World,
+pub(crate) struct PyWorld {
+    pub(crate) inner: World,
 }
 
 #[pymethods]
@@ -270,9 +272,9 @@ impl PyWorld {
 /// A Karel program of a named grammar. `str(p)` is the thesis syntax.
 #[pyclass(module = "tracesynth._core", name = "Program", frozen, eq, hash)]
 #[derive(Clone, PartialEq, Eq, Hash)]
-struct PyProgram {
-    inner: KarelProgram,
-    grammar: String,
+pub(crate) struct PyProgram {
+    pub(crate) inner: KarelProgram,
+    pub(crate) grammar: String,
 }
 
 #[pymethods]
@@ -294,10 +296,11 @@ impl PyProgram {
         guard(|| Ok(self.tree()?.size()))
     }
 
-    /// Height of the program's grammar tree (a single node has depth 1; Herb.jl's depth).
+    /// Depth of the program's grammar tree: the depth of its deepest node, the root at 0
+    /// (the thesis' depth).
     #[getter]
     fn depth(&self) -> PyResult<usize> {
-        guard(|| Ok(self.tree()?.height()))
+        guard(|| Ok(self.tree()?.depth()))
     }
 
     fn __str__(&self) -> String {
@@ -424,13 +427,13 @@ fn py_run(
         .map(|inner| PyExecution { inner })
 }
 
-/// A seeded random program of the grammar with tree height at most `max_depth`.
+/// A seeded random program of the grammar of depth at most `max_depth` (the root at 0).
 #[pyfunction(name = "random_program")]
 #[pyo3(signature = (grammar="thesis", max_depth=8, seed=0))]
 fn py_random_program(grammar: &str, max_depth: usize, seed: u64) -> PyResult<PyProgram> {
     guard(|| {
         let g = self::grammar(grammar)?;
-        let inner = random_program(&g, max_depth, seed).map_err(value_error)?;
+        let inner = random_program(&g, max_depth.saturating_add(1), seed).map_err(value_error)?;
         Ok(PyProgram {
             inner,
             grammar: g.name().to_string(),
@@ -440,12 +443,12 @@ fn py_random_program(grammar: &str, max_depth: usize, seed: u64) -> PyResult<PyP
 
 /// A synthesis problem over Karel worlds: demonstrations and how a program must match them.
 #[pyclass(module = "tracesynth._core", name = "Problem", frozen)]
-struct PyProblem {
-    domain: KarelDomain,
-    problem: Problem<World>,
+pub(crate) struct PyProblem {
+    pub(crate) domain: KarelDomain,
+    pub(crate) problem: Problem<World>,
 }
 
-fn match_mode(name: &str) -> PyResult<MatchMode> {
+pub(crate) fn match_mode(name: &str) -> PyResult<MatchMode> {
     match name {
         "exact" => Ok(MatchMode::Exact),
         "output" => Ok(MatchMode::Output),
@@ -586,8 +589,9 @@ fn stop_name(stop: StopReason) -> &'static str {
 /// the thesis' programs have depth 8, so 64 leaves room without risking the stack.
 const MAX_DEPTH: usize = 64;
 
-/// The configuration `synthesize` runs when given none: the thesis' best without an LLM prior.
-const DEFAULT_CONFIG: &str = "probe+traces+depth";
+/// The configuration `synthesize` runs when given none: the one that solved the most of the
+/// shipped benchmark (see the README).
+const DEFAULT_CONFIG: &str = "probe+traces+depth+keep";
 
 fn config(value: Option<&Bound<'_, PyAny>>) -> PyResult<Config> {
     let Some(value) = value else {
@@ -607,8 +611,8 @@ fn config(value: Option<&Bound<'_, PyAny>>) -> PyResult<Config> {
 
 /// Searches for a program that reproduces the problem's demonstrations.
 ///
-/// `config` is a configuration name (see `configs()`), a configuration dict (the `config` of
-/// a result's stats), or `None` for `"probe+traces+depth"`. `beam` (a width) switches to the
+/// `problem` is a `Problem` or a `BenchmarkProblem` (matched exactly). `config` is a configuration name (see `configs()`), a configuration dict (the `config` of
+/// a result's stats), or `None` for `"probe+traces+depth+keep"`. `beam` (a width) switches to the
 /// thesis' shape beam and `equivalence` turns observational equivalence on or off, over
 /// what the configuration says. The GIL is released while it runs.
 #[pyfunction(name = "synthesize")]
@@ -616,7 +620,7 @@ fn config(value: Option<&Bound<'_, PyAny>>) -> PyResult<Config> {
 #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
 fn py_synthesize(
     py: Python<'_>,
-    problem: &PyProblem,
+    problem: &Bound<'_, PyAny>,
     config: Option<&Bound<'_, PyAny>>,
     budget: u64,
     max_depth: usize,
@@ -625,6 +629,7 @@ fn py_synthesize(
     beam: Option<usize>,
     equivalence: Option<bool>,
 ) -> PyResult<PySynthesisResult> {
+    let problem = &dataset::problem_of(problem)?;
     let mut config = self::config(config)?;
     if let Some(width) = beam {
         if width == 0 {
@@ -655,7 +660,7 @@ fn py_synthesize(
         .transpose()?;
     let limits = Limits {
         budget,
-        max_height: max_depth,
+        max_height: max_depth + 1,
         max_size,
         time_limit,
     };
@@ -718,6 +723,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(py_random_program, m)?)?;
     m.add_class::<PyProblem>()?;
     m.add_class::<PySynthesisResult>()?;
+    m.add_class::<dataset::PyDataset>()?;
+    m.add_class::<dataset::PyBenchmarkProblem>()?;
     m.add_function(wrap_pyfunction!(py_synthesize, m)?)?;
     m.add_function(wrap_pyfunction!(py_configs, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -1,0 +1,472 @@
+//! Karel benchmark datasets: a versioned JSON format, validated on read, written atomically.
+//!
+//! A dataset is one JSON document (schema: `envs/karel/dataset.schema.json`):
+//!
+//! ```text
+//! { "format": "tracesynth-karel-dataset", "version": 1,
+//!   "generator": { ...the parameters that made it, or null... },
+//!   "problems": [ { "id": "d6-000", "grammar": "thesis", "semantics": "thesis",
+//!                   "program": "(move; ...)", "depth": 6,
+//!                   "examples": [ { "input": W, "trace": [W, ...], "output": W } ],
+//!                   "held_out": [ { "input": W, "output": W } ] } ] }
+//! ```
+//!
+//! Every world `W` is a string in the ASCII world format ([`World::from_ascii`]), the grid the
+//! thesis shows an LLM. A trace runs from the input to the output by the thesis' snapshot rule.
+//! `depth` is the reference program's depth: the depth of its deepest grammar-tree node, the
+//! root at 0, as the thesis counts it. Held-out worlds are never shown
+//! to the synthesizer; they test whether a found program transfers.
+//!
+//! Reading checks everything a search relies on and names the problem and field of the first
+//! fault: known grammar and semantics, a program that parses (line and column) and has the
+//! stated depth, worlds that parse, traces that start at the input and end at the output, and a
+//! reference program that reproduces every trace and held-out output under the semantics. A
+//! problem set written by another tool in this format runs as it is.
+//!
+//! ```
+//! use tracesynth_karel::{Dataset, Generator};
+//! let params = Generator { depths: vec![6], per_depth: 2, ..Generator::default() };
+//! let data = tracesynth_karel::generate(&params).unwrap();
+//! let text = data.to_json();
+//! let back = Dataset::from_json(&text).unwrap();
+//! assert_eq!(back, data);
+//! assert_eq!(back.problems[0].id, "d6-000");
+//! let bad = text.replacen("\"depth\": 6", "\"depth\": 5", 1);
+//! let err = Dataset::from_json(&bad).unwrap_err().to_string();
+//! assert!(err.contains("problem 0 (\"d6-000\"), depth"), "{err}");
+//! ```
+
+use crate::ast::KarelProgram;
+use crate::error::KarelError;
+use crate::generate::Generator;
+use crate::grammar::KarelGrammar;
+use crate::interp::{execute, Outcome};
+use crate::semantics::Semantics;
+use crate::syntax::parse;
+use crate::world::World;
+use crate::KarelDomain;
+use serde::{Deserialize, Serialize};
+use std::collections::HashSet;
+use std::path::Path;
+use tracesynth_engine::{Example, MatchMode, Problem};
+
+/// The `format` field of every dataset.
+pub const DATASET_FORMAT: &str = "tracesynth-karel-dataset";
+
+/// The dataset version this crate reads and writes.
+pub const DATASET_VERSION: u32 = 1;
+
+/// The standard set, as shipped in `envs/karel/benchmark.json`.
+const STANDARD: &str = include_str!("../../../envs/karel/benchmark.json");
+
+/// A set of Karel synthesis problems.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dataset {
+    /// The generator parameters that made the set, when it was generated.
+    pub generator: Option<Generator>,
+    /// The problems, in order.
+    pub problems: Vec<BenchmarkProblem>,
+}
+
+/// One benchmark problem: demonstrations of a reference program, and held-out worlds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BenchmarkProblem {
+    /// Unique within its dataset.
+    pub id: String,
+    /// The grammar programs are searched in.
+    pub grammar: KarelGrammar,
+    /// The semantics the traces were made under.
+    pub semantics: Semantics,
+    /// The reference program.
+    pub program: KarelProgram,
+    /// The reference program's depth (deepest node, root at 0).
+    pub depth: usize,
+    /// The demonstrations the synthesizer sees.
+    pub examples: Vec<Example<World>>,
+    /// Worlds the synthesizer never sees, with the reference program's output on each.
+    pub held_out: Vec<HeldOut>,
+}
+
+/// A held-out world and the reference program's output on it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeldOut {
+    /// The input world.
+    pub input: World,
+    /// The reference program's output.
+    pub output: World,
+}
+
+impl BenchmarkProblem {
+    /// The grammar and semantics a search runs in.
+    pub fn domain(&self) -> KarelDomain {
+        KarelDomain {
+            grammar: self.grammar.clone(),
+            semantics: self.semantics.clone(),
+        }
+    }
+
+    /// The engine's problem: the demonstrations under `match_mode`.
+    pub fn problem(&self, match_mode: MatchMode) -> Problem<World> {
+        Problem::new(self.examples.clone(), match_mode)
+    }
+
+    /// The fraction of held-out worlds on which `program` finishes in the reference output;
+    /// `None` when the problem has no held-out worlds.
+    pub fn transfer(&self, program: &KarelProgram) -> Option<f64> {
+        if self.held_out.is_empty() {
+            return None;
+        }
+        let hits = self
+            .held_out
+            .iter()
+            .filter(|h| {
+                let run = execute(program, &h.input, &self.semantics, false);
+                run.outcome == Outcome::Finished && run.final_world == h.output
+            })
+            .count();
+        Some(hits as f64 / self.held_out.len() as f64)
+    }
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDataset {
+    format: String,
+    version: u32,
+    #[serde(default)]
+    generator: Option<Generator>,
+    problems: Vec<serde_json::Value>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawProblem {
+    id: String,
+    grammar: String,
+    semantics: String,
+    program: String,
+    depth: usize,
+    examples: Vec<RawExample>,
+    #[serde(default)]
+    held_out: Vec<RawHeldOut>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawExample {
+    input: String,
+    trace: Vec<String>,
+    output: String,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawHeldOut {
+    input: String,
+    output: String,
+}
+
+impl Dataset {
+    /// Reads and validates a dataset; the error names the problem and field at fault.
+    pub fn from_json(text: &str) -> Result<Dataset, KarelError> {
+        let raw: RawDataset = serde_json::from_str(text)
+            .map_err(|e| KarelError::invalid(format!("not a dataset: {e}")))?;
+        if raw.format != DATASET_FORMAT {
+            return Err(KarelError::invalid(format!(
+                "format is {:?}, expected {DATASET_FORMAT:?}",
+                raw.format
+            )));
+        }
+        if raw.version != DATASET_VERSION {
+            return Err(KarelError::invalid(format!(
+                "dataset version {} is not supported (this tracesynth reads version {DATASET_VERSION})",
+                raw.version
+            )));
+        }
+        let mut ids = HashSet::new();
+        let mut problems = Vec::with_capacity(raw.problems.len());
+        for (i, value) in raw.problems.into_iter().enumerate() {
+            let id = value.get("id").and_then(|v| v.as_str()).map(str::to_string);
+            let at = |field: &str, msg: String| match &id {
+                Some(id) => KarelError::invalid(format!("problem {i} ({id:?}), {field}: {msg}")),
+                None => KarelError::invalid(format!("problem {i}, {field}: {msg}")),
+            };
+            let raw: RawProblem =
+                serde_json::from_value(value).map_err(|e| at("fields", e.to_string()))?;
+            if !ids.insert(raw.id.clone()) {
+                return Err(at("id", "another problem has this id".into()));
+            }
+            problems.push(read_problem(raw, &at)?);
+        }
+        Ok(Dataset {
+            generator: raw.generator,
+            problems,
+        })
+    }
+
+    /// The dataset as JSON (worlds in the ASCII format).
+    pub fn to_json(&self) -> String {
+        let problems = self
+            .problems
+            .iter()
+            .map(|p| serde_json::to_value(write_problem(p)).expect("plain data serializes"))
+            .collect();
+        let raw = RawDataset {
+            format: DATASET_FORMAT.into(),
+            version: DATASET_VERSION,
+            generator: self.generator.clone(),
+            problems,
+        };
+        serde_json::to_string_pretty(&raw).expect("plain data serializes") + "\n"
+    }
+
+    /// The standard set shipped in `envs/karel/benchmark.json` (embedded in the library): 150
+    /// problems, 50 at each of depths 6, 7 and 8, made by [`Generator::default`].
+    pub fn standard() -> Dataset {
+        Dataset::from_json(STANDARD).expect("the shipped set is valid (a test checks it)")
+    }
+
+    /// Reads a dataset file.
+    pub fn load(path: &Path) -> Result<Dataset, KarelError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| KarelError::invalid(format!("cannot read {}: {e}", path.display())))?;
+        Dataset::from_json(&text)
+            .map_err(|e| KarelError::invalid(format!("{}: {e}", path.display())))
+    }
+
+    /// Writes the dataset to `path` atomically: to a temporary file beside it, then renamed.
+    pub fn save(&self, path: &Path) -> Result<(), KarelError> {
+        write_atomically(path, self.to_json().as_bytes())
+    }
+}
+
+/// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so
+/// that readers see the old file or the new one, never a part.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), KarelError> {
+    let fail =
+        |e: std::io::Error| KarelError::invalid(format!("cannot write {}: {e}", path.display()));
+    let name = path
+        .file_name()
+        .ok_or_else(|| KarelError::invalid(format!("{} is not a file path", path.display())))?;
+    let mut tmp_name = std::ffi::OsString::from(".");
+    tmp_name.push(name);
+    tmp_name.push(format!(".tmp{}", std::process::id()));
+    let tmp = path.with_file_name(tmp_name);
+    std::fs::write(&tmp, bytes).map_err(fail)?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        fail(e)
+    })
+}
+
+fn read_problem(
+    raw: RawProblem,
+    at: &dyn Fn(&str, String) -> KarelError,
+) -> Result<BenchmarkProblem, KarelError> {
+    let grammar = KarelGrammar::by_name(&raw.grammar).map_err(|e| at("grammar", e.to_string()))?;
+    let semantics =
+        Semantics::by_name(&raw.semantics).map_err(|e| at("semantics", e.to_string()))?;
+    let program = parse(&raw.program, &grammar).map_err(|e| at("program", e.to_string()))?;
+    let depth = grammar
+        .to_tree(&program)
+        .map_err(|e| at("program", e.to_string()))?
+        .depth();
+    if depth != raw.depth {
+        return Err(at(
+            "depth",
+            format!("the program has depth {depth}, not {}", raw.depth),
+        ));
+    }
+    if raw.examples.is_empty() {
+        return Err(at(
+            "examples",
+            "a problem needs at least one example".into(),
+        ));
+    }
+    let world =
+        |field: String, text: &str| World::from_ascii(text).map_err(|e| at(&field, e.to_string()));
+    let mut examples = Vec::with_capacity(raw.examples.len());
+    for (j, e) in raw.examples.iter().enumerate() {
+        let input = world(format!("examples[{j}].input"), &e.input)?;
+        let output = world(format!("examples[{j}].output"), &e.output)?;
+        let trace = e
+            .trace
+            .iter()
+            .enumerate()
+            .map(|(k, w)| world(format!("examples[{j}].trace[{k}]"), w))
+            .collect::<Result<Vec<_>, _>>()?;
+        if trace.first() != Some(&input) || trace.last() != Some(&output) {
+            return Err(at(
+                &format!("examples[{j}].trace"),
+                "the trace must start with the input and end with the output".into(),
+            ));
+        }
+        let run = execute(&program, &input, &semantics, true);
+        if run.outcome != Outcome::Finished || run.trace != trace {
+            return Err(at(
+                &format!("examples[{j}]"),
+                format!(
+                    "the program does not reproduce this trace under the {} semantics",
+                    semantics.name
+                ),
+            ));
+        }
+        examples.push(Example {
+            input,
+            trace,
+            output,
+        });
+    }
+    let mut held_out = Vec::with_capacity(raw.held_out.len());
+    for (j, h) in raw.held_out.iter().enumerate() {
+        let input = world(format!("held_out[{j}].input"), &h.input)?;
+        let output = world(format!("held_out[{j}].output"), &h.output)?;
+        let run = execute(&program, &input, &semantics, false);
+        if run.outcome != Outcome::Finished || run.final_world != output {
+            return Err(at(
+                &format!("held_out[{j}]"),
+                "the program does not produce this output".into(),
+            ));
+        }
+        held_out.push(HeldOut { input, output });
+    }
+    Ok(BenchmarkProblem {
+        id: raw.id,
+        grammar,
+        semantics,
+        program,
+        depth: raw.depth,
+        examples,
+        held_out,
+    })
+}
+
+fn write_problem(p: &BenchmarkProblem) -> RawProblem {
+    RawProblem {
+        id: p.id.clone(),
+        grammar: p.grammar.name().to_string(),
+        semantics: p.semantics.name.clone(),
+        program: p.program.to_string(),
+        depth: p.depth,
+        examples: p
+            .examples
+            .iter()
+            .map(|e| RawExample {
+                input: e.input.to_ascii(),
+                trace: e.trace.iter().map(World::to_ascii).collect(),
+                output: e.output.to_ascii(),
+            })
+            .collect(),
+        held_out: p
+            .held_out
+            .iter()
+            .map(|h| RawHeldOut {
+                input: h.input.to_ascii(),
+                output: h.output.to_ascii(),
+            })
+            .collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn small() -> String {
+        let params = Generator {
+            depths: vec![6],
+            per_depth: 2,
+            ..Generator::default()
+        };
+        crate::generate(&params).unwrap().to_json()
+    }
+
+    /// The error reading `text`, or "" when it reads.
+    fn error(text: &str) -> String {
+        Dataset::from_json(text)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default()
+    }
+
+    #[test]
+    fn the_standard_set_has_50_problems_per_depth() {
+        let data = Dataset::standard();
+        assert_eq!(data.problems.len(), 150);
+        for depth in [6, 7, 8] {
+            assert_eq!(
+                data.problems.iter().filter(|p| p.depth == depth).count(),
+                50
+            );
+        }
+        assert_eq!(data.generator, Some(Generator::default()));
+    }
+
+    #[test]
+    fn faults_are_named_by_problem_and_field() {
+        let text = small();
+        assert_eq!(error(&text), "");
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let with = |edit: &dyn Fn(&mut serde_json::Value)| {
+            let mut v = v.clone();
+            edit(&mut v);
+            error(&v.to_string())
+        };
+        use serde_json::json;
+        let cases: Vec<(String, &str)> = vec![
+            (with(&|v| v["version"] = json!(2)), "version 2 is not supported"),
+            (with(&|v| v["format"] = json!("other")), "format is \"other\""),
+            (with(&|v| v["problems"][0]["grammar"] = json!("lisp")), "problem 0 (\"d6-000\"), grammar"),
+            (with(&|v| v["problems"][0]["semantics"] = json!("x")), "problem 0 (\"d6-000\"), semantics"),
+            (with(&|v| v["problems"][1]["program"] = json!("(move; ")), "problem 1 (\"d6-001\"), program: line 1"),
+            (with(&|v| v["problems"][1]["depth"] = json!(7)), "problem 1 (\"d6-001\"), depth: the program has depth 6, not 7"),
+            (with(&|v| v["problems"][1]["id"] = json!("d6-000")), "problem 1 (\"d6-000\"), id"),
+            (with(&|v| v["problems"][0]["extra"] = json!(1)), "problem 0 (\"d6-000\"), fields: unknown field `extra`"),
+            (with(&|v| v["problems"][0]["examples"] = json!([])), "problem 0 (\"d6-000\"), examples: a problem needs"),
+            (with(&|v| v["problems"][0]["examples"][0]["input"] = json!("#####\n#>..#\n")), "problem 0 (\"d6-000\"), examples[0].input: line"),
+            (with(&|v| v["problems"][0]["examples"][2]["trace"][1] = json!("##\n")), "problem 0 (\"d6-000\"), examples[2].trace[1]"),
+            (
+                with(&|v| {
+                    let t = v["problems"][0]["examples"][1]["trace"].as_array_mut().unwrap();
+                    t.swap(1, 2);
+                }),
+                "problem 0 (\"d6-000\"), examples[1]: the program does not reproduce",
+            ),
+            (
+                with(&|v| v["problems"][0]["examples"][3]["trace"].as_array_mut().unwrap().truncate(1)),
+                "problem 0 (\"d6-000\"), examples[3].trace: the trace must start with the input and end with the output",
+            ),
+            (
+                with(&|v| v["problems"][1]["held_out"][2]["output"] = v["problems"][1]["held_out"][3]["input"].clone()),
+                "problem 1 (\"d6-001\"), held_out[2]: the program does not produce",
+            ),
+            (with(&|v| v["problems"][1].as_object_mut().unwrap().remove("depth").map(drop).unwrap()), "problem 1 (\"d6-001\"), fields: missing field `depth`"),
+            (error("{"), "not a dataset"),
+        ];
+        for (e, expected) in cases {
+            let e = if expected == "not a dataset" {
+                error("{")
+            } else {
+                e
+            };
+            assert!(e.contains(expected), "expected {expected:?} in {e:?}");
+        }
+    }
+
+    #[test]
+    fn saving_is_atomic_and_round_trips() {
+        let dir = std::env::temp_dir().join(format!("tracesynth-dataset-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("set.json");
+        let data = Dataset::from_json(&small()).unwrap();
+        data.save(&path).unwrap();
+        assert_eq!(Dataset::load(&path).unwrap(), data);
+        let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+        assert_eq!(leftovers.len(), 1, "no temporary file is left");
+        let missing = Dataset::load(&dir.join("nope.json"))
+            .unwrap_err()
+            .to_string();
+        assert!(missing.contains("cannot read"), "{missing}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -1,0 +1,262 @@
+//! Benchmark datasets from Python: `Dataset` (generate, load, save) and `BenchmarkProblem`.
+
+use crate::{guard, value_error, PyProblem, PyProgram, PyWorld};
+use pyo3::exceptions::{PyIndexError, PyKeyError, PyValueError};
+use pyo3::prelude::*;
+use std::path::PathBuf;
+use tracesynth_engine::MatchMode;
+use tracesynth_karel::{BenchmarkProblem, Dataset, Generator, RandomWorld};
+
+/// A set of Karel benchmark problems in the versioned JSON format
+/// (`envs/karel/dataset.schema.json`).
+#[pyclass(module = "tracesynth._core", name = "Dataset", frozen)]
+pub(crate) struct PyDataset {
+    inner: Dataset,
+}
+
+/// One benchmark problem: demonstrations of a reference program, and held-out worlds.
+#[pyclass(module = "tracesynth._core", name = "BenchmarkProblem", frozen)]
+#[derive(Clone)]
+pub(crate) struct PyBenchmarkProblem {
+    pub(crate) inner: BenchmarkProblem,
+}
+
+fn world(w: &tracesynth_karel::World) -> PyWorld {
+    PyWorld { inner: w.clone() }
+}
+
+#[pymethods]
+impl PyDataset {
+    /// Generates a dataset with the thesis' generator (Section 6.1.2); every argument is one
+    /// of its parameters, the defaults make the thesis' set. Parallel, GIL released,
+    /// deterministic for `seed` whatever the thread count.
+    #[staticmethod]
+    #[pyo3(signature = (*, depths=vec![6, 7, 8], per_depth=50, worlds=5, held_out=5, rows=6, cols=6, wall_prob=0.1, markers=(1, 5), bag=0, actions=5, pick_then_drop=true, max_size=14, seed=0, max_attempts=2_000_000, grammar="thesis", semantics="thesis"))]
+    #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
+    fn generate(
+        py: Python<'_>,
+        depths: Vec<usize>,
+        per_depth: usize,
+        worlds: usize,
+        held_out: usize,
+        rows: usize,
+        cols: usize,
+        wall_prob: f64,
+        markers: (u32, u32),
+        bag: u32,
+        actions: usize,
+        pick_then_drop: bool,
+        max_size: usize,
+        seed: u64,
+        max_attempts: u64,
+        grammar: &str,
+        semantics: &str,
+    ) -> PyResult<PyDataset> {
+        let params = Generator {
+            grammar: grammar.into(),
+            semantics: semantics.into(),
+            depths,
+            per_depth,
+            worlds,
+            held_out,
+            world: RandomWorld {
+                rows,
+                cols,
+                wall_prob,
+                markers,
+            },
+            bag,
+            actions,
+            pick_then_drop,
+            max_size,
+            seed,
+            max_attempts,
+        };
+        let inner =
+            py.detach(|| guard(|| tracesynth_karel::generate(&params).map_err(value_error)))?;
+        Ok(PyDataset { inner })
+    }
+
+    /// The standard set shipped with tracesynth (`envs/karel/benchmark.json`): 150 problems,
+    /// 50 at each of depths 6, 7 and 8, made by the generator's defaults.
+    #[staticmethod]
+    fn standard(py: Python<'_>) -> PyResult<PyDataset> {
+        let inner = py.detach(|| guard(|| Ok(Dataset::standard())))?;
+        Ok(PyDataset { inner })
+    }
+
+    /// Reads and validates a dataset file; `ValueError` names the problem and field at fault.
+    #[staticmethod]
+    fn load(py: Python<'_>, path: PathBuf) -> PyResult<PyDataset> {
+        let inner = py.detach(|| guard(|| Dataset::load(&path).map_err(value_error)))?;
+        Ok(PyDataset { inner })
+    }
+
+    /// Reads and validates a dataset from its JSON text.
+    #[staticmethod]
+    fn from_json(py: Python<'_>, text: &str) -> PyResult<PyDataset> {
+        let inner = py.detach(|| guard(|| Dataset::from_json(text).map_err(value_error)))?;
+        Ok(PyDataset { inner })
+    }
+
+    /// The dataset as JSON.
+    fn to_json(&self) -> String {
+        self.inner.to_json()
+    }
+
+    /// Writes the dataset atomically (a temporary file, then a rename).
+    fn save(&self, path: PathBuf) -> PyResult<()> {
+        guard(|| self.inner.save(&path).map_err(value_error))
+    }
+
+    /// The generator parameters that made the set (a dict), or `None`.
+    #[getter]
+    fn generator(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let json = serde_json::to_string(&self.inner.generator)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(py.import("json")?.call_method1("loads", (json,))?.unbind())
+    }
+
+    /// The problems' ids, in order.
+    #[getter]
+    fn ids(&self) -> Vec<String> {
+        self.inner.problems.iter().map(|p| p.id.clone()).collect()
+    }
+
+    fn __len__(&self) -> usize {
+        self.inner.problems.len()
+    }
+
+    /// A problem by position or by id.
+    fn __getitem__(&self, key: &Bound<'_, PyAny>) -> PyResult<PyBenchmarkProblem> {
+        let found = if let Ok(i) = key.extract::<isize>() {
+            let n = self.inner.problems.len() as isize;
+            let at = if i < 0 { i + n } else { i };
+            (0..n)
+                .contains(&at)
+                .then(|| &self.inner.problems[at as usize])
+                .ok_or_else(|| PyIndexError::new_err(format!("problem {i} of {n}")))?
+        } else {
+            let id: String = key.extract()?;
+            self.inner
+                .problems
+                .iter()
+                .find(|p| p.id == id)
+                .ok_or_else(|| PyKeyError::new_err(id))?
+        };
+        Ok(PyBenchmarkProblem {
+            inner: found.clone(),
+        })
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Dataset({} problems)", self.inner.problems.len())
+    }
+}
+
+#[pymethods]
+impl PyBenchmarkProblem {
+    /// The problem's id, unique in its dataset.
+    #[getter]
+    fn id(&self) -> String {
+        self.inner.id.clone()
+    }
+
+    /// The reference program's depth (its deepest node, the root at 0).
+    #[getter]
+    fn depth(&self) -> usize {
+        self.inner.depth
+    }
+
+    /// The reference program.
+    #[getter]
+    fn program(&self) -> PyProgram {
+        PyProgram {
+            inner: self.inner.program.clone(),
+            grammar: self.inner.grammar.name().to_string(),
+        }
+    }
+
+    /// The grammar's name.
+    #[getter]
+    fn grammar(&self) -> String {
+        self.inner.grammar.name().to_string()
+    }
+
+    /// The semantics preset's name.
+    #[getter]
+    fn semantics(&self) -> String {
+        self.inner.semantics.name.clone()
+    }
+
+    /// The demonstrations: `(input, trace, output)` triples of worlds.
+    #[getter]
+    fn examples(&self) -> Vec<(PyWorld, Vec<PyWorld>, PyWorld)> {
+        self.inner
+            .examples
+            .iter()
+            .map(|e| {
+                (
+                    world(&e.input),
+                    e.trace.iter().map(world).collect(),
+                    world(&e.output),
+                )
+            })
+            .collect()
+    }
+
+    /// The held-out worlds with the reference output on each: `(input, output)` pairs.
+    #[getter]
+    fn held_out(&self) -> Vec<(PyWorld, PyWorld)> {
+        self.inner
+            .held_out
+            .iter()
+            .map(|h| (world(&h.input), world(&h.output)))
+            .collect()
+    }
+
+    /// The synthesis problem of its demonstrations; `match` as for `Problem`.
+    #[pyo3(signature = (r#match="exact"))]
+    fn problem(&self, r#match: &str) -> PyResult<PyProblem> {
+        Ok(PyProblem {
+            domain: self.inner.domain(),
+            problem: self.inner.problem(crate::match_mode(r#match)?),
+        })
+    }
+
+    /// The fraction of held-out worlds on which `program` ends in the reference output
+    /// (`None` without held-out worlds).
+    fn transfer(&self, py: Python<'_>, program: &PyProgram) -> PyResult<Option<f64>> {
+        py.detach(|| guard(|| Ok(self.inner.transfer(&program.inner))))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "BenchmarkProblem({:?}, depth={}, program={:?})",
+            self.inner.id,
+            self.inner.depth,
+            self.inner.program.to_string()
+        )
+    }
+}
+
+/// The problem a `synthesize` argument stands for: a `Problem`, or a `BenchmarkProblem` as
+/// an exact-match problem.
+pub(crate) fn problem_of(value: &Bound<'_, PyAny>) -> PyResult<PyProblem> {
+    if let Ok(p) = value.cast::<PyProblem>() {
+        let p = p.get();
+        return Ok(PyProblem {
+            domain: p.domain.clone(),
+            problem: p.problem.clone(),
+        });
+    }
+    if let Ok(b) = value.cast::<PyBenchmarkProblem>() {
+        return Ok(PyProblem {
+            domain: b.get().inner.domain(),
+            problem: b.get().inner.problem(MatchMode::Exact),
+        });
+    }
+    Err(pyo3::exceptions::PyTypeError::new_err(
+        "synthesize takes a Problem or a BenchmarkProblem",
+    ))
+}
