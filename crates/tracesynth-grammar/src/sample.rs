@@ -9,30 +9,33 @@
 //!
 //! Counts are `f64`: exact up to 2^53 and approximate (by relative 2^-53) beyond, which
 //! changes the sampling probabilities by as little.
-//!
-//! ```
-//! use rand::SeedableRng;
-//! use tracesynth_grammar::{Grammar, ProgramCounts};
-//! // E = x | f(E) | g(E, E)
-//! let mut b = Grammar::builder("toy", "E");
-//! let e = b.nonterminal("E");
-//! b.rule("x", e, &[]);
-//! b.rule("f", e, &[e]);
-//! b.rule("g", e, &[e, e]);
-//! let g = b.build().unwrap();
-//! let counts = ProgramCounts::new(&g, 3, 7);
-//! // Height exactly 2: f(x), g(x, x).
-//! assert_eq!(counts.exact(e, 2), 2.0);
-//! let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
-//! let p = counts.sample(&mut rng, e, 3).unwrap();
-//! assert_eq!(p.height(), 3);
-//! ```
 
 use crate::{Grammar, NonterminalId, Program, RuleId};
 use rand::{Rng, RngExt};
 
-/// How many programs each nonterminal has, by height bound and size; see the
-/// [module documentation](self).
+/// How many programs each nonterminal has, by height bound and size, and exactly uniform
+/// sampling by height from those counts: every program of exactly the asked height (and at
+/// most the size bound) is drawn with the same probability, unlike
+/// [`Grammar::random_program`], which favours small programs. Counts are `f64`, exact up to
+/// 2^53 and off by a relative 2^-53 beyond, which changes the probabilities as little.
+///
+/// ```
+/// use rand::SeedableRng;
+/// use tracesynth_grammar::{Grammar, ProgramCounts};
+/// // E = x | f(E) | g(E, E)
+/// let mut b = Grammar::builder("toy", "E");
+/// let e = b.nonterminal("E");
+/// b.rule("x", e, &[]);
+/// b.rule("f", e, &[e]);
+/// b.rule("g", e, &[e, e]);
+/// let g = b.build().unwrap();
+/// let counts = ProgramCounts::new(&g, 3, 7);
+/// // Height exactly 2: f(x), g(x, x).
+/// assert_eq!(counts.exact(e, 2), 2.0);
+/// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+/// let p = counts.sample(&mut rng, e, 3).unwrap();
+/// assert_eq!(p.height(), 3);
+/// ```
 #[derive(Clone, Debug)]
 pub struct ProgramCounts<'g> {
     grammar: &'g Grammar,

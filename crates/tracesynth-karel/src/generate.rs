@@ -254,7 +254,9 @@ fn steps(trace: &[World]) -> Vec<Step> {
         .collect()
 }
 
-/// The thesis' pick-then-drop filter on one trace (see the [module documentation](self)).
+/// The thesis' pick-then-drop filter on one trace: the hero picks a marker at a cell A,
+/// moves at least once, then drops one at a different cell B, never picks at B afterwards, and
+/// at the end B holds more markers than at the start and A fewer.
 pub fn pick_then_drop(trace: &[World]) -> bool {
     let (Some(first), Some(last)) = (trace.first(), trace.last()) else {
         return false;

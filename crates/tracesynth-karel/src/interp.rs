@@ -154,14 +154,19 @@ pub fn execute(
     semantics: &Semantics,
     trace: bool,
 ) -> Execution {
-    let code = program.compile();
+    execute_code(&program.compile(), world, semantics, trace)
+}
+
+/// [`execute`] for a program already compiled ([`KarelProgram::compile`]), so that a program
+/// run many times is compiled once.
+pub fn execute_code(code: &[Op], world: &World, semantics: &Semantics, trace: bool) -> Execution {
     let mut final_world = world.clone();
     let mut snapshots = Vec::new();
     let stats = if trace {
         snapshots.push(world.clone());
-        run_in_place(&code, &mut final_world, semantics, &mut snapshots)
+        run_in_place(code, &mut final_world, semantics, &mut snapshots)
     } else {
-        run_in_place(&code, &mut final_world, semantics, &mut NoTrace)
+        run_in_place(code, &mut final_world, semantics, &mut NoTrace)
     };
     Execution {
         final_world,

@@ -50,7 +50,9 @@ pub use domain::KarelDomain;
 pub use error::{KarelError, ParseError, Position};
 pub use generate::{generate, pick_then_drop, Generator};
 pub use grammar::{GrammarStyle, KarelGrammar};
-pub use interp::{execute, run_in_place, Crash, Execution, NoTrace, Observer, Outcome, RunStats};
+pub use interp::{
+    execute, execute_code, run_in_place, Crash, Execution, NoTrace, Observer, Outcome, RunStats,
+};
 pub use obs::channels;
 pub use random::{random_program, MAX_RANDOM_HEIGHT};
 pub use semantics::{BagRule, Budget, Counting, FailureRule, Semantics, WhileCap};

@@ -1,8 +1,10 @@
-//! The interpreter's inner loop allocates nothing when tracing is off.
+//! The interpreter's inner loop allocates nothing when tracing is off, and the search
+//! allocates nothing per candidate once its buffers have grown.
 //!
 //! A counting global allocator wraps the system one; resetting a scratch world with
 //! `clone_from` and running `run_in_place` with `NoTrace` must not touch it, whatever the
-//! program does, under every preset. (One test per binary: a parallel test would allocate.)
+//! program does, under every preset. (One test per binary, running both checks in turn: a
+//! parallel test would allocate.)
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -27,6 +29,65 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 #[test]
+fn runs_and_search_do_not_allocate_per_step() {
+    untraced_runs_do_not_allocate();
+    search_allocates_only_as_its_buffers_grow();
+}
+
+/// A baseline search of 20,000 candidates allocates only when a stream, a pool or the code
+/// buffer grows (geometrically), not once per candidate: far fewer allocations than
+/// candidates, and doubling the candidates adds far fewer allocations than candidates.
+fn search_allocates_only_as_its_buffers_grow() {
+    use tracesynth_engine::{search, CostModel, Example, Limits, MatchMode, Problem};
+    use tracesynth_karel::{execute, KarelDomain};
+    let domain = KarelDomain {
+        grammar: KarelGrammar::by_name("thesis").unwrap(),
+        semantics: Semantics::thesis(),
+    };
+    let reference = parse(
+        "REPEAT(R=4, (putMarker; (move; (turnLeft; (move; pickMarker)))))",
+        &domain.grammar,
+    )
+    .unwrap();
+    let examples = (0..5)
+        .map(|seed| {
+            let input = World::random(&RandomWorld::default(), seed)
+                .unwrap()
+                .with_bag(3);
+            let run = execute(&reference, &input, &domain.semantics, true);
+            Example {
+                input,
+                trace: run.trace,
+                output: run.final_world,
+            }
+        })
+        .collect();
+    let problem = Problem::new(examples, MatchMode::Exact);
+    let allocations = |budget: u64| {
+        let limits = Limits {
+            budget,
+            ..Limits::default()
+        };
+        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let result = search(&domain, &problem, &CostModel::uniform(), &limits);
+        assert_eq!(
+            result.enumerated, budget,
+            "the problem lies beyond the budget"
+        );
+        ALLOCATIONS.load(Ordering::SeqCst) - before
+    };
+    let (small, large) = (allocations(20_000), allocations(40_000));
+    assert!(
+        small < 20_000 / 10,
+        "{small} allocations for 20,000 candidates"
+    );
+    assert!(
+        large - small < 20_000 / 10,
+        "{} more for 20,000 more",
+        large - small
+    );
+}
+
 fn untraced_runs_do_not_allocate() {
     let programs = [
         ("thesis", "WHILE(noMarkersPresent, (move; IF(frontIsClear, turnLeft)))"),

@@ -171,10 +171,10 @@ impl PyBenchmarkProblem {
     /// The reference program.
     #[getter]
     fn program(&self) -> PyProgram {
-        PyProgram {
-            inner: self.inner.program.clone(),
-            grammar: self.inner.grammar.name().to_string(),
-        }
+        PyProgram::new(
+            self.inner.program.clone(),
+            self.inner.grammar.name().to_string(),
+        )
     }
 
     /// The grammar's name.

@@ -16,8 +16,8 @@ use tracesynth_engine::{
     run_config, Config, Equivalence, Example, Limits, MatchMode, Problem, ShapeBeam, StopReason,
 };
 use tracesynth_karel::{
-    execute, parse, random_program, Direction, Execution, KarelDomain, KarelError, KarelGrammar,
-    KarelProgram, RandomWorld, Semantics, World,
+    execute_code, parse, random_program, Direction, Execution, KarelDomain, KarelError,
+    KarelGrammar, KarelProgram, Op, RandomWorld, Semantics, World,
 };
 
 /// Runs `f`, turning a panic into `RuntimeError` so that no panic reaches Python.
@@ -275,6 +275,18 @@ impl PyWorld {
 pub(crate) struct PyProgram {
     pub(crate) inner: KarelProgram,
     pub(crate) grammar: String,
+    /// The program's flat code, compiled once so that `run` does not compile per call.
+    code: Vec<Op>,
+}
+
+impl PyProgram {
+    pub(crate) fn new(inner: KarelProgram, grammar: String) -> PyProgram {
+        PyProgram {
+            code: inner.compile(),
+            inner,
+            grammar,
+        }
+    }
 }
 
 #[pymethods]
@@ -404,10 +416,7 @@ fn py_parse(text: &str, grammar: &str) -> PyResult<PyProgram> {
     guard(|| {
         let g = self::grammar(grammar)?;
         let inner = parse(text, &g).map_err(value_error)?;
-        Ok(PyProgram {
-            inner,
-            grammar: g.name().to_string(),
-        })
+        Ok(PyProgram::new(inner, g.name().to_string()))
     })
 }
 
@@ -422,8 +431,8 @@ fn py_run(
     trace: bool,
 ) -> PyResult<PyExecution> {
     let sem = self::semantics(semantics)?;
-    let (p, w) = (&program.inner, &world.inner);
-    py.detach(|| guard(|| Ok(execute(p, w, &sem, trace))))
+    let (code, w) = (&program.code, &world.inner);
+    py.detach(|| guard(|| Ok(execute_code(code, w, &sem, trace))))
         .map(|inner| PyExecution { inner })
 }
 
@@ -434,10 +443,7 @@ fn py_random_program(grammar: &str, max_depth: usize, seed: u64) -> PyResult<PyP
     guard(|| {
         let g = self::grammar(grammar)?;
         let inner = random_program(&g, max_depth.saturating_add(1), seed).map_err(value_error)?;
-        Ok(PyProgram {
-            inner,
-            grammar: g.name().to_string(),
-        })
+        Ok(PyProgram::new(inner, g.name().to_string()))
     })
 }
 
@@ -678,14 +684,14 @@ fn py_synthesize(
         })?
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let program = match &result.program {
-        Some(tree) => Some(PyProgram {
-            inner: problem
+        Some(tree) => Some(PyProgram::new(
+            problem
                 .domain
                 .grammar
                 .from_tree(tree)
                 .map_err(value_error)?,
-            grammar: problem.domain.grammar.name().to_string(),
-        }),
+            problem.domain.grammar.name().to_string(),
+        )),
         None => None,
     };
     let json = py.import("json")?;
