@@ -6,7 +6,7 @@ The Rust core lives in :mod:`tracesynth._core`; this package adds the Pythonic l
 - :class:`Problem`, :func:`synthesize`, :func:`configs` -- the synthesis engine on Karel
   demonstrations.
 - :class:`Dataset`, :class:`BenchmarkProblem` -- benchmark sets: the thesis' generator and the
-  versioned JSON format.
+  versioned JSON format; :func:`bench` runs configurations over one, resumably.
 - ``tracesynth`` -- the command line (:mod:`tracesynth.cli`).
 """
 
@@ -17,6 +17,7 @@ from tracesynth._core import (
     Problem,
     SynthesisResult,
     __version__,
+    bench,
     configs,
     synthesize,
 )
@@ -27,6 +28,7 @@ __all__ = [
     "Problem",
     "SynthesisResult",
     "__version__",
+    "bench",
     "configs",
     "karel",
     "synthesize",

@@ -4,7 +4,8 @@
 with no arguments it uses the embedded example below, offline. ``tracesynth karel parse``
 converts between the thesis syntax and the token syntax; ``tracesynth karel world`` prints a
 seeded random world. ``tracesynth dataset generate`` makes a benchmark set with the thesis'
-generator and ``tracesynth dataset check`` validates one and summarises it.
+generator and ``tracesynth dataset check`` validates one and summarises it. ``tracesynth bench
+run`` runs configurations over a dataset into a resumable JSONL file.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ import json
 import sys
 from pathlib import Path
 
-from tracesynth import Dataset, __version__, karel
+from tracesynth import Dataset, __version__, bench, configs, karel
 
 DEFAULT_PROGRAM = "WHILE(frontIsClear, (move; IF(markersPresent, pickMarker)))"
 DEFAULT_WORLD = """\
@@ -134,6 +135,44 @@ def _cmd_dataset_check(args: argparse.Namespace) -> int:
     return 0
 
 
+PRIOR_FREE = [name for name in configs() if not name.startswith("hysynth")]
+
+
+def _config_names(names: list[str]) -> list[str]:
+    out: list[str] = []
+    for name in names:
+        if name == "prior-free":
+            out.extend(PRIOR_FREE)
+        elif name == "all":
+            raise ValueError(
+                "'all' includes the HYSYNTH rows, which need prior rule counts that bench "
+                "cannot take yet; use 'prior-free' or name the rows"
+            )
+        else:
+            out.append(name)
+    return out
+
+
+def _cmd_bench_run(args: argparse.Namespace) -> int:
+    data = Dataset.standard() if args.dataset == "standard" else Dataset.load(args.dataset)
+    rows = bench(
+        data,
+        _config_names(args.configs),
+        args.out,
+        budget=args.budget,
+        max_depth=args.max_depth,
+        max_size=args.max_size,
+        beam=args.beam,
+        cycle=args.cycle,
+        max_states=args.max_states,
+        equivalence=True if args.equivalence else None,
+        progress=not args.quiet,
+    )
+    solved = sum(r["solved"] for r in rows)
+    print(f"{len(rows)} rows in {args.out}, {solved} solved")
+    return 0
+
+
 def _random_world_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--rows", type=int, default=6, help="interior rows (default 6: 8x8 with border)")
     p.add_argument("--cols", type=int, default=6, help="interior columns (default 6)")
@@ -245,6 +284,43 @@ def build_parser() -> argparse.ArgumentParser:
     )
     check.add_argument("path", type=Path)
     check.set_defaults(func=_cmd_dataset_check)
+
+    bench_cmd = commands.add_parser(
+        "bench",
+        help="run configurations over a dataset",
+        description="Benchmark configurations over a dataset.",
+    )
+    bench_sub = bench_cmd.add_subparsers(dest="bench_command", required=True, metavar="COMMAND")
+    run_bench = bench_sub.add_parser(
+        "run",
+        help="run configurations over a dataset into a JSONL file",
+        description="Run each configuration on each problem, in parallel, appending one JSON "
+        "row per (problem, configuration) to --out as it finishes. A rerun skips the rows the "
+        "file holds, so an interrupted run resumes.",
+    )
+    run_bench.add_argument("--out", type=Path, required=True, help="the results file (JSONL)")
+    run_bench.add_argument(
+        "--dataset", default="standard", help="a dataset file, or 'standard' (default)"
+    )
+    run_bench.add_argument(
+        "--configs",
+        nargs="+",
+        default=["prior-free"],
+        help="configuration names, or 'prior-free' for every row without an LLM prior",
+    )
+    run_bench.add_argument("--budget", type=int, default=100_000, help="programs (100000)")
+    run_bench.add_argument("--max-depth", type=int, default=8, help="max depth (default 8)")
+    run_bench.add_argument("--max-size", type=int, default=12, help="max nodes (default 12)")
+    run_bench.add_argument("--beam", type=int, help="the thesis' shape beam of this width")
+    run_bench.add_argument("--cycle", type=int, help="Probe's cycle length (thesis: 20000)")
+    run_bench.add_argument(
+        "--max-states", type=int, help="use the first N intermediate states of each trace (RQ3)"
+    )
+    run_bench.add_argument(
+        "--equivalence", action="store_true", help="turn observational equivalence on"
+    )
+    run_bench.add_argument("--quiet", action="store_true", help="no progress line")
+    run_bench.set_defaults(func=_cmd_bench_run)
     return parser
 
 

@@ -26,6 +26,7 @@
 
 mod ascii;
 mod ast;
+mod bench;
 mod code;
 mod compose;
 mod dataset;
@@ -41,6 +42,7 @@ mod syntax;
 mod world;
 
 pub use ast::{Action, Block, Cond, KarelProgram, Stmt, Test};
+pub use bench::{read_rows, run_bench, BenchRow, Progress};
 pub use code::Op;
 pub use compose::Part;
 pub use dataset::{

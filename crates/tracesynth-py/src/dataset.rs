@@ -260,3 +260,57 @@ pub(crate) fn problem_of(value: &Bound<'_, PyAny>) -> PyResult<PyProblem> {
         "synthesize takes a Problem or a BenchmarkProblem",
     ))
 }
+
+/// Runs configurations over a dataset in parallel, appending one JSON row per (problem,
+/// configuration) to `out` and resuming from what `out` holds. `configs` are configuration
+/// names or dicts. Each row's limits are `budget`, `max_depth` and `max_size`; `beam` (a
+/// width), `cycle` (Probe's cycle length), `max_states` (RQ3's cap on intermediate states)
+/// and `equivalence` override the configurations. With `progress`, a line on stderr shows the
+/// rows done and solved so far. Returns every row of `out` as a dict. The GIL is released.
+#[pyfunction(name = "bench")]
+#[pyo3(signature = (dataset, configs, out, *, budget=100_000, max_depth=8, max_size=12, beam=None, cycle=None, max_states=None, equivalence=None, progress=true))]
+#[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
+pub(crate) fn py_bench(
+    py: Python<'_>,
+    dataset: &PyDataset,
+    configs: Vec<Bound<'_, PyAny>>,
+    out: PathBuf,
+    budget: u64,
+    max_depth: usize,
+    max_size: usize,
+    beam: Option<usize>,
+    cycle: Option<u64>,
+    max_states: Option<usize>,
+    equivalence: Option<bool>,
+    progress: bool,
+) -> PyResult<Py<PyAny>> {
+    let overrides = crate::Overrides {
+        beam,
+        equivalence,
+        cycle,
+        max_states,
+    };
+    let configs = configs
+        .iter()
+        .map(|c| overrides.apply(crate::config(Some(c))?))
+        .collect::<PyResult<Vec<_>>>()?;
+    let limits = crate::limits(budget, max_depth, max_size, None)?;
+    // About a hundred updates per run, so that a log of it stays short.
+    let show = |p: tracesynth_karel::Progress| {
+        let step = (p.total / 100).max(1);
+        if progress && (p.done % step == 0 || p.done == p.total) {
+            eprint!("\rbench: {}/{} rows, {} solved", p.done, p.total, p.solved);
+            if p.done == p.total {
+                eprintln!();
+            }
+        }
+    };
+    let rows = py.detach(|| {
+        guard(|| {
+            tracesynth_karel::run_bench(&dataset.inner, &configs, &limits, &out, &show)
+                .map_err(value_error)
+        })
+    })?;
+    let json = serde_json::to_string(&rows).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    Ok(py.import("json")?.call_method1("loads", (json,))?.unbind())
+}

@@ -13,7 +13,8 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 mod dataset;
 use tracesynth_engine::{
-    run_config, Config, Equivalence, Example, Limits, MatchMode, Problem, ShapeBeam, StopReason,
+    run_config, Config, Equivalence, Example, FitSignal, Limits, MatchMode, Problem, ShapeBeam,
+    StopReason,
 };
 use tracesynth_karel::{
     execute_code, parse, random_program, Direction, Execution, KarelDomain, KarelError,
@@ -599,7 +600,83 @@ const MAX_DEPTH: usize = 64;
 /// shipped benchmark (see the README).
 const DEFAULT_CONFIG: &str = "probe+traces+depth+keep";
 
-fn config(value: Option<&Bound<'_, PyAny>>) -> PyResult<Config> {
+/// What `synthesize` and `bench` let a caller change in a configuration.
+pub(crate) struct Overrides {
+    pub(crate) beam: Option<usize>,
+    pub(crate) equivalence: Option<bool>,
+    pub(crate) cycle: Option<u64>,
+    pub(crate) max_states: Option<usize>,
+}
+
+impl Overrides {
+    pub(crate) fn apply(&self, mut config: Config) -> PyResult<Config> {
+        if let Some(width) = self.beam {
+            if width == 0 {
+                return Err(PyValueError::new_err("beam must be a width of at least 1"));
+            }
+            config.beam = Some(ShapeBeam {
+                width,
+                ..ShapeBeam::thesis()
+            });
+        }
+        if let Some(on) = self.equivalence {
+            config.equivalence = if on {
+                Equivalence::Observational
+            } else {
+                Equivalence::Off
+            };
+        }
+        if let Some(cycle) = self.cycle {
+            let probe = config.probe.as_mut().ok_or_else(|| {
+                PyValueError::new_err(format!("cycle needs Probe, and {} has none", config.name))
+            })?;
+            if cycle == 0 {
+                return Err(PyValueError::new_err("cycle must be at least 1"));
+            }
+            probe.cycle = cycle;
+        }
+        if let Some(k) = self.max_states {
+            match config.probe.as_mut().map(|p| &mut p.fit) {
+                Some(FitSignal::Trace { max_states }) => *max_states = Some(k),
+                _ => {
+                    return Err(PyValueError::new_err(format!(
+                        "max_states needs Probe with traces, and {} has none",
+                        config.name
+                    )))
+                }
+            }
+        }
+        Ok(config)
+    }
+}
+
+/// The limits of a search from the Python arguments, depth counted from the root at 0.
+pub(crate) fn limits(
+    budget: u64,
+    max_depth: usize,
+    max_size: usize,
+    time_limit: Option<f64>,
+) -> PyResult<Limits> {
+    if !(1..=MAX_DEPTH).contains(&max_depth) {
+        return Err(PyValueError::new_err(format!(
+            "max_depth must be between 1 and {MAX_DEPTH}, got {max_depth}"
+        )));
+    }
+    let time_limit = time_limit
+        .map(|s| {
+            std::time::Duration::try_from_secs_f64(s)
+                .map_err(|e| PyValueError::new_err(format!("time_limit: {e}")))
+        })
+        .transpose()?;
+    Ok(Limits {
+        budget,
+        max_height: max_depth + 1,
+        max_size,
+        time_limit,
+    })
+}
+
+pub(crate) fn config(value: Option<&Bound<'_, PyAny>>) -> PyResult<Config> {
     let Some(value) = value else {
         return Config::named(DEFAULT_CONFIG).map_err(|e| PyValueError::new_err(e.to_string()));
     };
@@ -636,40 +713,14 @@ fn py_synthesize(
     equivalence: Option<bool>,
 ) -> PyResult<PySynthesisResult> {
     let problem = &dataset::problem_of(problem)?;
-    let mut config = self::config(config)?;
-    if let Some(width) = beam {
-        if width == 0 {
-            return Err(PyValueError::new_err("beam must be a width of at least 1"));
-        }
-        config.beam = Some(ShapeBeam {
-            width,
-            ..ShapeBeam::thesis()
-        });
-    }
-    if let Some(on) = equivalence {
-        config.equivalence = if on {
-            Equivalence::Observational
-        } else {
-            Equivalence::Off
-        };
-    }
-    if !(1..=MAX_DEPTH).contains(&max_depth) {
-        return Err(PyValueError::new_err(format!(
-            "max_depth must be between 1 and {MAX_DEPTH}, got {max_depth}"
-        )));
-    }
-    let time_limit = time_limit
-        .map(|s| {
-            std::time::Duration::try_from_secs_f64(s)
-                .map_err(|e| PyValueError::new_err(format!("time_limit: {e}")))
-        })
-        .transpose()?;
-    let limits = Limits {
-        budget,
-        max_height: max_depth + 1,
-        max_size,
-        time_limit,
+    let overrides = Overrides {
+        beam,
+        equivalence,
+        cycle: None,
+        max_states: None,
     };
+    let config = overrides.apply(self::config(config)?)?;
+    let limits = self::limits(budget, max_depth, max_size, time_limit)?;
     let result = py
         .detach(|| {
             guard(|| {
@@ -731,6 +782,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySynthesisResult>()?;
     m.add_class::<dataset::PyDataset>()?;
     m.add_class::<dataset::PyBenchmarkProblem>()?;
+    m.add_function(wrap_pyfunction!(dataset::py_bench, m)?)?;
     m.add_function(wrap_pyfunction!(py_synthesize, m)?)?;
     m.add_function(wrap_pyfunction!(py_configs, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -1,0 +1,332 @@
+//! Running configurations over a dataset: one result row per (problem, configuration), in
+//! parallel, appended to a JSONL file as each finishes, resumable.
+//!
+//! A row records the problem id and depth, the whole configuration and the limits, whether it
+//! solved, the programs enumerated (and discarded as equivalent, and pruned), Probe's resets,
+//! the wall time, the stop reason, the program and its held-out transfer (the fraction of
+//! held-out worlds on which it ends in the reference output).
+//!
+//! Rows are appended whole and flushed one by one, so killing a run loses at most the rows in
+//! flight. A rerun reads the file, drops a torn last line, and skips every (problem,
+//! configuration, limits) it already holds; so a finished run reruns in no time and an
+//! interrupted one resumes without duplicating a row.
+
+use crate::dataset::{BenchmarkProblem, Dataset};
+use crate::error::KarelError;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::collections::HashSet;
+use std::io::{BufRead, BufReader, Write};
+use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use tracesynth_engine::{run_config, Config, Limits, MatchMode, StopReason};
+
+/// One result: a configuration on a problem.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BenchRow {
+    /// The problem's id.
+    pub problem: String,
+    /// The reference program's depth.
+    pub depth: usize,
+    /// The configuration that ran.
+    pub config: Config,
+    /// The limits it ran under.
+    pub limits: Limits,
+    /// Whether a program matched every example.
+    pub solved: bool,
+    /// Candidates enumerated (the thesis' steps).
+    pub enumerated: u64,
+    /// Candidates discarded as equivalent.
+    pub equivalent: u64,
+    /// Subprograms left out of the bank as equivalent.
+    pub pruned: u64,
+    /// Probe's bank resets.
+    pub resets: u32,
+    /// Wall time of the search.
+    pub seconds: f64,
+    /// Why the search stopped.
+    pub stop: StopReason,
+    /// The program found, in the thesis syntax.
+    pub program: Option<String>,
+    /// The found program's held-out transfer (`None` unsolved or without held-out worlds).
+    pub transfer: Option<f64>,
+}
+
+impl BenchRow {
+    /// What identifies a row for resuming: the problem, the configuration and the limits.
+    fn key(&self) -> String {
+        key(&self.problem, &self.config, &self.limits)
+    }
+}
+
+fn key(problem: &str, config: &Config, limits: &Limits) -> String {
+    let config = serde_json::to_string(config).expect("configurations serialize");
+    let limits = serde_json::to_string(limits).expect("limits serialize");
+    format!("{problem}\u{0}{config}\u{0}{limits}")
+}
+
+/// How far a run has got, for a progress display.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Progress {
+    /// Rows finished in this run or found in the file.
+    pub done: usize,
+    /// Rows of the whole run.
+    pub total: usize,
+    /// Of the finished rows, those that solved their problem.
+    pub solved: usize,
+}
+
+/// Reads the rows of a results file, dropping a torn last line (a run killed mid-write);
+/// every other line must be a row.
+pub fn read_rows(path: &Path) -> Result<Vec<BenchRow>, KarelError> {
+    let file = match std::fs::File::open(path) {
+        Ok(f) => f,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => {
+            return Err(KarelError::invalid(format!(
+                "cannot read {}: {e}",
+                path.display()
+            )))
+        }
+    };
+    let lines: Vec<String> = BufReader::new(file)
+        .lines()
+        .collect::<Result<_, _>>()
+        .map_err(|e| KarelError::invalid(format!("cannot read {}: {e}", path.display())))?;
+    let mut rows = Vec::with_capacity(lines.len());
+    for (i, line) in lines.iter().enumerate() {
+        match serde_json::from_str::<BenchRow>(line) {
+            Ok(row) => rows.push(row),
+            Err(_) if i + 1 == lines.len() => {}
+            Err(e) => {
+                return Err(KarelError::invalid(format!(
+                    "{}, line {}: not a result row: {e}",
+                    path.display(),
+                    i + 1
+                )))
+            }
+        }
+    }
+    Ok(rows)
+}
+
+/// Runs every configuration on every problem of `dataset` under `limits` that `out` does not
+/// hold yet, in parallel over (problem, configuration) pairs, appending each row to `out` as
+/// it finishes and calling `progress` after each. Returns all rows of the file.
+pub fn run_bench(
+    dataset: &Dataset,
+    configs: &[Config],
+    limits: &Limits,
+    out: &Path,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Vec<BenchRow>, KarelError> {
+    let existing = read_rows(out)?;
+    rewrite_whole(out, &existing)?;
+    let done: HashSet<String> = existing.iter().map(BenchRow::key).collect();
+    let pending: Vec<(&BenchmarkProblem, &Config)> = dataset
+        .problems
+        .iter()
+        .flat_map(|p| configs.iter().map(move |c| (p, c)))
+        .filter(|(p, c)| !done.contains(&key(&p.id, c, limits)))
+        .collect();
+    let total = existing.len() + pending.len();
+    let solved = AtomicUsize::new(existing.iter().filter(|r| r.solved).count());
+    let finished = AtomicUsize::new(existing.len());
+    let file = std::fs::OpenOptions::new()
+        .append(true)
+        .create(true)
+        .open(out)
+        .map_err(|e| KarelError::invalid(format!("cannot write {}: {e}", out.display())))?;
+    let writer = Mutex::new(file);
+    progress(Progress {
+        done: existing.len(),
+        total,
+        solved: solved.load(Ordering::SeqCst),
+    });
+    let new_rows = pending
+        .par_iter()
+        .map(|(problem, config)| {
+            let row = run_row(problem, config, limits)?;
+            let line = serde_json::to_string(&row).expect("rows serialize") + "\n";
+            let mut file = writer
+                .lock()
+                .expect("a writer never panics holding the lock");
+            file.write_all(line.as_bytes())
+                .and_then(|()| file.flush())
+                .map_err(|e| KarelError::invalid(format!("cannot write {}: {e}", out.display())))?;
+            drop(file);
+            let solved = solved.fetch_add(usize::from(row.solved), Ordering::SeqCst)
+                + usize::from(row.solved);
+            let done = finished.fetch_add(1, Ordering::SeqCst) + 1;
+            progress(Progress {
+                done,
+                total,
+                solved,
+            });
+            Ok(row)
+        })
+        .collect::<Result<Vec<_>, KarelError>>()?;
+    Ok(existing.into_iter().chain(new_rows).collect())
+}
+
+/// Rewrites `out` with exactly `rows` (dropping a torn last line) before appending, written
+/// atomically; nothing happens when the file does not exist.
+fn rewrite_whole(out: &Path, rows: &[BenchRow]) -> Result<(), KarelError> {
+    if !out.exists() {
+        return Ok(());
+    }
+    let text: String = rows
+        .iter()
+        .map(|r| serde_json::to_string(r).expect("rows serialize") + "\n")
+        .collect();
+    crate::dataset::write_atomically(out, text.as_bytes())
+}
+
+/// Runs one configuration on one problem.
+fn run_row(
+    problem: &BenchmarkProblem,
+    config: &Config,
+    limits: &Limits,
+) -> Result<BenchRow, KarelError> {
+    let domain = problem.domain();
+    let result = run_config(
+        &domain,
+        &problem.problem(MatchMode::Exact),
+        config,
+        None,
+        limits,
+    )
+    .map_err(|e| KarelError::invalid(format!("problem {:?}: {e}", problem.id)))?;
+    let found = match &result.program {
+        Some(tree) => Some(domain.grammar.from_tree(tree)?),
+        None => None,
+    };
+    Ok(BenchRow {
+        problem: problem.id.clone(),
+        depth: problem.depth,
+        config: config.clone(),
+        limits: *limits,
+        solved: found.is_some(),
+        enumerated: result.enumerated,
+        equivalent: result.equivalent,
+        pruned: result.pruned,
+        resets: result.resets,
+        seconds: result.seconds,
+        stop: result.stop,
+        transfer: found.as_ref().and_then(|p| problem.transfer(p)),
+        program: found.map(|p| p.to_string()),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Generator;
+
+    fn dataset() -> Dataset {
+        crate::generate(&Generator {
+            depths: vec![6, 7],
+            per_depth: 2,
+            ..Generator::default()
+        })
+        .unwrap()
+    }
+
+    fn comparable(mut rows: Vec<BenchRow>) -> Vec<BenchRow> {
+        for r in &mut rows {
+            r.seconds = 0.0;
+        }
+        rows.sort_by_key(BenchRow::key);
+        rows
+    }
+
+    #[test]
+    fn rows_are_appended_and_a_rerun_resumes_without_duplicates() {
+        let dir = std::env::temp_dir().join(format!("tracesynth-bench-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let out = dir.join("results.jsonl");
+        let _ = std::fs::remove_file(&out);
+        let data = dataset();
+        let configs = vec![
+            Config::named("baseline").unwrap(),
+            Config::named("probe+traces+depth").unwrap(),
+        ];
+        let limits = Limits {
+            budget: 5_000,
+            ..Limits::default()
+        };
+        let seen = Mutex::new(Vec::new());
+        let record = |p: Progress| seen.lock().unwrap().push(p);
+        let first = run_bench(&data, &configs, &limits, &out, &record).unwrap();
+        assert_eq!(first.len(), 8);
+        let last = *seen.lock().unwrap().last().unwrap();
+        assert_eq!((last.done, last.total), (8, 8));
+        assert_eq!(last.solved, first.iter().filter(|r| r.solved).count());
+        for row in &first {
+            assert_eq!(row.solved, row.program.is_some());
+            assert_eq!(row.solved, row.stop == StopReason::Solved);
+            if row.solved {
+                assert!(row.transfer.is_some());
+            }
+        }
+        // Rerun: nothing new.
+        let again = run_bench(&data, &configs, &limits, &out, &|_| {}).unwrap();
+        assert_eq!(comparable(again), comparable(first.clone()));
+        assert_eq!(read_rows(&out).unwrap().len(), 8);
+        // Killed mid-write: the last row torn, and two rows missing; a rerun completes it.
+        let text = std::fs::read_to_string(&out).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        let torn = format!(
+            "{}\n{}",
+            lines[..5].join("\n"),
+            &lines[5][..lines[5].len() / 2]
+        );
+        std::fs::write(&out, torn).unwrap();
+        assert_eq!(read_rows(&out).unwrap().len(), 5);
+        let resumed = run_bench(&data, &configs, &limits, &out, &|_| {}).unwrap();
+        assert_eq!(comparable(resumed), comparable(first.clone()));
+        assert_eq!(read_rows(&out).unwrap().len(), 8, "no duplicates");
+        // Other limits are other rows.
+        let more = Limits {
+            budget: 6_000,
+            ..limits
+        };
+        assert_eq!(
+            run_bench(&data, &configs[..1], &more, &out, &|_| {})
+                .unwrap()
+                .len(),
+            12
+        );
+        // A damaged line before the end is an error naming the line.
+        std::fs::write(&out, format!("{{}}\n{}\n", lines[0])).unwrap();
+        let e = run_bench(&data, &configs, &limits, &out, &|_| {})
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 1: not a result row"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn rows_do_not_depend_on_the_thread_count() {
+        let dir = std::env::temp_dir().join(format!("tracesynth-bench-t-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let data = dataset();
+        let configs = vec![Config::named("probe+traces+depth+keep").unwrap()];
+        let limits = Limits {
+            budget: 3_000,
+            ..Limits::default()
+        };
+        let (a, b) = (dir.join("a.jsonl"), dir.join("b.jsonl"));
+        let _ = (std::fs::remove_file(&a), std::fs::remove_file(&b));
+        let many = run_bench(&data, &configs, &limits, &a, &|_| {}).unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let one = pool.install(|| run_bench(&data, &configs, &limits, &b, &|_| {}).unwrap());
+        assert_eq!(comparable(many), comparable(one));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -1,0 +1,75 @@
+"""tracesynth.bench and `tracesynth bench run`: rows, resuming, overrides."""
+
+import json
+
+import pytest
+import tracesynth
+from tracesynth.cli import main
+
+
+@pytest.fixture(scope="module")
+def small():
+    return tracesynth.Dataset.generate(depths=[6, 7], per_depth=2, seed=3)
+
+
+def test_rows_record_what_ran_and_a_rerun_resumes(small, tmp_path):
+    out = tmp_path / "results.jsonl"
+    names = ["baseline", "probe+traces+depth"]
+    rows = tracesynth.bench(small, names, out, budget=5_000, progress=False)
+    assert len(rows) == 8 and len(out.read_text().splitlines()) == 8
+    for row in rows:
+        problem = small[row["problem"]]
+        assert row["depth"] == problem.depth
+        assert row["config"]["name"] in names and row["limits"]["budget"] == 5_000
+        assert row["solved"] == (row["stop"] == "Solved") == (row["program"] is not None)
+        if row["solved"]:
+            program = tracesynth.karel.parse(row["program"])
+            assert row["transfer"] == problem.transfer(program)
+            assert tracesynth.synthesize(
+                problem.problem(), config=row["config"], budget=5_000
+            ).solved
+    # Kill mid-write: a torn last line and lost rows are redone, nothing is duplicated.
+    lines = out.read_text().splitlines()
+    out.write_text("\n".join(lines[:3]) + "\n" + lines[3][:20])
+    again = tracesynth.bench(small, names, out, budget=5_000, progress=False)
+    key = lambda r: (r["problem"], r["config"]["name"])  # noqa: E731
+    assert sorted(map(key, again)) == sorted(map(key, rows))
+    assert len(out.read_text().splitlines()) == 8
+
+
+def test_overrides_reach_the_configuration(small, tmp_path):
+    out = tmp_path / "r.jsonl"
+    rows = tracesynth.bench(
+        small,
+        ["probe+traces+depth"],
+        out,
+        budget=2_000,
+        beam=10,
+        cycle=500,
+        max_states=2,
+        equivalence=True,
+        progress=False,
+    )
+    config = rows[0]["config"]
+    assert config["beam"]["width"] == 10 and config["equivalence"] == "Observational"
+    assert config["probe"]["cycle"] == 500
+    assert config["probe"]["fit"] == {"Trace": {"max_states": 2}}
+    with pytest.raises(ValueError, match="cycle needs Probe"):
+        tracesynth.bench(small, ["baseline"], out, cycle=10, progress=False)
+    with pytest.raises(ValueError, match="needs prior rule counts"):
+        tracesynth.bench(small, ["hysynth"], tmp_path / "h.jsonl", progress=False)
+
+
+def test_command_line(small, tmp_path, capfd):
+    data = tmp_path / "set.json"
+    small.save(data)
+    out = tmp_path / "r.jsonl"
+    argv = ["bench", "run", "--dataset", str(data), "--out", str(out), "--budget", "3000"]
+    assert main(argv + ["--configs", "baseline", "probe"]) == 0
+    captured = capfd.readouterr()
+    assert "8 rows in" in captured.out and "bench: 8/8 rows" in captured.err
+    assert main(argv + ["--configs", "prior-free", "--quiet"]) == 0
+    rows = [json.loads(line) for line in out.read_text().splitlines()]
+    assert len(rows) == 4 * 5, "the prior-free rows, the first two reused"
+    assert main(argv + ["--configs", "all"]) == 2
+    assert "'all' includes the HYSYNTH rows" in capfd.readouterr().err
