@@ -73,3 +73,48 @@ def test_command_line(small, tmp_path, capfd):
     assert len(rows) == 4 * 5, "the prior-free rows, the first two reused"
     assert main(argv + ["--configs", "all"]) == 2
     assert "'all' includes the HYSYNTH rows" in capfd.readouterr().err
+    assert main(["bench", "report", str(out), "--out", str(tmp_path / "rep")]) == 0
+    assert "report.md" in capfd.readouterr().out
+    assert "## All runs" in (tmp_path / "rep" / "report.md").read_text()
+
+
+def test_report_tables_and_cactus_plots(small, tmp_path):
+    from tracesynth.report import markdown, read_rows, write_report
+
+    out = tmp_path / "r.jsonl"
+    tracesynth.bench(small, ["baseline", "probe"], out, budget=20_000, progress=False)
+    tracesynth.bench(small, ["baseline"], out, budget=20_000, beam=10, progress=False)
+    rows = read_rows(out)
+    text = markdown(rows)
+    for label in (
+        "baseline, budget 20000",
+        "probe, budget 20000",
+        "baseline, beam 10, budget 20000",
+    ):
+        mine = [r for r in rows if _label(r) == label]
+        solved = sum(r["solved"] for r in mine)
+        mean = sum(r["enumerated"] for r in mine) / len(mine)
+        rate = 100 * solved / len(mine)
+        assert f"| {label} | {solved} | {rate:.2f} | {mean:.2f} |" in text, label
+        d6 = [r for r in mine if r["depth"] == 6]
+        d6_mean = sum(r["enumerated"] for r in d6) / len(d6)
+        assert f"| {label} | {sum(r['solved'] for r in d6)} | {d6_mean:.2f} |" in text
+    assert "Table 6.1:" in text and "Not run: hysynth, probe+traces." in text
+    files = write_report(out, tmp_path / "report")
+    names = sorted(p.name for p in files)
+    assert names == [
+        "cactus-6.1.png",
+        "cactus-6.2.png",
+        "cactus-6.5.png",
+        "cactus-6.6.png",
+        "report.md",
+    ]
+    for p in files:
+        if p.suffix == ".png":
+            assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (tmp_path / "report" / "report.md").read_text() == text
+
+
+def _label(row):
+    beam = ", beam 10" if row["config"]["beam"] else ""
+    return f"{row['config']['name']}{beam}, budget {row['limits']['budget']}"

@@ -173,6 +173,14 @@ def _cmd_bench_run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench_report(args: argparse.Namespace) -> int:
+    from tracesynth.report import write_report
+
+    for path in write_report(args.results, args.out):
+        print(f"wrote {path}")
+    return 0
+
+
 def _random_world_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--rows", type=int, default=6, help="interior rows (default 6: 8x8 with border)")
     p.add_argument("--cols", type=int, default=6, help="interior columns (default 6)")
@@ -321,6 +329,15 @@ def build_parser() -> argparse.ArgumentParser:
     )
     run_bench.add_argument("--quiet", action="store_true", help="no progress line")
     run_bench.set_defaults(func=_cmd_bench_run)
+    report = bench_sub.add_parser(
+        "report",
+        help="the thesis' tables and cactus plots from a results file",
+        description="Write report.md (every run, then the thesis' Tables 6.1-6.12 for the runs "
+        "they name) and cactus plots (PNG, needs matplotlib) from a results file.",
+    )
+    report.add_argument("results", type=Path, help="a results file of tracesynth bench run")
+    report.add_argument("--out", type=Path, default=Path("report"), help="directory (report)")
+    report.set_defaults(func=_cmd_bench_report)
     return parser
 
 
