@@ -1,21 +1,21 @@
 //! The synthesis engine of tracesynth, generic over domains: nothing here knows Karel.
 //!
-//! So far it holds two stages of the thesis' search:
+//! The stages of the thesis' search, one module each:
 //! - [`cost`]: uniform, PCFG and depth-aware PCFG costs built from rule counts with Laplace
 //!   and kernel smoothing;
 //! - [`enumerate`]: the program bank, one cost-ordered stream per (nonterminal, root offset),
 //!   so that depth-aware costs are charged exactly and candidates come out in nondecreasing
-//!   cost;
+//!   cost, with an [`Admit`] hook through which the search compiles and prunes each program;
+//! - [`beam`]: the thesis' beam, bottom-up over program shapes keeping the best few per step;
 //! - [`mod@search`]: the loop over candidates with a budget, height and size limits, a time
-//!   limit and a stop reason, through the [`Domain`] trait that domains implement;
+//!   limit and a stop reason, observational equivalence, through the [`Domain`] trait that
+//!   domains implement;
 //! - [`fit`]: trace fit (demonstrated states reached in order, with the RQ3 cap on
 //!   intermediate states) and IO fit, the signals of Probe's partial solutions;
 //! - [`probe`]: the Probe update of rule costs from the best fits of partial solutions,
 //!   depth-aware or flat (its schedules live in the search loop);
 //! - [`config`]: the thesis' rows (baseline, HYSYNTH, Probe, Probe + traces, with and without
 //!   depth and smoothing, and their combinations) as named, serializable configurations.
-//!
-//! Observational equivalence and the thesis' beam are still to come.
 
 #![deny(missing_docs)]
 

@@ -9,8 +9,12 @@
 //!   [`tracesynth_grammar::Grammar`]s the synthesis engine can enumerate.
 //! - [`parse`] and printing (`Display`, [`KarelProgram::to_tokens`]) for the thesis syntax
 //!   and the token syntax of the `karel` packages.
-//! - [`execute`] and [`run_in_place`]: the interpreter, with the thesis' traces.
-//! - [`KarelDomain`]: Karel as a domain of the synthesis engine.
+//! - [`execute`] and [`run_in_place`]: the interpreter over flat code ([`Op`]), with the
+//!   thesis' traces.
+//! - [`KarelDomain`]: Karel as a domain of the synthesis engine, compiling candidates part by
+//!   part ([`KarelGrammar::compose`]).
+//! - [`Dataset`] and [`generate`]: benchmark sets in a versioned JSON format and the thesis'
+//!   generator; [`run_bench`]: configurations over a dataset, resumable.
 //!
 //! ```
 //! use tracesynth_karel::{execute, parse, KarelGrammar, Semantics, World};
