@@ -118,3 +118,34 @@ def test_report_tables_and_cactus_plots(small, tmp_path):
 def _label(row):
     beam = ", beam 10" if row["config"]["beam"] else ""
     return f"{row['config']['name']}{beam}, budget {row['limits']['budget']}"
+
+
+def test_hysynth_rows_run_on_the_named_stand_in_prior(small, tmp_path, capfd):
+    from tracesynth.report import markdown, read_rows
+
+    out = tmp_path / "h.jsonl"
+    with pytest.raises(ValueError, match="needs prior rule counts"):
+        tracesynth.bench(small, ["hysynth"], out, budget=2_000, progress=False)
+    rows = tracesynth.bench(
+        small,
+        ["hysynth+depth", "baseline"],
+        out,
+        budget=5_000,
+        prior="stand-in",
+        prior_rate=0.1,
+        seed=4,
+        progress=False,
+    )
+    label = "stand-in prior (not an LLM): 20 random edits of the reference at rate 0.1, seed 4"
+    assert {r["prior"] for r in rows if r["config"]["name"] == "hysynth+depth"} == {label}
+    assert {r["prior"] for r in rows if r["config"]["name"] == "baseline"} == {None}
+    text = markdown(read_rows(out))
+    assert "hysynth+depth, stand-in prior (not an LLM) at rate 0.1, seed 4" in text
+    assert "LLM prior" not in text.replace("not an LLM", "")
+    with pytest.raises(ValueError, match="prior must be"):
+        tracesynth.bench(small, ["hysynth"], out, prior="gpt", progress=False)
+    data = tmp_path / "set.json"
+    small.save(data)
+    argv = ["bench", "run", "--dataset", str(data), "--out", str(tmp_path / "all.jsonl")]
+    assert main(argv + ["--configs", "all", "--prior", "stand-in", "--budget", "2000"]) == 0
+    assert "52 rows in" in capfd.readouterr().out

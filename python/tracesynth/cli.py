@@ -138,16 +138,18 @@ def _cmd_dataset_check(args: argparse.Namespace) -> int:
 PRIOR_FREE = [name for name in configs() if not name.startswith("hysynth")]
 
 
-def _config_names(names: list[str]) -> list[str]:
+def _config_names(names: list[str], prior: str | None) -> list[str]:
     out: list[str] = []
     for name in names:
         if name == "prior-free":
             out.extend(PRIOR_FREE)
-        elif name == "all":
+        elif name == "all" and prior is None:
             raise ValueError(
-                "'all' includes the HYSYNTH rows, which need prior rule counts that bench "
-                "cannot take yet; use 'prior-free' or name the rows"
+                "'all' includes the HYSYNTH rows, which need a prior: add --prior stand-in, "
+                "or use 'prior-free'"
             )
+        elif name == "all":
+            out.extend(configs())
         else:
             out.append(name)
     return out
@@ -157,7 +159,7 @@ def _cmd_bench_run(args: argparse.Namespace) -> int:
     data = Dataset.standard() if args.dataset == "standard" else Dataset.load(args.dataset)
     rows = bench(
         data,
-        _config_names(args.configs),
+        _config_names(args.configs, args.prior),
         args.out,
         budget=args.budget,
         max_depth=args.max_depth,
@@ -166,6 +168,10 @@ def _cmd_bench_run(args: argparse.Namespace) -> int:
         cycle=args.cycle,
         max_states=args.max_states,
         equivalence=True if args.equivalence else None,
+        prior=args.prior,
+        prior_samples=args.prior_samples,
+        prior_rate=args.prior_rate,
+        seed=args.seed,
         progress=not args.quiet,
     )
     solved = sum(r["solved"] for r in rows)
@@ -314,7 +320,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--configs",
         nargs="+",
         default=["prior-free"],
-        help="configuration names, or 'prior-free' for every row without an LLM prior",
+        help="configuration names, 'prior-free' for the rows without a prior, or 'all'",
     )
     run_bench.add_argument("--budget", type=int, default=100_000, help="programs (100000)")
     run_bench.add_argument("--max-depth", type=int, default=8, help="max depth (default 8)")
@@ -327,6 +333,18 @@ def build_parser() -> argparse.ArgumentParser:
     run_bench.add_argument(
         "--equivalence", action="store_true", help="turn observational equivalence on"
     )
+    run_bench.add_argument(
+        "--prior",
+        choices=("stand-in",),
+        help="the HYSYNTH rows' prior: 'stand-in' (random edits of the reference; not an LLM)",
+    )
+    run_bench.add_argument(
+        "--prior-samples", type=int, default=20, help="stand-in samples per problem (20)"
+    )
+    run_bench.add_argument(
+        "--prior-rate", type=float, default=0.2, help="stand-in edit rate per node (0.2)"
+    )
+    run_bench.add_argument("--seed", type=int, default=0, help="the stand-in prior's seed (0)")
     run_bench.add_argument("--quiet", action="store_true", help="no progress line")
     run_bench.set_defaults(func=_cmd_bench_run)
     report = bench_sub.add_parser(

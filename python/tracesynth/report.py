@@ -82,6 +82,8 @@ def run_label(row: dict) -> str:
         parts.append(f"states {fit['Trace']['max_states']}")
     if config.get("equivalence") == "Observational":
         parts.append("equivalence")
+    if row.get("prior"):
+        parts.append(row["prior"].split(":")[0] + row["prior"].split("reference")[-1])
     parts.append(f"budget {row['limits']['budget']}")
     return ", ".join(parts)
 

@@ -329,6 +329,16 @@ impl Grammar {
         self.random_at(rng, self.start, max_height)
     }
 
+    /// [`Grammar::random_program`] from `lhs` instead of the start symbol.
+    pub fn random_program_at<R: Rng + ?Sized>(
+        &self,
+        rng: &mut R,
+        lhs: NonterminalId,
+        max_height: usize,
+    ) -> Option<Program> {
+        self.random_at(rng, lhs, max_height)
+    }
+
     fn random_at<R: Rng + ?Sized>(
         &self,
         rng: &mut R,

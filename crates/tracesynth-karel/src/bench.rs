@@ -13,6 +13,7 @@
 
 use crate::dataset::{BenchmarkProblem, Dataset};
 use crate::error::KarelError;
+use crate::prior::StandInPrior;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
@@ -52,19 +53,35 @@ pub struct BenchRow {
     pub program: Option<String>,
     /// The found program's held-out transfer (`None` unsolved or without held-out worlds).
     pub transfer: Option<f64>,
+    /// The prior's name, when the configuration used one ([`StandInPrior::label`]).
+    #[serde(default)]
+    pub prior: Option<String>,
 }
 
 impl BenchRow {
     /// What identifies a row for resuming: the problem, the configuration and the limits.
     fn key(&self) -> String {
-        key(&self.problem, &self.config, &self.limits)
+        key(
+            &self.problem,
+            &self.config,
+            &self.limits,
+            self.prior.as_deref(),
+        )
     }
 }
 
-fn key(problem: &str, config: &Config, limits: &Limits) -> String {
+fn key(problem: &str, config: &Config, limits: &Limits, prior: Option<&str>) -> String {
     let config = serde_json::to_string(config).expect("configurations serialize");
     let limits = serde_json::to_string(limits).expect("limits serialize");
-    format!("{problem}\u{0}{config}\u{0}{limits}")
+    format!(
+        "{problem}\u{0}{config}\u{0}{limits}\u{0}{}",
+        prior.unwrap_or("")
+    )
+}
+
+/// The prior label a configuration's rows carry under `prior`.
+fn prior_label(config: &Config, prior: Option<&StandInPrior>) -> Option<String> {
+    config.prior.and(prior.map(StandInPrior::label))
 }
 
 /// How far a run has got, for a progress display.
@@ -114,14 +131,22 @@ pub fn read_rows(path: &Path) -> Result<Vec<BenchRow>, KarelError> {
 
 /// Runs every configuration on every problem of `dataset` under `limits` that `out` does not
 /// hold yet, in parallel over (problem, configuration) pairs, appending each row to `out` as
-/// it finishes and calling `progress` after each. Returns all rows of the file.
+/// it finishes and calling `progress` after each. Configurations with a prior (the HYSYNTH
+/// rows) take their rule counts from `prior`. Returns all rows of the file.
 pub fn run_bench(
     dataset: &Dataset,
     configs: &[Config],
     limits: &Limits,
+    prior: Option<&StandInPrior>,
     out: &Path,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Vec<BenchRow>, KarelError> {
+    if let (Some(c), None) = (configs.iter().find(|c| c.prior.is_some()), prior) {
+        return Err(KarelError::invalid(format!(
+            "configuration {:?} needs prior rule counts: give a prior (the stand-in prior, or LLM samples once they exist)",
+            c.name
+        )));
+    }
     let existing = read_rows(out)?;
     rewrite_whole(out, &existing)?;
     let done: HashSet<String> = existing.iter().map(BenchRow::key).collect();
@@ -129,7 +154,7 @@ pub fn run_bench(
         .problems
         .iter()
         .flat_map(|p| configs.iter().map(move |c| (p, c)))
-        .filter(|(p, c)| !done.contains(&key(&p.id, c, limits)))
+        .filter(|(p, c)| !done.contains(&key(&p.id, c, limits, prior_label(c, prior).as_deref())))
         .collect();
     let total = existing.len() + pending.len();
     let solved = AtomicUsize::new(existing.iter().filter(|r| r.solved).count());
@@ -148,7 +173,7 @@ pub fn run_bench(
     let new_rows = pending
         .par_iter()
         .map(|(problem, config)| {
-            let row = run_row(problem, config, limits)?;
+            let row = run_row(problem, config, limits, prior)?;
             let line = serde_json::to_string(&row).expect("rows serialize") + "\n";
             let mut file = writer
                 .lock()
@@ -189,13 +214,17 @@ fn run_row(
     problem: &BenchmarkProblem,
     config: &Config,
     limits: &Limits,
+    prior: Option<&StandInPrior>,
 ) -> Result<BenchRow, KarelError> {
     let domain = problem.domain();
+    let counts = prior
+        .filter(|_| config.prior.is_some())
+        .map(|p| p.counts(problem));
     let result = run_config(
         &domain,
         &problem.problem(MatchMode::Exact),
         config,
-        None,
+        counts.as_ref(),
         limits,
     )
     .map_err(|e| KarelError::invalid(format!("problem {:?}: {e}", problem.id)))?;
@@ -217,6 +246,7 @@ fn run_row(
         stop: result.stop,
         transfer: found.as_ref().and_then(|p| problem.transfer(p)),
         program: found.map(|p| p.to_string()),
+        prior: prior_label(config, prior),
     })
 }
 
@@ -259,7 +289,7 @@ mod tests {
         };
         let seen = Mutex::new(Vec::new());
         let record = |p: Progress| seen.lock().unwrap().push(p);
-        let first = run_bench(&data, &configs, &limits, &out, &record).unwrap();
+        let first = run_bench(&data, &configs, &limits, None, &out, &record).unwrap();
         assert_eq!(first.len(), 8);
         let last = *seen.lock().unwrap().last().unwrap();
         assert_eq!((last.done, last.total), (8, 8));
@@ -272,7 +302,7 @@ mod tests {
             }
         }
         // Rerun: nothing new.
-        let again = run_bench(&data, &configs, &limits, &out, &|_| {}).unwrap();
+        let again = run_bench(&data, &configs, &limits, None, &out, &|_| {}).unwrap();
         assert_eq!(comparable(again), comparable(first.clone()));
         assert_eq!(read_rows(&out).unwrap().len(), 8);
         // Killed mid-write: the last row torn, and two rows missing; a rerun completes it.
@@ -285,7 +315,7 @@ mod tests {
         );
         std::fs::write(&out, torn).unwrap();
         assert_eq!(read_rows(&out).unwrap().len(), 5);
-        let resumed = run_bench(&data, &configs, &limits, &out, &|_| {}).unwrap();
+        let resumed = run_bench(&data, &configs, &limits, None, &out, &|_| {}).unwrap();
         assert_eq!(comparable(resumed), comparable(first.clone()));
         assert_eq!(read_rows(&out).unwrap().len(), 8, "no duplicates");
         // Other limits are other rows.
@@ -294,17 +324,64 @@ mod tests {
             ..limits
         };
         assert_eq!(
-            run_bench(&data, &configs[..1], &more, &out, &|_| {})
+            run_bench(&data, &configs[..1], &more, None, &out, &|_| {})
                 .unwrap()
                 .len(),
             12
         );
         // A damaged line before the end is an error naming the line.
         std::fs::write(&out, format!("{{}}\n{}\n", lines[0])).unwrap();
-        let e = run_bench(&data, &configs, &limits, &out, &|_| {})
+        let e = run_bench(&data, &configs, &limits, None, &out, &|_| {})
             .unwrap_err()
             .to_string();
         assert!(e.contains("line 1: not a result row"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn hysynth_rows_need_a_prior_and_name_the_stand_in() {
+        let dir = std::env::temp_dir().join(format!("tracesynth-bench-p-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let out = dir.join("p.jsonl");
+        let _ = std::fs::remove_file(&out);
+        let data = dataset();
+        let configs = vec![
+            Config::named("hysynth+traces+probe+depth").unwrap(),
+            Config::named("baseline").unwrap(),
+        ];
+        let limits = Limits {
+            budget: 3_000,
+            ..Limits::default()
+        };
+        let e = run_bench(&data, &configs, &limits, None, &out, &|_| {})
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("needs prior rule counts"), "{e}");
+        let prior = StandInPrior {
+            samples: 10,
+            rate: 0.2,
+            seed: 1,
+        };
+        let rows = run_bench(&data, &configs, &limits, Some(&prior), &out, &|_| {}).unwrap();
+        assert_eq!(rows.len(), 8);
+        for r in &rows {
+            let expected = (r.config.prior.is_some()).then(|| prior.label());
+            assert_eq!(r.prior, expected);
+        }
+        // Another prior is another row; the same one resumes.
+        let other = StandInPrior { rate: 0.5, ..prior };
+        assert_eq!(
+            run_bench(&data, &configs, &limits, Some(&other), &out, &|_| {})
+                .unwrap()
+                .len(),
+            12
+        );
+        assert_eq!(
+            run_bench(&data, &configs, &limits, Some(&prior), &out, &|_| {})
+                .unwrap()
+                .len(),
+            12
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
@@ -320,12 +397,12 @@ mod tests {
         };
         let (a, b) = (dir.join("a.jsonl"), dir.join("b.jsonl"));
         let _ = (std::fs::remove_file(&a), std::fs::remove_file(&b));
-        let many = run_bench(&data, &configs, &limits, &a, &|_| {}).unwrap();
+        let many = run_bench(&data, &configs, &limits, None, &a, &|_| {}).unwrap();
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(1)
             .build()
             .unwrap();
-        let one = pool.install(|| run_bench(&data, &configs, &limits, &b, &|_| {}).unwrap());
+        let one = pool.install(|| run_bench(&data, &configs, &limits, None, &b, &|_| {}).unwrap());
         assert_eq!(comparable(many), comparable(one));
         std::fs::remove_dir_all(&dir).unwrap();
     }

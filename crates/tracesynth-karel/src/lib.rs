@@ -40,6 +40,7 @@ mod generate;
 mod grammar;
 mod interp;
 mod obs;
+mod prior;
 mod random;
 mod semantics;
 mod syntax;
@@ -60,6 +61,7 @@ pub use interp::{
     execute, execute_code, run_in_place, Crash, Execution, NoTrace, Observer, Outcome, RunStats,
 };
 pub use obs::channels;
+pub use prior::StandInPrior;
 pub use random::{random_program, MAX_RANDOM_HEIGHT};
 pub use semantics::{BagRule, Budget, Counting, FailureRule, Semantics, WhileCap};
 pub use syntax::{parse, MAX_NESTING};

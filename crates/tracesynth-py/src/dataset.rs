@@ -5,7 +5,7 @@ use pyo3::exceptions::{PyIndexError, PyKeyError, PyValueError};
 use pyo3::prelude::*;
 use std::path::PathBuf;
 use tracesynth_engine::MatchMode;
-use tracesynth_karel::{BenchmarkProblem, Dataset, Generator, RandomWorld};
+use tracesynth_karel::{BenchmarkProblem, Dataset, Generator, RandomWorld, StandInPrior};
 
 /// A set of Karel benchmark problems in the versioned JSON format
 /// (`envs/karel/dataset.schema.json`).
@@ -265,10 +265,13 @@ pub(crate) fn problem_of(value: &Bound<'_, PyAny>) -> PyResult<PyProblem> {
 /// configuration) to `out` and resuming from what `out` holds. `configs` are configuration
 /// names or dicts. Each row's limits are `budget`, `max_depth` and `max_size`; `beam` (a
 /// width), `cycle` (Probe's cycle length), `max_states` (RQ3's cap on intermediate states)
-/// and `equivalence` override the configurations. With `progress`, a line on stderr shows the
-/// rows done and solved so far. Returns every row of `out` as a dict. The GIL is released.
+/// and `equivalence` override the configurations. The HYSYNTH rows need `prior="stand-in"`:
+/// `prior_samples` random edits of each reference program at rate `prior_rate` (seeded by
+/// `seed`) stand in for an LLM's samples, and every such row names it. With `progress`, a line
+/// on stderr shows the rows done and solved so far. Returns every row of `out` as a dict. The
+/// GIL is released.
 #[pyfunction(name = "bench")]
-#[pyo3(signature = (dataset, configs, out, *, budget=100_000, max_depth=8, max_size=12, beam=None, cycle=None, max_states=None, equivalence=None, progress=true))]
+#[pyo3(signature = (dataset, configs, out, *, budget=100_000, max_depth=8, max_size=12, beam=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=20, prior_rate=0.2, seed=0, progress=true))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
 pub(crate) fn py_bench(
     py: Python<'_>,
@@ -282,8 +285,30 @@ pub(crate) fn py_bench(
     cycle: Option<u64>,
     max_states: Option<usize>,
     equivalence: Option<bool>,
+    prior: Option<&str>,
+    prior_samples: usize,
+    prior_rate: f64,
+    seed: u64,
     progress: bool,
 ) -> PyResult<Py<PyAny>> {
+    let prior = match prior {
+        None => None,
+        Some("stand-in") if (0.0..=1.0).contains(&prior_rate) => Some(StandInPrior {
+            samples: prior_samples,
+            rate: prior_rate,
+            seed,
+        }),
+        Some("stand-in") => {
+            return Err(PyValueError::new_err(format!(
+                "prior_rate must be in [0, 1], got {prior_rate}"
+            )))
+        }
+        Some(other) => {
+            return Err(PyValueError::new_err(format!(
+                "prior must be \"stand-in\" (LLM sample files come with the LLM-prior issue), got {other:?}"
+            )))
+        }
+    };
     let overrides = crate::Overrides {
         beam,
         equivalence,
@@ -307,8 +332,15 @@ pub(crate) fn py_bench(
     };
     let rows = py.detach(|| {
         guard(|| {
-            tracesynth_karel::run_bench(&dataset.inner, &configs, &limits, &out, &show)
-                .map_err(value_error)
+            tracesynth_karel::run_bench(
+                &dataset.inner,
+                &configs,
+                &limits,
+                prior.as_ref(),
+                &out,
+                &show,
+            )
+            .map_err(value_error)
         })
     })?;
     let json = serde_json::to_string(&rows).map_err(|e| PyValueError::new_err(e.to_string()))?;
