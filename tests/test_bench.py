@@ -149,3 +149,16 @@ def test_hysynth_rows_run_on_the_named_stand_in_prior(small, tmp_path, capfd):
     argv = ["bench", "run", "--dataset", str(data), "--out", str(tmp_path / "all.jsonl")]
     assert main(argv + ["--configs", "all", "--prior", "stand-in", "--budget", "2000"]) == 0
     assert "52 rows in" in capfd.readouterr().out
+
+
+def test_runs_under_other_limits_are_reported_apart(small, tmp_path):
+    from tracesynth.report import markdown, read_rows
+
+    out = tmp_path / "l.jsonl"
+    tracesynth.bench(small, ["baseline"], out, budget=3_000, progress=False)
+    tracesynth.bench(small, ["baseline"], out, budget=3_000, max_size=14, progress=False)
+    tracesynth.bench(small, ["baseline"], out, budget=3_000, max_depth=6, progress=False)
+    text = markdown(read_rows(out))
+    assert "3 runs" in text
+    assert "| baseline, budget 3000, size 14 |" in text
+    assert "| baseline, budget 3000, depth 6 |" in text

@@ -1,7 +1,8 @@
 """Reports from ``tracesynth bench`` results: the thesis' tables as markdown, cactus plots as PNG.
 
-A *run* is one configuration under one setting (its name plus any beam, RQ3 cap or
-equivalence it ran with, and its budget). For every run the tables give the problems solved,
+A *run* is one configuration under one setting (its name plus any beam, RQ3 cap,
+equivalence or prior it ran with, its budget, and its size and depth limits where they are not
+the thesis' 12 nodes and depth 8). For every run the tables give the problems solved,
 the solve rate and the mean steps (programs enumerated, an unsolved problem counted by all it
 enumerated), overall and per depth, in the layout of the thesis' Tables 6.1-6.12, and the
 mean held-out transfer of the programs found. A cactus plot shows, per run, how many problems
@@ -84,7 +85,12 @@ def run_label(row: dict) -> str:
         parts.append("equivalence")
     if row.get("prior"):
         parts.append(row["prior"].split(":")[0] + row["prior"].split("reference")[-1])
-    parts.append(f"budget {row['limits']['budget']}")
+    limits = row["limits"]
+    parts.append(f"budget {limits['budget']}")
+    if limits["max_size"] != 12:
+        parts.append(f"size {limits['max_size']}")
+    if limits["max_height"] != 9:
+        parts.append(f"depth {limits['max_height'] - 1}")
     return ", ".join(parts)
 
 
