@@ -17,7 +17,7 @@ use crate::prior::StandInPrior;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
-use std::io::{BufRead, BufReader, Write};
+use std::io::Write;
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -98,9 +98,15 @@ pub struct Progress {
 /// Reads the rows of a results file, dropping a torn last line (a run killed mid-write);
 /// every other line must be a row.
 pub fn read_rows(path: &Path) -> Result<Vec<BenchRow>, KarelError> {
-    let file = match std::fs::File::open(path) {
-        Ok(f) => f,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+    read_file(path).map(|(rows, _)| rows)
+}
+
+/// The rows of a results file, and whether its end needs mending before rows can be appended
+/// (a torn last line, or a last row without its newline).
+fn read_file(path: &Path) -> Result<(Vec<BenchRow>, bool), KarelError> {
+    let text = match std::fs::read_to_string(path) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok((Vec::new(), false)),
         Err(e) => {
             return Err(KarelError::invalid(format!(
                 "cannot read {}: {e}",
@@ -108,15 +114,13 @@ pub fn read_rows(path: &Path) -> Result<Vec<BenchRow>, KarelError> {
             )))
         }
     };
-    let lines: Vec<String> = BufReader::new(file)
-        .lines()
-        .collect::<Result<_, _>>()
-        .map_err(|e| KarelError::invalid(format!("cannot read {}: {e}", path.display())))?;
+    let lines: Vec<&str> = text.lines().collect();
     let mut rows = Vec::with_capacity(lines.len());
+    let mut torn = false;
     for (i, line) in lines.iter().enumerate() {
         match serde_json::from_str::<BenchRow>(line) {
             Ok(row) => rows.push(row),
-            Err(_) if i + 1 == lines.len() => {}
+            Err(_) if i + 1 == lines.len() => torn = true,
             Err(e) => {
                 return Err(KarelError::invalid(format!(
                     "{}, line {}: not a result row: {e}",
@@ -126,7 +130,7 @@ pub fn read_rows(path: &Path) -> Result<Vec<BenchRow>, KarelError> {
             }
         }
     }
-    Ok(rows)
+    Ok((rows, torn || !(text.is_empty() || text.ends_with('\n'))))
 }
 
 /// Runs every configuration on every problem of `dataset` under `limits` that `out` does not
@@ -147,8 +151,10 @@ pub fn run_bench(
             c.name
         )));
     }
-    let existing = read_rows(out)?;
-    rewrite_whole(out, &existing)?;
+    let (existing, mend) = read_file(out)?;
+    if mend {
+        rewrite(out, &existing)?;
+    }
     let done: HashSet<String> = existing.iter().map(BenchRow::key).collect();
     let pending: Vec<(&BenchmarkProblem, &Config)> = dataset
         .problems
@@ -197,11 +203,8 @@ pub fn run_bench(
 }
 
 /// Rewrites `out` with exactly `rows` (dropping a torn last line) before appending, written
-/// atomically; nothing happens when the file does not exist.
-fn rewrite_whole(out: &Path, rows: &[BenchRow]) -> Result<(), KarelError> {
-    if !out.exists() {
-        return Ok(());
-    }
+/// atomically.
+fn rewrite(out: &Path, rows: &[BenchRow]) -> Result<(), KarelError> {
     let text: String = rows
         .iter()
         .map(|r| serde_json::to_string(r).expect("rows serialize") + "\n")
@@ -318,6 +321,21 @@ mod tests {
         let resumed = run_bench(&data, &configs, &limits, None, &out, &|_| {}).unwrap();
         assert_eq!(comparable(resumed), comparable(first.clone()));
         assert_eq!(read_rows(&out).unwrap().len(), 8, "no duplicates");
+        // Killed between a row and its newline: the next row must not join its line.
+        let whole = std::fs::read_to_string(&out).unwrap();
+        std::fs::write(&out, whole.trim_end()).unwrap();
+        let more = Limits {
+            budget: 4_000,
+            ..limits
+        };
+        run_bench(&data, &configs[..1], &more, None, &out, &|_| {}).unwrap();
+        let rows = read_rows(&out).unwrap();
+        assert_eq!(
+            rows.len(),
+            12,
+            "the 8 rows and 4 new ones, each on its line"
+        );
+        std::fs::write(&out, whole).unwrap();
         // Other limits are other rows.
         let more = Limits {
             budget: 6_000,

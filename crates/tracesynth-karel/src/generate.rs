@@ -240,7 +240,7 @@ fn steps(trace: &[World]) -> Vec<Step> {
         .windows(2)
         .map(|w| {
             let (before, after) = (&w[0], &w[1]);
-            let cell = before.hero().0 * before.cols() + before.hero().1;
+            let cell = before.hero_index();
             if before.hero() != after.hero() {
                 Step::Move
             } else if after.markers()[cell] < before.markers()[cell] {
