@@ -132,13 +132,13 @@ def test_hysynth_rows_run_on_the_named_stand_in_prior(small, tmp_path, capfd):
         out,
         budget=5_000,
         prior="stand-in",
-        prior_rate=0.1,
+        stand_in_rate=0.1,
         seed=4,
         progress=False,
     )
-    label = "stand-in prior (not an LLM): 20 random edits of the reference at rate 0.1, seed 4"
-    assert {r["prior"] for r in rows if r["config"]["name"] == "hysynth+depth"} == {label}
-    assert {r["prior"] for r in rows if r["config"]["name"] == "baseline"} == {None}
+    stand_in = {"kind": "stand-in", "samples": 20, "rate": 0.1, "seed": 4}
+    assert [r["prior"] for r in rows if r["config"]["name"] == "hysynth+depth"] == [stand_in] * 4
+    assert {r["prior"] is None for r in rows if r["config"]["name"] == "baseline"} == {True}
     text = markdown(read_rows(out))
     assert "hysynth+depth, stand-in prior (not an LLM) at rate 0.1, seed 4" in text
     assert "LLM prior" not in text.replace("not an LLM", "")

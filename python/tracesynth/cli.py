@@ -5,7 +5,8 @@ with no arguments it uses the embedded example below, offline. ``tracesynth kare
 converts between the thesis syntax and the token syntax; ``tracesynth karel world`` prints a
 seeded random world. ``tracesynth dataset generate`` makes a benchmark set with the thesis'
 generator and ``tracesynth dataset check`` validates one and summarises it. ``tracesynth bench
-run`` runs configurations over a dataset into a resumable JSONL file.
+run`` runs configurations over a dataset into a resumable JSONL file. ``tracesynth prior
+prompt | sample | build`` makes HYSYNTH priors from an LLM.
 """
 
 from __future__ import annotations
@@ -138,15 +139,15 @@ def _cmd_dataset_check(args: argparse.Namespace) -> int:
 PRIOR_FREE = [name for name in configs() if not name.startswith("hysynth")]
 
 
-def _config_names(names: list[str], prior: str | None) -> list[str]:
+def _config_names(names: list[str], prior: str | Path | None) -> list[str]:
     out: list[str] = []
     for name in names:
         if name == "prior-free":
             out.extend(PRIOR_FREE)
         elif name == "all" and prior is None:
             raise ValueError(
-                "'all' includes the HYSYNTH rows, which need a prior: add --prior stand-in, "
-                "or use 'prior-free'"
+                "'all' includes the HYSYNTH rows, which need a prior: add --prior-samples FILE "
+                "(LLM answers) or --prior stand-in, or use 'prior-free'"
             )
         elif name == "all":
             out.extend(configs())
@@ -156,10 +157,10 @@ def _config_names(names: list[str], prior: str | None) -> list[str]:
 
 
 def _cmd_bench_run(args: argparse.Namespace) -> int:
-    data = Dataset.standard() if args.dataset == "standard" else Dataset.load(args.dataset)
+    data = _dataset(args.dataset)
     rows = bench(
         data,
-        _config_names(args.configs, args.prior),
+        _config_names(args.configs, args.prior or args.prior_samples),
         args.out,
         budget=args.budget,
         max_depth=args.max_depth,
@@ -170,7 +171,8 @@ def _cmd_bench_run(args: argparse.Namespace) -> int:
         equivalence=True if args.equivalence else None,
         prior=args.prior,
         prior_samples=args.prior_samples,
-        prior_rate=args.prior_rate,
+        stand_in_samples=args.stand_in_samples,
+        stand_in_rate=args.stand_in_rate,
         seed=args.seed,
         progress=not args.quiet,
     )
@@ -184,6 +186,64 @@ def _cmd_bench_report(args: argparse.Namespace) -> int:
 
     for path in write_report(args.results, args.out):
         print(f"wrote {path}")
+    return 0
+
+
+def _dataset(name: str) -> Dataset:
+    return Dataset.standard() if name == "standard" else Dataset.load(name)
+
+
+def _problems(data: Dataset, ids: list[str] | None) -> list:
+    return [data[i] for i in ids] if ids else [data[i] for i in range(len(data))]
+
+
+def _cmd_prior_prompt(args: argparse.Namespace) -> int:
+    from tracesynth import prior
+
+    problem = _dataset(args.dataset)[args.problem]
+    print(prior.karel_prompt(problem, args.template, args.max_states))
+    return 0
+
+
+def _cmd_prior_sample(args: argparse.Namespace) -> int:
+    from tracesynth import prior
+
+    config = prior.LLMConfig(
+        model=args.model,
+        base_url=args.base_url,
+        n=args.n,
+        temperature=args.temperature,
+        max_tokens=args.max_tokens,
+        timeout=args.timeout,
+        retries=args.retries,
+        concurrency=args.concurrency,
+        api_key_env=args.api_key_env,
+    )
+    problems = _problems(_dataset(args.dataset), args.problems)
+    try:
+        run = prior.sample(
+            problems,
+            args.out,
+            config,
+            template=args.template,
+            max_states=args.max_states,
+            progress=not args.quiet,
+        )
+    except prior.LLMError as error:
+        print(f"tracesynth: error: {error}", file=sys.stderr)
+        return 2
+    print(f"{args.out}: {run.asked} problems asked, {run.cached} already there")
+    return 0
+
+
+def _cmd_prior_build(args: argparse.Namespace) -> int:
+    from tracesynth import prior
+
+    counts = prior.build(args.samples, _dataset(args.dataset))
+    print(prior.summary(counts, args.top))
+    if args.out:
+        prior.save(counts, args.out, samples=str(args.samples))
+        print(f"wrote {args.out}")
     return 0
 
 
@@ -334,15 +394,22 @@ def build_parser() -> argparse.ArgumentParser:
         "--equivalence", action="store_true", help="turn observational equivalence on"
     )
     run_bench.add_argument(
+        "--prior-samples",
+        type=Path,
+        metavar="FILE",
+        help="the HYSYNTH rows' prior: LLM answers (JSONL of problem and completions, as "
+        "'tracesynth prior sample' writes)",
+    )
+    run_bench.add_argument(
         "--prior",
         choices=("stand-in",),
-        help="the HYSYNTH rows' prior: 'stand-in' (random edits of the reference; not an LLM)",
+        help="offline instead: the stand-in prior (random edits of the reference; not an LLM)",
     )
     run_bench.add_argument(
-        "--prior-samples", type=int, default=20, help="stand-in samples per problem (20)"
+        "--stand-in-samples", type=int, default=20, help="stand-in samples per problem (20)"
     )
     run_bench.add_argument(
-        "--prior-rate", type=float, default=0.2, help="stand-in edit rate per node (0.2)"
+        "--stand-in-rate", type=float, default=0.2, help="stand-in edit rate per node (0.2)"
     )
     run_bench.add_argument("--seed", type=int, default=0, help="the stand-in prior's seed (0)")
     run_bench.add_argument("--quiet", action="store_true", help="no progress line")
@@ -356,7 +423,74 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("results", type=Path, help="a results file of tracesynth bench run")
     report.add_argument("--out", type=Path, default=Path("report"), help="directory (report)")
     report.set_defaults(func=_cmd_bench_report)
+    _prior_commands(commands)
     return parser
+
+
+def _prior_commands(commands) -> None:
+    prior_cmd = commands.add_parser(
+        "prior",
+        help="HYSYNTH priors from an LLM: prompts, samples, counts",
+        description="Make the HYSYNTH rows' prior from an LLM (thesis 5.1).",
+    )
+    sub = prior_cmd.add_subparsers(dest="prior_command", required=True, metavar="COMMAND")
+    prompt = sub.add_parser(
+        "prompt",
+        help="print the prompt of one problem",
+        description="Print the thesis' prompt (Appendix A.1) filled from one problem.",
+    )
+    prompt.add_argument("problem", help="a problem id")
+    sample = sub.add_parser(
+        "sample",
+        help="ask an OpenAI-compatible endpoint for answers per problem",
+        description="Ask an OpenAI-compatible chat-completions endpoint for N answers to each "
+        "problem's prompt, appending them to --out (JSONL). The file is the cache: problems "
+        "whose prompt, model and parameters it holds are skipped, so a rerun resumes. The API "
+        "key is read from the environment variable --api-key-env, never from a flag.",
+    )
+    sample.add_argument("--out", type=Path, required=True, help="the samples file (JSONL)")
+    sample.add_argument("--model", required=True, help="the model name the endpoint knows")
+    sample.add_argument(
+        "--base-url",
+        default="https://api.openai.com/v1",
+        help="the API root (default OpenAI; e.g. https://api.deepseek.com, "
+        "http://localhost:8000/v1 for vLLM, http://localhost:11434/v1 for Ollama)",
+    )
+    sample.add_argument("-n", type=int, default=20, help="answers per problem (20)")
+    sample.add_argument("--temperature", type=float, default=1.0, help="temperature (1.0)")
+    sample.add_argument("--max-tokens", type=int, default=1024, help="per answer (1024)")
+    sample.add_argument("--timeout", type=float, default=60.0, help="seconds per request (60)")
+    sample.add_argument("--retries", type=int, default=5, help="retries per request (5)")
+    sample.add_argument("--concurrency", type=int, default=4, help="requests in flight (4)")
+    sample.add_argument(
+        "--api-key-env",
+        default="OPENAI_API_KEY",
+        help="the environment variable holding the API key (OPENAI_API_KEY)",
+    )
+    sample.add_argument("--problems", nargs="+", metavar="ID", help="only these problems")
+    sample.add_argument("--quiet", action="store_true", help="no progress line")
+    for p in (prompt, sample):
+        p.add_argument("--dataset", default="standard", help="a dataset file, or 'standard'")
+        p.add_argument(
+            "--template", default="karel", help="'karel' (default), 'sygus' or a template file"
+        )
+        p.add_argument(
+            "--max-states", type=int, help="show at most N intermediate states per example"
+        )
+    prompt.set_defaults(func=_cmd_prior_prompt)
+    sample.set_defaults(func=_cmd_prior_sample)
+    build = sub.add_parser(
+        "build",
+        help="count the rules of a samples file per depth",
+        description="Read every answer of a samples file, count rule uses per depth (answers "
+        "that do not parse count the rules their words name), and print the parse rate and the "
+        "rules favoured at each depth; --out writes the counts as JSON.",
+    )
+    build.add_argument("samples", type=Path, help="a samples file (JSONL)")
+    build.add_argument("--dataset", default="standard", help="a dataset file, or 'standard'")
+    build.add_argument("--out", type=Path, help="write the counts here (JSON)")
+    build.add_argument("--top", type=int, default=3, help="rules shown per depth (3)")
+    build.set_defaults(func=_cmd_prior_build)
 
 
 def main(argv: list[str] | None = None) -> int:

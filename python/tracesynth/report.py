@@ -72,6 +72,14 @@ def read_rows(path: str | Path) -> list[dict]:
     return rows
 
 
+def prior_label(prior: dict) -> str:
+    """A short name of the prior a row ran with; the stand-in says it is not an LLM."""
+    if prior["kind"] == "stand-in":
+        return f"stand-in prior (not an LLM) at rate {prior['rate']}, seed {prior['seed']}"
+    models = f" ({', '.join(prior['models'])})" if prior["models"] else ""
+    return f"LLM samples {prior['file']}{models}"
+
+
 def run_label(row: dict) -> str:
     """The name of a row's run: its configuration and what it ran with beyond the name."""
     config = row["config"]
@@ -84,7 +92,7 @@ def run_label(row: dict) -> str:
     if config.get("equivalence") == "Observational":
         parts.append("equivalence")
     if row.get("prior"):
-        parts.append(row["prior"].split(":")[0] + row["prior"].split("reference")[-1])
+        parts.append(prior_label(row["prior"]))
     limits = row["limits"]
     parts.append(f"budget {limits['budget']}")
     if limits["max_size"] != 12:

@@ -135,12 +135,19 @@ impl RuleCounts {
     /// Adds the uses of every rule of `program`, at each node's depth from the root.
     pub fn add_program(&mut self, program: &Program) {
         for (rule, depth) in program.nodes_with_depth() {
-            if self.rows.len() <= depth {
-                self.rows.resize(depth + 1, vec![0.0; self.rules]);
-            }
-            if let Some(c) = self.rows[depth].get_mut(rule.0 as usize) {
-                *c += 1.0;
-            }
+            self.add(rule, depth, 1.0);
+        }
+    }
+
+    /// Adds `amount` uses of `rule` at node depth `depth` (fractions for uses whose depth
+    /// is spread over several rows); rules outside the grammar are ignored, as in
+    /// [`RuleCounts::add_program`].
+    pub fn add(&mut self, rule: RuleId, depth: usize, amount: f64) {
+        if self.rows.len() <= depth {
+            self.rows.resize(depth + 1, vec![0.0; self.rules]);
+        }
+        if let Some(c) = self.rows[depth].get_mut(rule.0 as usize) {
+            *c += amount;
         }
     }
 

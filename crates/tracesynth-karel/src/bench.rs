@@ -13,7 +13,7 @@
 
 use crate::dataset::{BenchmarkProblem, Dataset};
 use crate::error::KarelError;
-use crate::prior::StandInPrior;
+use crate::prior::{LlmSamples, Prior, PriorSource};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
@@ -53,9 +53,12 @@ pub struct BenchRow {
     pub program: Option<String>,
     /// The found program's held-out transfer (`None` unsolved or without held-out worlds).
     pub transfer: Option<f64>,
-    /// The prior's name, when the configuration used one ([`StandInPrior::label`]).
+    /// The prior, when the configuration used one.
     #[serde(default)]
-    pub prior: Option<String>,
+    pub prior: Option<PriorSource>,
+    /// With LLM samples, the share of the problem's answers that held a program.
+    #[serde(default)]
+    pub prior_parse_rate: Option<f64>,
 }
 
 impl BenchRow {
@@ -65,23 +68,21 @@ impl BenchRow {
             &self.problem,
             &self.config,
             &self.limits,
-            self.prior.as_deref(),
+            self.prior.as_ref(),
         )
     }
 }
 
-fn key(problem: &str, config: &Config, limits: &Limits, prior: Option<&str>) -> String {
+fn key(problem: &str, config: &Config, limits: &Limits, prior: Option<&PriorSource>) -> String {
     let config = serde_json::to_string(config).expect("configurations serialize");
     let limits = serde_json::to_string(limits).expect("limits serialize");
-    format!(
-        "{problem}\u{0}{config}\u{0}{limits}\u{0}{}",
-        prior.unwrap_or("")
-    )
+    let prior = serde_json::to_string(&prior).expect("priors serialize");
+    format!("{problem}\u{0}{config}\u{0}{limits}\u{0}{prior}")
 }
 
-/// The prior label a configuration's rows carry under `prior`.
-fn prior_label(config: &Config, prior: Option<&StandInPrior>) -> Option<String> {
-    config.prior.and(prior.map(StandInPrior::label))
+/// The prior a configuration's rows record under `prior`.
+fn prior_source(config: &Config, prior: Option<&Prior>) -> Option<PriorSource> {
+    config.prior.and(prior.map(Prior::source))
 }
 
 /// How far a run has got, for a progress display.
@@ -141,15 +142,18 @@ pub fn run_bench(
     dataset: &Dataset,
     configs: &[Config],
     limits: &Limits,
-    prior: Option<&StandInPrior>,
+    prior: Option<&Prior>,
     out: &Path,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Vec<BenchRow>, KarelError> {
     if let (Some(c), None) = (configs.iter().find(|c| c.prior.is_some()), prior) {
         return Err(KarelError::invalid(format!(
-            "configuration {:?} needs prior rule counts: give a prior (the stand-in prior, or LLM samples once they exist)",
+            "configuration {:?} needs prior rule counts: give LLM samples or the stand-in prior",
             c.name
         )));
+    }
+    if let Some(Prior::Llm(samples)) = prior.filter(|_| configs.iter().any(|c| c.prior.is_some())) {
+        check_coverage(samples, dataset)?;
     }
     let (existing, mend) = read_file(out)?;
     if mend {
@@ -160,7 +164,7 @@ pub fn run_bench(
         .problems
         .iter()
         .flat_map(|p| configs.iter().map(move |c| (p, c)))
-        .filter(|(p, c)| !done.contains(&key(&p.id, c, limits, prior_label(c, prior).as_deref())))
+        .filter(|(p, c)| !done.contains(&key(&p.id, c, limits, prior_source(c, prior).as_ref())))
         .collect();
     let total = existing.len() + pending.len();
     let solved = AtomicUsize::new(existing.iter().filter(|r| r.solved).count());
@@ -202,6 +206,26 @@ pub fn run_bench(
     Ok(existing.into_iter().chain(new_rows).collect())
 }
 
+/// Refuses LLM samples that miss some of the dataset's problems, naming the first few.
+fn check_coverage(samples: &LlmSamples, dataset: &Dataset) -> Result<(), KarelError> {
+    let missing: Vec<&str> = dataset
+        .problems
+        .iter()
+        .filter(|p| samples.answers(&p.id).is_none())
+        .map(|p| p.id.as_str())
+        .collect();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    Err(KarelError::invalid(format!(
+        "{} holds no answers for {} of the {} problems (first: {})",
+        samples.source().label(),
+        missing.len(),
+        dataset.problems.len(),
+        missing[..missing.len().min(3)].join(", ")
+    )))
+}
+
 /// Rewrites `out` with exactly `rows` (dropping a torn last line) before appending, written
 /// atomically.
 fn rewrite(out: &Path, rows: &[BenchRow]) -> Result<(), KarelError> {
@@ -217,12 +241,16 @@ fn run_row(
     problem: &BenchmarkProblem,
     config: &Config,
     limits: &Limits,
-    prior: Option<&StandInPrior>,
+    prior: Option<&Prior>,
 ) -> Result<BenchRow, KarelError> {
     let domain = problem.domain();
-    let counts = prior
-        .filter(|_| config.prior.is_some())
-        .map(|p| p.counts(problem));
+    let (counts, parse_rate) = match prior.filter(|_| config.prior.is_some()) {
+        Some(p) => {
+            let (counts, rate) = p.counts(problem)?;
+            (Some(counts), rate)
+        }
+        None => (None, None),
+    };
     let result = run_config(
         &domain,
         &problem.problem(MatchMode::Exact),
@@ -249,14 +277,15 @@ fn run_row(
         stop: result.stop,
         transfer: found.as_ref().and_then(|p| problem.transfer(p)),
         program: found.map(|p| p.to_string()),
-        prior: prior_label(config, prior),
+        prior: prior_source(config, prior),
+        prior_parse_rate: parse_rate,
     })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Generator;
+    use crate::{Generator, StandInPrior};
 
     fn dataset() -> Dataset {
         crate::generate(&Generator {
@@ -375,19 +404,28 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("needs prior rule counts"), "{e}");
-        let prior = StandInPrior {
+        let stand_in = StandInPrior {
             samples: 10,
             rate: 0.2,
             seed: 1,
         };
+        let prior = Prior::StandIn(stand_in);
         let rows = run_bench(&data, &configs, &limits, Some(&prior), &out, &|_| {}).unwrap();
         assert_eq!(rows.len(), 8);
         for r in &rows {
-            let expected = (r.config.prior.is_some()).then(|| prior.label());
+            let expected = (r.config.prior.is_some()).then_some(PriorSource::StandIn {
+                samples: 10,
+                rate: 0.2,
+                seed: 1,
+            });
             assert_eq!(r.prior, expected);
+            assert_eq!(r.prior_parse_rate, None);
         }
         // Another prior is another row; the same one resumes.
-        let other = StandInPrior { rate: 0.5, ..prior };
+        let other = Prior::StandIn(StandInPrior {
+            rate: 0.5,
+            ..stand_in
+        });
         assert_eq!(
             run_bench(&data, &configs, &limits, Some(&other), &out, &|_| {})
                 .unwrap()
@@ -400,6 +438,75 @@ mod tests {
                 .len(),
             12
         );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn llm_samples_give_each_problem_its_own_counts_and_parse_rate() {
+        let dir = std::env::temp_dir().join(format!("tracesynth-bench-l-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let out = dir.join("l.jsonl");
+        let _ = std::fs::remove_file(&out);
+        let data = dataset();
+        let line = |id: &str, answers: &[String]| {
+            serde_json::json!({"problem": id, "model": "test-model", "completions": answers})
+                .to_string()
+        };
+        // The first problem's answers are its reference in a fence and one that does not
+        // parse; the others' are prose only.
+        let first = &data.problems[0];
+        let mut text = line(
+            &first.id,
+            &[format!("```\n{}\n```", first.program), "WHILE(".into()],
+        );
+        for p in &data.problems[1..] {
+            text += "\n";
+            text += &line(&p.id, &["I do not know.".into()]);
+        }
+        let samples = LlmSamples::from_jsonl(&text, "s.jsonl").unwrap();
+        let prior = Prior::Llm(samples);
+        let configs = vec![Config::named("hysynth").unwrap()];
+        let limits = Limits {
+            budget: 20_000,
+            ..Limits::default()
+        };
+        let rows = run_bench(&data, &configs, &limits, Some(&prior), &out, &|_| {}).unwrap();
+        let rate = |id: &str| {
+            rows.iter()
+                .find(|r| r.problem == id)
+                .unwrap()
+                .prior_parse_rate
+        };
+        assert_eq!(rate(&first.id), Some(0.5));
+        assert_eq!(rate(&data.problems[1].id), Some(0.0));
+        assert!(rows[0]
+            .prior
+            .as_ref()
+            .unwrap()
+            .label()
+            .contains("s.jsonl (test-model)"));
+        let solved = rows.iter().find(|r| r.problem == first.id).unwrap();
+        assert!(
+            solved.solved,
+            "a prior from the reference guides the search to it: {solved:?}"
+        );
+        // A file that misses a problem is refused before anything runs.
+        let partial = Prior::Llm(LlmSamples::from_jsonl(&line(&first.id, &[]), "p.jsonl").unwrap());
+        let e = run_bench(
+            &data,
+            &configs,
+            &limits,
+            Some(&partial),
+            &dir.join("x.jsonl"),
+            &|_| {},
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("holds no answers for 3 of the 4 problems"),
+            "{e}"
+        );
+        assert!(!dir.join("x.jsonl").exists());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -169,6 +169,51 @@ impl KarelGrammar {
         &self.grammar
     }
 
+    /// The grammar as the CFG block of the thesis' prompt (Appendix A.1): one `Lhs = rhs`
+    /// line per rule, in the surface syntax a program is written in, with the REPEAT counts
+    /// as `INT = |(lo:hi)`.
+    ///
+    /// ```
+    /// use tracesynth_karel::KarelGrammar;
+    /// let cfg = KarelGrammar::by_name("thesis").unwrap().cfg();
+    /// assert!(cfg.starts_with("Start = Block\n\nBlock = Action\nBlock = (Action; Block)\n"));
+    /// assert!(cfg.contains("ControlFlow = REPEAT(R=INT, Block)\nINT = |(1:5)\n"));
+    /// ```
+    pub fn cfg(&self) -> String {
+        let (lo, hi) = self.repeat;
+        let (block, stmt, cond, test, unit) = match self.style {
+            GrammarStyle::Thesis => ("Block", "ControlFlow", "Condition", "Condition", "Action"),
+            GrammarStyle::Standard => ("Stmts", "Stmt", "Cond", "Test", "Stmt"),
+        };
+        let body = if self.empty_blocks { "Body" } else { block };
+        let mut out = format!("Start = {body}\n\n");
+        if self.empty_blocks {
+            out += &format!("Body = ()\nBody = {block}\n\n");
+        }
+        out += &format!("{block} = {unit}\n{block} = ({unit}; {block})\n");
+        out += &match self.style {
+            GrammarStyle::Thesis => format!("{block} = {stmt}\n\n"),
+            GrammarStyle::Standard => format!("{stmt} = Action\n\n"),
+        };
+        for a in Action::ALL {
+            out += &format!("Action = {}\n", a.name());
+        }
+        out += &format!(
+            "\n{stmt} = IF({cond}, {body})\n{stmt} = IFELSE({cond}, {body}, {body})\n\
+             {stmt} = WHILE({cond}, {body})\n{stmt} = REPEAT(R=INT, {body})\nINT = |({lo}:{hi})\n\n"
+        );
+        if self.style == GrammarStyle::Standard {
+            out += &format!("{cond} = {test}\n{cond} = NOT({test})\n");
+        }
+        for t in Test::ALL {
+            out += &format!("{test} = {}\n", t.name());
+        }
+        if self.style == GrammarStyle::Thesis {
+            out += "Condition = NOT(Condition)\n";
+        }
+        out
+    }
+
     /// What `rule` does when compiling ([`KarelGrammar::compose`]).
     pub(crate) fn kind(&self, rule: RuleId) -> Kind {
         self.kinds[rule.0 as usize]

@@ -28,6 +28,7 @@
 
 #![deny(missing_docs)]
 
+mod answer;
 mod ascii;
 mod ast;
 mod bench;
@@ -46,6 +47,7 @@ mod semantics;
 mod syntax;
 mod world;
 
+pub use answer::{count_answers, read_answer, AnswerCounts, Reading, PRIOR_MAX_DEPTH};
 pub use ast::{Action, Block, Cond, KarelProgram, Stmt, Test};
 pub use bench::{read_rows, run_bench, BenchRow, Progress};
 pub use code::Op;
@@ -61,7 +63,7 @@ pub use interp::{
     execute, execute_code, run_in_place, Crash, Execution, NoTrace, Observer, Outcome, RunStats,
 };
 pub use obs::channels;
-pub use prior::StandInPrior;
+pub use prior::{LlmSamples, Prior, PriorSource, StandInPrior};
 pub use random::{random_program, MAX_RANDOM_HEIGHT};
 pub use semantics::{BagRule, Budget, Counting, FailureRule, Semantics, WhileCap};
 pub use syntax::{parse, MAX_NESTING};

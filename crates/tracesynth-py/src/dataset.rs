@@ -5,13 +5,15 @@ use pyo3::exceptions::{PyIndexError, PyKeyError, PyValueError};
 use pyo3::prelude::*;
 use std::path::PathBuf;
 use tracesynth_engine::MatchMode;
-use tracesynth_karel::{BenchmarkProblem, Dataset, Generator, RandomWorld, StandInPrior};
+use tracesynth_karel::{
+    BenchmarkProblem, Dataset, Generator, LlmSamples, Prior, RandomWorld, StandInPrior,
+};
 
 /// A set of Karel benchmark problems in the versioned JSON format
 /// (`envs/karel/dataset.schema.json`).
 #[pyclass(module = "tracesynth._core", name = "Dataset", frozen)]
 pub(crate) struct PyDataset {
-    inner: Dataset,
+    pub(crate) inner: Dataset,
 }
 
 /// One benchmark problem: demonstrations of a reference program, and held-out worlds.
@@ -265,13 +267,15 @@ pub(crate) fn problem_of(value: &Bound<'_, PyAny>) -> PyResult<PyProblem> {
 /// configuration) to `out` and resuming from what `out` holds. `configs` are configuration
 /// names or dicts. Each row's limits are `budget`, `max_depth` and `max_size`; `beam` (a
 /// width), `cycle` (Probe's cycle length), `max_states` (RQ3's cap on intermediate states)
-/// and `equivalence` override the configurations. The HYSYNTH rows need `prior="stand-in"`:
-/// `prior_samples` random edits of each reference program at rate `prior_rate` (seeded by
-/// `seed`) stand in for an LLM's samples, and every such row names it. With `progress`, a line
+/// and `equivalence` override the configurations. The HYSYNTH rows need a prior: either
+/// `prior_samples`, a samples file of LLM answers (JSONL of `problem` and `completions`, as
+/// `tracesynth prior sample` writes), or `prior="stand-in"`, where `stand_in_samples` random
+/// edits of each reference program at rate `stand_in_rate` (seeded by `seed`) stand in for an
+/// LLM's answers; every such row records which prior it had. With `progress`, a line
 /// on stderr shows the rows done and solved so far. Returns every row of `out` as a dict. The
 /// GIL is released.
 #[pyfunction(name = "bench")]
-#[pyo3(signature = (dataset, configs, out, *, budget=100_000, max_depth=8, max_size=12, beam=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=20, prior_rate=0.2, seed=0, progress=true))]
+#[pyo3(signature = (dataset, configs, out, *, budget=100_000, max_depth=8, max_size=12, beam=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, progress=true))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
 pub(crate) fn py_bench(
     py: Python<'_>,
@@ -286,27 +290,36 @@ pub(crate) fn py_bench(
     max_states: Option<usize>,
     equivalence: Option<bool>,
     prior: Option<&str>,
-    prior_samples: usize,
-    prior_rate: f64,
+    prior_samples: Option<PathBuf>,
+    stand_in_samples: usize,
+    stand_in_rate: f64,
     seed: u64,
     progress: bool,
 ) -> PyResult<Py<PyAny>> {
-    let prior = match prior {
-        None => None,
-        Some("stand-in") if (0.0..=1.0).contains(&prior_rate) => Some(StandInPrior {
-            samples: prior_samples,
-            rate: prior_rate,
-            seed,
-        }),
-        Some("stand-in") => {
+    let prior = match (prior, prior_samples) {
+        (None, None) => None,
+        (None, Some(path)) => Some(Prior::Llm(LlmSamples::load(&path).map_err(value_error)?)),
+        (Some("stand-in"), None) if (0.0..=1.0).contains(&stand_in_rate) => {
+            Some(Prior::StandIn(StandInPrior {
+                samples: stand_in_samples,
+                rate: stand_in_rate,
+                seed,
+            }))
+        }
+        (Some("stand-in"), None) => {
             return Err(PyValueError::new_err(format!(
-                "prior_rate must be in [0, 1], got {prior_rate}"
+                "stand_in_rate must be in [0, 1], got {stand_in_rate}"
             )))
         }
-        Some(other) => {
+        (Some("stand-in"), Some(_)) => {
+            return Err(PyValueError::new_err(
+                "give one prior: prior=\"stand-in\" or prior_samples=FILE, not both",
+            ))
+        }
+        (Some(other), _) => {
             return Err(PyValueError::new_err(format!(
-                "prior must be \"stand-in\" (LLM sample files come with the LLM-prior issue), got {other:?}"
-            )))
+            "prior must be \"stand-in\" (or give LLM answers as prior_samples=FILE), got {other:?}"
+        )))
         }
     };
     let overrides = crate::Overrides {

@@ -12,6 +12,7 @@ use pyo3::types::PyTuple;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 mod dataset;
+mod prior;
 use tracesynth_engine::{
     run_config, Config, Equivalence, Example, FitSignal, Limits, MatchMode, Problem, ShapeBeam,
     StopReason,
@@ -697,9 +698,11 @@ pub(crate) fn config(value: Option<&Bound<'_, PyAny>>) -> PyResult<Config> {
 /// `problem` is a `Problem` or a `BenchmarkProblem` (matched exactly). `config` is a configuration name (see `configs()`), a configuration dict (the `config` of
 /// a result's stats), or `None` for `"probe+traces+depth+keep"`. `beam` (a width) switches to the
 /// thesis' shape beam and `equivalence` turns observational equivalence on or off, over
-/// what the configuration says. The GIL is released while it runs.
+/// what the configuration says. The HYSYNTH configurations take their costs from `prior`:
+/// `PriorCounts`, or a list of LLM answers (read and counted in the problem's grammar). The
+/// GIL is released while it runs.
 #[pyfunction(name = "synthesize")]
-#[pyo3(signature = (problem, config=None, budget=100_000, max_depth=8, max_size=12, time_limit=None, beam=None, equivalence=None))]
+#[pyo3(signature = (problem, config=None, budget=100_000, max_depth=8, max_size=12, time_limit=None, beam=None, equivalence=None, prior=None))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
 fn py_synthesize(
     py: Python<'_>,
@@ -711,8 +714,12 @@ fn py_synthesize(
     time_limit: Option<f64>,
     beam: Option<usize>,
     equivalence: Option<bool>,
+    prior: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PySynthesisResult> {
     let problem = &dataset::problem_of(problem)?;
+    let counts = prior
+        .map(|p| prior::counts_of(p, &problem.domain.grammar))
+        .transpose()?;
     let overrides = Overrides {
         beam,
         equivalence,
@@ -720,6 +727,12 @@ fn py_synthesize(
         max_states: None,
     };
     let config = overrides.apply(self::config(config)?)?;
+    if counts.is_some() && config.prior.is_none() {
+        return Err(PyValueError::new_err(format!(
+            "{} takes no prior; give prior= to a HYSYNTH configuration (hysynth, hysynth+depth, ...)",
+            config.name
+        )));
+    }
     let limits = self::limits(budget, max_depth, max_size, time_limit)?;
     let result = py
         .detach(|| {
@@ -728,7 +741,7 @@ fn py_synthesize(
                     &problem.domain,
                     &problem.problem,
                     &config,
-                    None,
+                    counts.as_ref(),
                     &limits,
                 ))
             })
@@ -785,6 +798,11 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(dataset::py_bench, m)?)?;
     m.add_function(wrap_pyfunction!(py_synthesize, m)?)?;
     m.add_function(wrap_pyfunction!(py_configs, m)?)?;
+    m.add_class::<prior::PyPriorCounts>()?;
+    m.add_function(wrap_pyfunction!(prior::py_read_answer, m)?)?;
+    m.add_function(wrap_pyfunction!(prior::py_count_answers, m)?)?;
+    m.add_function(wrap_pyfunction!(prior::py_prior_counts, m)?)?;
+    m.add_function(wrap_pyfunction!(prior::py_grammar_cfg, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -1,0 +1,192 @@
+//! HYSYNTH priors from Python: reading LLM answers, counting their rules per depth.
+
+use crate::{grammar, guard, value_error, PyProgram};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use std::path::PathBuf;
+use tracesynth_engine::RuleCounts;
+use tracesynth_karel::{
+    count_answers, read_answer, AnswerCounts, KarelGrammar, LlmSamples, Reading,
+};
+
+/// Rule counts per node depth for the HYSYNTH rows, from LLM answers (`count_answers`) or
+/// given directly: `rows[d][r]` is how often rule `r` (named by `rules[r]`) was used at
+/// depth `d`.
+#[pyclass(module = "tracesynth._core", name = "PriorCounts", frozen)]
+#[derive(Clone)]
+pub(crate) struct PyPriorCounts {
+    pub(crate) grammar: String,
+    pub(crate) counts: RuleCounts,
+    answers: usize,
+    parsed: usize,
+}
+
+impl PyPriorCounts {
+    fn of(grammar: &str, c: AnswerCounts) -> PyPriorCounts {
+        PyPriorCounts {
+            grammar: grammar.to_string(),
+            counts: c.counts,
+            answers: c.answers,
+            parsed: c.parsed,
+        }
+    }
+}
+
+#[pymethods]
+impl PyPriorCounts {
+    /// Counts given as rows (one per depth from 0, one entry per rule of `grammar`).
+    #[new]
+    #[pyo3(signature = (rows, grammar="thesis"))]
+    fn new(rows: Vec<Vec<f64>>, grammar: &str) -> PyResult<PyPriorCounts> {
+        let rules = self::grammar(grammar)?.grammar().len();
+        if let Some((d, row)) = rows.iter().enumerate().find(|(_, r)| r.len() != rules) {
+            return Err(PyValueError::new_err(format!(
+                "row {d} has {} counts; the {grammar} grammar has {rules} rules",
+                row.len()
+            )));
+        }
+        let counts =
+            RuleCounts::from_rows(rows).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(PyPriorCounts {
+            grammar: grammar.to_string(),
+            counts,
+            answers: 0,
+            parsed: 0,
+        })
+    }
+
+    /// The grammar the counts are over.
+    #[getter]
+    fn grammar(&self) -> String {
+        self.grammar.clone()
+    }
+
+    /// The names of the grammar's rules, in count order.
+    #[getter]
+    fn rules(&self) -> PyResult<Vec<String>> {
+        Ok(self::grammar(&self.grammar)?
+            .grammar()
+            .rules()
+            .iter()
+            .map(|r| r.name.clone())
+            .collect())
+    }
+
+    /// The counts, one row per depth from 0.
+    #[getter]
+    fn rows(&self) -> Vec<Vec<f64>> {
+        self.counts.rows().to_vec()
+    }
+
+    /// How many answers were read (0 for counts given directly).
+    #[getter]
+    fn answers(&self) -> usize {
+        self.answers
+    }
+
+    /// How many of them held a program of the grammar.
+    #[getter]
+    fn parsed(&self) -> usize {
+        self.parsed
+    }
+
+    /// `parsed / answers` (0 without answers).
+    #[getter]
+    fn parse_rate(&self) -> f64 {
+        if self.answers == 0 {
+            0.0
+        } else {
+            self.parsed as f64 / self.answers as f64
+        }
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "PriorCounts(grammar={:?}, depths={}, answers={}, parsed={})",
+            self.grammar,
+            self.counts.rows().len(),
+            self.answers,
+            self.parsed
+        )
+    }
+}
+
+/// The program in an LLM answer (fenced or not, with prose around it, names in the wrong
+/// case...), or `None` when it holds none of the grammar.
+#[pyfunction(name = "read_answer")]
+#[pyo3(signature = (text, grammar="thesis"))]
+pub(crate) fn py_read_answer(text: &str, grammar: &str) -> PyResult<Option<PyProgram>> {
+    let g = self::grammar(grammar)?;
+    guard(|| {
+        Ok(match read_answer(text, &g) {
+            Reading::Program(p) => Some(PyProgram::new(p, g.name().to_string())),
+            Reading::Rules(_) => None,
+        })
+    })
+}
+
+/// Counts the rules of LLM answers per depth: a program's nodes at their depths, and for an
+/// answer without one, the rules its words name, spread over depths 0 to 8.
+#[pyfunction(name = "count_answers")]
+#[pyo3(signature = (answers, grammar="thesis"))]
+pub(crate) fn py_count_answers(answers: Vec<String>, grammar: &str) -> PyResult<PyPriorCounts> {
+    let g = self::grammar(grammar)?;
+    guard(|| {
+        let counts = count_answers(answers.iter().map(String::as_str), &g);
+        Ok(PyPriorCounts::of(g.name(), counts))
+    })
+}
+
+/// The counts of every problem of `dataset` that a samples file (JSONL of `problem` and
+/// `completions`) has answers for, by problem id, read in each problem's grammar; the same
+/// counts `bench(prior_samples=...)` uses.
+#[pyfunction(name = "prior_counts")]
+pub(crate) fn py_prior_counts(
+    py: Python<'_>,
+    dataset: &crate::dataset::PyDataset,
+    samples: PathBuf,
+) -> PyResult<Vec<(String, PyPriorCounts)>> {
+    py.detach(|| {
+        guard(|| {
+            let samples = LlmSamples::load(&samples).map_err(value_error)?;
+            dataset
+                .inner
+                .problems
+                .iter()
+                .filter(|p| samples.answers(&p.id).is_some())
+                .map(|p| {
+                    let counts = samples.counts(p).map_err(value_error)?;
+                    Ok((p.id.clone(), PyPriorCounts::of(p.grammar.name(), counts)))
+                })
+                .collect()
+        })
+    })
+}
+
+/// The grammar as the CFG block of the thesis' prompt (Appendix A.1).
+#[pyfunction(name = "grammar_cfg")]
+pub(crate) fn py_grammar_cfg(grammar: &str) -> PyResult<String> {
+    Ok(self::grammar(grammar)?.cfg())
+}
+
+/// The counts a `synthesize(prior=...)` argument stands for: `PriorCounts` over the problem's
+/// grammar, or a list of answers counted in it.
+pub(crate) fn counts_of(value: &Bound<'_, PyAny>, grammar: &KarelGrammar) -> PyResult<RuleCounts> {
+    if let Ok(c) = value.cast::<PyPriorCounts>() {
+        let c = c.get();
+        if c.grammar != grammar.name() {
+            return Err(PyValueError::new_err(format!(
+                "the prior counts rules of the {} grammar; the problem is in {}",
+                c.grammar,
+                grammar.name()
+            )));
+        }
+        return Ok(c.counts.clone());
+    }
+    let answers: Vec<String> = value.extract().map_err(|_| {
+        pyo3::exceptions::PyTypeError::new_err(
+            "prior must be PriorCounts or a list of answers (str)",
+        )
+    })?;
+    Ok(count_answers(answers.iter().map(String::as_str), grammar).counts)
+}

@@ -1,0 +1,401 @@
+"""HYSYNTH priors from real LLMs (thesis §5.1): prompts, an OpenAI-compatible client, a
+samples cache, and rule counts per depth.
+
+The pipeline is three steps, each usable on its own:
+
+1. :func:`karel_prompt` fills the thesis' prompt template (Appendix A.1) from a benchmark
+   problem: the grammar as a CFG block, the examples as ASCII worlds with their intermediate
+   states. Templates are plain files; pass your own path to change the wording.
+2. :func:`sample` asks an OpenAI-compatible chat-completions endpoint (OpenAI, DeepSeek, vLLM,
+   Ollama, a llama.cpp server...) for ``n`` answers per problem and appends them to a samples
+   file: JSONL, one line per problem with ``problem``, ``completions``, the model, its
+   parameters and the prompt's hash. The file is the cache: a problem whose (prompt hash,
+   model, parameters) key is in it is not asked again, so a rerun costs nothing, an
+   interrupted run resumes, and the file can be shared and committed.
+3. :func:`build` reads every answer (code fences, prose, wrong case, trailing explanations:
+   see :func:`tracesynth.read_answer`), counts rule uses per depth and reports the parse rate
+   per problem. ``tracesynth bench run --prior-samples FILE`` runs the HYSYNTH rows on them;
+   ``synthesize(problem, config="hysynth+depth", prior=counts)`` runs one problem.
+
+The API key is read only from the environment variable ``LLMConfig.api_key_env`` (default
+``OPENAI_API_KEY``); it is never printed, logged or written.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import sys
+import threading
+import time
+from collections.abc import Iterable
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+from tracesynth._core import PriorCounts, grammar_cfg, prior_counts
+
+TEMPLATES = ("karel", "sygus")
+"""The shipped prompt templates (Appendix A of the thesis): ``karel`` (with traces) and
+``sygus``."""
+
+_PLACEHOLDERS = ("{GRAMMAR_BLOCK}", "{EXAMPLES_BLOCK}")
+
+
+class LLMError(RuntimeError):
+    """An LLM endpoint failed (after retries), or a samples file cannot be used."""
+
+
+def load_template(template: str | os.PathLike = "karel") -> str:
+    """A shipped template by name (see :data:`TEMPLATES`), or the text of a template file.
+
+    A template holds ``{GRAMMAR_BLOCK}`` and ``{EXAMPLES_BLOCK}``, which the prompt functions
+    replace."""
+    if isinstance(template, str) and template in TEMPLATES:
+        return resources.files("tracesynth").joinpath(f"prompts/{template}.txt").read_text()
+    text = Path(template).read_text()
+    missing = [p for p in _PLACEHOLDERS if p not in text]
+    if missing:
+        raise ValueError(f"template {template} lacks the placeholder(s) {', '.join(missing)}")
+    return text
+
+
+def fill(template: str, grammar_block: str, examples_block: str) -> str:
+    """A template's text with its two placeholders replaced."""
+    return template.replace("{GRAMMAR_BLOCK}", grammar_block).replace(
+        "{EXAMPLES_BLOCK}", examples_block
+    )
+
+
+def examples_block(problem, max_states: int | None = None) -> str:
+    """The examples of a :class:`tracesynth.BenchmarkProblem` as the prompt shows them: per
+    example the input world, its intermediate states (the first ``max_states`` of them when
+    given, saying how many are left out) and the output world, in the ASCII format."""
+    if max_states is not None and max_states < 0:
+        raise ValueError(f"max_states must be at least 0, got {max_states}")
+    parts = []
+    for i, (start, trace, end) in enumerate(problem.examples, 1):
+        middle = trace[1:-1]
+        shown = middle if max_states is None else middle[:max_states]
+        lines = [f"## Example {i}", "Input:", start.to_ascii().rstrip()]
+        for k, state in enumerate(shown, 1):
+            lines += [f"Intermediate state {k}:", state.to_ascii().rstrip()]
+        if len(shown) < len(middle):
+            lines.append(f"({len(middle) - len(shown)} more intermediate states not shown)")
+        lines += ["Output:", end.to_ascii().rstrip()]
+        parts.append("\n".join(lines))
+    return "\n\n".join(parts)
+
+
+def karel_prompt(problem, template: str | os.PathLike = "karel", max_states=None) -> str:
+    """The thesis' Karel prompt (Appendix A.1) for a benchmark problem: its grammar's CFG and
+    its examples with their traces (at most ``max_states`` intermediate states each)."""
+    return fill(
+        load_template(template),
+        grammar_cfg(problem.grammar),
+        examples_block(problem, max_states),
+    )
+
+
+def sygus_prompt(grammar_block: str, examples: str, template="sygus") -> str:
+    """The thesis' SyGuS prompt (Appendix A.2) from a SyGuS grammar and its examples, as text.
+    tracesynth ships no SyGuS domain; this fills the template for users who have one."""
+    return fill(load_template(template), grammar_block, examples)
+
+
+@dataclass(frozen=True)
+class LLMConfig:
+    """Where and how to ask: an OpenAI-compatible endpoint and the sampling parameters.
+
+    ``base_url`` is the API root (``https://api.deepseek.com``, ``http://localhost:8000/v1``
+    for vLLM, ``http://localhost:11434/v1`` for Ollama). ``n`` answers per problem are asked
+    for; servers that return fewer choices per request are asked again for the rest.
+    ``timeout`` (seconds) bounds each request; ``retries`` is how often a request is retried
+    on 429, 5xx, timeouts, dropped connections and malformed responses, with exponential
+    backoff (a ``Retry-After`` header is honoured); ``concurrency`` caps requests in flight.
+    """
+
+    model: str
+    base_url: str = "https://api.openai.com/v1"
+    n: int = 20
+    temperature: float = 1.0
+    max_tokens: int = 1024
+    timeout: float = 60.0
+    retries: int = 5
+    concurrency: int = 4
+    api_key_env: str = "OPENAI_API_KEY"
+
+    def __post_init__(self):
+        if self.n < 1 or self.concurrency < 1 or self.retries < 0 or self.max_tokens < 1:
+            raise ValueError("n, concurrency and max_tokens must be at least 1, retries >= 0")
+        if self.timeout <= 0:
+            raise ValueError(f"timeout must be positive, got {self.timeout}")
+
+    def params(self) -> dict:
+        """The parameters that change the answers, recorded with them and part of the key."""
+        return {"n": self.n, "temperature": self.temperature, "max_tokens": self.max_tokens}
+
+
+def cache_key(prompt: str, config: LLMConfig) -> str:
+    """The samples file's key for a prompt: SHA-256 of (prompt hash, model, parameters)."""
+    key = {"prompt_sha256": _sha256(prompt), "model": config.model, **config.params()}
+    return _sha256(json.dumps(key, sort_keys=True))
+
+
+def _sha256(text: str) -> str:
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _client(config: LLMConfig):
+    try:
+        import openai
+    except ImportError as e:
+        raise LLMError(
+            "the LLM client needs the openai package: pip install 'tracesynth[llm]'"
+        ) from e
+    key = os.environ.get(config.api_key_env)
+    if not key:
+        print(
+            f"tracesynth: {config.api_key_env} is not set; sending the placeholder key EMPTY "
+            "(local servers accept it)",
+            file=sys.stderr,
+        )
+    return openai.OpenAI(
+        base_url=config.base_url,
+        api_key=key or "EMPTY",
+        timeout=config.timeout,
+        max_retries=config.retries,
+    )
+
+
+def complete(prompt: str, config: LLMConfig, client=None) -> list[str]:
+    """``config.n`` answers to one prompt, as text. Raises :class:`LLMError` with the cause
+    once the retries are spent."""
+    import openai
+
+    client = client or _client(config)
+    answers: list[str] = []
+    malformed = 0
+    while len(answers) < config.n:
+        try:
+            response = client.chat.completions.create(
+                model=config.model,
+                messages=[{"role": "user", "content": prompt}],
+                n=config.n - len(answers),
+                temperature=config.temperature,
+                max_tokens=config.max_tokens,
+            )
+            got = [c.message.content for c in response.choices if c.message.content is not None]
+        except openai.APIStatusError as e:
+            hint = f" (is {config.api_key_env} set?)" if e.status_code in (401, 403) else ""
+            raise LLMError(f"{config.base_url} answered {e.status_code}{hint}: {e.message}") from e
+        except openai.APITimeoutError as e:
+            raise LLMError(
+                f"{config.base_url} sent no answer within {config.timeout} s "
+                f"({config.retries} retries)"
+            ) from e
+        except openai.APIConnectionError as e:
+            raise LLMError(f"cannot reach {config.base_url} ({config.retries} retries): {e}") from e
+        except (ValueError, TypeError, AttributeError, openai.APIResponseValidationError) as e:
+            got, error = [], e
+        else:
+            error = None
+        if not got:
+            malformed += 1
+            if malformed > config.retries:
+                why = f": {error}" if error else " (no choices)"
+                raise LLMError(f"{config.base_url} sent malformed responses{why}")
+            time.sleep(min(0.5 * 2 ** (malformed - 1), 8.0))
+            continue
+        answers.extend(got)
+    return answers[: config.n]
+
+
+@dataclass
+class SampleRun:
+    """What :func:`sample` did: problems asked now, found in the file, and the file."""
+
+    out: Path
+    asked: int = 0
+    cached: int = 0
+    failed: dict[str, str] = field(default_factory=dict)
+
+
+def read_samples(path: str | os.PathLike) -> list[dict]:
+    """The lines of a samples file; a torn last line (a run killed mid-write) is dropped,
+    any other bad line is an error naming it."""
+    path = Path(path)
+    if not path.exists():
+        return []
+    lines = path.read_text().splitlines()
+    rows = []
+    for i, line in enumerate(lines, 1):
+        if not line.strip():
+            continue
+        try:
+            row = json.loads(line)
+        except json.JSONDecodeError as e:
+            if i == len(lines):
+                break
+            raise LLMError(f"{path}, line {i}: not JSON: {e}") from e
+        if not isinstance(row, dict) or "problem" not in row or "completions" not in row:
+            raise LLMError(f"{path}, line {i}: a sample line needs 'problem' and 'completions'")
+        rows.append(row)
+    return rows
+
+
+def _write_atomically(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def sample(
+    problems: Iterable,
+    out: str | os.PathLike,
+    config: LLMConfig,
+    *,
+    template: str | os.PathLike = "karel",
+    max_states: int | None = None,
+    progress: bool = True,
+) -> SampleRun:
+    """Asks the LLM for ``config.n`` answers to each problem's prompt and appends them to the
+    samples file ``out``, skipping problems whose key the file already holds. Requests run
+    ``config.concurrency`` at a time; each line is written and flushed as it arrives, so a
+    killed run loses only the requests in flight. Problems that fail are reported together at
+    the end (:class:`LLMError`) after the others are written; a rerun asks only for those."""
+    out = Path(out)
+    existing = read_samples(out)
+    text = "".join(json.dumps(row) + "\n" for row in existing)
+    if out.exists() and out.read_text() != text:
+        _write_atomically(out, text)  # drop a torn last line before appending
+    held = {row["problem"]: row for row in existing}
+    run = SampleRun(out)
+    todo = []
+    for problem in problems:
+        prompt = karel_prompt(problem, template, max_states)
+        key = cache_key(prompt, config)
+        row = held.get(problem.id)
+        if row is None:
+            todo.append((problem.id, prompt, key))
+        elif row.get("key") == key:
+            run.cached += 1
+        else:
+            raise LLMError(
+                f"{out} holds answers for {problem.id} from another prompt, model or "
+                f"parameters ({row.get('model')}, {row.get('params')}); a file keeps one set "
+                "of answers per problem, so write these to another file"
+            )
+    if not todo:
+        return run
+    client = _client(config)
+    lock = threading.Lock()
+    with out.open("a") as file, ThreadPoolExecutor(config.concurrency) as pool:
+        jobs = {
+            pool.submit(complete, prompt, config, client): (pid, prompt, key)
+            for pid, prompt, key in todo
+        }
+        for done, job in enumerate(as_completed(jobs), 1):
+            pid, prompt, key = jobs[job]
+            try:
+                answers = job.result()
+            except LLMError as e:
+                run.failed[pid] = str(e)
+            else:
+                line = {
+                    "problem": pid,
+                    "model": config.model,
+                    "params": config.params(),
+                    "prompt_sha256": _sha256(prompt),
+                    "key": key,
+                    "completions": answers,
+                }
+                with lock:
+                    file.write(json.dumps(line) + "\n")
+                    file.flush()
+                run.asked += 1
+            if progress:
+                end = "\n" if done == len(todo) else ""
+                print(
+                    f"\rprior sample: {done}/{len(todo)} problems asked, {run.cached} cached, "
+                    f"{len(run.failed)} failed",
+                    end=end,
+                    file=sys.stderr,
+                    flush=True,
+                )
+    if run.failed:
+        first = "; ".join(f"{p}: {e}" for p, e in list(run.failed.items())[:3])
+        raise LLMError(
+            f"{len(run.failed)} of {len(todo)} problems failed (a rerun asks only for them). "
+            f"{first}"
+        )
+    return run
+
+
+def build(samples: str | os.PathLike, dataset) -> dict[str, PriorCounts]:
+    """Rule counts per depth for every problem of ``dataset`` that the samples file has
+    answers for, keyed by problem id: the counts ``bench(prior_samples=...)`` uses."""
+    return dict(prior_counts(dataset, Path(samples)))
+
+
+def summary(counts: dict[str, PriorCounts], top: int = 3) -> str:
+    """The parse rates, and per depth the rules the answers use most (their share of the
+    depth's uses, over all problems)."""
+    if not counts:
+        return "no problems"
+    rates = sorted(c.parse_rate for c in counts.values())
+    low = sum(r < 0.5 for r in rates)
+    lines = [
+        f"parse rate: mean {sum(rates) / len(rates):.2f} over {len(rates)} problems "
+        f"(min {rates[0]:.2f}; {low} below 0.50)"
+    ]
+    first = next(iter(counts.values()))
+    names = first.rules
+    depths = max(len(c.rows) for c in counts.values())
+    for d in range(depths):
+        total = [0.0] * len(names)
+        for c in counts.values():
+            if d < len(c.rows):
+                total = [t + x for t, x in zip(total, c.rows[d], strict=True)]
+        uses = sum(total)
+        if uses == 0:
+            continue
+        best = sorted(range(len(names)), key=lambda r: -total[r])[:top]
+        favoured = ", ".join(f"{names[r]} {total[r] / uses:.2f}" for r in best if total[r] > 0)
+        lines.append(f"depth {d}: {favoured}")
+    return "\n".join(lines)
+
+
+def save(counts: dict[str, PriorCounts], path: str | os.PathLike, samples: str = "") -> None:
+    """Writes counts as JSON (atomically): per problem its rows, answers, parsed answers and
+    parse rate. :func:`load` reads them back."""
+    first = next(iter(counts.values()), None)
+    data = {
+        "format": "tracesynth-prior-counts",
+        "version": 1,
+        "samples": str(samples),
+        "grammar": first.grammar if first else None,
+        "rules": first.rules if first else [],
+        "problems": {
+            pid: {
+                "answers": c.answers,
+                "parsed": c.parsed,
+                "parse_rate": c.parse_rate,
+                "rows": c.rows,
+            }
+            for pid, c in counts.items()
+        },
+    }
+    _write_atomically(Path(path), json.dumps(data, indent=1) + "\n")
+
+
+def load(path: str | os.PathLike) -> dict[str, PriorCounts]:
+    """Counts written by :func:`save` (or ``tracesynth prior build --out``), by problem id."""
+    data = json.loads(Path(path).read_text())
+    if data.get("format") != "tracesynth-prior-counts":
+        raise ValueError(f"{path} is not a prior-counts file (tracesynth prior build --out)")
+    return {
+        pid: PriorCounts(entry["rows"], data["grammar"]) for pid, entry in data["problems"].items()
+    }
