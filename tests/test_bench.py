@@ -99,20 +99,55 @@ def test_report_tables_and_cactus_plots(small, tmp_path):
         d6 = [r for r in mine if r["depth"] == 6]
         d6_mean = sum(r["enumerated"] for r in d6) / len(d6)
         assert f"| {label} | {sum(r['solved'] for r in d6)} | {d6_mean:.2f} |" in text
-    assert "Table 6.1:" in text and "Not run: hysynth, probe+traces." in text
+    assert "Table 6.1:" in text and "Not run here: hysynth, probe+traces." in text
+    # Each thesis row (its numbers as the thesis prints them) comes before the runs of its
+    # configuration here.
+    part = text[text.index("## Individual components") :]
+    table = part[part.index("Table 6.1:") : part.index("Table 6.2:")]
+    thesis = "| thesis: baseline | 84 | 56.00 | 19462.13 | - |"
+    assert thesis in table and "| thesis: probe+traces | 100 | 66.67 | 15582.72 | - |" in table
+    assert table.index(thesis) < table.index("| baseline, budget 20000 |")
+    assert table.index("| baseline, beam 10, budget 20000 |") < table.index("| thesis: probe |")
+
+    # Side by side: the thesis' cell, then one per setting, each from the rows.
+    def cell(label):
+        mine = [r for r in rows if _label(r) == label]
+        transfers = [r["transfer"] for r in mine if r["solved"] and r["transfer"] is not None]
+        mean = sum(r["enumerated"] for r in mine) / len(mine)
+        transfer = f" / {sum(transfers) / len(transfers):.2f}" if transfers else ""
+        return f"{sum(r['solved'] for r in mine)} / {mean:,.0f}{transfer}"
+
+    beam, exact = cell("baseline, beam 10, budget 20000"), cell("baseline, budget 20000")
+    assert "| Method | thesis | beam 10, budget 20000 | exact, budget 20000 |" in text
+    assert f"| baseline | 84 / 19,462 | {beam} | {exact} |" in text
+    assert f"| probe | 103 / 16,442 | - | {cell('probe, budget 20000')} |" in text
+    states = text[text.index("## Intermediate states") :]
+    assert "| thesis: states 0 | 48 | 3077.62 | 44 | 8298.58 | 16 | 27177.40 |" in states
+    assert "| thesis: states all | 48 | 3060.00 | 47 | 7757.86 | 22 | 28592.40 |" in states
     files = write_report(out, tmp_path / "report")
     names = sorted(p.name for p in files)
     assert names == [
-        "cactus-6.1.png",
-        "cactus-6.2.png",
-        "cactus-6.5.png",
-        "cactus-6.6.png",
+        "cactus-6.1-beam-10-budget-20000.png",
+        "cactus-6.1-exact-budget-20000.png",
+        "cactus-6.2-beam-10-budget-20000.png",
+        "cactus-6.2-exact-budget-20000.png",
+        "cactus-6.5-beam-10-budget-20000.png",
+        "cactus-6.5-exact-budget-20000.png",
+        "cactus-6.6-beam-10-budget-20000.png",
+        "cactus-6.6-exact-budget-20000.png",
         "report.md",
     ]
     for p in files:
         if p.suffix == ".png":
             assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert (tmp_path / "report" / "report.md").read_text() == text
+    tracesynth.bench(small, ["probe+traces+depth"], out, budget=2_000, max_states=1, progress=False)
+    text = markdown(read_rows(out))
+    states = text.split("## Intermediate states")[1]
+    capped = states.index("| probe+traces+depth, states 1, budget 2000 |")
+    assert states.index("| thesis: states 1 |") < capped < states.index("| thesis: states 2 |")
+    side = text.split("## Side by side")[1].split("Table 6.12")[1]
+    assert side.index("| 1 | thesis |") < side.index("| 1 | exact, budget 2000 |")
 
 
 def _label(row):

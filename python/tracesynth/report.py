@@ -59,6 +59,62 @@ THESIS_TABLES = [
 ]
 
 
+# The thesis' Karel numbers (Tables 6.1-6.4, 6.7-6.10), beam 10, budget 100,000, its own
+# 150 problems and a DeepSeek prior: solved, mean steps, then (solved, mean steps) at depths
+# 6, 7 and 8.
+THESIS_RESULTS = {
+    "hysynth": (116, 29806.30, ((47, 4327.26), (47, 13875.10), (22, 71216.54))),
+    "baseline": (84, 19462.13, ((48, 2604.48), (27, 20903.74), (9, 34878.18))),
+    "probe": (103, 16442.06, ((48, 3687.52), (43, 11353.74), (12, 34284.92))),
+    "probe+traces": (100, 15582.72, ((48, 3076.56), (42, 12334.88), (10, 31336.72))),
+    "hysynth+depth": (59, 22441.11, ((38, 8266.50), (13, 28241.28), (8, 30815.56))),
+    "hysynth+depth+smoothing": (62, 14098.66, ((41, 4374.76), (19, 16247.44), (2, 21673.78))),
+    "probe+depth": (94, 14075.76, ((47, 2797.12), (37, 12765.22), (10, 26664.94))),
+    "probe+traces+depth": (117, 12704.61, ((48, 1824.86), (47, 7644.90), (22, 28644.06))),
+    "hysynth+probe": (97, 40236.07, ((49, 3300.74), (38, 36954.00), (10, 80453.46))),
+    "hysynth+traces+probe": (97, 38726.32, ((47, 5033.30), (38, 34134.44), (12, 77011.22))),
+    "hysynth+probe+depth": (97, 36468.45, ((46, 10065.02), (38, 32883.12), (13, 66457.22))),
+    "hysynth+traces+probe+depth": (
+        126,
+        22306.18,
+        ((48, 3437.46), (49, 8482.24), (29, 54998.84)),
+    ),
+    "hysynth+traces+probe+depth+smoothing": (
+        126,
+        19235.86,
+        ((48, 1724.24), (49, 5884.54), (29, 50098.80)),
+    ),
+}
+
+# Table 6.12: probe+traces+depth under a cap on intermediate states (None: all of them).
+THESIS_STATES = {
+    0: ((48, 3077.62), (44, 8298.58), (16, 27177.40)),
+    1: ((48, 3052.34), (47, 8191.36), (21, 33013.20)),
+    2: ((48, 3047.94), (48, 7534.66), (22, 37220.72)),
+    3: ((48, 3057.84), (48, 7373.96), (23, 35168.98)),
+    5: ((48, 3059.78), (48, 7448.24), (24, 28884.44)),
+    None: ((48, 3060.00), (47, 7757.86), (22, 28592.40)),
+}
+
+
+def _thesis_run(name: str, solved, mean_steps, by_depth) -> dict:
+    """A thesis row in the shape of :func:`summarise`'s runs (the thesis has 50 problems per
+    depth and reports no transfer)."""
+    pairs = zip((6, 7, 8), by_depth, strict=True)
+    depths = {d: {"solved": s, "mean_steps": m} for d, (s, m) in pairs}
+    if solved is None:  # Table 6.12 gives depths only; 50 problems each, so means average
+        solved = sum(s for s, _ in by_depth)
+        mean_steps = sum(m for _, m in by_depth) / 3
+    return {
+        "name": name,
+        "problems": 150,
+        "solved": solved,
+        "mean_steps": mean_steps,
+        "transfer": None,
+        "by_depth": depths,
+    }
+
+
 def read_rows(path: str | Path) -> list[dict]:
     """The rows of a results file (a torn last line, from a killed run, is skipped)."""
     lines = Path(path).read_text().splitlines()
@@ -82,8 +138,27 @@ def prior_label(prior: dict) -> str:
 
 def run_label(row: dict) -> str:
     """The name of a row's run: its configuration and what it ran with beyond the name."""
+    parts = [row["config"]["name"]] + _setting_parts(row)
+    if row.get("prior"):
+        parts.insert(-1 - _limit_parts(row), prior_label(row["prior"]))
+    return ", ".join(parts)
+
+
+def setting(row: dict) -> str:
+    """What a row ran under, apart from its configuration's name and prior: the search
+    (``exact`` or the beam), any RQ3 cap or equivalence, and its limits."""
+    parts = _setting_parts(row)
+    return ", ".join(parts if row["config"].get("beam") else ["exact", *parts])
+
+
+def _limit_parts(row: dict) -> int:
+    limits = row["limits"]
+    return (limits["max_size"] != 12) + (limits["max_height"] != 9)
+
+
+def _setting_parts(row: dict) -> list[str]:
     config = row["config"]
-    parts = [config["name"]]
+    parts = []
     if config.get("beam"):
         parts.append(f"beam {config['beam']['width']}")
     fit = (config.get("probe") or {}).get("fit")
@@ -91,15 +166,13 @@ def run_label(row: dict) -> str:
         parts.append(f"states {fit['Trace']['max_states']}")
     if config.get("equivalence") == "Observational":
         parts.append("equivalence")
-    if row.get("prior"):
-        parts.append(prior_label(row["prior"]))
     limits = row["limits"]
     parts.append(f"budget {limits['budget']}")
     if limits["max_size"] != 12:
         parts.append(f"size {limits['max_size']}")
     if limits["max_height"] != 9:
         parts.append(f"depth {limits['max_height'] - 1}")
-    return ", ".join(parts)
+    return parts
 
 
 def summarise(rows: list[dict]) -> dict[str, dict]:
@@ -111,8 +184,12 @@ def summarise(rows: list[dict]) -> dict[str, dict]:
     for label, mine in runs.items():
         depths = sorted({r["depth"] for r in mine})
         found = [r["transfer"] for r in mine if r["solved"] and r["transfer"] is not None]
+        fit = (mine[0]["config"].get("probe") or {}).get("fit")
         out[label] = {
             "name": mine[0]["config"]["name"],
+            "setting": setting(mine[0]),
+            "prior": prior_label(mine[0]["prior"]) if mine[0].get("prior") else None,
+            "max_states": fit["Trace"]["max_states"] if isinstance(fit, dict) else None,
             "problems": len(mine),
             "solved": sum(r["solved"] for r in mine),
             "mean_steps": sum(r["enumerated"] for r in mine) / len(mine),
@@ -124,7 +201,6 @@ def summarise(rows: list[dict]) -> dict[str, dict]:
                 }
                 for d in depths
             },
-            "steps_to_solve": sorted(r["enumerated"] for r in mine if r["solved"]),
         }
     return out
 
@@ -161,6 +237,82 @@ def _depth_table(runs: dict[str, dict], labels: list[str]) -> list[str]:
     return lines
 
 
+def _cell(solved: int, mean_steps: float, transfer: float | None = None) -> str:
+    cell = f"{solved} / {mean_steps:,.0f}"
+    return cell if transfer is None else f"{cell} / {transfer:.2f}"
+
+
+def side_by_side(rows: list[dict]) -> str:
+    """The thesis' Karel tables with the thesis' numbers beside this run's, one column per
+    setting (exact or beam, limits): cells are solved / mean steps (/ held-out transfer).
+    HYSYNTH rows that ran on different priors get a section each."""
+    runs = summarise(rows)
+    priors = sorted({r["prior"] for r in runs.values() if r["prior"]}) or [None]
+    out = []
+    for prior in priors:
+        mine = {
+            label: r
+            for label, r in runs.items()
+            if r["prior"] in (None, prior) and r["max_states"] is None
+        }
+        settings = sorted({r["setting"] for r in mine.values()})
+        if prior:
+            out += [f"### HYSYNTH rows on the {prior}", ""]
+        for _, (overall, by_depth), title, names in THESIS_TABLES:
+            out += [f"Table {overall} ({title}): solved / mean steps (/ held-out transfer)", ""]
+            out += ["| Method | thesis | " + " | ".join(settings) + " |"]
+            out += ["|---|" + "---:|" * (len(settings) + 1)]
+            for name in names:
+                solved, mean_steps, _ = THESIS_RESULTS[name]
+                cells = [_cell(solved, mean_steps)]
+                for setting_ in settings:
+                    r = _find(mine, name, setting_)
+                    cells.append("-" if r is None else _cell(*_overall(r)))
+                out.append(f"| {name} | " + " | ".join(cells) + " |")
+            out += ["", f"Table {by_depth}: solved / mean steps at depths 6, 7, 8", ""]
+            out += ["| Method | run | depth 6 | depth 7 | depth 8 |", "|---|---|---:|---:|---:|"]
+            for name in names:
+                per_depth = THESIS_RESULTS[name][2]
+                out.append(
+                    f"| {name} | thesis | " + " | ".join(_cell(*c) for c in per_depth) + " |"
+                )
+                for setting_ in settings:
+                    r = _find(mine, name, setting_)
+                    if r is not None:
+                        out.append(f"| {name} | {setting_} | " + _depth_cells(r) + " |")
+            out.append("")
+    out += [
+        "Table 6.12 (probe+traces+depth, at most k intermediate states): solved / mean steps",
+        "",
+    ]
+    out += ["| states | run | depth 6 | depth 7 | depth 8 |", "|---|---|---:|---:|---:|"]
+    for cap, per_depth in THESIS_STATES.items():
+        k = "all" if cap is None else str(cap)
+        out.append(f"| {k} | thesis | " + " | ".join(_cell(*c) for c in per_depth) + " |")
+        for label in sorted(runs):
+            r = runs[label]
+            if r["name"] == "probe+traces+depth" and r["max_states"] == cap:
+                plain = r["setting"].replace(f", states {cap}", "")
+                out.append(f"| {k} | {plain} | " + _depth_cells(r) + " |")
+    return "\n".join(out + [""])
+
+
+def _find(runs: dict[str, dict], name: str, setting_: str) -> dict | None:
+    return next((r for r in runs.values() if r["name"] == name and r["setting"] == setting_), None)
+
+
+def _overall(r: dict) -> tuple:
+    return r["solved"], r["mean_steps"], r["transfer"]
+
+
+def _depth_cells(r: dict) -> str:
+    cells = []
+    for d in (6, 7, 8):
+        by = r["by_depth"].get(d)
+        cells.append("-" if by is None else _cell(by["solved"], by["mean_steps"]))
+    return " | ".join(cells)
+
+
 def markdown(rows: list[dict]) -> str:
     """The report: every run, then the thesis' tables for the runs they name."""
     runs = summarise(rows)
@@ -168,28 +320,50 @@ def markdown(rows: list[dict]) -> str:
     out = ["# tracesynth bench report", "", f"{len(rows)} rows, {len(runs)} runs.", ""]
     out += ["## All runs", ""] + _overall_table(runs, labels) + [""]
     out += _depth_table(runs, labels) + [""]
+    out += ["## Side by side with the thesis", "", side_by_side(rows)]
     for figure, (overall, by_depth), title, names in THESIS_TABLES:
-        present = [label for label in labels if runs[label]["name"] in names]
+        present = [
+            label
+            for label in labels
+            if runs[label]["name"] in names and runs[label]["max_states"] is None
+        ]
         missing = [n for n in names if not any(runs[label]["name"] == n for label in present)]
+        side = dict(runs)
+        order = []
+        for name in names:
+            side[f"thesis: {name}"] = _thesis_run(name, *THESIS_RESULTS[name])
+            order += [f"thesis: {name}"] + [lb for lb in present if runs[lb]["name"] == name]
         out += [f"## {title} (the thesis' Tables {overall} and {by_depth}, Figure {figure})", ""]
-        if present:
-            out += [f"Table {overall}:", ""] + _overall_table(runs, present) + [""]
-            out += [f"Table {by_depth}:", ""] + _depth_table(runs, present) + [""]
+        out += [f"Table {overall}:", ""] + _overall_table(side, order) + [""]
+        out += [f"Table {by_depth}:", ""] + _depth_table(side, order) + [""]
         if missing:
-            out += ["Not run: " + ", ".join(missing) + ".", ""]
-    states = [label for label in labels if runs[label]["name"] == "probe+traces+depth"]
+            out += ["Not run here: " + ", ".join(missing) + ".", ""]
     out += ["## Intermediate states (the thesis' Table 6.12, Figure 6.8)", ""]
-    out += (_depth_table(runs, states) if states else ["Not run: probe+traces+depth."]) + [""]
+    side = dict(runs)
+    order = []
+    for cap, by_depth in THESIS_STATES.items():
+        states = "all" if cap is None else str(cap)
+        side[f"thesis: states {states}"] = _thesis_run("probe+traces+depth", None, None, by_depth)
+        order.append(f"thesis: states {states}")
+        order += [
+            label
+            for label in labels
+            if runs[label]["name"] == "probe+traces+depth" and runs[label]["max_states"] == cap
+        ]
+    out += _depth_table(side, order) + [""]
     out += [
+        "Thesis rows are the thesis' own numbers (its 150 problems, beam 10, budget 100,000, "
+        "a DeepSeek prior). "
         "Tables 6.5, 6.6 and 6.11 are the thesis' SyGuS results; tracesynth has no SyGuS "
-        "domain yet.",
+        "domain.",
         "",
     ]
     return "\n".join(out)
 
 
-def cactus(rows: list[dict], path: str | Path, title: str = "Problems solved") -> None:
-    """A cactus plot: problems solved within x programs enumerated (log x), one line per run."""
+def cactus(rows: list[dict], path: str | Path, title: str, label=run_label) -> None:
+    """A cactus plot: problems solved within x programs enumerated (log x), one line per
+    ``label(row)``."""
     try:
         import matplotlib
 
@@ -197,36 +371,75 @@ def cactus(rows: list[dict], path: str | Path, title: str = "Problems solved") -
         import matplotlib.pyplot as plt
     except ImportError:
         raise ValueError("plots need matplotlib: pip install 'tracesynth[report]'") from None
-    runs = summarise(rows)
+    lines: dict[str, list[int]] = defaultdict(list)
+    for row in rows:
+        lines.setdefault(label(row), [])
+        if row["solved"]:
+            lines[label(row)].append(row["enumerated"])
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    for label in sorted(runs):
-        steps = runs[label]["steps_to_solve"]
-        ax.step([1, *steps], range(len(steps) + 1), where="post", label=label)
+    for name, steps in lines.items():
+        steps.sort()
+        ax.step([1, *steps], range(len(steps) + 1), where="post", label=name)
     ax.set_xscale("log")
     ax.set_xlabel("programs enumerated")
     ax.set_ylabel("problems solved")
-    ax.set_title(title)
-    ax.legend(fontsize="small")
+    ax.set_title(title, fontsize="medium")
+    ax.legend(fontsize="small", loc="upper left")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
 
 
+def _slug(text: str) -> str:
+    return "".join(c if c.isalnum() else "-" for c in text).strip("-").replace("--", "-")
+
+
+def _states(row: dict):
+    fit = (row["config"].get("probe") or {}).get("fit")
+    return fit["Trace"]["max_states"] if isinstance(fit, dict) and "Trace" in fit else None
+
+
+def _plots(rows: list[dict]):
+    """(file stem, title, rows, line label) per plot: each thesis figure once per setting and
+    HYSYNTH prior, and Figure 6.8 (state caps) once per setting."""
+    priors = sorted({prior_label(r["prior"]) for r in rows if r.get("prior")}) or [None]
+    plain = [r for r in rows if _states(r) is None]
+    for prior in priors:
+        mine = [r for r in plain if not r.get("prior") or prior_label(r["prior"]) == prior]
+        suffix = "" if len(priors) == 1 else f"-{_slug(prior)}"
+        for figure, _, title, names in THESIS_TABLES:
+            for where in sorted({setting(r) for r in mine}):
+                chosen = [r for r in mine if r["config"]["name"] in names and setting(r) == where]
+                if chosen:
+                    name = f"cactus-{figure}-{_slug(where)}{suffix}"
+                    what = f"{title} (Figure {figure}), {where}"
+                    yield name, what, chosen, lambda r: r["config"]["name"]
+    capped = [r for r in rows if r["config"]["name"] == "probe+traces+depth"]
+    for where in sorted({setting(r).replace(f", states {_states(r)}", "") for r in capped}):
+        chosen = [r for r in capped if setting(r).replace(f", states {_states(r)}", "") == where]
+        if any(_states(r) is not None for r in chosen):
+            yield (
+                f"cactus-6.8-{_slug(where)}",
+                f"Intermediate states, probe+traces+depth (Figure 6.8), {where}",
+                chosen,
+                lambda r: f"states {'all' if _states(r) is None else _states(r)}",
+            )
+
+
 def write_report(results: str | Path, out_dir: str | Path) -> list[Path]:
-    """Writes ``report.md`` and one cactus plot per thesis figure with runs; returns the files."""
+    """Writes ``report.md`` and the cactus plots (one per thesis figure and setting); returns
+    the files."""
     rows = read_rows(results)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     written = [out / "report.md"]
     _write_atomically(written[0], markdown(rows))
-    for figure, _, title, names in THESIS_TABLES:
-        mine = [r for r in rows if r["config"]["name"] in names]
-        if mine:
-            path = out / f"cactus-{figure}.png"
-            tmp = path.with_name(f".{path.name}.tmp.png")
-            cactus(mine, tmp, title=f"{title} (Figure {figure})")
-            tmp.replace(path)
-            written.append(path)
+    for stem, title, chosen, label in _plots(rows):
+        path = out / f"{stem}.png"
+        tmp = path.with_name(f".{path.name}.tmp.png")
+        cactus(chosen, tmp, title=title, label=label)
+        tmp.replace(path)
+        written.append(path)
     return written
 
 
