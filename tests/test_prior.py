@@ -305,6 +305,7 @@ def test_sample_build_and_bench_run_the_hysynth_rows_end_to_end(small, tmp_path,
     )
     out = capfd.readouterr().out
     assert "parse rate: mean 0.67 over 4 problems" in out and "depth 0: Start 1.00" in out
+    assert ", ".join(f"{pid} 2/3" for pid in small.ids) in out
     loaded = prior.load(tmp_path / "counts.json")
     built = prior.build(samples, small)
     assert {k: v.rows for k, v in loaded.items()} == {k: v.rows for k, v in built.items()}
@@ -353,3 +354,10 @@ def test_sample_build_and_bench_run_the_hysynth_rows_end_to_end(small, tmp_path,
     )
     with pytest.raises(ValueError, match="not both"):
         tracesynth.bench(small, ["hysynth"], results, prior="stand-in", prior_samples=samples)
+
+
+def test_without_the_openai_package_the_error_says_what_to_install(monkeypatch):
+    monkeypatch.setitem(__import__("sys").modules, "openai", None)
+    cfg = prior.LLMConfig(model="m", base_url="http://127.0.0.1:9/v1")
+    with pytest.raises(prior.LLMError, match=r"pip install 'tracesynth\[llm\]'"):
+        prior.complete("p", cfg)

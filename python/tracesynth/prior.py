@@ -173,9 +173,8 @@ def _client(config: LLMConfig):
 def complete(prompt: str, config: LLMConfig, client=None) -> list[str]:
     """``config.n`` answers to one prompt, as text. Raises :class:`LLMError` with the cause
     once the retries are spent."""
-    import openai
-
     client = client or _client(config)
+    import openai  # present: _client checked
     answers: list[str] = []
     malformed = 0
     while len(answers) < config.n:
@@ -341,8 +340,8 @@ def build(samples: str | os.PathLike, dataset) -> dict[str, PriorCounts]:
 
 
 def summary(counts: dict[str, PriorCounts], top: int = 3) -> str:
-    """The parse rates, and per depth the rules the answers use most (their share of the
-    depth's uses, over all problems)."""
+    """The parse rates (over all problems, and answers parsed per problem), and per depth the
+    rules the answers use most (their share of the depth's uses, over all problems)."""
     if not counts:
         return "no problems"
     rates = sorted(c.parse_rate for c in counts.values())
@@ -351,6 +350,9 @@ def summary(counts: dict[str, PriorCounts], top: int = 3) -> str:
         f"parse rate: mean {sum(rates) / len(rates):.2f} over {len(rates)} problems "
         f"(min {rates[0]:.2f}; {low} below 0.50)"
     ]
+    per_problem = [f"{pid} {c.parsed}/{c.answers}" for pid, c in counts.items()]
+    lines.append("parsed per problem:")
+    lines += ["  " + ", ".join(per_problem[i : i + 6]) for i in range(0, len(per_problem), 6)]
     first = next(iter(counts.values()))
     names = first.rules
     depths = max(len(c.rows) for c in counts.values())
