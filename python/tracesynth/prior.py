@@ -175,6 +175,7 @@ def complete(prompt: str, config: LLMConfig, client=None) -> list[str]:
     once the retries are spent."""
     client = client or _client(config)
     import openai  # present: _client checked
+
     answers: list[str] = []
     malformed = 0
     while len(answers) < config.n:
