@@ -36,6 +36,7 @@ mod code;
 mod compose;
 mod dataset;
 mod domain;
+mod env;
 mod error;
 mod generate;
 mod grammar;
@@ -45,6 +46,7 @@ mod prior;
 mod random;
 mod semantics;
 mod syntax;
+mod task;
 mod world;
 
 pub use answer::{count_answers, read_answer, AnswerCounts, Reading, PRIOR_MAX_DEPTH};
@@ -56,6 +58,7 @@ pub use dataset::{
     write_atomically, BenchmarkProblem, Dataset, HeldOut, DATASET_FORMAT, DATASET_VERSION,
 };
 pub use domain::KarelDomain;
+pub use env::{action, write_padded, KarelEnv, KarelVecEnv, Step};
 pub use error::{KarelError, ParseError, Position};
 pub use generate::{generate, pick_then_drop, Generator};
 pub use grammar::{GrammarStyle, KarelGrammar};
@@ -67,6 +70,7 @@ pub use prior::{LlmSamples, Prior, PriorSource, StandInPrior};
 pub use random::{random_program, MAX_RANDOM_HEIGHT};
 pub use semantics::{BagRule, Budget, Counting, FailureRule, Semantics, WhileCap};
 pub use syntax::{parse, MAX_NESTING};
+pub use task::{Instance, Layout, ReadyTask, Reward, Task, TaskSet, TASKS_FORMAT, TASKS_VERSION};
 pub use world::{Direction, RandomWorld, World, MAX_SIDE};
 
 /// The Rust examples of the README, compiled and run as doctests.

@@ -1,0 +1,526 @@
+//! The Karel environment's core: episodes of a [`ReadyTask`] stepped one primitive at a time,
+//! one env ([`KarelEnv`]) or a batch ([`KarelVecEnv`]), observations written into the
+//! caller's buffers. The Gymnasium classes of the Python package are thin wrappers over it.
+//!
+//! Observations are the world tensor of [`World::observation`] on a fixed canvas of
+//! `rows x cols` interior cells (the task's largest world unless given): the world sits at
+//! the top left and the cells beyond it are drawn as walls, so every episode's observation has
+//! one shape. The bag channel is present under semantics with a finite bag.
+//!
+//! ```
+//! use std::sync::Arc;
+//! use tracesynth_karel::{Action, KarelEnv, TaskSet};
+//! let task = Arc::new(TaskSet::standard().get("corridor").unwrap().clone());
+//! let mut env = KarelEnv::new(task.clone(), None).unwrap();
+//! env.reset(3);
+//! let mut done = false;
+//! while !done {
+//!     let step = env.step(Action::Move);
+//!     done = step.terminated || step.truncated;
+//! }
+//! assert_eq!(env.world(), env.goal(), "walking east reaches the corridor's end");
+//! ```
+
+use crate::ast::Action;
+use crate::code::Op;
+use crate::interp::{run_in_place, NoTrace, Outcome};
+use crate::semantics::BagRule;
+use crate::task::ReadyTask;
+use crate::world::World;
+use crate::KarelError;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use std::sync::Arc;
+
+/// What one step did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Step {
+    /// The task's reward for the step.
+    pub reward: f64,
+    /// The goal was reached (or, under a crashing semantics, the action crashed).
+    pub terminated: bool,
+    /// The task's step limit was reached first.
+    pub truncated: bool,
+}
+
+/// One Karel environment: an episode of a task at a time.
+#[derive(Clone, Debug)]
+pub struct KarelEnv {
+    task: Arc<ReadyTask>,
+    canvas: (usize, usize),
+    bag_channel: bool,
+    world: World,
+    goal: World,
+    steps: u32,
+    potential: f64,
+    crashed: bool,
+}
+
+impl KarelEnv {
+    /// An env of `task` whose observations show `canvas` interior cells (`(rows, cols)`; the
+    /// task's largest world when `None`). Errors when the task draws larger worlds.
+    pub fn new(
+        task: Arc<ReadyTask>,
+        canvas: Option<(usize, usize)>,
+    ) -> Result<KarelEnv, KarelError> {
+        let largest = task.max_size();
+        let canvas = canvas.unwrap_or(largest);
+        if canvas.0 < largest.0 || canvas.1 < largest.1 {
+            return Err(KarelError::invalid(format!(
+                "task {:?} draws worlds up to {}x{}, larger than the {}x{} canvas",
+                task.name, largest.0, largest.1, canvas.0, canvas.1
+            )));
+        }
+        let instance = task.instance(0);
+        let mut env = KarelEnv {
+            bag_channel: task.semantics.bag == BagRule::Finite,
+            canvas,
+            world: instance.world,
+            goal: instance.goal,
+            steps: 0,
+            potential: 0.0,
+            crashed: false,
+            task,
+        };
+        env.potential = env.potential();
+        Ok(env)
+    }
+
+    /// The observation's shape, `(channels, rows + 2, cols + 2)` of the canvas.
+    pub fn observation_shape(&self) -> (usize, usize, usize) {
+        (
+            crate::channels(self.bag_channel),
+            self.canvas.0 + 2,
+            self.canvas.1 + 2,
+        )
+    }
+
+    /// Starts the episode of seed `seed` ([`ReadyTask::instance`]).
+    pub fn reset(&mut self, seed: u64) {
+        let instance = self.task.instance(seed);
+        self.world = instance.world;
+        self.goal = instance.goal;
+        self.steps = 0;
+        self.crashed = false;
+        self.potential = self.potential();
+    }
+
+    /// Performs `action` under the task's semantics and scores it.
+    pub fn step(&mut self, action: Action) -> Step {
+        let stats = run_in_place(
+            &[Op::Act(action)],
+            &mut self.world,
+            &self.task.semantics,
+            &mut NoTrace,
+        );
+        self.crashed = matches!(stats.outcome, Outcome::Crashed(_));
+        self.steps += 1;
+        let reward = self.task.task.reward;
+        let now = self.potential();
+        let before = std::mem::replace(&mut self.potential, now);
+        let reached = self.world == self.goal;
+        Step {
+            reward: reward.step
+                + reward.shaping * (self.potential - before)
+                + if reached { reward.goal } else { 0.0 },
+            terminated: reached || self.crashed,
+            truncated: !reached && !self.crashed && self.steps >= self.task.task.max_steps,
+        }
+    }
+
+    /// The reward's potential: minus the hero's distance to its goal cell, minus one for a
+    /// wrong direction, minus the marker differences over all cells.
+    fn potential(&self) -> f64 {
+        let (w, g) = (&self.world, &self.goal);
+        let (a, b) = (w.hero(), g.hero());
+        let distance =
+            a.0.abs_diff(b.0) + a.1.abs_diff(b.1) + usize::from(w.direction() != g.direction());
+        let markers: u32 = w
+            .markers()
+            .iter()
+            .zip(g.markers())
+            .map(|(x, y)| u32::from(x.abs_diff(*y)))
+            .sum();
+        -((distance as u32 + markers) as f64)
+    }
+
+    /// Writes the observation into `out` (exactly the shape's size).
+    pub fn write_observation(&self, out: &mut [u8]) {
+        write_padded(&self.world, self.bag_channel, self.canvas, out);
+    }
+
+    /// The world now.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The episode's goal.
+    pub fn goal(&self) -> &World {
+        &self.goal
+    }
+
+    /// Steps taken in this episode.
+    pub fn steps(&self) -> u32 {
+        self.steps
+    }
+
+    /// Whether the last action crashed (only under a crashing semantics).
+    pub fn crashed(&self) -> bool {
+        self.crashed
+    }
+
+    /// The task.
+    pub fn task(&self) -> &ReadyTask {
+        &self.task
+    }
+}
+
+/// Writes `world`'s observation on a `canvas` of interior cells, the world at the top left
+/// and walls beyond it; `out` must hold `C * (rows + 2) * (cols + 2)` bytes.
+pub fn write_padded(
+    world: &World,
+    bag_channel: bool,
+    (rows, cols): (usize, usize),
+    out: &mut [u8],
+) {
+    let (h, w) = (rows + 2, cols + 2);
+    let plane = h * w;
+    assert_eq!(
+        out.len(),
+        crate::channels(bag_channel) * plane,
+        "observation buffer size"
+    );
+    out.fill(0);
+    for r in 0..h {
+        for c in 0..w {
+            let cell = r * w + c;
+            let (ir, ic) = (r as isize - 1, c as isize - 1);
+            if world.is_wall(ir, ic) {
+                out[4 * plane + cell] = 1;
+                out[5 * plane + cell] = 1;
+            } else {
+                let m = world.markers_at(ir as usize, ic as usize).min(10) as usize;
+                out[(5 + m) * plane + cell] = 1;
+            }
+        }
+    }
+    let (hr, hc) = world.hero();
+    out[world.direction().index() * plane + (hr + 1) * w + hc + 1] = 1;
+    if bag_channel {
+        out[16 * plane..].fill(world.bag().min(255) as u8);
+    }
+}
+
+/// The primitive of an action index `0..5` (move, turnLeft, turnRight, pickMarker, putMarker).
+pub fn action(index: u8) -> Result<Action, KarelError> {
+    Action::ALL.get(index as usize).copied().ok_or_else(|| {
+        KarelError::invalid(format!(
+            "action {index} is not in 0..5 (move, turnLeft, turnRight, pickMarker, putMarker)"
+        ))
+    })
+}
+
+/// One env's share of a batch step: the env, its observation, action, reset seed, reward and
+/// end flags.
+type Lane<'a> = (
+    (
+        (
+            ((&'a mut KarelEnv, &'a mut [u8]), &'a Action),
+            &'a Option<u64>,
+        ),
+        &'a mut f64,
+    ),
+    (&'a mut bool, &'a mut bool),
+);
+
+/// Batches above this size step in parallel; smaller ones are cheaper stepped in a loop.
+const PARALLEL_FROM: usize = 1024;
+
+/// `n` Karel envs stepped together, with Gymnasium's next-step autoreset: an env whose
+/// episode ended on one step is reset by the next, which ignores its action and reports the
+/// new episode's first observation with reward 0.
+#[derive(Clone, Debug)]
+pub struct KarelVecEnv {
+    envs: Vec<KarelEnv>,
+    rng: ChaCha8Rng,
+    ended: Vec<bool>,
+}
+
+impl KarelVecEnv {
+    /// `n` envs of `task` on one canvas (see [`KarelEnv::new`]).
+    pub fn new(
+        task: Arc<ReadyTask>,
+        n: usize,
+        canvas: Option<(usize, usize)>,
+    ) -> Result<KarelVecEnv, KarelError> {
+        if n == 0 {
+            return Err(KarelError::invalid("a vector env needs at least one env"));
+        }
+        let env = KarelEnv::new(task, canvas)?;
+        Ok(KarelVecEnv {
+            envs: vec![env; n],
+            rng: ChaCha8Rng::seed_from_u64(0),
+            ended: vec![false; n],
+        })
+    }
+
+    /// The envs.
+    pub fn envs(&self) -> &[KarelEnv] {
+        &self.envs
+    }
+
+    /// Bytes of one env's observation.
+    pub fn observation_size(&self) -> usize {
+        let (c, h, w) = self.envs[0].observation_shape();
+        c * h * w
+    }
+
+    /// Starts new episodes everywhere, their seeds drawn from `seed`; writes all observations.
+    pub fn reset(&mut self, seed: u64, obs: &mut [u8]) {
+        self.rng = ChaCha8Rng::seed_from_u64(seed);
+        let size = self.observation_size();
+        for (env, out) in self.envs.iter_mut().zip(obs.chunks_exact_mut(size)) {
+            env.reset(self.rng.random());
+            env.write_observation(out);
+        }
+        self.ended.fill(false);
+    }
+
+    /// Steps every env with its action index, writing observations, rewards and end flags.
+    /// Errors, stepping nothing, when an action is not in `0..5` or a buffer has the wrong size.
+    pub fn step(
+        &mut self,
+        actions: &[u8],
+        obs: &mut [u8],
+        rewards: &mut [f64],
+        terminated: &mut [bool],
+        truncated: &mut [bool],
+    ) -> Result<(), KarelError> {
+        let n = self.envs.len();
+        let size = self.observation_size();
+        if [
+            actions.len(),
+            rewards.len(),
+            terminated.len(),
+            truncated.len(),
+        ] != [n; 4]
+            || obs.len() != n * size
+        {
+            return Err(KarelError::invalid(format!(
+                "a step of {n} envs needs {n} actions and buffers for {n}"
+            )));
+        }
+        let actions = actions
+            .iter()
+            .map(|&a| action(a))
+            .collect::<Result<Vec<_>, _>>()?;
+        let seeds: Vec<Option<u64>> = self
+            .ended
+            .iter()
+            .map(|&e| e.then(|| self.rng.random()))
+            .collect();
+        let one = |(((((env, out), a), seed), r), (te, tr)): Lane<'_>| {
+            let s = match seed {
+                Some(seed) => {
+                    env.reset(*seed);
+                    Step {
+                        reward: 0.0,
+                        terminated: false,
+                        truncated: false,
+                    }
+                }
+                None => env.step(*a),
+            };
+            env.write_observation(out);
+            (*r, *te, *tr) = (s.reward, s.terminated, s.truncated);
+        };
+        let flags = terminated.iter_mut().zip(truncated.iter_mut());
+        if n >= PARALLEL_FROM {
+            self.envs
+                .par_iter_mut()
+                .zip(obs.par_chunks_exact_mut(size))
+                .zip(actions.par_iter())
+                .zip(seeds.par_iter())
+                .zip(rewards.par_iter_mut())
+                .zip(terminated.par_iter_mut().zip(truncated.par_iter_mut()))
+                .for_each(one);
+        } else {
+            self.envs
+                .iter_mut()
+                .zip(obs.chunks_exact_mut(size))
+                .zip(actions.iter())
+                .zip(seeds.iter())
+                .zip(rewards.iter_mut())
+                .zip(flags)
+                .for_each(one);
+        }
+        for ((e, te), tr) in self
+            .ended
+            .iter_mut()
+            .zip(terminated.iter())
+            .zip(truncated.iter())
+        {
+            *e = *te || *tr;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::TaskSet;
+
+    fn task(name: &str) -> Arc<ReadyTask> {
+        Arc::new(TaskSet::standard().get(name).unwrap().clone())
+    }
+
+    #[test]
+    fn the_reference_program_as_actions_reaches_the_goal_with_the_goal_reward() {
+        for name in [
+            "corridor",
+            "harvester",
+            "top-off",
+            "stair-climber",
+            "four-corners",
+        ] {
+            let t = task(name);
+            let mut env = KarelEnv::new(t.clone(), None).unwrap();
+            for seed in 0..10 {
+                env.reset(seed);
+                let actions = actions_of(&t, env.world());
+                let mut last = None;
+                for a in actions {
+                    last = Some(env.step(a));
+                }
+                let last = last.unwrap();
+                assert!(last.terminated && !last.truncated, "{name} seed {seed}");
+                assert!(last.reward > 0.5, "the goal pays: {}", last.reward);
+            }
+        }
+    }
+
+    /// The primitives the reference program performs from `world`, by an independent route:
+    /// the trace's consecutive states, mapped back to the action between them.
+    fn actions_of(task: &ReadyTask, world: &World) -> Vec<Action> {
+        let run = crate::execute_code(&task.code, world, &task.semantics, true);
+        run.trace
+            .windows(2)
+            .map(|w| {
+                Action::ALL
+                    .into_iter()
+                    .find(|&a| {
+                        let mut x = w[0].clone();
+                        run_in_place(&[Op::Act(a)], &mut x, &task.semantics, &mut NoTrace);
+                        x == w[1]
+                    })
+                    .expect("each trace step is one action")
+            })
+            .collect()
+    }
+
+    #[test]
+    fn shaping_rewards_progress_and_truncation_comes_at_the_limit() {
+        let t = task("corridor");
+        let mut env = KarelEnv::new(t.clone(), None).unwrap();
+        env.reset(1);
+        let r = t.task.reward;
+        let toward = env.step(Action::Move);
+        assert!(
+            (toward.reward - (r.step + r.shaping)).abs() < 1e-12,
+            "{toward:?}"
+        );
+        let away = env.step(Action::TurnLeft);
+        assert!(
+            (away.reward - (r.step - r.shaping)).abs() < 1e-12,
+            "{away:?}"
+        );
+        let mut last = away;
+        while env.steps() < t.task.max_steps {
+            last = env.step(Action::TurnLeft);
+        }
+        assert!(last.truncated && !last.terminated);
+    }
+
+    #[test]
+    fn padded_observations_put_walls_beyond_the_world() {
+        let t = task("corridor");
+        let mut env = KarelEnv::new(t, Some((3, 14))).unwrap();
+        env.reset(0);
+        let (c, h, w) = env.observation_shape();
+        assert_eq!((c, h, w), (17, 5, 16));
+        let mut obs = vec![0; c * h * w];
+        env.write_observation(&mut obs);
+        let wall = |r: usize, col: usize| obs[4 * h * w + r * w + col] == 1;
+        assert!(!wall(1, 1) && wall(2, 1) && wall(1, env.world().cols() + 1) && wall(4, 15));
+        let direct = env.world().observation(true);
+        let ww = env.world().cols() + 2;
+        for ch in 0..c {
+            for r in 0..3 {
+                for col in 0..ww {
+                    assert_eq!(
+                        obs[ch * h * w + r * w + col],
+                        direct[ch * 3 * ww + r * ww + col]
+                    );
+                }
+            }
+        }
+        let small = KarelEnv::new(task("corridor"), Some((1, 5)))
+            .unwrap_err()
+            .to_string();
+        assert!(small.contains("larger than the 1x5 canvas"), "{small}");
+    }
+
+    #[test]
+    fn a_vector_env_autoresets_on_the_next_step_and_matches_single_envs() {
+        let t = task("corridor");
+        for n in [3, PARALLEL_FROM + 5] {
+            let mut venv = KarelVecEnv::new(t.clone(), n, None).unwrap();
+            let size = venv.observation_size();
+            let mut obs = vec![0; n * size];
+            venv.reset(11, &mut obs);
+            let mut singles: Vec<KarelEnv> = venv.envs().to_vec();
+            let (mut r, mut te, mut tr) = (vec![0.0; n], vec![false; n], vec![false; n]);
+            let mut ended = vec![false; n];
+            let mut finished = 0;
+            for step in 0..30 {
+                let acts: Vec<u8> = (0..n)
+                    .map(|i| if (i + step) % 3 == 0 { 3 } else { 0 })
+                    .collect();
+                venv.step(&acts, &mut obs, &mut r, &mut te, &mut tr)
+                    .unwrap();
+                for i in 0..n {
+                    if ended[i] {
+                        assert_eq!((r[i], te[i], tr[i]), (0.0, false, false), "reset step");
+                        singles[i] = venv.envs()[i].clone();
+                    } else {
+                        let s = singles[i].step(action(acts[i]).unwrap());
+                        assert_eq!((s.reward, s.terminated, s.truncated), (r[i], te[i], tr[i]));
+                    }
+                    let mut one = vec![0; size];
+                    singles[i].write_observation(&mut one);
+                    assert_eq!(&obs[i * size..(i + 1) * size], &one[..]);
+                    ended[i] = te[i] || tr[i];
+                    finished += usize::from(ended[i]);
+                }
+            }
+            assert!(
+                finished >= n,
+                "every env ended an episode and was reset: {finished}"
+            );
+        }
+        let mut venv = KarelVecEnv::new(t, 2, None).unwrap();
+        let size = venv.observation_size();
+        let e = venv
+            .step(
+                &[0, 7],
+                &mut vec![0; 2 * size],
+                &mut [0.0; 2],
+                &mut [false; 2],
+                &mut [false; 2],
+            )
+            .unwrap_err();
+        assert!(e.to_string().contains("action 7 is not in 0..5"));
+    }
+}

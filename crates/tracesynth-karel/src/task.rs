@@ -1,0 +1,537 @@
+//! Tasks for the Karel environment: a world distribution, a reference program whose final
+//! state is the goal, a step limit and a reward, as data (`envs/karel/tasks.json`).
+//!
+//! An episode is one [`Instance`] of a task: a world drawn from its [`Layout`] and the goal
+//! that the reference program reaches from it. Layouts are parametrised by size ranges, so a
+//! task's reference program must generalise across sizes (it needs loops or conditionals),
+//! and a program synthesized from small worlds can be checked on larger ones.
+//!
+//! ```
+//! use tracesynth_karel::TaskSet;
+//! let tasks = TaskSet::standard();
+//! let harvester = tasks.get("harvester").unwrap();
+//! let episode = harvester.instance(7);
+//! assert_eq!(episode.goal.total_markers(), 0, "the harvester picks every marker");
+//! assert_eq!(episode.goal.bag(), episode.world.total_markers());
+//! ```
+
+use crate::ast::KarelProgram;
+use crate::dataset::BenchmarkProblem;
+use crate::error::KarelError;
+use crate::grammar::KarelGrammar;
+use crate::interp::{execute_code, Outcome};
+use crate::semantics::Semantics;
+use crate::syntax::parse;
+use crate::world::{Direction, World};
+use crate::Op;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// The format name of a task file.
+pub const TASKS_FORMAT: &str = "tracesynth-karel-tasks";
+/// The version of the task format this library reads and writes.
+pub const TASKS_VERSION: u32 = 1;
+
+const STANDARD: &str = include_str!("../../../envs/karel/tasks.json");
+
+/// How a task's worlds are drawn. Sizes are interior cells, as inclusive `[lo, hi]` ranges.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum Layout {
+    /// One row of `length` cells, the hero at the west end facing east.
+    Corridor {
+        /// Cells in the row.
+        length: (usize, usize),
+    },
+    /// One row of `length` cells, the hero at the west end facing east; every other cell holds
+    /// a number of markers in `markers` with probability `marker_prob`, else none.
+    Row {
+        /// Cells in the row.
+        length: (usize, usize),
+        /// The probability that a cell holds markers.
+        marker_prob: f64,
+        /// How many markers such a cell holds.
+        markers: (u8, u8),
+    },
+    /// An empty room, the hero in the south-west corner facing south.
+    Room {
+        /// Interior rows.
+        rows: (usize, usize),
+        /// Interior columns.
+        cols: (usize, usize),
+    },
+    /// A staircase of `steps` steps rising to the east (walls under it), a marker on the top
+    /// step, the hero on the bottom step facing east.
+    Stairs {
+        /// Steps to climb.
+        steps: (usize, usize),
+    },
+    /// Given worlds (ASCII), drawn uniformly: a benchmark problem's worlds, or any a user lists.
+    Worlds {
+        /// The worlds in the ASCII format.
+        worlds: Vec<String>,
+    },
+}
+
+/// A task's reward: `goal` when the goal is reached, `step` every step, plus `shaping` times
+/// the change in a potential: minus the hero's Manhattan distance to its goal cell, minus one
+/// for a wrong direction, minus the markers by which each cell differs from the goal.
+/// Potential-based shaping leaves the optimal policies unchanged (Ng et al., 1999).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Reward {
+    /// Paid on the step that reaches the goal.
+    pub goal: f64,
+    /// Paid on every step.
+    pub step: f64,
+    /// The weight of the potential's change.
+    pub shaping: f64,
+}
+
+impl Default for Reward {
+    fn default() -> Self {
+        Reward {
+            goal: 1.0,
+            step: -0.01,
+            shaping: 0.1,
+        }
+    }
+}
+
+/// A task: its worlds, its reference program, its step limit and reward.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Task {
+    /// What the task asks, in a sentence or two.
+    pub description: String,
+    /// The reference program, in the thesis syntax of `grammar`.
+    pub program: String,
+    /// The grammar the program is in (`thesis` unless given).
+    #[serde(default = "thesis")]
+    pub grammar: String,
+    /// The semantics preset episodes run under (`thesis` unless given).
+    #[serde(default = "thesis")]
+    pub semantics: String,
+    /// How worlds are drawn.
+    pub layout: Layout,
+    /// Markers in the bag at the start.
+    #[serde(default)]
+    pub bag: u32,
+    /// Steps after which an episode is truncated.
+    pub max_steps: u32,
+    /// The reward.
+    #[serde(default)]
+    pub reward: Reward,
+}
+
+fn thesis() -> String {
+    "thesis".into()
+}
+
+/// An episode of a task: the start world and the goal the reference program reaches from it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Instance {
+    /// The start world.
+    pub world: World,
+    /// The reference program's final world.
+    pub goal: World,
+}
+
+/// A task made ready to run: its program compiled and its semantics resolved.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReadyTask {
+    /// The task as written.
+    pub task: Task,
+    /// Its name.
+    pub name: String,
+    /// The reference program.
+    pub program: KarelProgram,
+    /// Its flat code.
+    pub code: Vec<Op>,
+    /// The grammar.
+    pub grammar: KarelGrammar,
+    /// The semantics episodes run under.
+    pub semantics: Semantics,
+    worlds: Vec<World>,
+}
+
+/// How many worlds a task is checked on when it is loaded.
+const CHECKED_WORLDS: u64 = 32;
+
+impl Task {
+    /// Checks the task and compiles it: the program parses in its grammar, ranges are
+    /// non-empty and sizes fit, and the program finishes on sampled worlds (a goal the program
+    /// never reaches would make a task no policy can solve). Errors name the task and field.
+    pub fn ready(&self, name: &str) -> Result<ReadyTask, KarelError> {
+        let at =
+            |field: &str, e: String| KarelError::invalid(format!("task {name:?}, {field}: {e}"));
+        let grammar =
+            KarelGrammar::by_name(&self.grammar).map_err(|e| at("grammar", e.to_string()))?;
+        let semantics =
+            Semantics::by_name(&self.semantics).map_err(|e| at("semantics", e.to_string()))?;
+        let program = parse(&self.program, &grammar).map_err(|e| at("program", e.to_string()))?;
+        self.layout.check().map_err(|e| at("layout", e))?;
+        if self.max_steps == 0 {
+            return Err(at("max_steps", "must be at least 1".into()));
+        }
+        let worlds = match &self.layout {
+            Layout::Worlds { worlds } => worlds
+                .iter()
+                .enumerate()
+                .map(|(i, w)| {
+                    World::from_ascii(w)
+                        .map_err(|e| at(&format!("layout.worlds[{i}]"), e.to_string()))
+                })
+                .collect::<Result<_, _>>()?,
+            _ => Vec::new(),
+        };
+        let ready = ReadyTask {
+            task: self.clone(),
+            name: name.to_string(),
+            code: program.compile(),
+            program,
+            grammar,
+            semantics,
+            worlds,
+        };
+        for seed in 0..CHECKED_WORLDS {
+            let world = ready.world(seed);
+            let run = execute_code(&ready.code, &world, &ready.semantics, false);
+            if run.outcome != Outcome::Finished {
+                return Err(at(
+                    "program",
+                    format!(
+                        "does not finish on the layout's world of seed {seed}: {:?}",
+                        run.outcome
+                    ),
+                ));
+            }
+        }
+        Ok(ready)
+    }
+}
+
+impl Layout {
+    fn check(&self) -> Result<(), String> {
+        let range = |name: &str, (lo, hi): (usize, usize), min: usize| {
+            if lo < min || lo > hi || hi > crate::world::MAX_SIDE {
+                Err(format!(
+                    "{name} must be a range [lo, hi] with {min} <= lo <= hi <= {}",
+                    crate::world::MAX_SIDE
+                ))
+            } else {
+                Ok(())
+            }
+        };
+        match self {
+            Layout::Corridor { length } => range("length", *length, 2),
+            Layout::Row {
+                length,
+                marker_prob,
+                markers,
+            } => {
+                range("length", *length, 2)?;
+                if !(0.0..=1.0).contains(marker_prob) {
+                    return Err(format!("marker_prob must be in [0, 1], got {marker_prob}"));
+                }
+                if markers.0 > markers.1 || markers.0 == 0 {
+                    return Err("markers must be a range [lo, hi] with 1 <= lo <= hi".into());
+                }
+                Ok(())
+            }
+            Layout::Room { rows, cols } => range("rows", *rows, 2).and(range("cols", *cols, 2)),
+            Layout::Stairs { steps } => {
+                range("steps", *steps, 1).and(range("steps", (steps.0 + 1, steps.1 + 1), 2))
+            }
+            Layout::Worlds { worlds } if worlds.is_empty() => {
+                Err("worlds must list at least one world".into())
+            }
+            Layout::Worlds { .. } => Ok(()),
+        }
+    }
+}
+
+impl ReadyTask {
+    /// The start world of seed `seed`, deterministic on every platform.
+    pub fn world(&self, seed: u64) -> World {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let bag = self.task.bag;
+        let draw = |rng: &mut ChaCha8Rng, (lo, hi): (usize, usize)| rng.random_range(lo..=hi);
+        let world = match &self.task.layout {
+            Layout::Corridor { length } => {
+                let n = draw(&mut rng, *length);
+                World::new(1, n).expect("checked sizes")
+            }
+            Layout::Row {
+                length,
+                marker_prob,
+                markers,
+            } => {
+                let n = draw(&mut rng, *length);
+                let mut w = World::new(1, n).expect("checked sizes");
+                for c in 1..n {
+                    if rng.random_bool(*marker_prob) {
+                        let k = rng.random_range(markers.0..=markers.1);
+                        w = w.with_markers(0, c, k).expect("an open cell");
+                    }
+                }
+                w
+            }
+            Layout::Room { rows, cols } => {
+                let (r, c) = (draw(&mut rng, *rows), draw(&mut rng, *cols));
+                World::new(r, c)
+                    .expect("checked sizes")
+                    .with_hero(r - 1, 0, Direction::S)
+                    .expect("in the room")
+            }
+            Layout::Stairs { steps } => stairs(draw(&mut rng, *steps)),
+            Layout::Worlds { .. } => {
+                let i = rng.random_range(0..self.worlds.len() as u32) as usize;
+                return self.worlds[i].clone();
+            }
+        };
+        world.with_bag(bag)
+    }
+
+    /// The episode of seed `seed`: its world and the goal the reference program reaches.
+    pub fn instance(&self, seed: u64) -> Instance {
+        let world = self.world(seed);
+        let goal = execute_code(&self.code, &world, &self.semantics, false).final_world;
+        Instance { world, goal }
+    }
+
+    /// The largest interior the layout draws, `(rows, cols)`: the env's observation size.
+    pub fn max_size(&self) -> (usize, usize) {
+        match &self.task.layout {
+            Layout::Corridor { length } | Layout::Row { length, .. } => (1, length.1),
+            Layout::Room { rows, cols } => (rows.1, cols.1),
+            Layout::Stairs { steps } => (steps.1 + 1, steps.1 + 1),
+            Layout::Worlds { .. } => self
+                .worlds
+                .iter()
+                .fold((1, 1), |(r, c), w| (r.max(w.rows()), c.max(w.cols()))),
+        }
+    }
+}
+
+/// A staircase of `n` steps in an `(n + 1) x (n + 1)` interior: step `k` is cell
+/// `(n - k, k)`, the cells under the stairs are walls, a marker lies on the top step.
+fn stairs(n: usize) -> World {
+    let side = n + 1;
+    let mut w = World::new(side, side).expect("checked sizes");
+    for r in 0..side {
+        for c in 0..side {
+            if r + c > n {
+                w = w.with_wall(r, c).expect("an open cell");
+            }
+        }
+    }
+    w.with_markers(0, n, 1)
+        .expect("the top step")
+        .with_hero(n, 0, Direction::E)
+        .expect("the bottom step")
+}
+
+/// A named set of tasks, read from JSON (the format of `envs/karel/tasks.json`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TaskSet {
+    /// The task an env runs when none is named.
+    pub default: String,
+    tasks: BTreeMap<String, ReadyTask>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TaskFile {
+    format: String,
+    version: u32,
+    default: String,
+    tasks: BTreeMap<String, Task>,
+}
+
+impl TaskSet {
+    /// The shipped tasks (`envs/karel/tasks.json`, compiled in).
+    pub fn standard() -> TaskSet {
+        TaskSet::from_json(STANDARD).expect("the shipped tasks are valid")
+    }
+
+    /// Reads a task file, checking every task ([`Task::ready`]).
+    pub fn from_json(text: &str) -> Result<TaskSet, KarelError> {
+        let file: TaskFile = serde_json::from_str(text)
+            .map_err(|e| KarelError::invalid(format!("not a task file: {e}")))?;
+        if file.format != TASKS_FORMAT || file.version != TASKS_VERSION {
+            return Err(KarelError::invalid(format!(
+                "a task file has format {TASKS_FORMAT:?} version {TASKS_VERSION}, got {:?} version {}",
+                file.format, file.version
+            )));
+        }
+        let tasks = file
+            .tasks
+            .iter()
+            .map(|(name, t)| t.ready(name).map(|r| (name.clone(), r)))
+            .collect::<Result<BTreeMap<_, _>, _>>()?;
+        if !tasks.contains_key(&file.default) {
+            return Err(KarelError::invalid(format!(
+                "the default task {:?} is not in the file",
+                file.default
+            )));
+        }
+        Ok(TaskSet {
+            default: file.default,
+            tasks,
+        })
+    }
+
+    /// The task named `name`.
+    pub fn get(&self, name: &str) -> Result<&ReadyTask, KarelError> {
+        self.tasks.get(name).ok_or_else(|| {
+            KarelError::invalid(format!(
+                "unknown task {name:?}; known: {}, or bench:<problem id>",
+                self.names().collect::<Vec<_>>().join(", ")
+            ))
+        })
+    }
+
+    /// The tasks' names, sorted.
+    pub fn names(&self) -> impl Iterator<Item = &str> {
+        self.tasks.keys().map(String::as_str)
+    }
+}
+
+impl BenchmarkProblem {
+    /// The problem as a task: its demonstration and held-out input worlds, drawn uniformly, and
+    /// its reference program; truncated after 10 times the longest demonstration's actions.
+    pub fn task(&self) -> Result<ReadyTask, KarelError> {
+        let worlds = self
+            .examples
+            .iter()
+            .map(|e| &e.input)
+            .chain(self.held_out.iter().map(|h| &h.input))
+            .map(World::to_ascii)
+            .collect();
+        let longest = self
+            .examples
+            .iter()
+            .map(|e| e.trace.len())
+            .max()
+            .unwrap_or(1) as u32;
+        Task {
+            description: format!(
+                "benchmark problem {}: reproduce its reference program's output",
+                self.id
+            ),
+            program: self.program.to_string(),
+            grammar: self.grammar.name().to_string(),
+            semantics: self.semantics.name.clone(),
+            layout: Layout::Worlds { worlds },
+            bag: 0,
+            max_steps: 10 * longest.max(1),
+            reward: Reward::default(),
+        }
+        .ready(&format!("bench:{}", self.id))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_shipped_task_generalises_across_its_sizes() {
+        let tasks = TaskSet::standard();
+        assert!(tasks.names().count() >= 5);
+        for name in tasks.names() {
+            let task = tasks.get(name).unwrap();
+            let mut sizes = std::collections::BTreeSet::new();
+            for seed in 0..64 {
+                let e = task.instance(seed);
+                sizes.insert((e.world.rows(), e.world.cols()));
+                assert_ne!(e.world, e.goal, "{name}: the goal differs from the start");
+                let (r, c) = task.max_size();
+                assert!(e.world.rows() <= r && e.world.cols() <= c);
+            }
+            assert!(sizes.len() >= 3, "{name} draws several sizes: {sizes:?}");
+            assert_eq!(task.world(5), task.world(5), "seeded");
+        }
+    }
+
+    #[test]
+    fn layouts_draw_what_they_say() {
+        let tasks = TaskSet::standard();
+        let stairs = tasks.get("stair-climber").unwrap().instance(3);
+        let n = stairs.world.rows() - 1;
+        assert_eq!(stairs.world.hero(), (n, 0));
+        assert_eq!(
+            stairs.goal.hero(),
+            (0, n),
+            "the climber ends on the top step"
+        );
+        let corners = tasks.get("four-corners").unwrap().instance(4);
+        let (r, c) = (corners.goal.rows() - 1, corners.goal.cols() - 1);
+        for (row, col) in [(0, 0), (0, c), (r, 0), (r, c)] {
+            assert_eq!(corners.goal.markers_at(row, col), 1);
+        }
+        assert_eq!(corners.goal.total_markers(), 4);
+        let top = tasks.get("top-off").unwrap().instance(9);
+        for col in 0..top.world.cols() {
+            let (before, after) = (top.world.markers_at(0, col), top.goal.markers_at(0, col));
+            assert_eq!(after, if before > 0 { before + 1 } else { 0 });
+        }
+    }
+
+    #[test]
+    fn bad_tasks_are_refused_with_the_task_and_field() {
+        let good = STANDARD;
+        let cases = [
+            (
+                good.replace("\"version\": 1", "\"version\": 2"),
+                "version 1",
+            ),
+            (
+                good.replace("WHILE(frontIsClear, move)", "WHILE(frontIsClear move)"),
+                "task \"corridor\", program: line 1, column 20",
+            ),
+            (
+                good.replace("\"length\": [4, 12]", "\"length\": [12, 4]"),
+                "task \"corridor\", layout: length",
+            ),
+            (
+                good.replace("\"default\": \"corridor\"", "\"default\": \"nope\""),
+                "default task \"nope\"",
+            ),
+            (
+                good.replace(
+                    "\"program\": \"WHILE(frontIsClear, move)\",",
+                    "\"program\": \"WHILE(noMarkersPresent, turnLeft)\", \"semantics\": \"karel\",",
+                ),
+                "task \"corridor\", program: does not finish",
+            ),
+        ];
+        for (text, expected) in cases {
+            let e = TaskSet::from_json(&text).unwrap_err().to_string();
+            assert!(e.contains(expected), "{expected:?} in {e:?}");
+        }
+    }
+
+    #[test]
+    fn a_benchmark_problem_is_a_task_over_its_worlds() {
+        let data = crate::Dataset::standard();
+        let problem = &data.problems[3];
+        let task = problem.task().unwrap();
+        for seed in 0..20 {
+            let e = task.instance(seed);
+            let known = problem
+                .examples
+                .iter()
+                .map(|x| (&x.input, &x.output))
+                .chain(problem.held_out.iter().map(|h| (&h.input, &h.output)))
+                .any(|(i, o)| *i == e.world && *o == e.goal);
+            assert!(
+                known,
+                "seed {seed} is one of the problem's worlds with its output"
+            );
+        }
+    }
+}
