@@ -16,7 +16,7 @@ def blocks(language):
 
 def test_first_two_commands_are_install_and_run_then_the_test_suite():
     first = blocks("sh")[0].strip().splitlines()
-    assert first == ["pip install . && tracesynth karel run", "bash scripts/test.sh"]
+    assert first == ["pip install . && tracesynth demo", "bash scripts/test.sh"]
     ci = (ROOT / ".ci" / "run").read_text()
     assert "bash scripts/test.sh" in ci
 

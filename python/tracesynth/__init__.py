@@ -10,8 +10,12 @@ The Rust core lives in :mod:`tracesynth._core`; this package adds the Pythonic l
 - :mod:`tracesynth.prior` -- HYSYNTH priors from LLMs: prompts, an OpenAI-compatible client,
   a samples cache; :func:`read_answer`, :func:`count_answers` and :class:`PriorCounts` read
   answers and count their rules per depth.
+- :mod:`tracesynth.envs` -- the Gymnasium environment ``KarelDemo-v0`` (registered on import),
+  its native vector env and a stable-baselines3 ``VecEnv``.
 - ``tracesynth`` -- the command line (:mod:`tracesynth.cli`).
 """
+
+import gymnasium as _gym
 
 from tracesynth import karel, prior
 from tracesynth._core import (
@@ -25,19 +29,54 @@ from tracesynth._core import (
     configs,
     count_answers,
     read_answer,
-    synthesize,
+)
+from tracesynth._core import synthesize as _synthesize
+from tracesynth.demos import (
+    Demo,
+    ProgramPolicy,
+    TransferRow,
+    collect_demos,
+    demo_problem,
+    evaluate_transfer,
+)
+
+
+def synthesize(problem, config=None, *, match="exact", cut_loops=False, **kwargs):
+    """Searches for a program that reproduces a problem's demonstrations.
+
+    ``problem`` is a :class:`Problem`, a :class:`BenchmarkProblem`, or a list of
+    :class:`Demo` (from :func:`collect_demos`), which :func:`demo_problem` turns into a
+    problem with ``match`` and ``cut_loops`` (failed episodes are left out). ``config`` and
+    the keyword arguments are those of ``tracesynth._core.synthesize``: ``budget``,
+    ``max_depth``, ``max_size``, ``time_limit``, ``beam``, ``equivalence``, ``prior``.
+    """
+    if isinstance(problem, list | tuple) and problem and isinstance(problem[0], Demo):
+        problem = demo_problem(list(problem), match=match, cut_loops=cut_loops)
+    return _synthesize(problem, config, **kwargs)
+
+
+_gym.register(
+    id="KarelDemo-v0",
+    entry_point="tracesynth.envs:KarelDemoEnv",
+    vector_entry_point="tracesynth.envs:KarelDemoVecEnv",
 )
 
 __all__ = [
     "BenchmarkProblem",
     "Dataset",
+    "Demo",
     "PriorCounts",
     "Problem",
+    "ProgramPolicy",
     "SynthesisResult",
+    "TransferRow",
     "__version__",
     "bench",
+    "collect_demos",
     "configs",
     "count_answers",
+    "demo_problem",
+    "evaluate_transfer",
     "karel",
     "prior",
     "read_answer",

@@ -6,7 +6,8 @@ converts between the thesis syntax and the token syntax; ``tracesynth karel worl
 seeded random world. ``tracesynth dataset generate`` makes a benchmark set with the thesis'
 generator and ``tracesynth dataset check`` validates one and summarises it. ``tracesynth bench
 run`` runs configurations over a dataset into a resumable JSONL file. ``tracesynth prior
-prompt | sample | build`` makes HYSYNTH priors from an LLM.
+prompt | sample | build`` makes HYSYNTH priors from an LLM. ``tracesynth demo`` runs the whole
+loop in ``KarelDemo-v0``: demos, synthesis, transfer.
 """
 
 from __future__ import annotations
@@ -247,6 +248,65 @@ def _cmd_prior_build(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_demo(args: argparse.Namespace) -> int:
+    import time
+
+    import tracesynth
+    from tracesynth import envs
+
+    task = args.task or envs.default_task()
+    policy = "expert"
+    if args.policy == "ppo":
+        try:
+            from stable_baselines3 import PPO
+        except ImportError as e:
+            raise ValueError(
+                "--policy ppo needs stable-baselines3: pip install 'tracesynth[rl]'"
+            ) from e
+        venv = envs.sb3_vec_env(8, task=task)
+        venv.seed(args.seed)
+        policy = PPO("MlpPolicy", venv, n_steps=64, batch_size=128, seed=args.seed, device="cpu")
+        start = time.perf_counter()
+        policy.learn(args.timesteps)
+        print(f"trained PPO for {args.timesteps} steps in {time.perf_counter() - start:.1f} s")
+    demos = tracesynth.collect_demos(task, policy, n=args.demos, seed=args.seed)
+    reached = sum(d.success for d in demos)
+    noisy = args.policy != "expert"
+    start = time.perf_counter()
+    result = tracesynth.synthesize(
+        demos,
+        args.config,
+        match="output" if noisy else "exact",
+        cut_loops=noisy,
+        budget=args.budget,
+        max_size=args.max_size,
+    )
+    seconds = time.perf_counter() - start
+    print(
+        f"task {task}: {args.demos} demos from {args.policy} ({reached} reached the goal); "
+        f"{result.stats['enumerated']:,} programs in {seconds:.2f} s"
+    )
+    if not result.solved:
+        print(f"no program found ({result.stats['stop']})")
+        return 1
+    print(f"program: {result.program}")
+    layout = json.loads(args.eval_layout) if args.eval_layout else None
+    rows = tracesynth.evaluate_transfer(
+        result.program,
+        task=task,
+        episodes=args.episodes,
+        seed=args.seed + 10_000,
+        demonstrator=policy,
+        layout=layout,
+        max_steps=args.eval_max_steps,
+    )
+    worlds = f"{args.episodes} fresh" + (f", layout {args.eval_layout}" if layout else "")
+    print("\n| policy | worlds | success rate | mean return |\n|---|---|---:|---:|")
+    for row, name in zip(rows, ["synthesized program", args.policy], strict=True):
+        print(f"| {name} | {worlds} | {row.success_rate:.2f} | {row.mean_return:.3f} |")
+    return 0
+
+
 def _random_world_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--rows", type=int, default=6, help="interior rows (default 6: 8x8 with border)")
     p.add_argument("--cols", type=int, default=6, help="interior columns (default 6)")
@@ -424,6 +484,28 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("--out", type=Path, default=Path("report"), help="directory (report)")
     report.set_defaults(func=_cmd_bench_report)
     _prior_commands(commands)
+    demo = commands.add_parser(
+        "demo",
+        help="demos in KarelDemo-v0 -> a program -> transfer to fresh worlds",
+        description="Collect demos of a task from a policy (the task's reference program, "
+        "'expert', or PPO trained here), synthesize a program from them, and evaluate it as a "
+        "policy on fresh worlds beside the demonstrator.",
+    )
+    demo.add_argument("--task", help="a task (default: corridor) or bench:<problem id>")
+    demo.add_argument("--policy", choices=("expert", "ppo"), default="expert")
+    demo.add_argument("--demos", type=int, default=5, help="demos to collect (5)")
+    demo.add_argument("--episodes", type=int, default=100, help="fresh worlds to test on (100)")
+    demo.add_argument("--seed", type=int, default=0, help="seed of demos, PPO, test worlds (0)")
+    demo.add_argument("--timesteps", type=int, default=30_000, help="PPO training steps")
+    demo.add_argument("--config", help="synthesis configuration (default probe+traces+depth+keep)")
+    demo.add_argument("--budget", type=int, default=1_000_000, help="programs (1000000)")
+    demo.add_argument("--max-size", type=int, default=14, help="max program nodes (14)")
+    demo.add_argument(
+        "--eval-layout",
+        help="JSON updates to the layout for testing, e.g. '{\"length\": [20, 40]}'",
+    )
+    demo.add_argument("--eval-max-steps", type=int, help="step limit for testing")
+    demo.set_defaults(func=_cmd_demo)
     return parser
 
 

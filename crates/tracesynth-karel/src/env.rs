@@ -287,6 +287,27 @@ impl KarelVecEnv {
         self.ended.fill(false);
     }
 
+    /// Resets now the envs whose episode ended on the last step, writing their new first
+    /// observations, so that the next step steps them (same-step autoreset, as
+    /// stable-baselines3's vector envs do). Returns how many were reset.
+    pub fn reset_ended(&mut self, obs: &mut [u8]) -> usize {
+        let size = self.observation_size();
+        let mut count = 0;
+        for ((env, out), ended) in self
+            .envs
+            .iter_mut()
+            .zip(obs.chunks_exact_mut(size))
+            .zip(self.ended.iter_mut())
+        {
+            if std::mem::take(ended) {
+                env.reset(self.rng.random());
+                env.write_observation(out);
+                count += 1;
+            }
+        }
+        count
+    }
+
     /// Steps every env with its action index, writing observations, rewards and end flags.
     /// Errors, stepping nothing, when an action is not in `0..5` or a buffer has the wrong size.
     pub fn step(
@@ -510,8 +531,20 @@ mod tests {
                 "every env ended an episode and was reset: {finished}"
             );
         }
-        let mut venv = KarelVecEnv::new(t, 2, None).unwrap();
+        let mut venv = KarelVecEnv::new(t.clone(), 2, None).unwrap();
         let size = venv.observation_size();
+        let mut obs = vec![0; 2 * size];
+        venv.reset(5, &mut obs);
+        let (mut r, mut te, mut tr) = ([0.0; 2], [false; 2], [false; 2]);
+        while !te[0] {
+            venv.step(&[0, 1], &mut obs, &mut r, &mut te, &mut tr)
+                .unwrap();
+        }
+        assert_eq!(venv.reset_ended(&mut obs), 1, "only the env that ended");
+        assert_eq!(venv.envs()[0].steps(), 0);
+        venv.step(&[0, 1], &mut obs, &mut r, &mut te, &mut tr)
+            .unwrap();
+        assert_eq!(venv.envs()[0].steps(), 1, "stepped, not reset again");
         let e = venv
             .step(
                 &[0, 7],

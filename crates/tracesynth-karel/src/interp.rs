@@ -370,6 +370,8 @@ impl<O: Observer, const CALLS: bool> Machine<'_, O, CALLS> {
         }
     }
 
+    /// Performs `action`. `ProgramCursor` predicts its failures by the same rules
+    /// (`cursor::failure`): a change here belongs there too.
     #[inline]
     fn act(&mut self, action: Action) -> Step {
         self.actions += 1;

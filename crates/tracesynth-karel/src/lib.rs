@@ -13,6 +13,12 @@
 //!   thesis' traces.
 //! - [`KarelDomain`]: Karel as a domain of the synthesis engine, compiling candidates part by
 //!   part ([`KarelGrammar::compose`]).
+//! - [`render_rgb`]: the world drawn as an RGB image (a Gymnasium env's `rgb_array`), also
+//!   into a caller's buffer ([`render_rgb_into`]) and padded to a fixed frame size
+//!   ([`render_rgb_padded`]).
+//! - [`TaskSet`], [`KarelEnv`] and [`KarelVecEnv`]: tasks as data (`envs/karel/tasks.json`)
+//!   and the environment's core, single and batched; [`ProgramCursor`] runs a program as a
+//!   policy, one primitive per step.
 //! - [`Dataset`] and [`generate`]: benchmark sets in a versioned JSON format and the thesis'
 //!   generator; [`run_bench`]: configurations over a dataset, resumable.
 //!
@@ -34,6 +40,7 @@ mod ast;
 mod bench;
 mod code;
 mod compose;
+mod cursor;
 mod dataset;
 mod domain;
 mod env;
@@ -44,6 +51,7 @@ mod interp;
 mod obs;
 mod prior;
 mod random;
+mod render;
 mod semantics;
 mod syntax;
 mod task;
@@ -54,6 +62,7 @@ pub use ast::{Action, Block, Cond, KarelProgram, Stmt, Test};
 pub use bench::{read_rows, run_bench, BenchRow, Progress};
 pub use code::Op;
 pub use compose::Part;
+pub use cursor::ProgramCursor;
 pub use dataset::{
     write_atomically, BenchmarkProblem, Dataset, HeldOut, DATASET_FORMAT, DATASET_VERSION,
 };
@@ -68,6 +77,7 @@ pub use interp::{
 pub use obs::channels;
 pub use prior::{LlmSamples, Prior, PriorSource, StandInPrior};
 pub use random::{random_program, MAX_RANDOM_HEIGHT};
+pub use render::{render_rgb, render_rgb_into, render_rgb_padded, CELL_PIXELS};
 pub use semantics::{BagRule, Budget, Counting, FailureRule, Semantics, WhileCap};
 pub use syntax::{parse, MAX_NESTING};
 pub use task::{Instance, Layout, ReadyTask, Reward, Task, TaskSet, TASKS_FORMAT, TASKS_VERSION};

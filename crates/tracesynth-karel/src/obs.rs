@@ -17,7 +17,8 @@
 //! observable under semantics whose bag matters (the thesis'); with an unlimited bag the
 //! tensor has 16 channels.
 
-use crate::world::World;
+use crate::error::KarelError;
+use crate::world::{Direction, World};
 
 /// Number of channels: 16, plus one for the bag when `bag_channel`.
 pub fn channels(bag_channel: bool) -> usize {
@@ -69,6 +70,51 @@ impl World {
     }
 }
 
+impl World {
+    /// The world an observation shows, from the tensor alone: `obs` is `(C, H, W)` flattened
+    /// (16 or 17 channels, the border included). Cells with 10 or more markers read as 10 and
+    /// a saturated bag as 255, which no condition can tell apart; a padded observation reads
+    /// as a world of the whole canvas, its padding as walls.
+    pub fn from_observation(
+        obs: &[u8],
+        (c, h, w): (usize, usize, usize),
+    ) -> Result<World, KarelError> {
+        if !(c == 16 || c == 17) || h < 3 || w < 3 || obs.len() != c * h * w {
+            return Err(KarelError::invalid(format!(
+                "an observation is (16 or 17, rows + 2, cols + 2) uint8; got {} values for ({c}, {h}, {w})",
+                obs.len()
+            )));
+        }
+        let plane = h * w;
+        let (rows, cols) = (h - 2, w - 2);
+        let mut walls = vec![false; rows * cols];
+        let mut markers = vec![0u8; rows * cols];
+        let mut hero = None;
+        for r in 0..rows {
+            for col in 0..cols {
+                let cell = (r + 1) * w + col + 1;
+                walls[r * cols + col] = obs[4 * plane + cell] == 1;
+                markers[r * cols + col] = (1..=10u8)
+                    .find(|&k| obs[(5 + k as usize) * plane + cell] == 1)
+                    .unwrap_or(0);
+                if let Some(d) = (0..4).find(|&d| obs[d * plane + cell] == 1) {
+                    if hero.replace((r, col, Direction::ALL[d])).is_some() {
+                        return Err(KarelError::invalid("the observation shows the hero twice"));
+                    }
+                }
+            }
+        }
+        let (hr, hc, dir) =
+            hero.ok_or_else(|| KarelError::invalid("the observation shows no hero"))?;
+        let bag = if c == 17 {
+            u32::from(obs[16 * plane])
+        } else {
+            0
+        };
+        World::from_parts(rows, cols, walls, markers, (hr, hc), dir, bag)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -97,5 +143,42 @@ mod tests {
             }
         }
         assert_eq!(w.observation(false).len(), 16 * 15);
+    }
+
+    #[test]
+    fn an_observation_reads_back_as_its_world() {
+        for seed in 0..50 {
+            let params = crate::RandomWorld {
+                rows: 3 + seed as usize % 5,
+                cols: 2 + seed as usize % 7,
+                wall_prob: 0.2,
+                markers: (0, 9),
+            };
+            let w = World::random(&params, seed)
+                .unwrap()
+                .with_bag(seed as u32 * 5);
+            let shape = w.observation_shape(true);
+            assert_eq!(
+                World::from_observation(&w.observation(true), shape).unwrap(),
+                w
+            );
+            let plain = World::from_observation(&w.observation(false), w.observation_shape(false));
+            assert_eq!(plain.unwrap(), w.clone().with_bag(0));
+        }
+        let many = World::from_ascii("####\n#>*#\n####\nbag: 300\nmarkers: (0,1)=12\n").unwrap();
+        let read = World::from_observation(&many.observation(true), (17, 3, 4)).unwrap();
+        assert_eq!(
+            (read.markers_at(0, 1), read.bag()),
+            (10, 255),
+            "saturated, as documented"
+        );
+        let w = World::from_ascii("####\n#>.#\n####\n").unwrap();
+        let mut obs = w.observation(true);
+        obs[2 * 12 + 6] = 1;
+        let e = World::from_observation(&obs, (17, 3, 4))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("hero twice"), "{e}");
+        assert!(World::from_observation(&obs[1..], (17, 3, 4)).is_err());
     }
 }

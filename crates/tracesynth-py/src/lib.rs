@@ -12,6 +12,7 @@ use pyo3::types::PyTuple;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 mod dataset;
+mod env;
 mod prior;
 use tracesynth_engine::{
     run_config, Config, Equivalence, Example, FitSignal, Limits, MatchMode, Problem, ShapeBeam,
@@ -44,7 +45,7 @@ fn grammar(name: &str) -> PyResult<KarelGrammar> {
     KarelGrammar::by_name(name).map_err(value_error)
 }
 
-fn semantics(name: &str) -> PyResult<Semantics> {
+pub(crate) fn semantics(name: &str) -> PyResult<Semantics> {
     Semantics::by_name(name).map_err(value_error)
 }
 
@@ -799,6 +800,11 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(py_synthesize, m)?)?;
     m.add_function(wrap_pyfunction!(py_configs, m)?)?;
     m.add_class::<prior::PyPriorCounts>()?;
+    m.add_class::<env::PyEnvCore>()?;
+    m.add_class::<env::PyVecEnvCore>()?;
+    m.add_class::<env::PyPolicyCore>()?;
+    m.add_function(wrap_pyfunction!(env::py_task_json, m)?)?;
+    m.add_function(wrap_pyfunction!(env::py_task_names, m)?)?;
     m.add_function(wrap_pyfunction!(prior::py_read_answer, m)?)?;
     m.add_function(wrap_pyfunction!(prior::py_count_answers, m)?)?;
     m.add_function(wrap_pyfunction!(prior::py_prior_counts, m)?)?;

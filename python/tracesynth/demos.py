@@ -1,0 +1,218 @@
+"""Demonstrations, programs as policies, and transfer: the loop from a policy acting in
+``KarelDemo-v0`` to a synthesized program acting in it again.
+
+- :func:`collect_demos` runs a policy (``"expert"``: the task's reference program; an SB3
+  model; or a callable ``obs -> action``) for ``n`` episodes and records each :class:`Demo`.
+- :meth:`Demo.trace` abstracts an episode into the thesis' symbolic trace: steps that change
+  nothing are dropped (repeated states collapse); ``cut_loops`` also cuts out every detour
+  that comes back to a state already visited.
+- :func:`demo_problem` turns demos into a synthesis problem; ``tracesynth.synthesize`` takes
+  demos directly.
+- :class:`ProgramPolicy` acts out a program one primitive per step, evaluating conditions on
+  the observation alone, with SB3's ``predict`` signature.
+- :func:`evaluate_transfer` measures a program (or policy) on fresh worlds, beside the
+  demonstrating policy on the same worlds.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import gymnasium as gym
+import numpy as np
+
+from tracesynth import _core, karel
+
+
+@dataclass
+class Demo:
+    """One episode: the symbolic states (the reset state, then one per step), the actions and
+    rewards, and whether it reached the goal."""
+
+    states: list
+    actions: list[int] = field(default_factory=list)
+    rewards: list[float] = field(default_factory=list)
+    success: bool = False
+
+    def trace(self, cut_loops: bool = False) -> list:
+        """The episode as the thesis' trace: the start state and every state an action
+        changed; consecutive repeats collapse. With ``cut_loops``, a return to an earlier
+        state cuts out everything since it (a dithering agent's detours)."""
+        trace = []
+        for state in self.states:
+            if trace and trace[-1] == state:
+                continue
+            if cut_loops and state in trace:
+                del trace[trace.index(state) + 1 :]
+                continue
+            trace.append(state)
+        return trace
+
+
+def _env(env, **kwargs) -> gym.Env:
+    if isinstance(env, gym.Env):
+        return env
+    return gym.make("KarelDemo-v0", task=env, **kwargs)
+
+
+def _actor(policy, env: gym.Env) -> Callable:
+    """A function ``(obs, episode_start) -> action`` for a policy argument."""
+    if isinstance(policy, str):
+        if policy != "expert":
+            raise ValueError(f"policy must be 'expert', an SB3 model or a callable, not {policy!r}")
+        policy = ProgramPolicy(
+            karel.parse(env.unwrapped.spec_json["program"], grammar=_grammar(env)),
+            semantics=env.unwrapped.spec_json.get("semantics", "thesis"),
+        )
+    if hasattr(policy, "predict"):
+        return lambda obs, start: int(
+            np.asarray(policy.predict(obs, episode_start=np.array([start]), deterministic=True)[0])
+        )
+    if callable(policy):
+        return lambda obs, start: int(policy(obs))
+    raise TypeError("policy must be 'expert', an SB3 model (with predict) or a callable")
+
+
+def _grammar(env) -> str:
+    return env.unwrapped.spec_json.get("grammar", "thesis")
+
+
+def collect_demos(env, policy="expert", n: int = 5, seed: int = 0) -> list[Demo]:
+    """Runs ``policy`` for ``n`` episodes of ``env`` (an env, or a task name for
+    ``KarelDemo-v0``), episode ``k`` reset with seed ``seed + k``, and records them."""
+    env = _env(env)
+    act = _actor(policy, env)
+    demos = []
+    for k in range(n):
+        obs, info = env.reset(seed=seed + k)
+        demo = Demo(states=[info["world"]])
+        start = True
+        while True:
+            action = act(obs, start)
+            start = False
+            obs, reward, terminated, truncated, info = env.step(action)
+            demo.actions.append(action)
+            demo.rewards.append(float(reward))
+            demo.states.append(info["world"])
+            if terminated or truncated:
+                demo.success = bool(terminated)
+                break
+        demos.append(demo)
+    return demos
+
+
+def demo_problem(
+    demos: list[Demo],
+    *,
+    match: str = "exact",
+    successful_only: bool = True,
+    cut_loops: bool = False,
+    grammar: str = "thesis",
+    semantics: str = "thesis",
+):
+    """The synthesis problem of some demos: each demo's trace is an example (its first state
+    the input, its last the output). ``successful_only`` drops failed episodes; ``match`` is
+    ``"exact"`` (reproduce every trace) or ``"output"`` (reproduce the outputs, traces only
+    guiding Probe), the choice for noisy demos whose traces no short program reproduces."""
+    kept = [d for d in demos if d.success or not successful_only]
+    if not kept:
+        raise ValueError("no demo to learn from: none reached the goal (successful_only=True)")
+    examples = []
+    for demo in kept:
+        trace = demo.trace(cut_loops=cut_loops)
+        examples.append((trace[0], trace, trace[-1]))
+    return _core.Problem(examples, grammar=grammar, semantics=semantics, match=match)
+
+
+class ProgramPolicy:
+    """A program acting as a policy: one primitive per env step, conditions evaluated on the
+    world the observation shows (no access to the env). ``predict`` has SB3's signature and
+    takes one observation ``(C, H, W)`` or a batch ``(N, C, H, W)``, each env with its own
+    place in the program; ``episode_start`` (as ``evaluate_policy`` passes it) or
+    :meth:`reset` begins the program anew. A program that finishes starts again from the top;
+    :attr:`finished` says which envs' programs have.
+
+    Loops are capped as under the semantics, by the observation's canvas (which may be larger
+    than the world); this differs from a run on the world only for loops that make no
+    progress.
+    """
+
+    def __init__(self, program, semantics: str = "thesis", grammar: str = "thesis") -> None:
+        if isinstance(program, str):
+            program = karel.parse(program, grammar=grammar)
+        self.program = program
+        self.core = _core.ProgramPolicyCore(program, semantics)
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        obs = np.asarray(observation, dtype=np.uint8)
+        single = obs.ndim == 3
+        batch = np.ascontiguousarray(obs[None] if single else obs)
+        starts = None if episode_start is None else [bool(s) for s in np.atleast_1d(episode_start)]
+        actions = np.asarray(self.core.act(batch, starts), dtype=np.int64)
+        return (actions[0] if single else actions), state
+
+    @property
+    def finished(self) -> list[bool]:
+        return self.core.finished
+
+    def reset(self) -> None:
+        self.core.reset()
+
+
+@dataclass
+class TransferRow:
+    """A policy's results on fresh worlds."""
+
+    policy: str
+    episodes: int
+    success_rate: float
+    mean_return: float
+
+
+def _evaluate(actor, env, episodes: int, seed: int, stop_when_finished=None) -> tuple:
+    successes, returns = 0, []
+    for k in range(episodes):
+        obs, _ = env.reset(seed=seed + k)
+        total, start = 0.0, True
+        while True:
+            obs, reward, terminated, truncated, _ = env.step(actor(obs, start))
+            start = False
+            total += reward
+            if terminated or truncated or (stop_when_finished and stop_when_finished()):
+                successes += bool(terminated)
+                break
+        returns.append(total)
+    return successes / episodes, float(np.mean(returns))
+
+
+def evaluate_transfer(
+    policy_or_program,
+    task=None,
+    episodes: int = 100,
+    seed: int = 10_000,
+    demonstrator=None,
+    **env_kwargs,
+) -> list[TransferRow]:
+    """Success rate and mean return of a program (a ``Program``, its text, or a
+    :class:`ProgramPolicy`) or any policy on ``episodes`` fresh worlds of ``task`` (episode
+    ``k`` reset with ``seed + k``; ``env_kwargs`` such as ``layout={"length": [13, 30]}``
+    draw larger worlds than the demos had), and the same for ``demonstrator`` (``"expert"``,
+    an SB3 model or a callable) on the same worlds. A program's episode ends, failed, once the
+    program has finished without reaching the goal."""
+    env = _env(task, **env_kwargs)
+    rows = []
+    candidates = [("program", policy_or_program)]
+    if demonstrator is not None:
+        candidates.append(("demonstrator", demonstrator))
+    for label, policy in candidates:
+        finished = None
+        if isinstance(policy, str | karel.Program) and not (
+            isinstance(policy, str) and policy == "expert"
+        ):
+            policy = ProgramPolicy(policy, grammar=_grammar(env))
+        if isinstance(policy, ProgramPolicy):
+            finished = lambda p=policy: p.finished[0]  # noqa: E731
+        rate, mean = _evaluate(_actor(policy, env), env, episodes, seed, finished)
+        rows.append(TransferRow(label, episodes, rate, mean))
+    return rows

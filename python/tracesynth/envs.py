@@ -1,0 +1,248 @@
+"""Gymnasium environments over the Rust Karel core: ``KarelDemo-v0``, its native vector env,
+and a stable-baselines3 ``VecEnv`` over the same core.
+
+``import tracesynth`` registers ``KarelDemo-v0``; ``gym.make("tracesynth:KarelDemo-v0")``
+works without the import.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from tracesynth import _core
+
+ACTIONS = ("move", "turnLeft", "turnRight", "pickMarker", "putMarker")
+"""The action indices' primitives."""
+
+
+def tasks() -> list[str]:
+    """The shipped tasks' names (``envs/karel/tasks.json``)."""
+    return _core.task_names()[0]
+
+
+def default_task() -> str:
+    """The task an env runs when none is named."""
+    return _core.task_names()[1]
+
+
+def task_spec(task: str | dict | None = None, *, layout=None, max_steps=None) -> tuple[str, dict]:
+    """A task's name and definition (the JSON format of ``envs/karel/tasks.json``): a shipped
+    task by name, ``"bench:<problem id>"``, or a definition given as a dict. ``layout``
+    updates the layout's parameters (``{"length": [13, 30]}`` for longer corridors) and
+    ``max_steps`` replaces the step limit."""
+    if task is None:
+        task = default_task()
+    if isinstance(task, dict):
+        name, spec = task.get("name", "custom"), {k: v for k, v in task.items() if k != "name"}
+    else:
+        name, spec = task, json.loads(_core.task_json(task))
+    if layout:
+        spec["layout"] = {**spec["layout"], **layout}
+    if max_steps is not None:
+        spec["max_steps"] = int(max_steps)
+    return name, spec
+
+
+# "human" (a matplotlib window) is offered only where a display exists.
+_HUMAN = ["human"] if os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY") else []
+
+
+def _observation_space(shape) -> spaces.Box:
+    high = np.ones(shape, dtype=np.uint8)
+    if shape[0] == 17:
+        high[16] = 255  # the bag channel
+    return spaces.Box(low=0, high=high, shape=shape, dtype=np.uint8)
+
+
+class KarelDemoEnv(gym.Env):
+    """Karel tasks for learning from demonstration.
+
+    ## Description
+    Karel walks a grid world of walls and markers. An episode is one instance of a task: a
+    world drawn from the task's world distribution (sizes vary between episodes) and, as the
+    goal, the state that the task's reference program reaches from it. The tasks
+    (``envs/karel/tasks.json``) need loops or conditionals to generalise across world sizes:
+    ``corridor`` (default), ``harvester``, ``top-off``, ``stair-climber``, ``four-corners``;
+    ``"bench:<problem id>"`` replays a benchmark problem's worlds. The world is stepped in Rust.
+
+    ## Action Space
+    ``Discrete(5)``, the primitives:
+
+    | action | primitive | effect |
+    |---|---|---|
+    | 0 | move | one cell forward; into a wall, nothing happens |
+    | 1 | turnLeft | turn 90 degrees left |
+    | 2 | turnRight | turn 90 degrees right |
+    | 3 | pickMarker | move a marker from the cell into the bag; none there, nothing |
+    | 4 | putMarker | move a marker from the bag onto the cell; empty bag, nothing |
+
+    ## Observation Space
+    ``Box(0, high, (C, rows + 2, cols + 2), uint8)``, the world tensor of
+    ``tracesynth.karel.World.observation`` on a fixed canvas: the task's largest world (or
+    ``canvas``), the world at its top left, cells beyond it drawn as walls.
+
+    | channel | meaning | high |
+    |---|---|---|
+    | 0-3 | Karel here, facing North, East, South, West | 1 |
+    | 4 | wall (border, interior or beyond the world) | 1 |
+    | 5 + k, k = 0..9 | exactly k markers | 1 |
+    | 15 | 10 or more markers | 1 |
+    | 16 | the bag, ``min(bag, 255)``, in every cell (finite-bag semantics: every task) | 255 |
+
+    ## Rewards
+    Per step: the task's ``step`` reward (default -0.01), plus ``shaping`` (default 0.1) times
+    the change in a potential (minus Karel's Manhattan distance to its goal cell, minus 1 for a
+    wrong direction, minus the markers by which cells differ from the goal), plus ``goal``
+    (default 1) on reaching the goal. The shaping is potential-based, so it leaves the optimal
+    policies unchanged.
+
+    ## Starting State
+    A world of the task's layout, drawn from ``reset(seed=...)``: the seed seeds
+    ``self.np_random``, which draws the episode's seed for the Rust core.
+
+    ## Episode End
+    Terminated when the world equals the goal (Karel's cell and direction, every cell's
+    markers, the bag). Truncated after the task's ``max_steps``.
+
+    ## Info
+    ``info["world"]``: the symbolic state, a ``tracesynth.karel.World``; ``info["steps"]``;
+    on reset also ``info["goal"]``.
+
+    ## Arguments
+    | argument | default | meaning |
+    |---|---|---|
+    | ``task`` | ``"corridor"`` | a task name, ``"bench:<problem id>"``, or a task dict |
+    | ``render_mode`` | ``None`` | ``"ansi"``, ``"rgb_array"``, ``"human"`` (with a display) |
+    | ``canvas`` | the task's largest world | ``(rows, cols)`` of the observation |
+    | ``layout`` | ``None`` | updates to the layout's parameters, e.g. ``{"length": [13, 30]}`` |
+    | ``max_steps`` | the task's | the step limit |
+
+    ## Vectorized environment
+    ``gym.make_vec("KarelDemo-v0", num_envs=N, vectorization_mode="vector_entry_point")``
+    gives :class:`KarelDemoVecEnv`, which steps all N worlds in Rust in one call.
+
+    ## Version History
+    - v0: initial version.
+    """
+
+    metadata = {"render_modes": ["ansi", "rgb_array", *_HUMAN], "render_fps": 4}
+
+    def __init__(
+        self, task=None, render_mode=None, canvas=None, layout=None, max_steps=None
+    ) -> None:
+        if render_mode is not None and render_mode not in ("ansi", "rgb_array", "human"):
+            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}")
+        if render_mode == "human" and not _HUMAN:
+            raise ValueError("render_mode='human' needs a display; use 'rgb_array' or 'ansi'")
+        self.task, spec = task_spec(task, layout=layout, max_steps=max_steps)
+        self.spec_json = spec
+        self.core = _core.KarelEnvCore(self.task, json.dumps(spec), canvas)
+        self.observation_space = _observation_space(self.core.observation_shape)
+        self.action_space = spaces.Discrete(5)
+        self.render_mode = render_mode
+        self._figure = None
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        obs = self.core.reset(int(self.np_random.integers(2**63)))
+        info = {"world": self.core.world(), "goal": self.core.goal(), "steps": 0}
+        if self.render_mode == "human":
+            self.render()
+        return obs, info
+
+    def step(self, action):
+        obs, reward, terminated, truncated = self.core.step(int(action))
+        info = {"world": self.core.world(), "steps": self.core.steps}
+        if self.render_mode == "human":
+            self.render()
+        return obs, reward, terminated, truncated, info
+
+    def render(self):
+        if self.render_mode == "ansi":
+            return self.core.world().to_ascii()
+        if self.render_mode == "rgb_array":
+            return self.core.render_rgb()
+        if self.render_mode == "human":
+            import matplotlib.pyplot as plt
+
+            if self._figure is None:
+                self._figure = plt.figure(f"KarelDemo-v0: {self.task}")
+            self._figure.clf()
+            self._figure.gca().imshow(self.core.render_rgb())
+            self._figure.gca().set_axis_off()
+            plt.pause(1 / self.metadata["render_fps"])
+        return None
+
+    def close(self):
+        if self._figure is not None:
+            import matplotlib.pyplot as plt
+
+            plt.close(self._figure)
+            self._figure = None
+
+
+class KarelDemoVecEnv(VectorEnv):
+    """``num_envs`` KarelDemo envs stepped together in Rust (GIL released; in parallel with
+    rayon from 1024 envs). Next-step autoreset: an env whose episode ended on one step is
+    reset by the next, which ignores its action and returns the new episode's first
+    observation with reward 0. With ``copy=False`` the returned arrays are the core's own
+    buffers, overwritten by the next step (faster; copy what you keep). Arguments as
+    :class:`KarelDemoEnv`; ``max_episode_steps`` (what ``gym.make_vec`` passes) sets the step
+    limit."""
+
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": ["rgb_array"]}
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        task=None,
+        canvas=None,
+        layout=None,
+        max_steps=None,
+        max_episode_steps=None,
+        copy: bool = True,
+        render_mode=None,
+    ) -> None:
+        self.task, spec = task_spec(task, layout=layout, max_steps=max_episode_steps or max_steps)
+        self.core = _core.KarelVecEnvCore(self.task, json.dumps(spec), num_envs, canvas)
+        self.num_envs = num_envs
+        self.copy = copy
+        self.render_mode = render_mode
+        shape = self.core.buffers()[0].shape[1:]
+        self.single_observation_space = _observation_space(shape)
+        self.single_action_space = spaces.Discrete(5)
+        self.observation_space = batch_space(self.single_observation_space, num_envs)
+        self.action_space = batch_space(self.single_action_space, num_envs)
+        self._buffers = self.core.buffers()
+
+    def _out(self, array):
+        return array.copy() if self.copy else array
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.core.reset(int(self.np_random.integers(2**63)))
+        return self._out(self._buffers[0]), {}
+
+    def step(self, actions):
+        self.core.step(np.asarray(actions, dtype=np.int64).reshape(-1))
+        obs, rewards, terminated, truncated = self._buffers
+        return self._out(obs), self._out(rewards), self._out(terminated), self._out(truncated), {}
+
+    def render(self):
+        return None
+
+
+def sb3_vec_env(num_envs: int = 8, task=None, **kwargs):
+    """A stable-baselines3 ``VecEnv`` of ``num_envs`` KarelDemo envs stepped in Rust, with
+    SB3's same-step autoreset (``info["terminal_observation"]``, ``info["TimeLimit.truncated"]``),
+    so ``PPO("MlpPolicy", sb3_vec_env(8))`` trains on it. Needs stable-baselines3."""
+    from tracesynth._sb3 import KarelSB3VecEnv
+
+    return KarelSB3VecEnv(num_envs, task, **kwargs)

@@ -1,0 +1,141 @@
+"""Demos to programs and back: expert and PPO demos of KarelDemo-v0 tasks, synthesis from
+them, ProgramPolicy acting in the env, and transfer to fresh (and larger) worlds."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import tracesynth
+from tracesynth import envs, karel
+
+# Limits that fit every shipped task's reference program (four-corners has 13 nodes).
+LIMITS = {"budget": 1_000_000, "max_size": 14}
+
+
+@pytest.mark.parametrize("task", envs.tasks())
+def test_five_expert_demos_give_a_program_that_transfers(task):
+    demos = tracesynth.collect_demos(task, "expert", n=5, seed=0)
+    assert all(d.success for d in demos)
+    result = tracesynth.synthesize(demos, **LIMITS)
+    assert result.solved, f"{task}: {result.stats}"
+    program, demonstrator = tracesynth.evaluate_transfer(
+        result.program, task=task, episodes=100, seed=1_000, demonstrator="expert"
+    )
+    assert demonstrator.success_rate == 1.0
+    assert program.success_rate >= 0.95, f"{task}: {result.program} -> {program}"
+
+
+def test_programs_transfer_to_worlds_larger_than_the_demos():
+    demos = tracesynth.collect_demos("harvester", "expert", n=5, seed=0)
+    result = tracesynth.synthesize(demos, **LIMITS)
+    program, expert = tracesynth.evaluate_transfer(
+        result.program,
+        task="harvester",
+        episodes=50,
+        demonstrator="expert",
+        layout={"length": [20, 40]},
+        max_steps=200,
+    )
+    assert expert.success_rate == 1.0 and program.success_rate >= 0.95, (program, expert)
+
+
+def test_a_demo_trace_is_the_thesis_trace_of_its_actions():
+    (demo,) = tracesynth.collect_demos("top-off", "expert", n=1, seed=4)
+    program = karel.parse(envs.task_spec("top-off")[1]["program"])
+    run = karel.run(program, demo.states[0])
+    assert demo.trace() == run.trace
+    loop = tracesynth.Demo(states=["a", "b", "b", "c", "b", "d"])
+    assert loop.trace() == ["a", "b", "c", "b", "d"]
+    assert loop.trace(cut_loops=True) == ["a", "b", "d"]
+
+
+def test_the_program_policy_acts_as_the_program_runs():
+    rng = np.random.default_rng(0)
+    env = gym.make("KarelDemo-v0", task="bench:d7-003").unwrapped
+    compared = 0
+    for seed in range(60):
+        program = karel.random_program(max_depth=7, seed=seed)
+        policy = tracesynth.ProgramPolicy(program)
+        obs, info = env.reset(seed=int(rng.integers(1000)))
+        expected = karel.run(program, info["world"])
+        if expected.actions == 0:
+            continue
+        ended = False
+        for step in range(expected.actions):
+            action, _ = policy.predict(obs, episode_start=[step == 0])
+            obs, _, terminated, truncated, info = env.step(action)
+            if terminated or truncated:
+                ended = True
+                break
+        if not ended:
+            assert info["world"] == expected.final, f"{program} from seed {seed}"
+            policy.predict(obs)
+            assert policy.finished == [True], "the program has no action left"
+            compared += 1
+    assert compared >= 30
+
+
+def test_sb3_evaluate_policy_evaluates_a_program():
+    from stable_baselines3.common.evaluation import evaluate_policy
+
+    policy = tracesynth.ProgramPolicy("WHILE(frontIsClear, move)")
+    env = gym.make("KarelDemo-v0", task="corridor")
+    mean, _ = evaluate_policy(policy, env, n_eval_episodes=10)
+    # Walking a corridor of n cells: n - 1 steps of -0.01 + 0.1 each, and the goal's 1.
+    assert mean > 1.0
+    batch = np.stack([env.reset(seed=s)[0] for s in range(3)])
+    actions, _ = policy.predict(batch, episode_start=[True] * 3)
+    assert actions.tolist() == [0, 0, 0]
+
+
+def test_noisy_demos_are_cleaned_by_cutting_loops():
+    rng = np.random.default_rng(1)
+    expert = tracesynth.ProgramPolicy("WHILE(frontIsClear, (move; IF(markersPresent, pickMarker)))")
+
+    undo = []
+
+    def dithering(obs):
+        # Now and then a turn, undone on the next step: a detour that comes back.
+        if undo:
+            return undo.pop()
+        if rng.random() < 0.3:
+            undo.append(2)
+            return 1
+        return int(expert.predict(obs)[0])
+
+    demos = tracesynth.collect_demos("harvester", dithering, n=6, seed=0)
+    noisy = sum(len(d.trace()) > len(d.trace(cut_loops=True)) for d in demos)
+    assert noisy >= 1
+    clean = tracesynth.synthesize(demos, cut_loops=True, match="output", **LIMITS)
+    assert clean.solved
+    (row,) = tracesynth.evaluate_transfer(clean.program, task="harvester", episodes=100)
+    assert row.success_rate >= 0.9, f"{clean.program}: {row}"
+
+
+def test_ppo_demos_give_a_program_that_transfers():
+    from stable_baselines3 import PPO
+
+    venv = envs.sb3_vec_env(8, task="corridor")
+    venv.seed(0)
+    model = PPO("MlpPolicy", venv, n_steps=64, batch_size=128, seed=0, device="cpu", verbose=0)
+    model.learn(30_000)
+    demos = tracesynth.collect_demos("corridor", model, n=10, seed=0)
+    assert sum(d.success for d in demos) >= 5, "PPO learned the corridor"
+    result = tracesynth.synthesize(demos, match="output", cut_loops=True, **LIMITS)
+    assert result.solved
+    program, ppo = tracesynth.evaluate_transfer(
+        result.program, task="corridor", episodes=100, demonstrator=model
+    )
+    assert program.success_rate >= 0.9, f"{result.program}: {program} (PPO: {ppo})"
+
+
+def test_the_demo_command_prints_the_program_and_the_transfer_table(capsys):
+    from tracesynth.cli import main
+
+    assert main(["demo"]) == 0
+    out = capsys.readouterr().out
+    assert "task corridor: 5 demos from expert (5 reached the goal)" in out
+    assert "program: WHILE(frontIsClear, move)" in out
+    assert "| synthesized program | 100 fresh | 1.00 |" in out
+    assert "| expert | 100 fresh | 1.00 |" in out

@@ -1,0 +1,141 @@
+"""KarelDemo-v0: Gymnasium's and SB3's own checkers, seeding, the native vector env and the
+SB3 VecEnv over the Rust core."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import tracesynth  # noqa: F401  (registers KarelDemo-v0)
+from tracesynth import envs
+
+TASKS = [*envs.tasks(), "bench:d6-000"]
+
+
+@pytest.mark.parametrize("task", TASKS)
+@pytest.mark.parametrize("render_mode", [None, "ansi", "rgb_array"])
+def test_gymnasium_check_env_passes(task, render_mode):
+    from gymnasium.utils.env_checker import check_env
+
+    env = gym.make("KarelDemo-v0", task=task, render_mode=render_mode)
+    check_env(env.unwrapped)
+    env.close()
+
+
+@pytest.mark.parametrize("task", TASKS)
+def test_sb3_check_env_passes(task):
+    from stable_baselines3.common.env_checker import check_env
+
+    check_env(gym.make("KarelDemo-v0", task=task).unwrapped, warn=True)
+
+
+def test_the_env_id_resolves_without_importing_tracesynth_first():
+    code = (
+        "import gymnasium as gym\n"
+        "env = gym.make('tracesynth:KarelDemo-v0')\n"
+        "obs, info = env.reset(seed=0)\n"
+        "print(obs.shape, type(info['world']).__name__)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "(17, 3, 14) World"
+
+
+def test_an_episode_follows_the_documented_spaces_rewards_and_end():
+    env = gym.make("KarelDemo-v0", task="corridor", render_mode="ansi")
+    obs, info = env.reset(seed=5)
+    world, goal = info["world"], info["goal"]
+    assert obs.shape == env.observation_space.shape and obs.dtype == np.uint8
+    assert goal.hero == (0, world.cols - 1) and goal.direction == "E"
+    assert "#" in env.render() and ">" in env.render()
+    total, steps = 0.0, 0
+    while True:
+        obs, reward, terminated, truncated, info = env.step(0)
+        total, steps = total + reward, steps + 1
+        if terminated or truncated:
+            break
+    assert terminated and not truncated and steps == world.cols - 1
+    assert info["world"] == goal
+    # Each step: -0.01 plus 0.1 for one cell nearer; the last adds the goal reward 1.
+    assert total == pytest.approx(steps * (-0.01 + 0.1) + 1.0)
+    env.reset(seed=5)
+    for _ in range(40):
+        *_, terminated, truncated, _ = env.step(1)
+    assert truncated and not terminated, "turning in place never arrives: truncated at 40"
+
+
+def test_seeds_give_the_same_episodes_and_larger_layouts_larger_worlds():
+    a, b = gym.make("KarelDemo-v0", task="harvester"), gym.make("KarelDemo-v0", task="harvester")
+    for seed in range(5):
+        oa, ia = a.reset(seed=seed)
+        ob, ib = b.reset(seed=seed)
+        assert np.array_equal(oa, ob) and ia["world"] == ib["world"]
+    sizes = {a.reset(seed=s)[1]["world"].cols for s in range(40)}
+    assert min(sizes) >= 4 and max(sizes) <= 12 and len(sizes) > 3
+    big = gym.make("KarelDemo-v0", task="harvester", layout={"length": [20, 30]})
+    assert big.observation_space.shape == (17, 3, 32)
+    assert all(20 <= big.reset(seed=s)[1]["world"].cols <= 30 for s in range(10))
+
+
+def test_rgb_frames_have_one_size_whatever_the_world():
+    env = gym.make("KarelDemo-v0", task="four-corners", render_mode="rgb_array")
+    shapes = set()
+    for seed in range(6):
+        env.reset(seed=seed)
+        frame = env.render()
+        assert frame.dtype == np.uint8 and frame.ndim == 3 and frame.shape[2] == 3
+        shapes.add(frame.shape)
+    assert len(shapes) == 1
+
+
+def test_the_vector_env_steps_like_single_envs_with_next_step_autoreset():
+    n = 6
+    venv = gym.make_vec("KarelDemo-v0", num_envs=n, vectorization_mode="vector_entry_point")
+    assert venv.metadata["autoreset_mode"] == gym.vector.AutoresetMode.NEXT_STEP
+    obs, _ = venv.reset(seed=3)
+    assert obs.shape == (n, 17, 3, 14)
+    core = venv.unwrapped.core
+    ended = np.zeros(n, dtype=bool)
+    finished = 0
+    rng = np.random.default_rng(0)
+    for _ in range(40):
+        worlds = [core.world(i) for i in range(n)]
+        actions = rng.choice([0, 0, 0, 3], size=n)
+        obs, rewards, terminated, truncated, _ = venv.step(actions)
+        for i in range(n):
+            if ended[i]:
+                assert rewards[i] == 0 and not terminated[i] and not truncated[i]
+                continue
+            replay = tracesynth.karel.run(
+                tracesynth.karel.parse(envs.ACTIONS[actions[i]]), worlds[i]
+            ).final
+            assert core.world(i) == replay
+        ended = terminated | truncated
+        finished += int(ended.sum())
+    assert finished >= n
+    with pytest.raises(ValueError, match="integers in 0..5"):
+        venv.step(np.full(n, 7))
+
+
+def test_ppo_trains_on_the_sb3_vec_env():
+    from stable_baselines3 import PPO
+
+    venv = envs.sb3_vec_env(4, task="corridor")
+    venv.seed(1)
+    obs = venv.reset()
+    assert obs.shape == (4, 17, 3, 14)
+    model = PPO("MlpPolicy", venv, n_steps=32, batch_size=64, n_epochs=1, seed=0, device="cpu")
+    model.learn(256)
+    venv.reset()
+    venv.step_async(np.zeros(4, dtype=np.int64))
+    seen_terminal = False
+    for _ in range(20):
+        obs, rewards, dones, infos = venv.step_wait()
+        for i in np.flatnonzero(dones):
+            assert infos[i]["terminal_observation"].shape == (17, 3, 14)
+            assert infos[i]["TimeLimit.truncated"] is False
+            seen_terminal = True
+        venv.step_async(np.zeros(4, dtype=np.int64))
+    assert seen_terminal, "walking east ends corridor episodes within 20 steps"
