@@ -193,7 +193,8 @@ class KarelDemoVecEnv(VectorEnv):
     rayon from 1024 envs). Next-step autoreset: an env whose episode ended on one step is
     reset by the next, which ignores its action and returns the new episode's first
     observation with reward 0. With ``copy=False`` the returned arrays are the core's own
-    buffers, overwritten by the next step (faster; copy what you keep). Arguments as
+    buffers, updated in place by the next step (faster): copy what you keep, and do not write
+    to them, since a step rewrites only the cells it changes. Arguments as
     :class:`KarelDemoEnv`; ``max_episode_steps`` (what ``gym.make_vec`` passes) sets the step
     limit."""
 

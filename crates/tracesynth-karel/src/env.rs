@@ -54,6 +54,9 @@ pub struct KarelEnv {
     goal: World,
     steps: u32,
     potential: f64,
+    /// Markers by which the world's cells differ from the goal's, kept as the hero changes
+    /// its cell's markers, so a step costs no pass over the grid.
+    marker_diff: u32,
     crashed: bool,
 }
 
@@ -80,10 +83,11 @@ impl KarelEnv {
             goal: instance.goal,
             steps: 0,
             potential: 0.0,
+            marker_diff: 0,
             crashed: false,
             task,
         };
-        env.potential = env.potential();
+        env.start_episode();
         Ok(env)
     }
 
@@ -101,13 +105,23 @@ impl KarelEnv {
         let instance = self.task.instance(seed);
         self.world = instance.world;
         self.goal = instance.goal;
+        self.start_episode();
+    }
+
+    fn start_episode(&mut self) {
         self.steps = 0;
         self.crashed = false;
+        self.marker_diff = (self.world.markers().iter())
+            .zip(self.goal.markers())
+            .map(|(x, y)| u32::from(x.abs_diff(*y)))
+            .sum();
         self.potential = self.potential();
     }
 
     /// Performs `action` under the task's semantics and scores it.
     pub fn step(&mut self, action: Action) -> Step {
+        let cell = self.world.hero_index();
+        let before = self.world.markers()[cell];
         let stats = run_in_place(
             &[Op::Act(action)],
             &mut self.world,
@@ -116,10 +130,18 @@ impl KarelEnv {
         );
         self.crashed = matches!(stats.outcome, Outcome::Crashed(_));
         self.steps += 1;
+        let goal = self.goal.markers()[cell];
+        let after = self.world.markers()[cell];
+        self.marker_diff =
+            self.marker_diff + u32::from(after.abs_diff(goal)) - u32::from(before.abs_diff(goal));
         let reward = self.task.task.reward;
         let now = self.potential();
         let before = std::mem::replace(&mut self.potential, now);
-        let reached = self.world == self.goal;
+        let (w, g) = (&self.world, &self.goal);
+        let reached = self.marker_diff == 0
+            && w.hero() == g.hero()
+            && w.direction() == g.direction()
+            && w.bag() == g.bag();
         Step {
             reward: reward.step
                 + reward.shaping * (self.potential - before)
@@ -129,20 +151,37 @@ impl KarelEnv {
         }
     }
 
+    /// Performs `action` like [`KarelEnv::step`] and brings `obs`, this env's observation
+    /// before the step, up to date by rewriting only what a primitive can change: the hero's
+    /// old and new cells, and the bag plane when the bag changed.
+    pub fn step_into(&mut self, action: Action, obs: &mut [u8]) -> Step {
+        let (old_cell, old_bag) = (self.world.hero(), self.world.bag());
+        let step = self.step(action);
+        let (c, h, w) = self.observation_shape();
+        let plane = h * w;
+        for (r, col) in [old_cell, self.world.hero()] {
+            let cell = (r + 1) * w + col + 1;
+            (0..4).for_each(|d| obs[d * plane + cell] = 0);
+            (5..16).for_each(|k| obs[k * plane + cell] = 0);
+            let m = self.world.markers_at(r, col).min(10) as usize;
+            obs[(5 + m) * plane + cell] = 1;
+        }
+        let (hr, hc) = self.world.hero();
+        obs[self.world.direction().index() * plane + (hr + 1) * w + hc + 1] = 1;
+        if c == 17 && self.world.bag() != old_bag {
+            obs[16 * plane..].fill(self.world.bag().min(255) as u8);
+        }
+        step
+    }
+
     /// The reward's potential: minus the hero's distance to its goal cell, minus one for a
     /// wrong direction, minus the marker differences over all cells.
     fn potential(&self) -> f64 {
-        let (w, g) = (&self.world, &self.goal);
-        let (a, b) = (w.hero(), g.hero());
-        let distance =
-            a.0.abs_diff(b.0) + a.1.abs_diff(b.1) + usize::from(w.direction() != g.direction());
-        let markers: u32 = w
-            .markers()
-            .iter()
-            .zip(g.markers())
-            .map(|(x, y)| u32::from(x.abs_diff(*y)))
-            .sum();
-        -((distance as u32 + markers) as f64)
+        let (a, b) = (self.world.hero(), self.goal.hero());
+        let distance = a.0.abs_diff(b.0)
+            + a.1.abs_diff(b.1)
+            + usize::from(self.world.direction() != self.goal.direction());
+        -f64::from(distance as u32 + self.marker_diff)
     }
 
     /// Writes the observation into `out` (exactly the shape's size).
@@ -351,7 +390,11 @@ impl KarelVecEnv {
                         truncated: false,
                     }
                 }
-                None => env.step(*a),
+                None => {
+                    let s = env.step_into(*a, out);
+                    (*r, *te, *tr) = (s.reward, s.terminated, s.truncated);
+                    return;
+                }
             };
             env.write_observation(out);
             (*r, *te, *tr) = (s.reward, s.terminated, s.truncated);
@@ -441,6 +484,11 @@ mod tests {
             .collect()
     }
 
+    fn obs_size(env: &KarelEnv) -> usize {
+        let (c, h, w) = env.observation_shape();
+        c * h * w
+    }
+
     #[test]
     fn shaping_rewards_progress_and_truncation_comes_at_the_limit() {
         let t = task("corridor");
@@ -495,6 +543,54 @@ mod tests {
 
     #[test]
     fn a_vector_env_autoresets_on_the_next_step_and_matches_single_envs() {
+        for name in ["harvester", "top-off", "four-corners"] {
+            let t = task(name);
+            let mut venv = KarelVecEnv::new(t.clone(), 4, None).unwrap();
+            let size = venv.observation_size();
+            let mut obs = vec![0; 4 * size];
+            venv.reset(2, &mut obs);
+            let (mut r, mut te, mut tr) = ([0.0; 4], [false; 4], [false; 4]);
+            let mut state = 7u64;
+            for _ in 0..300 {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let acts: Vec<u8> = (0..4)
+                    .map(|i| ((state >> (8 * i + 16)) % 5) as u8)
+                    .collect();
+                venv.step(&acts, &mut obs, &mut r, &mut te, &mut tr)
+                    .unwrap();
+                for (i, env) in venv.envs().iter().enumerate() {
+                    let mut full = vec![0; size];
+                    env.write_observation(&mut full);
+                    assert_eq!(
+                        &obs[i * size..(i + 1) * size],
+                        &full[..],
+                        "{name}: incremental = full"
+                    );
+                }
+            }
+        }
+        // Ten or more markers on one cell, and back: the 10-or-more plane is cleared too.
+        let mut env = KarelEnv::new(task("top-off"), None).unwrap();
+        env.reset(0);
+        let size = obs_size(&env);
+        let mut obs = vec![0; size];
+        env.write_observation(&mut obs);
+        let acts = [Action::PutMarker; 11]
+            .into_iter()
+            .chain([Action::PickMarker; 3]);
+        for a in acts {
+            env.step_into(a, &mut obs);
+            let mut full = vec![0; size];
+            env.write_observation(&mut full);
+            assert_eq!(
+                obs,
+                full,
+                "after {a:?} with {} markers",
+                env.world().markers_at(0, 0)
+            );
+        }
         let t = task("corridor");
         for n in [3, PARALLEL_FROM + 5] {
             let mut venv = KarelVecEnv::new(t.clone(), n, None).unwrap();
