@@ -139,3 +139,11 @@ def test_the_demo_command_prints_the_program_and_the_transfer_table(capsys):
     assert "program: WHILE(frontIsClear, move)" in out
     assert "| synthesized program | 100 fresh | 1.00 |" in out
     assert "| expert | 100 fresh | 1.00 |" in out
+
+
+def test_a_program_that_runs_out_before_the_goal_fails_rather_than_restarting():
+    # Corridors have 4-12 cells: two moves never reach the end, though repeating them would.
+    (row,) = tracesynth.evaluate_transfer("(move; move)", task="corridor", episodes=20)
+    assert row.success_rate == 0.0
+    (row,) = tracesynth.evaluate_transfer("WHILE(frontIsClear, move)", task="corridor", episodes=20)
+    assert row.success_rate == 1.0

@@ -170,16 +170,22 @@ class TransferRow:
     mean_return: float
 
 
-def _evaluate(actor, env, episodes: int, seed: int, stop_when_finished=None) -> tuple:
+def _evaluate(actor, env, episodes: int, seed: int, finished=None) -> tuple:
+    """Success rate and mean return over ``episodes`` episodes; ``finished`` (for programs)
+    ends an episode, failed, when the program has run out before the goal: the action it
+    offers then is its restart's, so it is not taken."""
     successes, returns = 0, []
     for k in range(episodes):
         obs, _ = env.reset(seed=seed + k)
         total, start = 0.0, True
         while True:
-            obs, reward, terminated, truncated, _ = env.step(actor(obs, start))
+            action = actor(obs, start)
+            if finished is not None and finished():
+                break
             start = False
+            obs, reward, terminated, truncated, _ = env.step(action)
             total += reward
-            if terminated or truncated or (stop_when_finished and stop_when_finished()):
+            if terminated or truncated:
                 successes += bool(terminated)
                 break
         returns.append(total)
