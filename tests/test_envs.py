@@ -139,3 +139,21 @@ def test_ppo_trains_on_the_sb3_vec_env():
             seen_terminal = True
         venv.step_async(np.zeros(4, dtype=np.int64))
     assert seen_terminal, "walking east ends corridor episodes within 20 steps"
+
+
+def test_the_shipped_tasks_match_their_schema_and_every_bench_task_has_its_json():
+    import json
+    from pathlib import Path
+
+    import jsonschema
+
+    root = Path(__file__).resolve().parent.parent / "envs" / "karel"
+    schema = json.loads((root / "tasks.schema.json").read_text())
+    tasks = json.loads((root / "tasks.json").read_text())
+    jsonschema.validate(tasks, schema)
+    assert sorted(tasks["tasks"]) == sorted(envs.tasks()) and tasks["default"] == "corridor"
+    for name in ["corridor", "bench:d8-010"]:
+        jsonschema.validate({**tasks, "tasks": {"t": envs.task_spec(name)[1]}}, schema)
+    broken = {**tasks, "tasks": {"t": {**tasks["tasks"]["corridor"], "layout": {"kind": "maze"}}}}
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate(broken, schema)

@@ -62,8 +62,8 @@ def _actor(policy, env: gym.Env) -> Callable:
         if policy != "expert":
             raise ValueError(f"policy must be 'expert', an SB3 model or a callable, not {policy!r}")
         policy = ProgramPolicy(
-            karel.parse(env.unwrapped.spec_json["program"], grammar=_grammar(env)),
-            semantics=env.unwrapped.spec_json.get("semantics", "thesis"),
+            karel.parse(env.unwrapped.task_definition["program"], grammar=_grammar(env)),
+            semantics=env.unwrapped.task_definition.get("semantics", "thesis"),
         )
     if hasattr(policy, "predict"):
         return lambda obs, start: int(
@@ -75,7 +75,7 @@ def _actor(policy, env: gym.Env) -> Callable:
 
 
 def _grammar(env) -> str:
-    return env.unwrapped.spec_json.get("grammar", "thesis")
+    return env.unwrapped.task_definition.get("grammar", "thesis")
 
 
 def collect_demos(env, policy="expert", n: int = 5, seed: int = 0) -> list[Demo]:

@@ -124,6 +124,9 @@ class KarelDemoEnv(gym.Env):
     | ``layout`` | ``None`` | updates to the layout's parameters, e.g. ``{"length": [13, 30]}`` |
     | ``max_steps`` | the task's | the step limit |
 
+    The env's ``task`` is the task's name and ``task_definition`` its definition (a dict in the
+    format of ``envs/karel/tasks.json``, overrides applied).
+
     ## Vectorized environment
     ``gym.make_vec("KarelDemo-v0", num_envs=N, vectorization_mode="vector_entry_point")``
     gives :class:`KarelDemoVecEnv`, which steps all N worlds in Rust in one call.
@@ -142,7 +145,7 @@ class KarelDemoEnv(gym.Env):
         if render_mode == "human" and not _HUMAN:
             raise ValueError("render_mode='human' needs a display; use 'rgb_array' or 'ansi'")
         self.task, spec = task_spec(task, layout=layout, max_steps=max_steps)
-        self.spec_json = spec
+        self.task_definition = spec
         self.core = _core.KarelEnvCore(self.task, json.dumps(spec), canvas)
         self.observation_space = _observation_space(self.core.observation_shape)
         self.action_space = spaces.Discrete(5)
@@ -198,7 +201,7 @@ class KarelDemoVecEnv(VectorEnv):
     :class:`KarelDemoEnv`; ``max_episode_steps`` (what ``gym.make_vec`` passes) sets the step
     limit."""
 
-    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": ["rgb_array"]}
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
 
     def __init__(
         self,
@@ -211,11 +214,13 @@ class KarelDemoVecEnv(VectorEnv):
         copy: bool = True,
         render_mode=None,
     ) -> None:
+        if render_mode is not None:
+            raise ValueError("the vector env does not render; render a single KarelDemo-v0")
         self.task, spec = task_spec(task, layout=layout, max_steps=max_episode_steps or max_steps)
         self.core = _core.KarelVecEnvCore(self.task, json.dumps(spec), num_envs, canvas)
         self.num_envs = num_envs
         self.copy = copy
-        self.render_mode = render_mode
+        self.render_mode = None
         shape = self.core.buffers()[0].shape[1:]
         self.single_observation_space = _observation_space(shape)
         self.single_action_space = spaces.Discrete(5)
@@ -235,9 +240,6 @@ class KarelDemoVecEnv(VectorEnv):
         self.core.step(np.asarray(actions, dtype=np.int64).reshape(-1))
         obs, rewards, terminated, truncated = self._buffers
         return self._out(obs), self._out(rewards), self._out(terminated), self._out(truncated), {}
-
-    def render(self):
-        return None
 
 
 def sb3_vec_env(num_envs: int = 8, task=None, **kwargs):

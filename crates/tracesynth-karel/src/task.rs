@@ -242,8 +242,9 @@ impl Layout {
                 Ok(())
             }
             Layout::Room { rows, cols } => range("rows", *rows, 2).and(range("cols", *cols, 2)),
+            // A staircase of n steps needs an (n + 1) x (n + 1) interior.
             Layout::Stairs { steps } => {
-                range("steps", *steps, 1).and(range("steps", (steps.0 + 1, steps.1 + 1), 2))
+                range("steps", *steps, 1).and(range("steps + 1", (steps.0 + 1, steps.1 + 1), 2))
             }
             Layout::Worlds { worlds } if worlds.is_empty() => {
                 Err("worlds must list at least one world".into())
