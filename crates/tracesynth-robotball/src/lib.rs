@@ -1,0 +1,699 @@
+//! The robot-and-ball grid domain of the thesis (Example 1, Figure 2.3): a robot on an
+//! `n x n` grid fetches a ball. The state is the robot's and the ball's cells, whether the
+//! robot holds the ball, and the grid size.
+//!
+//! The DSL, as a [`Grammar`] the synthesis engine enumerates ([`grid_grammar`]):
+//! ```text
+//! Start = Sequence
+//! Sequence = Operation | (Operation; Sequence)
+//! Operation = Transformation | ControlStatement
+//! Transformation = moveRight | moveDown | moveLeft | moveUp | drop | grab
+//! ControlStatement = IF(Condition, Sequence, Sequence) | WHILE(Condition, Sequence)
+//! Condition = atTop | atBottom | atLeft | atRight
+//!           | notAtTop | notAtBottom | notAtLeft | notAtRight
+//! ```
+//!
+//! Semantics ([`GridDomain`]): `x` grows to the right and `y` downward, `(0, 0)` is the top
+//! left. Nothing ever fails:
+//! - a move off the grid does nothing; a robot holding the ball carries it;
+//! - `grab` takes the ball when it lies on the robot's cell and the robot holds nothing, and
+//!   does nothing otherwise; `drop` puts a held ball down on the robot's cell, and does nothing
+//!   when the robot holds none;
+//! - `atTop` is `y == 0`, `atBottom` is `y == n - 1`, `atLeft` is `x == 0`, `atRight` is
+//!   `x == n - 1`, and `notAt...` their negations;
+//! - `WHILE` stops, silently, after [`WHILE_CAP_PER_SIDE`]` * n` iterations.
+//!
+//! A run's trace is its initial state and the state after every primitive that changed it.
+//!
+//! ```
+//! use tracesynth_robotball::{run, GridDomain, GridState};
+//! let domain = GridDomain::new();
+//! let fetch = domain.parse_tree("(WHILE(notAtRight, moveRight); grab)").unwrap();
+//! let start = GridState { robot: (0, 2), ball: (3, 2), holds: false, size: 4 };
+//! let trace = run(&domain, &fetch, &start);
+//! assert_eq!(trace.len(), 5); // the start, three moves and the grab
+//! assert!(trace.last().unwrap().holds);
+//! ```
+
+#![deny(missing_docs)]
+
+use std::fmt::Write;
+use tracesynth_engine::Domain;
+use tracesynth_grammar::{Grammar, Program, RuleId};
+
+/// A state of the grid world.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct GridState {
+    /// The robot's cell, `(x, y)`.
+    pub robot: (u8, u8),
+    /// The ball's cell, `(x, y)`; the robot's while it holds the ball.
+    pub ball: (u8, u8),
+    /// Whether the robot holds the ball.
+    pub holds: bool,
+    /// The grid's side, `n`.
+    pub size: u8,
+}
+
+/// `WHILE` runs at most this many times the grid's side iterations.
+pub const WHILE_CAP_PER_SIDE: usize = 4;
+
+/// The primitives.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Primitive {
+    /// `x + 1`.
+    MoveRight,
+    /// `y + 1`.
+    MoveDown,
+    /// `x - 1`.
+    MoveLeft,
+    /// `y - 1`.
+    MoveUp,
+    /// Put a held ball down.
+    Drop,
+    /// Take the ball from the robot's cell.
+    Grab,
+}
+
+impl Primitive {
+    /// All primitives, in the grammar's order.
+    pub const ALL: [Primitive; 6] = [
+        Primitive::MoveRight,
+        Primitive::MoveDown,
+        Primitive::MoveLeft,
+        Primitive::MoveUp,
+        Primitive::Drop,
+        Primitive::Grab,
+    ];
+
+    /// The name in the DSL.
+    pub fn name(self) -> &'static str {
+        [
+            "moveRight",
+            "moveDown",
+            "moveLeft",
+            "moveUp",
+            "drop",
+            "grab",
+        ][self as usize]
+    }
+
+    /// `state` after this primitive, as the module docs define it.
+    pub fn apply(self, mut s: GridState) -> GridState {
+        let last = s.size - 1;
+        let (x, y) = s.robot;
+        match self {
+            Primitive::MoveRight if x < last => s.robot.0 += 1,
+            Primitive::MoveDown if y < last => s.robot.1 += 1,
+            Primitive::MoveLeft if x > 0 => s.robot.0 -= 1,
+            Primitive::MoveUp if y > 0 => s.robot.1 -= 1,
+            Primitive::Drop => s.holds = false,
+            Primitive::Grab if s.ball == s.robot => s.holds = true,
+            _ => {}
+        }
+        if s.holds {
+            s.ball = s.robot;
+        }
+        s
+    }
+}
+
+/// The conditions: `atTop`, `atBottom`, `atLeft`, `atRight` and their negations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Condition {
+    /// 0 top, 1 bottom, 2 left, 3 right.
+    pub edge: u8,
+    /// `notAt...`.
+    pub negated: bool,
+}
+
+impl Condition {
+    /// All conditions, in the grammar's order.
+    pub const ALL: [Condition; 8] = [
+        Condition::at(0, false),
+        Condition::at(1, false),
+        Condition::at(2, false),
+        Condition::at(3, false),
+        Condition::at(0, true),
+        Condition::at(1, true),
+        Condition::at(2, true),
+        Condition::at(3, true),
+    ];
+
+    const fn at(edge: u8, negated: bool) -> Condition {
+        Condition { edge, negated }
+    }
+
+    /// The name in the DSL.
+    pub fn name(self) -> &'static str {
+        let names = [
+            "atTop",
+            "atBottom",
+            "atLeft",
+            "atRight",
+            "notAtTop",
+            "notAtBottom",
+            "notAtLeft",
+            "notAtRight",
+        ];
+        names[self.edge as usize + 4 * usize::from(self.negated)]
+    }
+
+    /// Whether it holds in `s`.
+    pub fn holds(self, s: &GridState) -> bool {
+        let (x, y) = s.robot;
+        let last = s.size - 1;
+        let at = [y == 0, y == last, x == 0, x == last][self.edge as usize];
+        at != self.negated
+    }
+}
+
+/// What a rule does.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Kind {
+    /// `Start`, `Sequence = Operation`, `Operation = ...`: its one child.
+    Pass,
+    /// `(Operation; Sequence)`.
+    Seq,
+    Prim(Primitive),
+    If,
+    While,
+    Cond(Condition),
+}
+
+/// The grid domain: its grammar and interpreter, a [`Domain`] of the synthesis engine.
+#[derive(Clone, Debug)]
+pub struct GridDomain {
+    grammar: Grammar,
+    kinds: Vec<Kind>,
+}
+
+impl Default for GridDomain {
+    fn default() -> Self {
+        GridDomain::new()
+    }
+}
+
+/// The grid DSL as a generic grammar (21 rules; see the module docs).
+pub fn grid_grammar() -> Grammar {
+    GridDomain::new().grammar
+}
+
+impl GridDomain {
+    /// The domain with the grammar of the module docs.
+    pub fn new() -> GridDomain {
+        let mut g = Grammar::builder("robot-ball-grid", "Start");
+        let start = g.nonterminal("Start");
+        let seq = g.nonterminal("Sequence");
+        let op = g.nonterminal("Operation");
+        let tr = g.nonterminal("Transformation");
+        let ctrl = g.nonterminal("ControlStatement");
+        let cond = g.nonterminal("Condition");
+        let mut kinds = vec![Kind::Pass];
+        g.rule("Start", start, &[seq]);
+        g.rule("Sequence=Operation", seq, &[op]);
+        g.rule("Sequence=(Operation; Sequence)", seq, &[op, seq]);
+        g.rule("Operation=Transformation", op, &[tr]);
+        g.rule("Operation=ControlStatement", op, &[ctrl]);
+        kinds.extend([Kind::Pass, Kind::Seq, Kind::Pass, Kind::Pass]);
+        for p in Primitive::ALL {
+            g.rule(p.name(), tr, &[]);
+            kinds.push(Kind::Prim(p));
+        }
+        g.rule("IF", ctrl, &[cond, seq, seq]);
+        g.rule("WHILE", ctrl, &[cond, seq]);
+        kinds.extend([Kind::If, Kind::While]);
+        for c in Condition::ALL {
+            g.rule(c.name(), cond, &[]);
+            kinds.push(Kind::Cond(c));
+        }
+        let grammar = g.build().expect("the grid grammar is productive");
+        GridDomain { grammar, kinds }
+    }
+
+    fn kind(&self, rule: RuleId) -> Kind {
+        self.kinds[rule.0 as usize]
+    }
+
+    /// A program's text: sequences as `(a; b; c)`, as the module docs write them.
+    pub fn print(&self, program: &Program) -> String {
+        let mut out = String::new();
+        self.print_into(program, &mut out, false);
+        out
+    }
+
+    fn print_into(&self, p: &Program, out: &mut String, in_seq: bool) {
+        match self.kind(p.rule) {
+            Kind::Pass => self.print_into(&p.children[0], out, in_seq),
+            Kind::Seq => {
+                if !in_seq {
+                    out.push('(');
+                }
+                self.print_into(&p.children[0], out, false);
+                out.push_str("; ");
+                self.print_into(&p.children[1], out, true);
+                if !in_seq {
+                    out.push(')');
+                }
+            }
+            Kind::Prim(prim) => out.push_str(prim.name()),
+            Kind::Cond(c) => out.push_str(c.name()),
+            Kind::If | Kind::While => {
+                let name = if self.kind(p.rule) == Kind::If {
+                    "IF"
+                } else {
+                    "WHILE"
+                };
+                let _ = write!(out, "{name}(");
+                for (i, c) in p.children.iter().enumerate() {
+                    if i > 0 {
+                        out.push_str(", ");
+                    }
+                    self.print_into(c, out, false);
+                }
+                out.push(')');
+            }
+        }
+    }
+
+    /// The program tree of a text in the syntax [`GridDomain::print`] writes (a top-level
+    /// sequence may omit its parentheses), with the position of the first error.
+    pub fn parse_tree(&self, text: &str) -> Result<Program, String> {
+        let tokens = tokens(text);
+        let mut parser = Parser {
+            domain: self,
+            tokens: &tokens,
+            next: 0,
+        };
+        let ops = parser.sequence_items(true)?;
+        if parser.next != tokens.len() {
+            return Err(format!(
+                "unexpected {:?} at token {}",
+                tokens[parser.next],
+                parser.next + 1
+            ));
+        }
+        Ok(Program::new(self.rule("Start"), vec![self.sequence(ops)]))
+    }
+
+    fn rule(&self, name: &str) -> RuleId {
+        let i = self
+            .grammar
+            .rules()
+            .iter()
+            .position(|r| r.name == name)
+            .expect("a rule of the grid grammar");
+        RuleId(i as u16)
+    }
+
+    /// A `Sequence` tree of operations, right-nested.
+    fn sequence(&self, mut ops: Vec<Program>) -> Program {
+        let last = ops.pop().expect("a sequence has an operation");
+        let tail = Program::new(self.rule("Sequence=Operation"), vec![last]);
+        ops.into_iter().rev().fold(tail, |rest, op| {
+            Program::new(self.rule("Sequence=(Operation; Sequence)"), vec![op, rest])
+        })
+    }
+
+    /// Runs `node` of `arena` from `state`, calling `step` after every change.
+    fn exec(
+        &self,
+        arena: &Arena,
+        node: u32,
+        state: &mut GridState,
+        step: &mut dyn FnMut(&GridState),
+    ) {
+        let n = &arena.nodes[node as usize];
+        match self.kind(n.rule) {
+            Kind::Pass => self.exec(arena, n.kids[0], state, step),
+            Kind::Seq => {
+                self.exec(arena, n.kids[0], state, step);
+                self.exec(arena, n.kids[1], state, step);
+            }
+            Kind::Prim(p) => {
+                let next = p.apply(*state);
+                if next != *state {
+                    *state = next;
+                    step(state);
+                }
+            }
+            Kind::If => {
+                let branch = if self.test(arena, n.kids[0], state) {
+                    n.kids[1]
+                } else {
+                    n.kids[2]
+                };
+                self.exec(arena, branch, state, step);
+            }
+            Kind::While => {
+                let cap = WHILE_CAP_PER_SIDE * usize::from(state.size);
+                let mut iterations = 0;
+                while iterations < cap && self.test(arena, n.kids[0], state) {
+                    self.exec(arena, n.kids[1], state, step);
+                    iterations += 1;
+                }
+            }
+            Kind::Cond(_) => {}
+        }
+    }
+
+    fn test(&self, arena: &Arena, node: u32, state: &GridState) -> bool {
+        match self.kind(arena.nodes[node as usize].rule) {
+            Kind::Cond(c) => c.holds(state),
+            _ => unreachable!("a Condition node"),
+        }
+    }
+}
+
+/// One compiled rule application: the rule and its children's nodes.
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    rule: RuleId,
+    kids: [u32; 3],
+}
+
+/// Where the grid domain's compiled programs live: one node per rule application.
+#[derive(Clone, Debug, Default)]
+pub struct Arena {
+    nodes: Vec<Node>,
+}
+
+impl Domain for GridDomain {
+    type State = GridState;
+    type Part = u32;
+    type Arena = Arena;
+
+    fn grammar(&self) -> &Grammar {
+        &self.grammar
+    }
+
+    fn compose(&self, arena: &mut Arena, rule: RuleId, children: &[u32]) -> Option<u32> {
+        let mut kids = [0; 3];
+        kids[..children.len()].copy_from_slice(children);
+        arena.nodes.push(Node { rule, kids });
+        Some(arena.nodes.len() as u32 - 1)
+    }
+
+    fn run(
+        &self,
+        arena: &Arena,
+        program: u32,
+        input: &GridState,
+        step: &mut dyn FnMut(&GridState),
+    ) -> bool {
+        let mut state = *input;
+        self.exec(arena, program, &mut state, step);
+        true
+    }
+
+    fn reset(&self, arena: &mut Arena) {
+        arena.nodes.clear();
+    }
+}
+
+/// The trace of `program` from `start`: the start and every state a primitive changed.
+pub fn run(domain: &GridDomain, program: &Program, start: &GridState) -> Vec<GridState> {
+    let mut arena = Arena::default();
+    let root =
+        tracesynth_engine::compile(domain, &mut arena, program).expect("grid programs compile");
+    let mut trace = vec![*start];
+    domain.run(&arena, root, start, &mut |s| trace.push(*s));
+    trace
+}
+
+fn tokens(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut word = String::new();
+    for c in text.chars().chain([' ']) {
+        if c.is_ascii_alphanumeric() {
+            word.push(c);
+            continue;
+        }
+        if !word.is_empty() {
+            out.push(std::mem::take(&mut word));
+        }
+        if !c.is_whitespace() {
+            out.push(c.to_string());
+        }
+    }
+    out
+}
+
+struct Parser<'a> {
+    domain: &'a GridDomain,
+    tokens: &'a [String],
+    next: usize,
+}
+
+impl Parser<'_> {
+    fn peek(&self) -> Option<&str> {
+        self.tokens.get(self.next).map(String::as_str)
+    }
+
+    fn expect(&mut self, what: &str) -> Result<(), String> {
+        match self.peek() {
+            Some(t) if t == what => {
+                self.next += 1;
+                Ok(())
+            }
+            other => Err(format!(
+                "expected {what:?} at token {}, found {other:?}",
+                self.next + 1
+            )),
+        }
+    }
+
+    /// Operations separated by `;`; at the top level without parentheses.
+    fn sequence_items(&mut self, top: bool) -> Result<Vec<Program>, String> {
+        let parenthesised = self.peek() == Some("(");
+        if parenthesised {
+            self.next += 1;
+        } else if !top {
+            return Ok(vec![self.operation()?]);
+        }
+        let mut ops = vec![self.operation()?];
+        while self.peek() == Some(";") {
+            self.next += 1;
+            ops.push(self.operation()?);
+        }
+        if parenthesised {
+            self.expect(")")?;
+        }
+        Ok(ops)
+    }
+
+    fn seq(&mut self) -> Result<Program, String> {
+        let ops = self.sequence_items(false)?;
+        Ok(self.domain.sequence(ops))
+    }
+
+    fn operation(&mut self) -> Result<Program, String> {
+        let d = self.domain;
+        let word = self
+            .peek()
+            .ok_or("expected an operation, found the end")?
+            .to_string();
+        self.next += 1;
+        if let Some(p) = Primitive::ALL.iter().find(|p| p.name() == word) {
+            let leaf = Program::leaf(d.rule(p.name()));
+            return Ok(Program::new(d.rule("Operation=Transformation"), vec![leaf]));
+        }
+        let control = match word.as_str() {
+            "IF" => {
+                self.expect("(")?;
+                let c = self.condition()?;
+                self.expect(",")?;
+                let then = self.seq()?;
+                self.expect(",")?;
+                let other = self.seq()?;
+                self.expect(")")?;
+                Program::new(d.rule("IF"), vec![c, then, other])
+            }
+            "WHILE" => {
+                self.expect("(")?;
+                let c = self.condition()?;
+                self.expect(",")?;
+                let body = self.seq()?;
+                self.expect(")")?;
+                Program::new(d.rule("WHILE"), vec![c, body])
+            }
+            _ => {
+                return Err(format!(
+                    "expected an operation at token {}, found {word:?}",
+                    self.next
+                ))
+            }
+        };
+        Ok(Program::new(
+            d.rule("Operation=ControlStatement"),
+            vec![control],
+        ))
+    }
+
+    fn condition(&mut self) -> Result<Program, String> {
+        let word = self
+            .peek()
+            .ok_or("expected a condition, found the end")?
+            .to_string();
+        let c = Condition::ALL
+            .iter()
+            .find(|c| c.name() == word)
+            .ok_or_else(|| {
+                format!(
+                    "expected a condition at token {}, found {word:?}",
+                    self.next + 1
+                )
+            })?;
+        self.next += 1;
+        Ok(Program::leaf(self.domain.rule(c.name())))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+    use rand::SeedableRng;
+    use tracesynth_engine::{run_config, Config, Example, Limits, MatchMode, Problem};
+
+    fn state(robot: (u8, u8), ball: (u8, u8), size: u8) -> GridState {
+        GridState {
+            robot,
+            ball,
+            holds: false,
+            size,
+        }
+    }
+
+    #[test]
+    fn the_semantics_of_the_module_docs() {
+        let s = state((0, 0), (1, 0), 3);
+        assert_eq!(Primitive::MoveLeft.apply(s), s, "off the grid: nothing");
+        assert_eq!(Primitive::MoveUp.apply(s), s);
+        assert_eq!(Primitive::Grab.apply(s), s, "away from the ball: nothing");
+        assert_eq!(Primitive::Drop.apply(s), s, "holding nothing: nothing");
+        let at = Primitive::MoveRight.apply(s);
+        assert_eq!(at.robot, (1, 0));
+        let held = Primitive::Grab.apply(at);
+        assert!(held.holds);
+        let carried = Primitive::MoveDown.apply(Primitive::MoveRight.apply(held));
+        assert_eq!(
+            (carried.robot, carried.ball),
+            ((2, 1), (2, 1)),
+            "the ball travels along"
+        );
+        let dropped = Primitive::Drop.apply(carried);
+        assert!(!dropped.holds && dropped.ball == (2, 1));
+        assert_eq!(
+            Primitive::MoveLeft.apply(dropped).ball,
+            (2, 1),
+            "a dropped ball stays"
+        );
+        let corner = state((2, 2), (0, 0), 3);
+        let names = |s: &GridState| {
+            Condition::ALL
+                .iter()
+                .filter(|c| c.holds(s))
+                .map(|c| c.name())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(
+            names(&corner),
+            ["atBottom", "atRight", "notAtTop", "notAtLeft"]
+        );
+    }
+
+    #[test]
+    fn while_loops_stop_at_their_cap() {
+        let d = GridDomain::new();
+        let spin = d.parse_tree("WHILE(atTop, (moveRight; moveLeft))").unwrap();
+        let trace = run(&d, &spin, &state((0, 0), (2, 2), 3));
+        assert_eq!(trace.len(), 1 + 2 * WHILE_CAP_PER_SIDE * 3);
+    }
+
+    #[test]
+    fn printing_and_parsing_round_trip() {
+        let d = GridDomain::new();
+        for text in [
+            "moveRight",
+            "(moveRight; grab)",
+            "(WHILE(notAtRight, moveRight); grab; IF(atBottom, drop, (moveDown; drop)))",
+        ] {
+            let tree = d.parse_tree(text).unwrap();
+            d.grammar().check(&tree).unwrap();
+            assert_eq!(d.print(&tree), text);
+        }
+        assert_eq!(
+            d.print(&d.parse_tree("moveUp; drop").unwrap()),
+            "(moveUp; drop)"
+        );
+        assert!(d
+            .parse_tree("WHILE(atTop moveRight)")
+            .unwrap_err()
+            .contains("expected \",\""));
+        assert!(d.parse_tree("jump").unwrap_err().contains("\"jump\""));
+    }
+
+    proptest! {
+        #[test]
+        fn random_programs_print_parse_and_run_within_bounds(seed in any::<u64>(), x in 0u8..5, y in 0u8..5) {
+            let d = GridDomain::new();
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let p = d.grammar().random_program(&mut rng, 7).unwrap();
+            prop_assert_eq!(d.parse_tree(&d.print(&p)).unwrap(), p.clone());
+            let start = state((x, y), (4 - x, y), 5);
+            let trace = run(&d, &p, &start);
+            for pair in trace.windows(2) {
+                prop_assert_ne!(pair[0], pair[1], "only changes are recorded");
+                let (a, b) = (pair[0], pair[1]);
+                prop_assert!(a.robot.0.abs_diff(b.robot.0) + a.robot.1.abs_diff(b.robot.1) <= 1);
+                prop_assert!(b.robot.0 < 5 && b.robot.1 < 5);
+                prop_assert!(!b.holds || b.ball == b.robot);
+            }
+        }
+    }
+
+    #[test]
+    fn the_engine_synthesizes_a_fetch_program_from_demonstrations() {
+        let d = GridDomain::new();
+        let reference = d
+            .parse_tree("(WHILE(notAtRight, moveRight); grab)")
+            .unwrap();
+        let examples: Vec<Example<GridState>> = [(0, 1, 4), (1, 0, 5), (2, 3, 6)]
+            .iter()
+            .map(|&(x, y, n)| {
+                let start = state((x, y), (n - 1, y), n);
+                let trace = run(&d, &reference, &start);
+                Example {
+                    input: start,
+                    output: *trace.last().unwrap(),
+                    trace,
+                }
+            })
+            .collect();
+        let problem = Problem::new(examples.clone(), MatchMode::Exact);
+        let limits = Limits {
+            budget: 200_000,
+            max_size: 14,
+            ..Limits::default()
+        };
+        let result = run_config(
+            &d,
+            &problem,
+            &Config::named("probe+traces+depth+keep").unwrap(),
+            None,
+            &limits,
+        )
+        .unwrap();
+        let found = result.program.expect("solved");
+        let fresh = state((0, 0), (6, 0), 7);
+        assert_eq!(
+            run(&d, &found, &fresh).last(),
+            run(&d, &reference, &fresh).last(),
+            "{}",
+            d.print(&found)
+        );
+        for e in &examples {
+            assert_eq!(run(&d, &found, &e.input), e.trace);
+        }
+    }
+}
