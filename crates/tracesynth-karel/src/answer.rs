@@ -32,7 +32,7 @@
 //! }
 //! ```
 
-use crate::ast::KarelProgram;
+use crate::ast::{Action, KarelProgram, Test};
 use crate::grammar::KarelGrammar;
 use crate::syntax::parse;
 use tracesynth_engine::RuleCounts;
@@ -226,34 +226,19 @@ fn parse_repaired(snippet: &str, grammar: &KarelGrammar) -> Option<KarelProgram>
         })
 }
 
-/// The canonical spelling of every word of the thesis syntax, for respelling.
-const DSL_WORDS: [&str; 17] = [
-    "move",
-    "turnLeft",
-    "turnRight",
-    "pickMarker",
-    "putMarker",
-    "frontIsClear",
-    "leftIsClear",
-    "rightIsClear",
-    "markersPresent",
-    "noMarkersPresent",
-    "IF",
-    "IFELSE",
-    "WHILE",
-    "REPEAT",
-    "NOT",
-    "R",
-    "DEF",
-];
+/// The words of the thesis syntax beyond the actions' and tests' names.
+const KEYWORDS: [&str; 7] = ["IF", "IFELSE", "WHILE", "REPEAT", "NOT", "R", "DEF"];
 
 /// Words of the token syntax that only it uses.
 const TOKEN_SYNTAX_WORDS: [&str; 9] = ["run", "ELSE", "not", "m", "c", "i", "e", "w", "r"];
 
+/// The canonical spelling of a word of the thesis syntax, for respelling.
 fn canonical(word: &str) -> Option<&'static str> {
-    DSL_WORDS
-        .iter()
-        .copied()
+    let actions = Action::ALL.into_iter().map(Action::name);
+    let tests = Test::ALL.into_iter().map(Test::name);
+    actions
+        .chain(tests)
+        .chain(KEYWORDS)
         .find(|w| w.eq_ignore_ascii_case(word))
 }
 

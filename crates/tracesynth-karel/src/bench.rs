@@ -296,6 +296,15 @@ mod tests {
         .unwrap()
     }
 
+    /// A fresh, empty directory for one test's files.
+    fn scratch(tag: &str) -> std::path::PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("tracesynth-bench-{tag}{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
     fn comparable(mut rows: Vec<BenchRow>) -> Vec<BenchRow> {
         for r in &mut rows {
             r.seconds = 0.0;
@@ -306,10 +315,8 @@ mod tests {
 
     #[test]
     fn rows_are_appended_and_a_rerun_resumes_without_duplicates() {
-        let dir = std::env::temp_dir().join(format!("tracesynth-bench-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = scratch("r-");
         let out = dir.join("results.jsonl");
-        let _ = std::fs::remove_file(&out);
         let data = dataset();
         let configs = vec![
             Config::named("baseline").unwrap(),
@@ -387,10 +394,8 @@ mod tests {
 
     #[test]
     fn hysynth_rows_need_a_prior_and_name_the_stand_in() {
-        let dir = std::env::temp_dir().join(format!("tracesynth-bench-p-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = scratch("p-");
         let out = dir.join("p.jsonl");
-        let _ = std::fs::remove_file(&out);
         let data = dataset();
         let configs = vec![
             Config::named("hysynth+traces+probe+depth").unwrap(),
@@ -443,10 +448,8 @@ mod tests {
 
     #[test]
     fn llm_samples_give_each_problem_its_own_counts_and_parse_rate() {
-        let dir = std::env::temp_dir().join(format!("tracesynth-bench-l-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = scratch("l-");
         let out = dir.join("l.jsonl");
-        let _ = std::fs::remove_file(&out);
         let data = dataset();
         let line = |id: &str, answers: &[String]| {
             serde_json::json!({"problem": id, "model": "test-model", "completions": answers})
@@ -512,8 +515,7 @@ mod tests {
 
     #[test]
     fn rows_do_not_depend_on_the_thread_count() {
-        let dir = std::env::temp_dir().join(format!("tracesynth-bench-t-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = scratch("t-");
         let data = dataset();
         let configs = vec![Config::named("probe+traces+depth+keep").unwrap()];
         let limits = Limits {
@@ -521,7 +523,6 @@ mod tests {
             ..Limits::default()
         };
         let (a, b) = (dir.join("a.jsonl"), dir.join("b.jsonl"));
-        let _ = (std::fs::remove_file(&a), std::fs::remove_file(&b));
         let many = run_bench(&data, &configs, &limits, None, &a, &|_| {}).unwrap();
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(1)

@@ -186,7 +186,10 @@ impl KarelEnv {
 
     /// Writes the observation into `out` (exactly the shape's size).
     pub fn write_observation(&self, out: &mut [u8]) {
-        write_padded(&self.world, self.bag_channel, self.canvas, out);
+        let written = self
+            .world
+            .write_padded_observation(self.bag_channel, self.canvas, out);
+        assert!(written, "observation buffer size");
     }
 
     /// The world now.
@@ -212,42 +215,6 @@ impl KarelEnv {
     /// The task.
     pub fn task(&self) -> &ReadyTask {
         &self.task
-    }
-}
-
-/// Writes `world`'s observation on a `canvas` of interior cells, the world at the top left
-/// and walls beyond it; `out` must hold `C * (rows + 2) * (cols + 2)` bytes.
-pub fn write_padded(
-    world: &World,
-    bag_channel: bool,
-    (rows, cols): (usize, usize),
-    out: &mut [u8],
-) {
-    let (h, w) = (rows + 2, cols + 2);
-    let plane = h * w;
-    assert_eq!(
-        out.len(),
-        crate::channels(bag_channel) * plane,
-        "observation buffer size"
-    );
-    out.fill(0);
-    for r in 0..h {
-        for c in 0..w {
-            let cell = r * w + c;
-            let (ir, ic) = (r as isize - 1, c as isize - 1);
-            if world.is_wall(ir, ic) {
-                out[4 * plane + cell] = 1;
-                out[5 * plane + cell] = 1;
-            } else {
-                let m = world.markers_at(ir as usize, ic as usize).min(10) as usize;
-                out[(5 + m) * plane + cell] = 1;
-            }
-        }
-    }
-    let (hr, hc) = world.hero();
-    out[world.direction().index() * plane + (hr + 1) * w + hc + 1] = 1;
-    if bag_channel {
-        out[16 * plane..].fill(world.bag().min(255) as u8);
     }
 }
 

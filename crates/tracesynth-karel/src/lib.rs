@@ -67,7 +67,7 @@ pub use dataset::{
     write_atomically, BenchmarkProblem, Dataset, HeldOut, DATASET_FORMAT, DATASET_VERSION,
 };
 pub use domain::KarelDomain;
-pub use env::{action, write_padded, KarelEnv, KarelVecEnv, Step};
+pub use env::{action, KarelEnv, KarelVecEnv, Step};
 pub use error::{KarelError, ParseError, Position};
 pub use generate::{generate, pick_then_drop, Generator};
 pub use grammar::{GrammarStyle, KarelGrammar};

@@ -42,8 +42,21 @@ impl World {
     /// Writes the observation into `out`, which must hold exactly `C * (rows + 2) * (cols + 2)`
     /// bytes; returns `false` (writing nothing) when it does not.
     pub fn write_observation(&self, bag_channel: bool, out: &mut [u8]) -> bool {
-        let (c, h, w) = self.observation_shape(bag_channel);
-        if out.len() != c * h * w {
+        self.write_padded_observation(bag_channel, (self.rows(), self.cols()), out)
+    }
+
+    /// Writes the observation on a `canvas` of `(rows, cols)` interior cells, at least the
+    /// world's: the world at the top left, the cells beyond it drawn as walls. `out` must
+    /// hold exactly `C * (rows + 2) * (cols + 2)` bytes; returns `false` (writing nothing)
+    /// when it does not or the canvas is smaller than the world.
+    pub fn write_padded_observation(
+        &self,
+        bag_channel: bool,
+        (rows, cols): (usize, usize),
+        out: &mut [u8],
+    ) -> bool {
+        let (h, w) = (rows + 2, cols + 2);
+        if out.len() != channels(bag_channel) * h * w || rows < self.rows() || cols < self.cols() {
             return false;
         }
         out.fill(0);

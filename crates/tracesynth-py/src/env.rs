@@ -261,26 +261,25 @@ impl PyVecEnvCore {
 
     /// The world of env `i`.
     fn world(&self, i: usize) -> PyResult<PyWorld> {
-        let env = self
-            .inner
-            .envs()
-            .get(i)
-            .ok_or_else(|| PyValueError::new_err(format!("no env {i}")))?;
         Ok(PyWorld {
-            inner: env.world().clone(),
+            inner: self.env(i)?.world().clone(),
         })
     }
 
     /// The goal of env `i`'s episode.
     fn goal(&self, i: usize) -> PyResult<PyWorld> {
-        let env = self
-            .inner
+        Ok(PyWorld {
+            inner: self.env(i)?.goal().clone(),
+        })
+    }
+}
+
+impl PyVecEnvCore {
+    fn env(&self, i: usize) -> PyResult<&KarelEnv> {
+        self.inner
             .envs()
             .get(i)
-            .ok_or_else(|| PyValueError::new_err(format!("no env {i}")))?;
-        Ok(PyWorld {
-            inner: env.goal().clone(),
-        })
+            .ok_or_else(|| PyValueError::new_err(format!("no env {i}")))
     }
 }
 
