@@ -221,9 +221,14 @@ impl Dataset {
     }
 
     /// The standard set shipped in `envs/karel/benchmark.json` (embedded in the library): 150
-    /// problems, 50 at each of depths 6, 7 and 8, made by [`Generator::default`].
+    /// problems, 50 at each of depths 6, 7 and 8, made by [`Generator::default`]. It is read
+    /// and checked once per process; later calls copy it.
     pub fn standard() -> Dataset {
-        Dataset::from_json(STANDARD).expect("the shipped set is valid (a test checks it)")
+        static SET: std::sync::OnceLock<Dataset> = std::sync::OnceLock::new();
+        SET.get_or_init(|| {
+            Dataset::from_json(STANDARD).expect("the shipped set is valid (a test checks it)")
+        })
+        .clone()
     }
 
     /// Reads a dataset file.

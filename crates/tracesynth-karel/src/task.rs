@@ -353,9 +353,12 @@ struct TaskFile {
 }
 
 impl TaskSet {
-    /// The shipped tasks (`envs/karel/tasks.json`, compiled in).
+    /// The shipped tasks (`envs/karel/tasks.json`, compiled in), read and checked once per
+    /// process.
     pub fn standard() -> TaskSet {
-        TaskSet::from_json(STANDARD).expect("the shipped tasks are valid")
+        static SET: std::sync::OnceLock<TaskSet> = std::sync::OnceLock::new();
+        SET.get_or_init(|| TaskSet::from_json(STANDARD).expect("the shipped tasks are valid"))
+            .clone()
     }
 
     /// Reads a task file, checking every task ([`Task::ready`]).
