@@ -21,7 +21,13 @@
 //!   when the robot holds none;
 //! - `atTop` is `y == 0`, `atBottom` is `y == n - 1`, `atLeft` is `x == 0`, `atRight` is
 //!   `x == n - 1`, and `notAt...` their negations;
-//! - `WHILE` stops, silently, after [`WHILE_CAP_PER_SIDE`]` * n` iterations.
+//! - a `WHILE` whose condition still holds after [`WHILE_CAP_PER_SIDE`]` * n` iterations
+//!   fails the run ([`Execution::finished`] is `false`): no program that ends needs more, as
+//!   each iteration that changes nothing repeats forever, and a silent stop would let the
+//!   synthesizer accept loops that only end by exhaustion (`WHILE(notAtTop, moveRight)` as
+//!   "move to the right wall"), which break on the worlds where their condition is false.
+//!
+//! - a run fails once it has executed [`PRIMITIVES_PER_CELL`]` * n * n` primitives.
 //!
 //! A run's trace is its initial state and the state after every primitive that changed it.
 //!
@@ -36,6 +42,17 @@
 //! ```
 
 #![deny(missing_docs)]
+
+pub mod abstraction;
+pub mod continuous;
+pub mod controller;
+pub mod cursor;
+mod error;
+pub mod physics;
+pub mod task;
+
+pub use error::RobotBallError;
+pub use task::{Instance, ReadyTask, Task, TaskSet, WorldParams};
 
 use std::fmt::Write;
 use tracesynth_engine::Domain;
@@ -54,8 +71,22 @@ pub struct GridState {
     pub size: u8,
 }
 
-/// `WHILE` runs at most this many times the grid's side iterations.
+/// A `WHILE` may run at most this many times the grid's side iterations; one more fails
+/// the run.
 pub const WHILE_CAP_PER_SIDE: usize = 4;
+
+/// A run may execute at most this many times the grid's cells primitives (those that change
+/// nothing included); one more fails the run. Without it nested loops could run `(4n)^k`
+/// primitives.
+pub const PRIMITIVES_PER_CELL: usize = 4;
+
+/// A run in progress: the state, the primitives it may still execute, and where it reports
+/// changes.
+struct Run<'a> {
+    state: GridState,
+    budget: usize,
+    step: &'a mut dyn FnMut(&GridState),
+}
 
 /// The primitives.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -315,44 +346,46 @@ impl GridDomain {
     }
 
     /// Runs `node` of `arena` from `state`, calling `step` after every change.
-    fn exec(
-        &self,
-        arena: &Arena,
-        node: u32,
-        state: &mut GridState,
-        step: &mut dyn FnMut(&GridState),
-    ) {
+    /// Runs `node`; `false` when a `WHILE` ran past its cap or the run spent its `budget` of
+    /// primitives (the run stops there).
+    fn exec(&self, arena: &Arena, node: u32, run: &mut Run<'_>) -> bool {
         let n = &arena.nodes[node as usize];
         match self.kind(n.rule) {
-            Kind::Pass => self.exec(arena, n.kids[0], state, step),
-            Kind::Seq => {
-                self.exec(arena, n.kids[0], state, step);
-                self.exec(arena, n.kids[1], state, step);
-            }
+            Kind::Pass => self.exec(arena, n.kids[0], run),
+            Kind::Seq => self.exec(arena, n.kids[0], run) && self.exec(arena, n.kids[1], run),
             Kind::Prim(p) => {
-                let next = p.apply(*state);
-                if next != *state {
-                    *state = next;
-                    step(state);
+                if run.budget == 0 {
+                    return false;
                 }
+                run.budget -= 1;
+                let next = p.apply(run.state);
+                if next != run.state {
+                    run.state = next;
+                    (run.step)(&next);
+                }
+                true
             }
             Kind::If => {
-                let branch = if self.test(arena, n.kids[0], state) {
+                let branch = if self.test(arena, n.kids[0], &run.state) {
                     n.kids[1]
                 } else {
                     n.kids[2]
                 };
-                self.exec(arena, branch, state, step);
+                self.exec(arena, branch, run)
             }
             Kind::While => {
-                let cap = WHILE_CAP_PER_SIDE * usize::from(state.size);
-                let mut iterations = 0;
-                while iterations < cap && self.test(arena, n.kids[0], state) {
-                    self.exec(arena, n.kids[1], state, step);
-                    iterations += 1;
+                let cap = WHILE_CAP_PER_SIDE * usize::from(run.state.size);
+                for _ in 0..cap {
+                    if !self.test(arena, n.kids[0], &run.state) {
+                        return true;
+                    }
+                    if !self.exec(arena, n.kids[1], run) {
+                        return false;
+                    }
                 }
+                !self.test(arena, n.kids[0], &run.state)
             }
-            Kind::Cond(_) => {}
+            Kind::Cond(_) => true,
         }
     }
 
@@ -400,9 +433,13 @@ impl Domain for GridDomain {
         input: &GridState,
         step: &mut dyn FnMut(&GridState),
     ) -> bool {
-        let mut state = *input;
-        self.exec(arena, program, &mut state, step);
-        true
+        let cells = usize::from(input.size) * usize::from(input.size);
+        let mut run = Run {
+            state: *input,
+            budget: PRIMITIVES_PER_CELL * cells,
+            step,
+        };
+        self.exec(arena, program, &mut run)
     }
 
     fn reset(&self, arena: &mut Arena) {
@@ -410,14 +447,28 @@ impl Domain for GridDomain {
     }
 }
 
-/// The trace of `program` from `start`: the start and every state a primitive changed.
-pub fn run(domain: &GridDomain, program: &Program, start: &GridState) -> Vec<GridState> {
+/// A run of a program: its trace and whether it ended.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Execution {
+    /// The start and every state a primitive changed, up to the end or the failure.
+    pub trace: Vec<GridState>,
+    /// `false` when a `WHILE` ran past its cap or the run past its primitive budget.
+    pub finished: bool,
+}
+
+/// Runs `program` from `start` (see the module docs for the semantics).
+pub fn execute(domain: &GridDomain, program: &Program, start: &GridState) -> Execution {
     let mut arena = Arena::default();
     let root =
         tracesynth_engine::compile(domain, &mut arena, program).expect("grid programs compile");
     let mut trace = vec![*start];
-    domain.run(&arena, root, start, &mut |s| trace.push(*s));
-    trace
+    let finished = domain.run(&arena, root, start, &mut |s| trace.push(*s));
+    Execution { trace, finished }
+}
+
+/// The trace of `program` from `start` ([`execute`] without the outcome).
+pub fn run(domain: &GridDomain, program: &Program, start: &GridState) -> Vec<GridState> {
+    execute(domain, program, start).trace
 }
 
 fn tokens(text: &str) -> Vec<String> {
@@ -603,11 +654,39 @@ mod tests {
     }
 
     #[test]
-    fn while_loops_stop_at_their_cap() {
+    fn a_while_past_its_cap_fails_the_run() {
         let d = GridDomain::new();
         let spin = d.parse_tree("WHILE(atTop, (moveRight; moveLeft))").unwrap();
-        let trace = run(&d, &spin, &state((0, 0), (2, 2), 3));
-        assert_eq!(trace.len(), 1 + 2 * WHILE_CAP_PER_SIDE * 3);
+        let run = execute(&d, &spin, &state((0, 0), (2, 2), 3));
+        assert!(!run.finished);
+        assert_eq!(run.trace.len(), 1 + 2 * WHILE_CAP_PER_SIDE * 3);
+        let stuck = d.parse_tree("(WHILE(notAtTop, moveRight); grab)").unwrap();
+        let run = execute(&d, &stuck, &state((0, 2), (0, 2), 4));
+        assert!(
+            !run.finished,
+            "stops by exhaustion, never reaching the grab"
+        );
+        assert_eq!(run.trace.last().unwrap().robot, (3, 2));
+        assert!(!run.trace.last().unwrap().holds);
+        let walk = d
+            .parse_tree("WHILE(notAtLeft, (moveLeft; moveLeft))")
+            .unwrap();
+        let run = execute(&d, &walk, &state((3, 0), (0, 0), 4));
+        assert!(run.finished, "ends within its cap, with moves at the wall");
+        assert_eq!(run.trace.last().unwrap().robot, (0, 0));
+    }
+
+    #[test]
+    fn a_run_past_its_primitive_budget_fails() {
+        let d = GridDomain::new();
+        let pace = "WHILE(notAtRight, (WHILE(notAtBottom, moveDown); WHILE(notAtTop, moveUp)))";
+        let run = execute(&d, &d.parse_tree(pace).unwrap(), &state((0, 0), (3, 3), 4));
+        assert!(!run.finished);
+        assert_eq!(
+            run.trace.len(),
+            1 + PRIMITIVES_PER_CELL * 16,
+            "every move changed the state"
+        );
     }
 
     #[test]

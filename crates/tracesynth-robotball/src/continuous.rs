@@ -1,0 +1,483 @@
+//! The env core of `RobotBall-v0`: episodes of a task in the continuous world, with the
+//! observation, reward and episode end the Gymnasium env documents, and a vector of them.
+//!
+//! - **Observation** ([`OBSERVATION_LEN`] floats): robot `x, y, vx, vy`, ball `x, y, vx,
+//!   vy`, holding (0 or 1), the goal cell's centre `x, y`, and the arena's side in cells.
+//!   Velocities are clipped to `±`[`VELOCITY_BOUND`]` * max_speed` (only the joint's first
+//!   pull on a grabbed ball comes near).
+//! - **Reward**: the change of the potential `-(d(robot, ball) if not holding) - d(ball,
+//!   goal)` (metres), `-0.01` per step, and `+10` at success (potential-based shaping: the
+//!   best policy is unchanged).
+//! - **Success** (terminated): the ball lies, not held, inside the goal cell, slower than
+//!   [`REST_SPEED`]. **Truncated** after the task's `max_steps.continuous` steps.
+//! - An episode of seed `s` is the task's instance `s`, with the robot and the ball moved
+//!   off their cell centres by up to a quarter cell, drawn from `s` too.
+
+use crate::error::RobotBallError;
+use crate::physics::{ContinuousWorld, Sample};
+use crate::task::{Instance, ReadyTask, WorldParams};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+
+/// Floats in an observation.
+pub const OBSERVATION_LEN: usize = 12;
+/// Observed velocities are clipped to this many times the robot's top speed.
+pub const VELOCITY_BOUND: f32 = 4.0;
+/// A ball slower than this (m/s) lies at rest.
+pub const REST_SPEED: f32 = 0.05;
+/// The reward of a success.
+pub const SUCCESS_REWARD: f32 = 10.0;
+/// The reward of every step.
+pub const STEP_REWARD: f32 = -0.01;
+/// The largest start offset from a cell centre, in cells.
+pub const START_JITTER: f32 = 0.25;
+
+/// What a step returns besides the observation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Step {
+    /// The reward.
+    pub reward: f32,
+    /// The episode succeeded.
+    pub terminated: bool,
+    /// The episode ran out of steps.
+    pub truncated: bool,
+}
+
+/// One env: a task, its world parameters and the episode in progress.
+pub struct ContinuousEnv {
+    task: ReadyTask,
+    params: WorldParams,
+    instance: Instance,
+    world: ContinuousWorld,
+    steps: u32,
+    potential: f32,
+}
+
+/// Checks an action: three finite numbers in `[-1, 1]`.
+pub fn check_action(action: &[f32]) -> Result<[f32; 3], RobotBallError> {
+    match action {
+        &[vx, vy, grip] if action.iter().all(|a| (-1.0..=1.0).contains(a)) => Ok([vx, vy, grip]),
+        _ => Err(RobotBallError::invalid(format!(
+            "an action is [vx, vy, grip], each in [-1, 1]; got {action:?}"
+        ))),
+    }
+}
+
+impl ContinuousEnv {
+    /// An env of `task` in a world of `params`, at the episode of seed 0.
+    pub fn new(task: ReadyTask, params: WorldParams) -> ContinuousEnv {
+        let instance = task.instance(0);
+        let world = ContinuousWorld::new(&params, &instance.start, [0.0; 4]);
+        let mut env = ContinuousEnv {
+            task,
+            params,
+            instance,
+            world,
+            steps: 0,
+            potential: 0.0,
+        };
+        env.reset(0);
+        env
+    }
+
+    /// Starts the episode of seed `seed`.
+    pub fn reset(&mut self, seed: u64) {
+        self.instance = self.task.instance(seed);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6a09_e667_f3bc_c908);
+        let offsets = [(); 4].map(|()| rng.random_range(-START_JITTER..=START_JITTER));
+        self.world = ContinuousWorld::new(&self.params, &self.instance.start, offsets);
+        self.steps = 0;
+        self.potential = self.potential_now();
+    }
+
+    /// Runs one step of `action` (checked by [`check_action`]).
+    pub fn step(&mut self, action: [f32; 3]) -> Step {
+        self.world.step(action);
+        self.steps += 1;
+        let potential = self.potential_now();
+        let terminated = self.succeeded();
+        let reward = potential - self.potential
+            + STEP_REWARD
+            + if terminated { SUCCESS_REWARD } else { 0.0 };
+        self.potential = potential;
+        Step {
+            reward,
+            terminated,
+            truncated: !terminated && self.steps >= self.task.task.max_steps.continuous,
+        }
+    }
+
+    fn goal_centre(&self) -> [f32; 2] {
+        let (x, y) = self.instance.goal;
+        let c = self.params.cell;
+        [(f32::from(x) + 0.5) * c, (f32::from(y) + 0.5) * c]
+    }
+
+    fn potential_now(&self) -> f32 {
+        let s = self.world.sample();
+        let g = self.goal_centre();
+        let to_ball = if s.holding {
+            0.0
+        } else {
+            (s.robot[0] - s.ball[0]).hypot(s.robot[1] - s.ball[1])
+        };
+        -to_ball - (s.ball[0] - g[0]).hypot(s.ball[1] - g[1])
+    }
+
+    /// Whether the ball lies, not held, inside the goal cell, at rest.
+    pub fn succeeded(&self) -> bool {
+        let s = self.world.sample();
+        let c = self.params.cell;
+        let (gx, gy) = self.instance.goal;
+        let inside = |p: f32, g: u8| p >= f32::from(g) * c && p < f32::from(g + 1) * c;
+        !s.holding
+            && inside(s.ball[0], gx)
+            && inside(s.ball[1], gy)
+            && s.ball[2].hypot(s.ball[3]) < REST_SPEED
+    }
+
+    /// Writes the observation ([`OBSERVATION_LEN`] floats; see the module docs).
+    pub fn write_observation(&self, out: &mut [f32]) {
+        let s = self.world.sample();
+        let v = VELOCITY_BOUND * self.params.max_speed;
+        let g = self.goal_centre();
+        out[..OBSERVATION_LEN].copy_from_slice(&[
+            s.robot[0],
+            s.robot[1],
+            s.robot[2].clamp(-v, v),
+            s.robot[3].clamp(-v, v),
+            s.ball[0],
+            s.ball[1],
+            s.ball[2].clamp(-v, v),
+            s.ball[3].clamp(-v, v),
+            f32::from(u8::from(s.holding)),
+            g[0],
+            g[1],
+            f32::from(self.world.size()),
+        ]);
+    }
+
+    /// The world now.
+    pub fn world(&self) -> &ContinuousWorld {
+        &self.world
+    }
+
+    /// The episode's grid instance: the start and the goal cell.
+    pub fn instance(&self) -> Instance {
+        self.instance
+    }
+
+    /// Steps taken in this episode.
+    pub fn steps(&self) -> u32 {
+        self.steps
+    }
+
+    /// The task.
+    pub fn task(&self) -> &ReadyTask {
+        &self.task
+    }
+
+    /// The world's parameters.
+    pub fn params(&self) -> &WorldParams {
+        &self.params
+    }
+}
+
+/// A [`Sample`] read back from an observation.
+pub fn sample_of(obs: &[f32]) -> Sample {
+    Sample {
+        robot: [obs[0], obs[1], obs[2], obs[3]],
+        ball: [obs[4], obs[5], obs[6], obs[7]],
+        holding: obs[8] > 0.5,
+    }
+}
+
+/// Batches at least this large step in parallel.
+const PARALLEL_FROM: usize = 64;
+
+/// `n` envs stepped together, with Gymnasium's next-step autoreset: an env whose episode
+/// ended on one step is reset by the next, which ignores its action and reports the new
+/// episode's first observation with reward 0.
+pub struct ContinuousVecEnv {
+    envs: Vec<ContinuousEnv>,
+    rng: ChaCha8Rng,
+    ended: Vec<bool>,
+}
+
+impl ContinuousVecEnv {
+    /// `n` envs of `task`.
+    pub fn new(task: &ReadyTask, params: WorldParams, n: usize) -> Result<Self, RobotBallError> {
+        if n == 0 {
+            return Err(RobotBallError::invalid(
+                "a vector env needs at least one env",
+            ));
+        }
+        Ok(ContinuousVecEnv {
+            envs: (0..n)
+                .map(|_| ContinuousEnv::new(task.clone(), params))
+                .collect(),
+            rng: ChaCha8Rng::seed_from_u64(0),
+            ended: vec![false; n],
+        })
+    }
+
+    /// The envs.
+    pub fn envs(&self) -> &[ContinuousEnv] {
+        &self.envs
+    }
+
+    /// Starts new episodes everywhere, their seeds drawn from `seed`; writes all observations.
+    pub fn reset(&mut self, seed: u64, obs: &mut [f32]) {
+        self.rng = ChaCha8Rng::seed_from_u64(seed);
+        for (env, out) in self
+            .envs
+            .iter_mut()
+            .zip(obs.chunks_exact_mut(OBSERVATION_LEN))
+        {
+            env.reset(self.rng.random());
+            env.write_observation(out);
+        }
+        self.ended.fill(false);
+    }
+
+    /// Resets now the envs whose episode ended on the last step, writing their first
+    /// observations (same-step autoreset, as stable-baselines3 does). Returns how many.
+    pub fn reset_ended(&mut self, obs: &mut [f32]) -> usize {
+        let mut count = 0;
+        for ((env, out), ended) in self
+            .envs
+            .iter_mut()
+            .zip(obs.chunks_exact_mut(OBSERVATION_LEN))
+            .zip(self.ended.iter_mut())
+        {
+            if std::mem::take(ended) {
+                env.reset(self.rng.random());
+                env.write_observation(out);
+                count += 1;
+            }
+        }
+        count
+    }
+
+    /// Steps every env with its action (3 floats each), writing observations, rewards and end
+    /// flags. Errors, stepping nothing, when an action is out of range or a buffer has the
+    /// wrong size.
+    pub fn step(
+        &mut self,
+        actions: &[f32],
+        obs: &mut [f32],
+        rewards: &mut [f32],
+        terminated: &mut [bool],
+        truncated: &mut [bool],
+    ) -> Result<(), RobotBallError> {
+        let n = self.envs.len();
+        if actions.len() != 3 * n
+            || obs.len() != OBSERVATION_LEN * n
+            || [rewards.len(), terminated.len(), truncated.len()] != [n; 3]
+        {
+            return Err(RobotBallError::invalid(format!(
+                "a step of {n} envs needs {n} actions of 3 and buffers for {n}"
+            )));
+        }
+        let actions = actions
+            .chunks_exact(3)
+            .map(check_action)
+            .collect::<Result<Vec<_>, _>>()?;
+        let seeds: Vec<Option<u64>> = self
+            .ended
+            .iter()
+            .map(|&e| e.then(|| self.rng.random()))
+            .collect();
+        let lanes = self
+            .envs
+            .iter_mut()
+            .zip(obs.chunks_exact_mut(OBSERVATION_LEN))
+            .zip(actions.iter().zip(&seeds))
+            .zip(
+                rewards
+                    .iter_mut()
+                    .zip(terminated.iter_mut().zip(truncated.iter_mut())),
+            )
+            .zip(self.ended.iter_mut());
+        let one = |((((env, out), (a, seed)), (r, (te, tr))), ended): Lane<'_>| {
+            let s = match seed {
+                Some(seed) => {
+                    env.reset(*seed);
+                    Step {
+                        reward: 0.0,
+                        terminated: false,
+                        truncated: false,
+                    }
+                }
+                None => env.step(*a),
+            };
+            env.write_observation(out);
+            (*r, *te, *tr) = (s.reward, s.terminated, s.truncated);
+            *ended = s.terminated || s.truncated;
+        };
+        if n >= PARALLEL_FROM {
+            lanes.collect::<Vec<_>>().into_par_iter().for_each(one);
+        } else {
+            lanes.for_each(one);
+        }
+        Ok(())
+    }
+}
+
+type Lane<'a> = (
+    (
+        (
+            (&'a mut ContinuousEnv, &'a mut [f32]),
+            (&'a [f32; 3], &'a Option<u64>),
+        ),
+        (&'a mut f32, (&'a mut bool, &'a mut bool)),
+    ),
+    &'a mut bool,
+);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::controller::{Drive, Driver};
+    use crate::{GridDomain, TaskSet};
+
+    fn env(task: &str) -> ContinuousEnv {
+        let tasks = TaskSet::standard();
+        ContinuousEnv::new(tasks.get(task).unwrap().clone(), tasks.world)
+    }
+
+    /// Runs the task's reference program through the controllers; the steps it took and the
+    /// last step.
+    fn solve(env: &mut ContinuousEnv) -> (u32, Step) {
+        let domain = GridDomain::new();
+        let program = env.task().program.clone();
+        let size = env.instance().start.size;
+        let mut driver = Driver::new(&domain, &program, env.params(), &env.world().sample(), size);
+        let mut last = None;
+        while let Drive::Act(a) = driver.act(&env.world().sample()) {
+            let s = env.step(a);
+            last = Some(s);
+            if s.terminated || s.truncated {
+                break;
+            }
+        }
+        (env.steps(), last.expect("a step"))
+    }
+
+    #[test]
+    fn the_reference_programs_solve_every_task_through_the_controllers() {
+        for task in TaskSet::standard().names() {
+            let mut e = env(task);
+            for seed in 0..50 {
+                e.reset(seed);
+                let mut last = solve(&mut e).1;
+                while !last.terminated && !last.truncated {
+                    last = e.step([0.0, 0.0, -1.0]);
+                }
+                assert!(last.terminated, "{task} seed {seed}: {:?}", e.instance());
+                assert!(e.succeeded());
+            }
+        }
+    }
+
+    #[test]
+    fn observations_read_back_and_follow_the_instance() {
+        let mut e = env("carry-right");
+        e.reset(5);
+        let mut obs = [0.0; OBSERVATION_LEN];
+        e.write_observation(&mut obs);
+        let i = e.instance();
+        let s = sample_of(&obs);
+        assert_eq!(s, e.world().sample());
+        assert_eq!(obs[11], f32::from(i.start.size));
+        assert_eq!(
+            [obs[9], obs[10]],
+            [f32::from(i.goal.0) + 0.5, f32::from(i.goal.1) + 0.5]
+        );
+        let cell = |p: f32| p.floor() as u8;
+        assert_eq!(
+            (cell(obs[0]), cell(obs[1])),
+            i.start.robot,
+            "jitter stays in the cell"
+        );
+    }
+
+    #[test]
+    fn rewards_are_shaped_truncation_comes_at_max_steps_and_seeds_repeat() {
+        let mut e = env("carry-up");
+        e.reset(3);
+        let first = e.step([0.0, 0.0, -1.0]);
+        assert!(
+            (first.reward - STEP_REWARD).abs() < 1e-6,
+            "standing still: {first:?}"
+        );
+        let max = e.task().task.max_steps.continuous;
+        let mut last = first;
+        for _ in 1..max {
+            last = e.step([0.0, 0.0, -1.0]);
+        }
+        assert!(last.truncated && !last.terminated);
+        let run = |seed| {
+            let mut e = env("carry-up");
+            e.reset(seed);
+            (0..40)
+                .map(|i| e.step([(i % 3) as f32 - 1.0, 0.5, 1.0]).reward)
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(run(8), run(8));
+        assert_ne!(run(8), run(9));
+    }
+
+    #[test]
+    fn bad_actions_are_refused() {
+        assert!(check_action(&[0.0, 1.0, -1.0]).is_ok());
+        for bad in [&[0.0, 1.1, 0.0][..], &[f32::NAN, 0.0, 0.0], &[0.0, 0.0]] {
+            assert!(check_action(bad).is_err(), "{bad:?}");
+        }
+    }
+
+    #[test]
+    fn the_vector_env_matches_single_envs_and_autoresets_next_step() {
+        let tasks = TaskSet::standard();
+        let task = tasks.get("carry-right").unwrap();
+        for n in [3, PARALLEL_FROM + 1] {
+            let mut v = ContinuousVecEnv::new(task, tasks.world, n).unwrap();
+            let mut obs = vec![0.0; n * OBSERVATION_LEN];
+            v.reset(11, &mut obs);
+            let mut rng = ChaCha8Rng::seed_from_u64(11);
+            let mut singles: Vec<ContinuousEnv> = (0..n)
+                .map(|_| {
+                    let mut e = ContinuousEnv::new(task.clone(), tasks.world);
+                    e.reset(rng.random());
+                    e
+                })
+                .collect();
+            let (mut r, mut te, mut tr) = (vec![0.0; n], vec![false; n], vec![false; n]);
+            let max = task.task.max_steps.continuous;
+            for _ in 0..max {
+                let actions: Vec<f32> = (0..n).flat_map(|i| [1.0, (i % 2) as f32, -1.0]).collect();
+                v.step(&actions, &mut obs, &mut r, &mut te, &mut tr)
+                    .unwrap();
+                for (i, e) in singles.iter_mut().enumerate() {
+                    let s = e.step([1.0, (i % 2) as f32, -1.0]);
+                    assert_eq!((r[i], te[i], tr[i]), (s.reward, s.terminated, s.truncated));
+                }
+            }
+            assert!(
+                tr.iter().all(|&t| t),
+                "every episode truncated at max steps"
+            );
+            let before = obs.clone();
+            v.step(&vec![1.0; 3 * n], &mut obs, &mut r, &mut te, &mut tr)
+                .unwrap();
+            assert!(
+                r.iter().all(|&x| x == 0.0) && !tr.iter().any(|&t| t),
+                "the reset step"
+            );
+            assert_ne!(obs, before);
+            let bad = v.step(&vec![2.0; 3 * n], &mut obs, &mut r, &mut te, &mut tr);
+            assert!(bad.is_err());
+        }
+    }
+}
