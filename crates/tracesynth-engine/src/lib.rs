@@ -15,11 +15,14 @@
 //! - [`probe`]: the Probe update of rule costs from the best fits of partial solutions,
 //!   depth-aware or flat (its schedules live in the search loop);
 //! - [`config`]: the thesis' rows (baseline, HYSYNTH, Probe, Probe + traces, with and without
-//!   depth and smoothing, and their combinations) as named, serializable configurations.
+//!   depth and smoothing, and their combinations) as named, serializable configurations;
+//! - [`bench`]: configurations over a domain's benchmark problems into a resumable JSONL file
+//!   of [`BenchRow`]s, and the stand-in prior every domain can use.
 
 #![deny(missing_docs)]
 
 pub mod beam;
+pub mod bench;
 pub mod config;
 pub mod cost;
 pub mod enumerate;
@@ -30,6 +33,10 @@ pub mod search;
 mod testing;
 
 pub use beam::{ShapeBeam, ShapeEnumerator};
+pub use bench::{
+    read_rows, run_bench, solve_in, write_atomically, BenchError, BenchPrior, BenchProblem,
+    BenchRow, PriorSource, Progress, Solved, StandInPrior,
+};
 pub use config::{run_config, Config, ConfigError, PriorUse};
 pub use cost::{CostError, CostModel, Normalisation, PriorParams, RuleCounts};
 pub use enumerate::{Admit, AdmitAll, Enumerator};

@@ -1,137 +1,41 @@
-//! Running configurations over a dataset: one result row per (problem, configuration), in
-//! parallel, appended to a JSONL file as each finishes, resumable.
+//! Running configurations over a Karel dataset: one result row per (problem, configuration),
+//! in parallel, appended to a JSONL file as each finishes, resumable.
 //!
 //! A row records the problem id and depth, the whole configuration and the limits, whether it
 //! solved, the programs enumerated (and discarded as equivalent, and pruned), Probe's resets,
 //! the wall time, the stop reason, the program and its held-out transfer (the fraction of
 //! held-out worlds on which it ends in the reference output).
 //!
-//! Rows are appended whole and flushed one by one, so killing a run loses at most the rows in
+//! The runner is the engine's, shared by every domain ([`tracesynth_engine::bench`]): rows
+//! are appended whole and flushed one by one, so killing a run loses at most the rows in
 //! flight. A rerun reads the file, drops a torn last line, and skips every (problem,
 //! configuration, limits) it already holds; so a finished run reruns in no time and an
-//! interrupted one resumes without duplicating a row.
+//! interrupted one resumes without duplicating a row. This module makes a Karel problem a
+//! [`BenchProblem`] and checks that LLM samples cover the dataset.
 
 use crate::dataset::{BenchmarkProblem, Dataset};
 use crate::error::KarelError;
-use crate::prior::{LlmSamples, Prior, PriorSource};
-use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
-use std::collections::HashSet;
-use std::io::Write;
+use crate::prior::{LlmSamples, Prior};
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
-use tracesynth_engine::{run_config, Config, Limits, MatchMode, StopReason};
-
-/// One result: a configuration on a problem.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BenchRow {
-    /// The problem's id.
-    pub problem: String,
-    /// The reference program's depth.
-    pub depth: usize,
-    /// The configuration that ran.
-    pub config: Config,
-    /// The limits it ran under.
-    pub limits: Limits,
-    /// Whether a program matched every example.
-    pub solved: bool,
-    /// Candidates enumerated (the thesis' steps).
-    pub enumerated: u64,
-    /// Candidates discarded as equivalent.
-    pub equivalent: u64,
-    /// Subprograms left out of the bank as equivalent.
-    pub pruned: u64,
-    /// Probe's bank resets.
-    pub resets: u32,
-    /// Wall time of the search.
-    pub seconds: f64,
-    /// Why the search stopped.
-    pub stop: StopReason,
-    /// The program found, in the thesis syntax.
-    pub program: Option<String>,
-    /// The found program's held-out transfer (`None` unsolved or without held-out worlds).
-    pub transfer: Option<f64>,
-    /// The prior, when the configuration used one.
-    #[serde(default)]
-    pub prior: Option<PriorSource>,
-    /// With LLM samples, the share of the problem's answers that held a program.
-    #[serde(default)]
-    pub prior_parse_rate: Option<f64>,
-}
-
-impl BenchRow {
-    /// What identifies a row for resuming: the problem, the configuration and the limits.
-    fn key(&self) -> String {
-        key(
-            &self.problem,
-            &self.config,
-            &self.limits,
-            self.prior.as_ref(),
-        )
-    }
-}
-
-fn key(problem: &str, config: &Config, limits: &Limits, prior: Option<&PriorSource>) -> String {
-    let config = serde_json::to_string(config).expect("configurations serialize");
-    let limits = serde_json::to_string(limits).expect("limits serialize");
-    let prior = serde_json::to_string(&prior).expect("priors serialize");
-    format!("{problem}\u{0}{config}\u{0}{limits}\u{0}{prior}")
-}
-
-/// The prior a configuration's rows record under `prior`.
-fn prior_source(config: &Config, prior: Option<&Prior>) -> Option<PriorSource> {
-    config.prior.and(prior.map(Prior::source))
-}
-
-/// How far a run has got, for a progress display.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Progress {
-    /// Rows finished in this run or found in the file.
-    pub done: usize,
-    /// Rows of the whole run.
-    pub total: usize,
-    /// Of the finished rows, those that solved their problem.
-    pub solved: usize,
-}
+use tracesynth_engine::{
+    solve_in, BenchError, BenchPrior, BenchProblem, Config, Limits, MatchMode, RuleCounts, Solved,
+};
+pub use tracesynth_engine::{BenchRow, Progress};
+use tracesynth_grammar::{Grammar, Program};
+#[cfg(test)]
+use {
+    std::sync::Mutex,
+    tracesynth_engine::{PriorSource, StopReason},
+};
 
 /// Reads the rows of a results file, dropping a torn last line (a run killed mid-write);
 /// every other line must be a row.
 pub fn read_rows(path: &Path) -> Result<Vec<BenchRow>, KarelError> {
-    read_file(path).map(|(rows, _)| rows)
+    tracesynth_engine::read_rows(path).map_err(invalid)
 }
 
-/// The rows of a results file, and whether its end needs mending before rows can be appended
-/// (a torn last line, or a last row without its newline).
-fn read_file(path: &Path) -> Result<(Vec<BenchRow>, bool), KarelError> {
-    let text = match std::fs::read_to_string(path) {
-        Ok(text) => text,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok((Vec::new(), false)),
-        Err(e) => {
-            return Err(KarelError::invalid(format!(
-                "cannot read {}: {e}",
-                path.display()
-            )))
-        }
-    };
-    let lines: Vec<&str> = text.lines().collect();
-    let mut rows = Vec::with_capacity(lines.len());
-    let mut torn = false;
-    for (i, line) in lines.iter().enumerate() {
-        match serde_json::from_str::<BenchRow>(line) {
-            Ok(row) => rows.push(row),
-            Err(_) if i + 1 == lines.len() => torn = true,
-            Err(e) => {
-                return Err(KarelError::invalid(format!(
-                    "{}, line {}: not a result row: {e}",
-                    path.display(),
-                    i + 1
-                )))
-            }
-        }
-    }
-    Ok((rows, torn || !(text.is_empty() || text.ends_with('\n'))))
+fn invalid(e: BenchError) -> KarelError {
+    KarelError::invalid(e.0)
 }
 
 /// Runs every configuration on every problem of `dataset` under `limits` that `out` does not
@@ -146,64 +50,13 @@ pub fn run_bench(
     out: &Path,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Vec<BenchRow>, KarelError> {
-    if let (Some(c), None) = (configs.iter().find(|c| c.prior.is_some()), prior) {
-        return Err(KarelError::invalid(format!(
-            "configuration {:?} needs prior rule counts: give LLM samples or the stand-in prior",
-            c.name
-        )));
-    }
-    if let Some(Prior::Llm(samples)) = prior.filter(|_| configs.iter().any(|c| c.prior.is_some())) {
+    let uses_prior = configs.iter().any(|c| c.prior.is_some());
+    if let Some(Prior::Llm(samples)) = prior.filter(|_| uses_prior) {
         check_coverage(samples, dataset)?;
     }
-    let (existing, mend) = read_file(out)?;
-    if mend {
-        rewrite(out, &existing)?;
-    }
-    let done: HashSet<String> = existing.iter().map(BenchRow::key).collect();
-    let pending: Vec<(&BenchmarkProblem, &Config)> = dataset
-        .problems
-        .iter()
-        .flat_map(|p| configs.iter().map(move |c| (p, c)))
-        .filter(|(p, c)| !done.contains(&key(&p.id, c, limits, prior_source(c, prior).as_ref())))
-        .collect();
-    let total = existing.len() + pending.len();
-    let solved = AtomicUsize::new(existing.iter().filter(|r| r.solved).count());
-    let finished = AtomicUsize::new(existing.len());
-    let file = std::fs::OpenOptions::new()
-        .append(true)
-        .create(true)
-        .open(out)
-        .map_err(|e| KarelError::invalid(format!("cannot write {}: {e}", out.display())))?;
-    let writer = Mutex::new(file);
-    progress(Progress {
-        done: existing.len(),
-        total,
-        solved: solved.load(Ordering::SeqCst),
-    });
-    let new_rows = pending
-        .par_iter()
-        .map(|(problem, config)| {
-            let row = run_row(problem, config, limits, prior)?;
-            let line = serde_json::to_string(&row).expect("rows serialize") + "\n";
-            let mut file = writer
-                .lock()
-                .expect("a writer never panics holding the lock");
-            file.write_all(line.as_bytes())
-                .and_then(|()| file.flush())
-                .map_err(|e| KarelError::invalid(format!("cannot write {}: {e}", out.display())))?;
-            drop(file);
-            let solved = solved.fetch_add(usize::from(row.solved), Ordering::SeqCst)
-                + usize::from(row.solved);
-            let done = finished.fetch_add(1, Ordering::SeqCst) + 1;
-            progress(Progress {
-                done,
-                total,
-                solved,
-            });
-            Ok(row)
-        })
-        .collect::<Result<Vec<_>, KarelError>>()?;
-    Ok(existing.into_iter().chain(new_rows).collect())
+    let prior = prior.map(|p| p as &dyn BenchPrior<BenchmarkProblem>);
+    tracesynth_engine::run_bench(&dataset.problems, configs, limits, prior, out, progress)
+        .map_err(invalid)
 }
 
 /// Refuses LLM samples that miss some of the dataset's problems, naming the first few.
@@ -226,60 +79,49 @@ fn check_coverage(samples: &LlmSamples, dataset: &Dataset) -> Result<(), KarelEr
     )))
 }
 
-/// Rewrites `out` with exactly `rows` (dropping a torn last line) before appending, written
-/// atomically.
-fn rewrite(out: &Path, rows: &[BenchRow]) -> Result<(), KarelError> {
-    let text: String = rows
-        .iter()
-        .map(|r| serde_json::to_string(r).expect("rows serialize") + "\n")
-        .collect();
-    crate::dataset::write_atomically(out, text.as_bytes())
-}
+impl BenchProblem for BenchmarkProblem {
+    fn id(&self) -> &str {
+        &self.id
+    }
 
-/// Runs one configuration on one problem.
-fn run_row(
-    problem: &BenchmarkProblem,
-    config: &Config,
-    limits: &Limits,
-    prior: Option<&Prior>,
-) -> Result<BenchRow, KarelError> {
-    let domain = problem.domain();
-    let (counts, parse_rate) = match prior.filter(|_| config.prior.is_some()) {
-        Some(p) => {
-            let (counts, rate) = p.counts(problem)?;
-            (Some(counts), rate)
-        }
-        None => (None, None),
-    };
-    let result = run_config(
-        &domain,
-        &problem.problem(MatchMode::Exact),
-        config,
-        counts.as_ref(),
-        limits,
-    )
-    .map_err(|e| KarelError::invalid(format!("problem {:?}: {e}", problem.id)))?;
-    let found = match &result.program {
-        Some(tree) => Some(domain.grammar.from_tree(tree)?),
-        None => None,
-    };
-    Ok(BenchRow {
-        problem: problem.id.clone(),
-        depth: problem.depth,
-        config: config.clone(),
-        limits: *limits,
-        solved: found.is_some(),
-        enumerated: result.enumerated,
-        equivalent: result.equivalent,
-        pruned: result.pruned,
-        resets: result.resets,
-        seconds: result.seconds,
-        stop: result.stop,
-        transfer: found.as_ref().and_then(|p| problem.transfer(p)),
-        program: found.map(|p| p.to_string()),
-        prior: prior_source(config, prior),
-        prior_parse_rate: parse_rate,
-    })
+    fn depth(&self) -> usize {
+        self.depth
+    }
+
+    fn grammar(&self) -> &Grammar {
+        self.grammar.grammar()
+    }
+
+    fn reference(&self) -> Program {
+        self.grammar
+            .to_tree(&self.program)
+            .expect("a dataset's reference program is in its grammar")
+    }
+
+    fn solve(
+        &self,
+        config: &Config,
+        counts: Option<&RuleCounts>,
+        limits: &Limits,
+    ) -> Result<Solved, BenchError> {
+        let domain = self.domain();
+        let problem = self.problem(MatchMode::Exact);
+        let result = solve_in(&domain, &problem, &self.id, config, counts, limits)?;
+        let found = match &result.program {
+            Some(tree) => Some(
+                domain
+                    .grammar
+                    .from_tree(tree)
+                    .map_err(|e| BenchError(e.to_string()))?,
+            ),
+            None => None,
+        };
+        Ok(Solved {
+            transfer: found.as_ref().and_then(|p| self.transfer(p)),
+            program: found.map(|p| p.to_string()),
+            result,
+        })
+    }
 }
 
 #[cfg(test)]

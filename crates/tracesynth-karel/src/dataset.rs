@@ -248,20 +248,7 @@ impl Dataset {
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so
 /// that readers see the old file or the new one, never a part.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), KarelError> {
-    let fail =
-        |e: std::io::Error| KarelError::invalid(format!("cannot write {}: {e}", path.display()));
-    let name = path
-        .file_name()
-        .ok_or_else(|| KarelError::invalid(format!("{} is not a file path", path.display())))?;
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(name);
-    tmp_name.push(format!(".tmp{}", std::process::id()));
-    let tmp = path.with_file_name(tmp_name);
-    std::fs::write(&tmp, bytes).map_err(fail)?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        fail(e)
-    })
+    tracesynth_engine::write_atomically(path, bytes).map_err(|e| KarelError::invalid(e.0))
 }
 
 fn read_problem(

@@ -4,13 +4,12 @@
 use crate::answer::{count_answers, AnswerCounts};
 use crate::dataset::BenchmarkProblem;
 use crate::error::KarelError;
-use rand::{RngExt, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
-use tracesynth_engine::RuleCounts;
-use tracesynth_grammar::{Grammar, Program};
+use tracesynth_engine::bench::fnv;
+use tracesynth_engine::{BenchError, BenchPrior, RuleCounts};
+pub use tracesynth_engine::{PriorSource, StandInPrior};
 
 /// A prior for the HYSYNTH rows: per problem, rule counts per depth.
 #[derive(Clone, Debug, PartialEq)]
@@ -21,60 +20,11 @@ pub enum Prior {
     Llm(LlmSamples),
 }
 
-/// What a result row records of the prior it ran with, as data.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum PriorSource {
-    /// [`StandInPrior`] with these parameters.
-    StandIn {
-        /// Samples per problem.
-        samples: usize,
-        /// The edit rate per node.
-        rate: f64,
-        /// The seed.
-        seed: u64,
-    },
-    /// [`LlmSamples`] read from a file.
-    LlmSamples {
-        /// The file's name (without its directory).
-        file: String,
-        /// FNV-1a 64 of the file's bytes, so that rows from another file never pass for these.
-        digest: String,
-        /// The models the file names, sorted.
-        models: Vec<String>,
-    },
-}
-
-impl PriorSource {
-    /// How rows and reports name the prior; the stand-in says it is not an LLM.
-    pub fn label(&self) -> String {
-        match self {
-            PriorSource::StandIn {
-                samples,
-                rate,
-                seed,
-            } => format!(
-                "stand-in prior (not an LLM): {samples} random edits of the reference at rate {rate}, seed {seed}"
-            ),
-            PriorSource::LlmSamples { file, models, .. } if models.is_empty() => {
-                format!("LLM samples from {file}")
-            }
-            PriorSource::LlmSamples { file, models, .. } => {
-                format!("LLM samples from {file} ({})", models.join(", "))
-            }
-        }
-    }
-}
-
 impl Prior {
     /// The prior as a row records it.
     pub fn source(&self) -> PriorSource {
         match self {
-            Prior::StandIn(p) => PriorSource::StandIn {
-                samples: p.samples,
-                rate: p.rate,
-                seed: p.seed,
-            },
+            Prior::StandIn(p) => p.source(),
             Prior::Llm(s) => s.source(),
         }
     }
@@ -92,6 +42,19 @@ impl Prior {
                 (c.counts, Some(rate))
             }),
         }
+    }
+}
+
+impl BenchPrior<BenchmarkProblem> for Prior {
+    fn source(&self) -> PriorSource {
+        Prior::source(self)
+    }
+
+    fn rule_counts(
+        &self,
+        problem: &BenchmarkProblem,
+    ) -> Result<(RuleCounts, Option<f64>), BenchError> {
+        self.counts(problem).map_err(|e| BenchError(e.to_string()))
     }
 }
 
@@ -203,83 +166,6 @@ impl LlmSamples {
     }
 }
 
-/// The stand-in prior: random edits of the reference program as prior samples.
-///
-/// It is **not an LLM**. It stands in for an LLM that has seen the examples, by sampling
-/// programs near the answer: each sample is the problem's reference program with every node
-/// replaced, with probability `rate`, by a random subtree of the same nonterminal (one rule
-/// drawn uniformly at each node, within the thesis' max depth). The rules of the samples are
-/// counted per node depth, as HYSYNTH counts an LLM's answers. Lower rates leak more of the
-/// answer, so a result with this prior says how much help it had, and every row and report
-/// names it.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct StandInPrior {
-    /// Samples per problem (HYSYNTH drew 100 from its LLM).
-    pub samples: usize,
-    /// The probability that a node is replaced by a random subtree.
-    pub rate: f64,
-    /// The seed; each problem's samples also depend on its id.
-    pub seed: u64,
-}
-
-/// The height edited samples stay within: the thesis' max depth 8.
-const MAX_HEIGHT: usize = 9;
-
-impl StandInPrior {
-    /// The samples for `problem`, deterministic for the seed and the problem's id.
-    pub fn samples(&self, problem: &BenchmarkProblem) -> Vec<Program> {
-        let grammar = problem.grammar.grammar();
-        let reference = problem
-            .grammar
-            .to_tree(&problem.program)
-            .expect("a dataset's reference program is in its grammar");
-        let mut rng = ChaCha8Rng::seed_from_u64(self.seed ^ fnv(&problem.id));
-        (0..self.samples)
-            .map(|_| edit(grammar, &reference, self.rate, 0, &mut rng))
-            .collect()
-    }
-
-    /// The samples' rule counts per node depth.
-    pub fn counts(&self, problem: &BenchmarkProblem) -> RuleCounts {
-        let mut counts = RuleCounts::new(problem.grammar.grammar().len());
-        for sample in self.samples(problem) {
-            counts.add_program(&sample);
-        }
-        counts
-    }
-}
-
-/// `tree` with each node replaced by a random subtree with probability `rate`.
-fn edit(
-    grammar: &Grammar,
-    tree: &Program,
-    rate: f64,
-    depth: usize,
-    rng: &mut ChaCha8Rng,
-) -> Program {
-    if rng.random::<f64>() < rate {
-        let lhs = grammar.rule(tree.rule).lhs;
-        if let Some(random) = grammar.random_program_at(rng, lhs, MAX_HEIGHT.saturating_sub(depth))
-        {
-            return random;
-        }
-    }
-    let children = tree
-        .children
-        .iter()
-        .map(|c| edit(grammar, c, rate, depth + 1, rng))
-        .collect();
-    Program::new(tree.rule, children)
-}
-
-/// FNV-1a of a problem id, so that each problem draws its own samples.
-fn fnv(text: &str) -> u64 {
-    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -312,7 +198,7 @@ mod tests {
         assert!(a.iter().any(|s| *s != tree), "edits happen at rate 0.3");
         for s in &a {
             problem.grammar.grammar().check(s).unwrap();
-            assert!(s.height() <= MAX_HEIGHT);
+            assert!(s.height() <= tracesynth_engine::bench::STAND_IN_MAX_HEIGHT);
         }
         assert!(Prior::StandIn(noisy)
             .source()
