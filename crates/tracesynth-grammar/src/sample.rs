@@ -13,6 +13,16 @@
 use crate::{Grammar, NonterminalId, Program, RuleId};
 use rand::{Rng, RngExt};
 
+/// The seed of attempt `k` at `depth` of a generator seeded with `seed`: SplitMix64 over the
+/// three, so nearby attempts get unrelated streams and each attempt can be drawn on its own
+/// (in parallel, in any order).
+pub fn stream_seed(seed: u64, depth: usize, k: u64) -> u64 {
+    let mut z = seed ^ (depth as u64).rotate_left(48) ^ k.wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
 /// How many programs each nonterminal has, by height bound and size, and exactly uniform
 /// sampling by height from those counts: every program of exactly the asked height (and at
 /// most the size bound) is drawn with the same probability, unlike

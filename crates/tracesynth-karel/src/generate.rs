@@ -30,7 +30,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use tracesynth_engine::Example;
-use tracesynth_grammar::ProgramCounts;
+use tracesynth_grammar::{stream_seed, ProgramCounts};
 
 /// The generator's parameters; every one is a flag of `tracesynth dataset generate`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -162,15 +162,6 @@ struct Accepted {
     held_out: Vec<HeldOut>,
 }
 
-/// The seed of attempt `k` at `depth`: SplitMix64 over the three, so nearby attempts get
-/// unrelated streams.
-fn attempt_seed(seed: u64, depth: usize, k: u64) -> u64 {
-    let mut z = seed ^ (depth as u64).rotate_left(48) ^ k.wrapping_mul(0x9e37_79b9_7f4a_7c15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
-}
-
 fn attempt(
     params: &Generator,
     grammar: &KarelGrammar,
@@ -179,7 +170,7 @@ fn attempt(
     depth: usize,
     k: u64,
 ) -> Option<Accepted> {
-    let mut rng = ChaCha8Rng::seed_from_u64(attempt_seed(params.seed, depth, k));
+    let mut rng = ChaCha8Rng::seed_from_u64(stream_seed(params.seed, depth, k));
     let tree = counts.sample(&mut rng, grammar.grammar().start(), depth + 1)?;
     let program = grammar.from_tree(&tree).ok()?;
     let mut world = || {

@@ -37,6 +37,16 @@
 
 #![deny(missing_docs)]
 
+mod dataset;
+mod error;
+mod generate;
+
+pub use dataset::{
+    grid_domain, GridDataset, GridHeldOut, GridProblem, GRID_DATASET_VERSION, GRID_DOMAIN,
+};
+pub use error::RobotBallError;
+pub use generate::{carries, generate_grid, GridGenerator};
+
 use std::fmt::Write;
 use tracesynth_engine::Domain;
 use tracesynth_grammar::{Grammar, Program, RuleId};

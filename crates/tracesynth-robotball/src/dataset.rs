@@ -1,0 +1,578 @@
+//! Grid benchmark datasets: a versioned JSON format, validated on read, written atomically.
+//!
+//! A dataset is one JSON document (schema: `envs/robotball/grid-dataset.schema.json`):
+//!
+//! ```text
+//! { "domain": "robotball-grid", "version": 1,
+//!   "generator": { ...the parameters that made it, or null... },
+//!   "problems": [ { "id": "d7-000", "program": "(grab; moveRight; drop)", "depth": 5,
+//!                   "examples": [ { "input": S, "trace": [S, ...], "output": S } ],
+//!                   "held_out": [ { "input": S, "output": S } ] } ] }
+//! ```
+//!
+//! Every state `S` is a string: `"n=5 robot=0,2 ball=3,2"` (an `n x n` grid, the robot at
+//! `x = 0, y = 2`, the ball lying at `(3, 2)`), or `"n=5 robot=3,2 ball=held"` while the
+//! robot holds the ball ([`GridState::to_text`]). A trace is the input and every state a
+//! primitive changed, ending at the output. `depth` is the reference program's depth (its
+//! deepest grammar-tree node, the root at 0). Held-out worlds are never shown to the
+//! synthesizer; they measure whether a found program transfers.
+//!
+//! Reading checks what a search relies on and names the problem and field of the first fault:
+//! the domain and version, unique ids, a program that parses and has the stated depth, states
+//! that parse and lie inside their grid, traces that start at the input and end at the
+//! output, and a reference program that reproduces every trace and held-out output.
+//!
+//! ```
+//! use tracesynth_robotball::{generate_grid, GridDataset, GridGenerator};
+//! let params = GridGenerator { depths: vec![6], per_depth: 2, ..GridGenerator::default() };
+//! let data = generate_grid(&params).unwrap();
+//! let back = GridDataset::from_json(&data.to_json()).unwrap();
+//! assert_eq!(back, data);
+//! let bad = data.to_json().replacen("\"depth\": 6", "\"depth\": 5", 1);
+//! let err = GridDataset::from_json(&bad).unwrap_err().to_string();
+//! assert!(err.contains("problem 0 (\"d6-000\"), depth"), "{err}");
+//! ```
+
+use crate::error::RobotBallError;
+use crate::generate::GridGenerator;
+use crate::{run, GridDomain, GridState};
+use serde::{Deserialize, Serialize};
+use std::collections::HashSet;
+use std::path::Path;
+use std::sync::OnceLock;
+use tracesynth_engine::{
+    solve_in, BenchError, BenchProblem, Config, Domain, Example, Limits, MatchMode, Problem,
+    RuleCounts, Solved,
+};
+use tracesynth_grammar::{Grammar, Program};
+
+/// The `domain` field of every grid dataset.
+pub const GRID_DOMAIN: &str = "robotball-grid";
+
+/// The grid dataset version this crate reads and writes.
+pub const GRID_DATASET_VERSION: u32 = 1;
+
+/// The standard set, as shipped in `envs/robotball/grid-benchmark.json`.
+const STANDARD: &str = include_str!("../../../envs/robotball/grid-benchmark.json");
+
+/// The grid domain every problem runs in, made once.
+pub fn grid_domain() -> &'static GridDomain {
+    static DOMAIN: OnceLock<GridDomain> = OnceLock::new();
+    DOMAIN.get_or_init(GridDomain::new)
+}
+
+/// A set of grid benchmark problems.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GridDataset {
+    /// The generator parameters that made the set, if a generator did.
+    pub generator: Option<GridGenerator>,
+    /// The problems, in order.
+    pub problems: Vec<GridProblem>,
+}
+
+/// One problem: demonstrations of a reference program, and held-out worlds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GridProblem {
+    /// The problem's id, unique in its dataset.
+    pub id: String,
+    /// The reference program's tree.
+    pub program: Program,
+    /// The reference program's depth (deepest node, root at 0).
+    pub depth: usize,
+    /// The demonstrations the synthesizer sees.
+    pub examples: Vec<Example<GridState>>,
+    /// Worlds the synthesizer never sees, with the reference program's output on each.
+    pub held_out: Vec<GridHeldOut>,
+}
+
+/// A held-out world and the reference program's output on it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GridHeldOut {
+    /// The input state.
+    pub input: GridState,
+    /// The reference program's final state.
+    pub output: GridState,
+}
+
+impl GridState {
+    /// The state as dataset text: `"n=5 robot=0,2 ball=3,2"`, or `ball=held` while held.
+    pub fn to_text(&self) -> String {
+        let (rx, ry) = self.robot;
+        let ball = if self.holds {
+            "held".to_string()
+        } else {
+            format!("{},{}", self.ball.0, self.ball.1)
+        };
+        format!("n={} robot={rx},{ry} ball={ball}", self.size)
+    }
+
+    /// Reads [`GridState::to_text`]'s format; the grid must have a side of at least 1 and
+    /// the robot and the ball must lie inside it.
+    pub fn from_text(text: &str) -> Result<GridState, RobotBallError> {
+        let bad = |why: &str| RobotBallError::invalid(format!("state {text:?}: {why}"));
+        let fields: Vec<&str> = text.split_whitespace().collect();
+        let [n, robot, ball] = fields[..] else {
+            return Err(bad(
+                "expected \"n=N robot=X,Y ball=X,Y\" or \"... ball=held\"",
+            ));
+        };
+        let expected = |key: &str| bad(&format!("expected {key}..."));
+        let number = |s: &str| {
+            s.parse::<u8>()
+                .map_err(|_| bad(&format!("{s:?} is not 0..255")))
+        };
+        let cell = |s: &str| -> Result<(u8, u8), RobotBallError> {
+            let (x, y) = s.split_once(',').ok_or_else(|| bad("a cell is X,Y"))?;
+            Ok((number(x)?, number(y)?))
+        };
+        let size = number(n.strip_prefix("n=").ok_or_else(|| expected("n="))?)?;
+        let robot = cell(
+            robot
+                .strip_prefix("robot=")
+                .ok_or_else(|| expected("robot="))?,
+        )?;
+        let ball_text = ball
+            .strip_prefix("ball=")
+            .ok_or_else(|| expected("ball="))?;
+        let holds = ball_text == "held";
+        let ball = if holds { robot } else { cell(ball_text)? };
+        if size == 0 || robot.0 >= size || robot.1 >= size || ball.0 >= size || ball.1 >= size {
+            return Err(bad(
+                "the robot and the ball must lie inside a grid of side n >= 1",
+            ));
+        }
+        Ok(GridState {
+            robot,
+            ball,
+            holds,
+            size,
+        })
+    }
+}
+
+impl GridProblem {
+    /// The reference program's text.
+    pub fn program_text(&self) -> String {
+        grid_domain().print(&self.program)
+    }
+
+    /// The engine's problem: the demonstrations under `match_mode`.
+    pub fn problem(&self, match_mode: MatchMode) -> Problem<GridState> {
+        Problem::new(self.examples.clone(), match_mode)
+    }
+
+    /// The fraction of held-out worlds on which `program` ends in the reference output;
+    /// `None` when the problem has no held-out worlds.
+    pub fn transfer(&self, program: &Program) -> Option<f64> {
+        if self.held_out.is_empty() {
+            return None;
+        }
+        let domain = grid_domain();
+        let hits = self
+            .held_out
+            .iter()
+            .filter(|h| run(domain, program, &h.input).last() == Some(&h.output))
+            .count();
+        Some(hits as f64 / self.held_out.len() as f64)
+    }
+}
+
+impl BenchProblem for GridProblem {
+    fn id(&self) -> &str {
+        &self.id
+    }
+
+    fn depth(&self) -> usize {
+        self.depth
+    }
+
+    fn grammar(&self) -> &Grammar {
+        grid_domain().grammar()
+    }
+
+    fn reference(&self) -> Program {
+        self.program.clone()
+    }
+
+    fn solve(
+        &self,
+        config: &Config,
+        counts: Option<&RuleCounts>,
+        limits: &Limits,
+    ) -> Result<Solved, BenchError> {
+        let domain = grid_domain();
+        let problem = self.problem(MatchMode::Exact);
+        let result = solve_in(domain, &problem, &self.id, config, counts, limits)?;
+        Ok(Solved {
+            transfer: result.program.as_ref().and_then(|p| self.transfer(p)),
+            program: result.program.as_ref().map(|p| domain.print(p)),
+            result,
+        })
+    }
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDataset {
+    domain: String,
+    version: u32,
+    #[serde(default)]
+    generator: Option<GridGenerator>,
+    problems: Vec<serde_json::Value>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawProblem {
+    id: String,
+    program: String,
+    depth: usize,
+    examples: Vec<RawExample>,
+    #[serde(default)]
+    held_out: Vec<RawHeldOut>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawExample {
+    input: String,
+    trace: Vec<String>,
+    output: String,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawHeldOut {
+    input: String,
+    output: String,
+}
+
+/// An error about field `field` of problem `i` (with its id when it has one).
+type At<'a> = &'a dyn Fn(&str, String) -> RobotBallError;
+
+impl GridDataset {
+    /// Reads and validates a dataset; the error names the problem and field at fault.
+    pub fn from_json(text: &str) -> Result<GridDataset, RobotBallError> {
+        let raw: RawDataset = serde_json::from_str(text)
+            .map_err(|e| RobotBallError::invalid(format!("not a grid dataset: {e}")))?;
+        if raw.domain != GRID_DOMAIN {
+            return Err(RobotBallError::invalid(format!(
+                "domain is {:?}, expected {GRID_DOMAIN:?}",
+                raw.domain
+            )));
+        }
+        if raw.version != GRID_DATASET_VERSION {
+            return Err(RobotBallError::invalid(format!(
+                "grid dataset version {} is not supported (this tracesynth reads version {GRID_DATASET_VERSION})",
+                raw.version
+            )));
+        }
+        let mut ids = HashSet::new();
+        let mut problems = Vec::with_capacity(raw.problems.len());
+        for (i, value) in raw.problems.into_iter().enumerate() {
+            let id = value.get("id").and_then(|v| v.as_str()).map(str::to_string);
+            let at = |field: &str, msg: String| match &id {
+                Some(id) => {
+                    RobotBallError::invalid(format!("problem {i} ({id:?}), {field}: {msg}"))
+                }
+                None => RobotBallError::invalid(format!("problem {i}, {field}: {msg}")),
+            };
+            let raw: RawProblem =
+                serde_json::from_value(value).map_err(|e| at("fields", e.to_string()))?;
+            if !ids.insert(raw.id.clone()) {
+                return Err(at("id", "another problem has this id".into()));
+            }
+            problems.push(read_problem(raw, &at)?);
+        }
+        Ok(GridDataset {
+            generator: raw.generator,
+            problems,
+        })
+    }
+
+    /// The dataset as JSON.
+    pub fn to_json(&self) -> String {
+        let problems = self
+            .problems
+            .iter()
+            .map(|p| serde_json::to_value(write_problem(p)).expect("plain data serializes"))
+            .collect();
+        let raw = RawDataset {
+            domain: GRID_DOMAIN.into(),
+            version: GRID_DATASET_VERSION,
+            generator: self.generator.clone(),
+            problems,
+        };
+        serde_json::to_string_pretty(&raw).expect("plain data serializes") + "\n"
+    }
+
+    /// The standard set shipped in `envs/robotball/grid-benchmark.json` (embedded in the
+    /// library), made by [`GridGenerator::default`]. It is read and checked once per process;
+    /// later calls copy it.
+    pub fn standard() -> GridDataset {
+        static SET: OnceLock<GridDataset> = OnceLock::new();
+        SET.get_or_init(|| {
+            GridDataset::from_json(STANDARD).expect("the shipped set is valid (a test checks it)")
+        })
+        .clone()
+    }
+
+    /// Reads a dataset file.
+    pub fn load(path: &Path) -> Result<GridDataset, RobotBallError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| RobotBallError::invalid(format!("cannot read {}: {e}", path.display())))?;
+        GridDataset::from_json(&text)
+            .map_err(|e| RobotBallError::invalid(format!("{}: {e}", path.display())))
+    }
+
+    /// Writes the dataset to `path` atomically: to a temporary file beside it, then renamed.
+    pub fn save(&self, path: &Path) -> Result<(), RobotBallError> {
+        tracesynth_engine::write_atomically(path, self.to_json().as_bytes())
+            .map_err(|e| RobotBallError::invalid(e.0))
+    }
+}
+
+fn read_problem(raw: RawProblem, at: At<'_>) -> Result<GridProblem, RobotBallError> {
+    let domain = grid_domain();
+    let program = domain
+        .parse_tree(&raw.program)
+        .map_err(|e| at("program", e))?;
+    if program.depth() != raw.depth {
+        return Err(at(
+            "depth",
+            format!(
+                "the program has depth {}, not {}",
+                program.depth(),
+                raw.depth
+            ),
+        ));
+    }
+    if raw.examples.is_empty() {
+        return Err(at(
+            "examples",
+            "a problem needs at least one example".into(),
+        ));
+    }
+    let examples = raw
+        .examples
+        .iter()
+        .enumerate()
+        .map(|(j, e)| read_example(&program, j, e, at))
+        .collect::<Result<Vec<_>, _>>()?;
+    let held_out = raw
+        .held_out
+        .iter()
+        .enumerate()
+        .map(|(j, h)| {
+            let input = state(&format!("held_out[{j}].input"), &h.input, at)?;
+            let output = state(&format!("held_out[{j}].output"), &h.output, at)?;
+            if run(domain, &program, &input).last() != Some(&output) {
+                return Err(at(
+                    &format!("held_out[{j}]"),
+                    "the program does not produce this output".into(),
+                ));
+            }
+            Ok(GridHeldOut { input, output })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(GridProblem {
+        id: raw.id,
+        program,
+        depth: raw.depth,
+        examples,
+        held_out,
+    })
+}
+
+fn state(field: &str, text: &str, at: At<'_>) -> Result<GridState, RobotBallError> {
+    GridState::from_text(text).map_err(|e| at(field, e.0))
+}
+
+fn read_example(
+    program: &Program,
+    j: usize,
+    e: &RawExample,
+    at: At<'_>,
+) -> Result<Example<GridState>, RobotBallError> {
+    let input = state(&format!("examples[{j}].input"), &e.input, at)?;
+    let output = state(&format!("examples[{j}].output"), &e.output, at)?;
+    let trace = e
+        .trace
+        .iter()
+        .enumerate()
+        .map(|(k, s)| state(&format!("examples[{j}].trace[{k}]"), s, at))
+        .collect::<Result<Vec<_>, _>>()?;
+    if trace.first() != Some(&input) || trace.last() != Some(&output) {
+        return Err(at(
+            &format!("examples[{j}].trace"),
+            "the trace must start with the input and end with the output".into(),
+        ));
+    }
+    if run(grid_domain(), program, &input) != trace {
+        return Err(at(
+            &format!("examples[{j}]"),
+            "the program does not reproduce this trace".into(),
+        ));
+    }
+    Ok(Example {
+        input,
+        trace,
+        output,
+    })
+}
+
+fn write_problem(p: &GridProblem) -> RawProblem {
+    RawProblem {
+        id: p.id.clone(),
+        program: p.program_text(),
+        depth: p.depth,
+        examples: p
+            .examples
+            .iter()
+            .map(|e| RawExample {
+                input: e.input.to_text(),
+                trace: e.trace.iter().map(GridState::to_text).collect(),
+                output: e.output.to_text(),
+            })
+            .collect(),
+        held_out: p
+            .held_out
+            .iter()
+            .map(|h| RawHeldOut {
+                input: h.input.to_text(),
+                output: h.output.to_text(),
+            })
+            .collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate_grid;
+
+    fn small() -> String {
+        let params = GridGenerator {
+            depths: vec![6],
+            per_depth: 2,
+            ..GridGenerator::default()
+        };
+        generate_grid(&params).unwrap().to_json()
+    }
+
+    /// The error reading `text`, or "" when it reads.
+    fn error(text: &str) -> String {
+        GridDataset::from_json(text)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default()
+    }
+
+    #[test]
+    fn states_read_back_and_bad_ones_say_why() {
+        let lying = GridState {
+            robot: (0, 2),
+            ball: (3, 1),
+            holds: false,
+            size: 5,
+        };
+        assert_eq!(lying.to_text(), "n=5 robot=0,2 ball=3,1");
+        let held = GridState {
+            ball: (0, 2),
+            holds: true,
+            ..lying
+        };
+        assert_eq!(held.to_text(), "n=5 robot=0,2 ball=held");
+        for s in [lying, held] {
+            assert_eq!(GridState::from_text(&s.to_text()).unwrap(), s);
+        }
+        for (text, why) in [
+            ("n=5 robot=0,2", "expected \"n=N"),
+            ("n=5 robot=5,2 ball=1,1", "inside a grid"),
+            ("n=0 robot=0,0 ball=0,0", "inside a grid"),
+            ("n=5 robot=0;2 ball=1,1", "a cell is X,Y"),
+            ("n=5 robot=0,300 ball=1,1", "\"300\" is not 0..255"),
+            ("size=5 robot=0,2 ball=1,1", "expected n=..."),
+        ] {
+            let e = GridState::from_text(text).unwrap_err().to_string();
+            assert!(e.contains(why), "{text}: {e}");
+        }
+    }
+
+    #[test]
+    fn the_standard_set_has_50_problems_per_depth() {
+        let data = GridDataset::standard();
+        assert_eq!(data.problems.len(), 150);
+        for depth in [6, 7, 8] {
+            assert_eq!(
+                data.problems.iter().filter(|p| p.depth == depth).count(),
+                50
+            );
+        }
+        assert_eq!(data.generator, Some(GridGenerator::default()));
+    }
+
+    #[test]
+    fn faults_are_named_by_problem_and_field() {
+        let text = small();
+        assert_eq!(error(&text), "");
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let with = |edit: &dyn Fn(&mut serde_json::Value)| {
+            let mut v = v.clone();
+            edit(&mut v);
+            error(&v.to_string())
+        };
+        use serde_json::json;
+        let p0 = "problem 0 (\"d6-000\")";
+        let p1 = "problem 1 (\"d6-001\")";
+        let cases: Vec<(String, String)> = vec![
+            (with(&|v| v["version"] = json!(2)), "version 2 is not supported".into()),
+            (with(&|v| v["domain"] = json!("karel")), "domain is \"karel\"".into()),
+            (with(&|v| v["problems"][1]["program"] = json!("(grab; ")), format!("{p1}, program")),
+            (with(&|v| v["problems"][1]["depth"] = json!(7)), format!("{p1}, depth: the program has depth 6, not 7")),
+            (with(&|v| v["problems"][1]["id"] = json!("d6-000")), "problem 1 (\"d6-000\"), id".into()),
+            (with(&|v| v["problems"][0]["extra"] = json!(1)), format!("{p0}, fields: unknown field `extra`")),
+            (with(&|v| v["problems"][0]["examples"] = json!([])), format!("{p0}, examples: a problem needs")),
+            (with(&|v| v["problems"][0]["examples"][0]["input"] = json!("n=2 robot=3,3 ball=0,0")), format!("{p0}, examples[0].input: state")),
+            (with(&|v| v["problems"][0]["examples"][2]["trace"][0] = json!("x")), format!("{p0}, examples[2].trace[0]")),
+            (
+                with(&|v| v["problems"][0]["examples"][1]["trace"].as_array_mut().unwrap().truncate(1)),
+                format!("{p0}, examples[1].trace: the trace must start with the input and end with the output"),
+            ),
+            (
+                with(&|v| {
+                    let e = &mut v["problems"][0]["examples"][3];
+                    e["input"] = json!("n=8 robot=0,0 ball=7,7");
+                    e["trace"][0] = json!("n=8 robot=0,0 ball=7,7");
+                }),
+                format!("{p0}, examples[3]: the program does not reproduce this trace"),
+            ),
+            (
+                with(&|v| v["problems"][1]["held_out"][2]["output"] = v["problems"][1]["held_out"][3]["input"].clone()),
+                format!("{p1}, held_out[2]: the program does not produce"),
+            ),
+            (error("{"), "not a grid dataset".into()),
+        ];
+        for (e, expected) in cases {
+            assert!(e.contains(&expected), "expected {expected:?} in {e:?}");
+        }
+    }
+
+    #[test]
+    fn saving_is_atomic_and_round_trips() {
+        let dir = std::env::temp_dir().join(format!("tracesynth-grid-set-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("set.json");
+        let data = GridDataset::from_json(&small()).unwrap();
+        data.save(&path).unwrap();
+        assert_eq!(GridDataset::load(&path).unwrap(), data);
+        let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+        assert_eq!(leftovers.len(), 1, "no temporary file is left");
+        let missing = GridDataset::load(&dir.join("nope.json"))
+            .unwrap_err()
+            .to_string();
+        assert!(missing.contains("cannot read"), "{missing}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -1,0 +1,23 @@
+//! The one error type of the robot-and-ball crate.
+
+use std::fmt;
+
+/// Bad input to the robot-and-ball domain: a task file, a program text, an action. The
+/// message says what was wrong and where.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RobotBallError(pub String);
+
+impl RobotBallError {
+    /// An error with this message.
+    pub fn invalid(message: impl Into<String>) -> RobotBallError {
+        RobotBallError(message.into())
+    }
+}
+
+impl fmt::Display for RobotBallError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for RobotBallError {}

@@ -1,0 +1,361 @@
+//! The grid dataset generator, seeded and deterministic: the thesis' Karel generator (Section
+//! 6.1.2) carried over to the robot-and-ball grid.
+//!
+//! For each target depth, attempts are numbered 0, 1, 2, ...; attempt `k` draws, from its own
+//! seeded stream, a program of exactly that depth (its deepest node at that depth from the
+//! root), uniformly among the grid programs with that depth and at most `max_size` nodes
+//! ([`ProgramCounts`]), and `worlds` random start states (plus `held_out` more): a side drawn
+//! uniformly from `sizes`, the robot on a uniform cell, the ball lying on a uniform cell (it
+//! may share the robot's). It runs the program on them with traces and accepts it when
+//!
+//! - **it changes every world**: on every shown world the final state differs from the start;
+//! - **short traces**: no shown world's trace has more than `max_actions` changes (a loop
+//!   spinning to its cap makes a long, uninformative demonstration);
+//! - **carry** (when asked): on at least one shown world the robot grabs the ball, moves
+//!   while holding it, then drops it, and the ball ends away from where it started;
+//! - its printed text differs from every program accepted before at that depth.
+//!
+//! The grid grammar passes through `Start`, `Sequence` and `Operation` before any primitive,
+//! so programs are large in nodes: `moveRight` alone has 4 nodes and depth 3, each further
+//! operation of a sequence adds 3 nodes and 1 to the depth, and `(grab; moveRight; drop)` has
+//! 10 nodes and depth 5.
+//!
+//! Attempts run in parallel batches but are accepted in attempt order, so the dataset depends
+//! only on the parameters, never on the thread count.
+
+use crate::dataset::{grid_domain, GridDataset, GridHeldOut, GridProblem};
+use crate::error::RobotBallError;
+use crate::{run, GridState};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::collections::HashSet;
+use tracesynth_engine::{Domain, Example};
+use tracesynth_grammar::{stream_seed, Program, ProgramCounts};
+
+/// The generator's parameters; every one is a flag of
+/// `tracesynth dataset generate --domain robotball-grid`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridGenerator {
+    /// Target depths (of the deepest node, the root at 0).
+    pub depths: Vec<usize>,
+    /// Problems per depth.
+    pub per_depth: usize,
+    /// Worlds shown to the synthesizer per problem.
+    pub worlds: usize,
+    /// Held-out worlds per problem.
+    pub held_out: usize,
+    /// The smallest and largest grid side, inclusive.
+    pub sizes: (u8, u8),
+    /// The most changes a shown world's trace may have.
+    pub max_actions: usize,
+    /// Whether at least one world must show a grab, a carrying move and a drop elsewhere.
+    pub carry: bool,
+    /// The most nodes a program may have.
+    pub max_size: usize,
+    /// The seed of everything random.
+    pub seed: u64,
+    /// Attempts per depth before giving up.
+    pub max_attempts: u64,
+}
+
+impl Default for GridGenerator {
+    /// The standard grid set (`envs/robotball/grid-benchmark.json`): 50 problems at each of
+    /// depths 6, 7 and 8, 5 shown and 5 held-out worlds of sides 4 to 8, at most 20 changes
+    /// per shown trace, a carry on some world, programs of at most 18 nodes. Depth 5 holds
+    /// only three-primitive sequences (216 programs, a handful of which carry), so the set
+    /// starts at 6; 18 nodes leave room for a loop or a conditional at every depth (at 14,
+    /// depth 8 has 5,184 programs, at 18 129,600).
+    fn default() -> Self {
+        GridGenerator {
+            depths: vec![6, 7, 8],
+            per_depth: 50,
+            worlds: 5,
+            held_out: 5,
+            sizes: (4, 8),
+            max_actions: 20,
+            carry: true,
+            max_size: 18,
+            seed: 0,
+            max_attempts: 2_000_000,
+        }
+    }
+}
+
+/// Attempts run together before accepting in order.
+const BATCH: u64 = 1024;
+
+/// Generates the dataset `params` describe.
+pub fn generate_grid(params: &GridGenerator) -> Result<GridDataset, RobotBallError> {
+    check(params)?;
+    let grammar = grid_domain().grammar();
+    let max_height = params.depths.iter().copied().max().unwrap_or(0) + 1;
+    let counts = ProgramCounts::new(grammar, max_height, params.max_size);
+    let mut problems = Vec::new();
+    for &depth in &params.depths {
+        if counts.exact(grammar.start(), depth + 1) == 0.0 {
+            return Err(RobotBallError::invalid(format!(
+                "the grid grammar has no program of depth {depth} with at most {} nodes",
+                params.max_size
+            )));
+        }
+        let found = accept_in_order(params, depth, |k| attempt(params, &counts, depth, k))?;
+        problems.extend(found.into_iter().enumerate().map(|(i, a)| GridProblem {
+            id: format!("d{depth}-{i:03}"),
+            program: a.program,
+            depth,
+            examples: a.examples,
+            held_out: a.held_out,
+        }));
+    }
+    Ok(GridDataset {
+        generator: Some(params.clone()),
+        problems,
+    })
+}
+
+fn check(params: &GridGenerator) -> Result<(), RobotBallError> {
+    let (lo, hi) = params.sizes;
+    if lo == 0 || lo > hi {
+        return Err(RobotBallError::invalid(format!(
+            "sizes must satisfy 1 <= min <= max, got ({lo}, {hi})"
+        )));
+    }
+    if params.worlds == 0 {
+        return Err(RobotBallError::invalid(
+            "a problem needs at least one world",
+        ));
+    }
+    Ok(())
+}
+
+/// The first `per_depth` accepted attempts with distinct texts, in attempt order, whatever
+/// order the parallel batches finish in.
+fn accept_in_order(
+    params: &GridGenerator,
+    depth: usize,
+    attempt: impl Fn(u64) -> Option<Accepted> + Sync,
+) -> Result<Vec<Accepted>, RobotBallError> {
+    let mut seen = HashSet::new();
+    let mut found = Vec::new();
+    let mut next = 0;
+    while found.len() < params.per_depth {
+        if next >= params.max_attempts {
+            return Err(RobotBallError::invalid(format!(
+                "only {} of {} problems of depth {depth} in {} attempts; relax the filters or raise max_attempts",
+                found.len(),
+                params.per_depth,
+                params.max_attempts
+            )));
+        }
+        let end = (next + BATCH).min(params.max_attempts);
+        let batch: Vec<Option<Accepted>> = (next..end).into_par_iter().map(&attempt).collect();
+        next = end;
+        for accepted in batch.into_iter().flatten() {
+            let text = grid_domain().print(&accepted.program);
+            if found.len() < params.per_depth && seen.insert(text) {
+                found.push(accepted);
+            }
+        }
+    }
+    Ok(found)
+}
+
+/// A program that passed the filters, with its demonstrations.
+struct Accepted {
+    program: Program,
+    examples: Vec<Example<GridState>>,
+    held_out: Vec<GridHeldOut>,
+}
+
+/// A random start: a side from `sizes`, the robot and the ball on uniform cells.
+fn random_start(sizes: (u8, u8), rng: &mut ChaCha8Rng) -> GridState {
+    let size = rng.random_range(sizes.0..=sizes.1);
+    let mut cell = || (rng.random_range(0..size), rng.random_range(0..size));
+    GridState {
+        robot: cell(),
+        ball: cell(),
+        holds: false,
+        size,
+    }
+}
+
+fn attempt(
+    params: &GridGenerator,
+    counts: &ProgramCounts,
+    depth: usize,
+    k: u64,
+) -> Option<Accepted> {
+    let domain = grid_domain();
+    let mut rng = ChaCha8Rng::seed_from_u64(stream_seed(params.seed, depth, k));
+    let program = counts.sample(&mut rng, domain.grammar().start(), depth + 1)?;
+    let inputs: Vec<GridState> = (0..params.worlds)
+        .map(|_| random_start(params.sizes, &mut rng))
+        .collect();
+    let held: Vec<GridState> = (0..params.held_out)
+        .map(|_| random_start(params.sizes, &mut rng))
+        .collect();
+    let mut examples = Vec::with_capacity(inputs.len());
+    for input in inputs {
+        let trace = run(domain, &program, &input);
+        let output = *trace.last().expect("a trace holds its start");
+        if output == input || trace.len() > params.max_actions + 1 {
+            return None;
+        }
+        examples.push(Example {
+            input,
+            trace,
+            output,
+        });
+    }
+    if params.carry && !examples.iter().any(|e| carries(&e.trace)) {
+        return None;
+    }
+    let held_out = held
+        .into_iter()
+        .map(|input| GridHeldOut {
+            input,
+            output: *run(domain, &program, &input).last().expect("a start"),
+        })
+        .collect();
+    Some(Accepted {
+        program,
+        examples,
+        held_out,
+    })
+}
+
+/// The carry filter on one trace: the robot grabs the ball, moves at least once while
+/// holding it, later drops it, and at the end the ball lies away from its start.
+pub fn carries(trace: &[GridState]) -> bool {
+    let (Some(first), Some(last)) = (trace.first(), trace.last()) else {
+        return false;
+    };
+    let grab = trace.windows(2).position(|w| !w[0].holds && w[1].holds);
+    let Some(grab) = grab else { return false };
+    let after = &trace[grab + 1..];
+    let moved = after
+        .windows(2)
+        .position(|w| w[0].holds && w[1].holds && w[0].robot != w[1].robot);
+    let dropped = moved.and_then(|m| {
+        after[m + 1..]
+            .windows(2)
+            .position(|w| w[0].holds && !w[1].holds)
+    });
+    dropped.is_some() && !last.holds && last.ball != first.ball
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn trace(program: &str, start: GridState) -> Vec<GridState> {
+        let d = grid_domain();
+        run(d, &d.parse_tree(program).unwrap(), &start)
+    }
+
+    fn at(robot: (u8, u8), ball: (u8, u8)) -> GridState {
+        GridState {
+            robot,
+            ball,
+            holds: false,
+            size: 4,
+        }
+    }
+
+    #[test]
+    fn carrying_needs_a_grab_a_carrying_move_and_a_drop_elsewhere() {
+        let on = at((1, 1), (1, 1));
+        assert!(carries(&trace("(grab; moveRight; drop)", on)));
+        assert!(carries(&trace(
+            "(grab; moveDown; moveRight; drop; moveUp)",
+            on
+        )));
+        assert!(!carries(&trace("(grab; drop)", on)), "no move");
+        assert!(!carries(&trace("(grab; moveRight)", on)), "never dropped");
+        assert!(
+            !carries(&trace("(moveRight; grab; moveLeft; drop)", on)),
+            "nothing to grab at (2, 1)"
+        );
+        assert!(
+            !carries(&trace("(grab; moveRight; drop; grab)", on)),
+            "held again at the end"
+        );
+        assert!(
+            !carries(&trace("(grab; moveRight; moveLeft; drop)", on)),
+            "put back where it was"
+        );
+        let wall = at((3, 1), (3, 1));
+        assert!(
+            !carries(&trace("(grab; moveRight; drop)", wall)),
+            "a move into the wall carries nothing"
+        );
+    }
+
+    #[test]
+    fn generation_is_deterministic_filtered_and_thread_independent() {
+        let params = GridGenerator {
+            depths: vec![6, 7],
+            per_depth: 4,
+            seed: 5,
+            ..GridGenerator::default()
+        };
+        let a = generate_grid(&params).unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let b = pool.install(|| generate_grid(&params).unwrap());
+        assert_eq!(a, b);
+        assert_eq!(a.problems.len(), 8);
+        let d = grid_domain();
+        let mut texts = HashSet::new();
+        for p in &a.problems {
+            assert!(texts.insert(d.print(&p.program)), "duplicate");
+            assert_eq!(p.program.depth(), p.depth);
+            assert!(p.program.size() <= params.max_size);
+            assert_eq!((p.examples.len(), p.held_out.len()), (5, 5));
+            assert!(p.examples.iter().any(|e| carries(&e.trace)));
+            for e in &p.examples {
+                assert!((4..=8).contains(&e.input.size) && !e.input.holds);
+                assert_ne!(e.input, e.output, "every world changes");
+                assert!(e.trace.len() <= params.max_actions + 1);
+                assert_eq!(run(d, &p.program, &e.input), e.trace);
+            }
+            assert_eq!(p.transfer(&p.program), Some(1.0));
+        }
+        let other = generate_grid(&GridGenerator { seed: 6, ..params }).unwrap();
+        assert_ne!(other.problems[0].program, a.problems[0].program);
+    }
+
+    #[test]
+    fn impossible_parameters_are_clear_errors() {
+        let e = |p: GridGenerator| generate_grid(&p).unwrap_err().to_string();
+        let base = GridGenerator {
+            per_depth: 1,
+            ..GridGenerator::default()
+        };
+        assert!(e(GridGenerator {
+            sizes: (5, 4),
+            ..base.clone()
+        })
+        .contains("1 <= min <= max"));
+        assert!(e(GridGenerator {
+            depths: vec![2],
+            ..base.clone()
+        })
+        .contains("no program of depth 2"));
+        assert!(e(GridGenerator {
+            worlds: 0,
+            ..base.clone()
+        })
+        .contains("at least one world"));
+        assert!(e(GridGenerator {
+            max_attempts: 10,
+            ..base
+        })
+        .contains("in 10 attempts"));
+    }
+}

@@ -1,0 +1,145 @@
+//! The engine's resumable bench runner on grid problems: rows, resuming, the stand-in prior.
+
+use std::path::PathBuf;
+use tracesynth_engine::{
+    read_rows, run_bench, BenchPrior, BenchRow, Config, Limits, PriorSource, StandInPrior,
+    StopReason,
+};
+use tracesynth_robotball::{generate_grid, grid_domain, run, GridGenerator, GridProblem};
+
+fn problems() -> Vec<GridProblem> {
+    let params = GridGenerator {
+        depths: vec![6, 7],
+        per_depth: 2,
+        seed: 9,
+        ..GridGenerator::default()
+    };
+    generate_grid(&params).unwrap().problems
+}
+
+fn scratch(tag: &str) -> PathBuf {
+    let dir =
+        std::env::temp_dir().join(format!("tracesynth-grid-bench-{tag}{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn limits(budget: u64) -> Limits {
+    Limits {
+        budget,
+        max_size: 18,
+        ..Limits::default()
+    }
+}
+
+fn comparable(mut rows: Vec<BenchRow>) -> Vec<BenchRow> {
+    for r in &mut rows {
+        r.seconds = 0.0;
+    }
+    rows.sort_by_key(BenchRow::key);
+    rows
+}
+
+#[test]
+fn grid_rows_resume_without_duplicates_and_their_programs_solve() {
+    let dir = scratch("r-");
+    let out = dir.join("grid.jsonl");
+    let data = problems();
+    let configs = vec![
+        Config::named("baseline").unwrap(),
+        Config::named("probe+traces+depth+keep").unwrap(),
+    ];
+    let first = run_bench(&data, &configs, &limits(50_000), None, &out, &|_| {}).unwrap();
+    assert_eq!(first.len(), 8);
+    let domain = grid_domain();
+    for row in &first {
+        let problem = data.iter().find(|p| p.id == row.problem).unwrap();
+        assert_eq!(row.depth, problem.depth);
+        assert_eq!(row.solved, row.stop == StopReason::Solved);
+        if let Some(text) = &row.program {
+            let found = domain.parse_tree(text).unwrap();
+            for e in &problem.examples {
+                assert_eq!(run(domain, &found, &e.input), e.trace, "{text}");
+            }
+            assert_eq!(row.transfer, problem.transfer(&found));
+        }
+    }
+    assert!(first.iter().any(|r| r.solved), "some problem is solved");
+    let text = std::fs::read_to_string(&out).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    std::fs::write(
+        &out,
+        format!("{}\n{}", lines[..3].join("\n"), &lines[3][..9]),
+    )
+    .unwrap();
+    assert_eq!(
+        read_rows(&out).unwrap().len(),
+        3,
+        "the torn line is dropped"
+    );
+    let resumed = run_bench(&data, &configs, &limits(50_000), None, &out, &|_| {}).unwrap();
+    assert_eq!(comparable(resumed), comparable(first.clone()));
+    assert_eq!(read_rows(&out).unwrap().len(), 8, "no duplicates");
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let one = pool.install(|| {
+        run_bench(
+            &data,
+            &configs,
+            &limits(50_000),
+            None,
+            &dir.join("one.jsonl"),
+            &|_| {},
+        )
+        .unwrap()
+    });
+    assert_eq!(comparable(one), comparable(first));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn hysynth_rows_on_the_grid_take_the_stand_in_prior() {
+    let dir = scratch("p-");
+    let out = dir.join("p.jsonl");
+    let data = problems();
+    let configs = vec![Config::named("hysynth+depth").unwrap()];
+    let e = run_bench(&data, &configs, &limits(20_000), None, &out, &|_| {})
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("needs prior rule counts"), "{e}");
+    let exact = StandInPrior {
+        samples: 5,
+        rate: 0.0,
+        seed: 2,
+    };
+    // At rate 0 every sample is the reference, so the counts are 5 per node of it.
+    let (counts, rate) = exact.rule_counts(&data[0]).unwrap();
+    assert_eq!(rate, None);
+    let total: f64 = counts.rows().iter().flatten().sum();
+    assert_eq!(total, 5.0 * data[0].program.size() as f64);
+    let rows = run_bench(
+        &data,
+        &configs,
+        &limits(20_000),
+        Some(&exact),
+        &out,
+        &|_| {},
+    )
+    .unwrap();
+    assert_eq!(rows.len(), 4);
+    for r in &rows {
+        assert_eq!(
+            r.prior,
+            Some(PriorSource::StandIn {
+                samples: 5,
+                rate: 0.0,
+                seed: 2
+            })
+        );
+        assert!(r.solved, "the reference's own counts lead to it: {r:?}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
