@@ -7,11 +7,15 @@ The Rust core lives in :mod:`tracesynth._core`; this package adds the Pythonic l
   demonstrations.
 - :class:`Dataset`, :class:`BenchmarkProblem` -- benchmark sets: the thesis' generator and the
   versioned JSON format; :func:`bench` runs configurations over one, resumably.
+- :class:`GridDataset`, :class:`GridProblem` -- the same for the robot-and-ball grid domain;
+  :func:`bench` takes them too.
 - :mod:`tracesynth.prior` -- HYSYNTH priors from LLMs: prompts, an OpenAI-compatible client,
   a samples cache; :func:`read_answer`, :func:`count_answers` and :class:`PriorCounts` read
   answers and count their rules per depth.
 - :mod:`tracesynth.envs` -- the Gymnasium environment ``KarelDemo-v0`` (registered on import),
   its native vector env and a stable-baselines3 ``VecEnv``.
+- :mod:`tracesynth.grid` -- the Gymnasium environment ``RobotBallGrid-v0`` (registered on
+  import): the robot-and-ball grid.
 - ``tracesynth`` -- the command line (:mod:`tracesynth.cli`).
 """
 
@@ -21,15 +25,18 @@ from tracesynth import karel, prior
 from tracesynth._core import (
     BenchmarkProblem,
     Dataset,
+    GridDataset,
+    GridProblem,
     PriorCounts,
     Problem,
     SynthesisResult,
     __version__,
-    bench,
     configs,
     count_answers,
     read_answer,
 )
+from tracesynth._core import bench as _bench
+from tracesynth._core import grid_bench as _grid_bench
 from tracesynth._core import synthesize as _synthesize
 from tracesynth.demos import (
     Demo,
@@ -55,6 +62,19 @@ def synthesize(problem, config=None, *, match="exact", cut_loops=False, **kwargs
     return _synthesize(problem, config, **kwargs)
 
 
+def bench(dataset, configs, out, **kwargs):
+    """Runs configurations over a dataset into a resumable JSONL file of result rows.
+
+    ``dataset`` is a Karel :class:`Dataset` or a :class:`GridDataset`; the keyword arguments
+    are those of ``tracesynth._core.bench`` (Karel) or ``tracesynth._core.grid_bench`` (the
+    grid, whose default ``max_size`` is 18 and whose HYSYNTH rows take only
+    ``prior="stand-in"``). Both write rows of the same format, which ``tracesynth bench
+    report`` reads.
+    """
+    run = _grid_bench if isinstance(dataset, GridDataset) else _bench
+    return run(dataset, configs, out, **kwargs)
+
+
 _gym.register(
     id="KarelDemo-v0",
     entry_point="tracesynth.envs:KarelDemoEnv",
@@ -65,6 +85,8 @@ __all__ = [
     "BenchmarkProblem",
     "Dataset",
     "Demo",
+    "GridDataset",
+    "GridProblem",
     "PriorCounts",
     "Problem",
     "ProgramPolicy",

@@ -4,8 +4,9 @@
 with no arguments it uses the embedded example below, offline. ``tracesynth karel parse``
 converts between the thesis syntax and the token syntax; ``tracesynth karel world`` prints a
 seeded random world. ``tracesynth dataset generate`` makes a benchmark set with the thesis'
-generator and ``tracesynth dataset check`` validates one and summarises it. ``tracesynth bench
-run`` runs configurations over a dataset into a resumable JSONL file. ``tracesynth prior
+generator (``--domain robotball-grid`` for the robot-and-ball grid) and ``tracesynth dataset
+check`` validates one and summarises it. ``tracesynth bench run`` runs configurations over a
+dataset of either domain into a resumable JSONL file. ``tracesynth prior
 prompt | sample | build`` makes HYSYNTH priors from an LLM. ``tracesynth demo`` runs the whole
 loop in ``KarelDemo-v0``: demos, synthesis, transfer.
 """
@@ -17,7 +18,13 @@ import json
 import sys
 from pathlib import Path
 
-from tracesynth import Dataset, __version__, bench, configs, karel
+from tracesynth import Dataset, GridDataset, __version__, bench, configs, karel
+
+GRID = "robotball-grid"
+DOMAINS = ("karel", GRID)
+# The most program nodes by domain when --max-size is not given: (generate, bench run). The
+# grid grammar passes through three rules before any primitive, so its programs are larger.
+MAX_SIZE = {"karel": (14, 12), GRID: (18, 18)}
 
 DEFAULT_PROGRAM = "WHILE(frontIsClear, (move; IF(markersPresent, pickMarker)))"
 DEFAULT_WORLD = """\
@@ -104,31 +111,47 @@ def _cmd_world(args: argparse.Namespace) -> int:
 
 
 def _cmd_dataset_generate(args: argparse.Namespace) -> int:
-    data = Dataset.generate(
+    shared = dict(
         depths=args.depths,
         per_depth=args.per_depth,
         worlds=args.worlds,
         held_out=args.held_out,
-        rows=args.rows,
-        cols=args.cols,
-        wall_prob=args.wall_prob,
-        markers=tuple(args.markers),
-        bag=args.bag,
-        actions=args.actions,
-        pick_then_drop=not args.no_pick_then_drop,
-        max_size=args.max_size,
         seed=args.seed,
         max_attempts=args.max_attempts,
-        grammar=args.grammar,
-        semantics=args.semantics,
     )
+    if args.domain == GRID:
+        data = GridDataset.generate(
+            **shared,
+            sizes=tuple(args.sizes),
+            max_actions=args.max_actions,
+            carry=not args.no_carry,
+            max_size=_max_size(args.max_size, GRID, 0),
+        )
+    else:
+        data = Dataset.generate(
+            **shared,
+            rows=args.rows,
+            cols=args.cols,
+            wall_prob=args.wall_prob,
+            markers=tuple(args.markers),
+            bag=args.bag,
+            actions=args.actions,
+            pick_then_drop=not args.no_pick_then_drop,
+            max_size=_max_size(args.max_size, "karel", 0),
+            grammar=args.grammar,
+            semantics=args.semantics,
+        )
     data.save(args.out)
-    print(f"wrote {len(data)} problems to {args.out}")
+    print(f"wrote {len(data)} {args.domain} problems to {args.out}")
     return 0
 
 
+def _max_size(given: int | None, domain: str, which: int) -> int:
+    return MAX_SIZE[domain][which] if given is None else given
+
+
 def _cmd_dataset_check(args: argparse.Namespace) -> int:
-    data = Dataset.load(args.path)
+    _, data = _load(args.path, None)
     depths: dict[int, int] = {}
     for i in range(len(data)):
         depths[data[i].depth] = depths.get(data[i].depth, 0) + 1
@@ -158,14 +181,18 @@ def _config_names(names: list[str], prior: str | Path | None) -> list[str]:
 
 
 def _cmd_bench_run(args: argparse.Namespace) -> int:
-    data = _dataset(args.dataset)
+    domain, data = _bench_dataset(args.dataset, args.domain)
+    if domain == GRID and args.prior_samples:
+        raise ValueError(
+            "LLM samples (--prior-samples) are Karel-only; on robotball-grid use --prior stand-in"
+        )
     rows = bench(
         data,
         _config_names(args.configs, args.prior or args.prior_samples),
         args.out,
         budget=args.budget,
         max_depth=args.max_depth,
-        max_size=args.max_size,
+        max_size=_max_size(args.max_size, domain, 1),
         beam=args.beam,
         cycle=args.cycle,
         max_states=args.max_states,
@@ -192,6 +219,37 @@ def _cmd_bench_report(args: argparse.Namespace) -> int:
 
 def _dataset(name: str) -> Dataset:
     return Dataset.standard() if name == "standard" else Dataset.load(name)
+
+
+def file_domain(path: str | Path) -> str:
+    """The domain a dataset file declares: a grid dataset names it in ``domain``; a Karel
+    dataset has none (its ``format`` says Karel)."""
+    try:
+        doc = json.loads(Path(path).read_text())
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{path}: not a dataset (not JSON: {e})") from e
+    domain = doc.get("domain", "karel") if isinstance(doc, dict) else "karel"
+    if domain not in DOMAINS:
+        raise ValueError(f"{path}: unknown domain {domain!r}; known: {', '.join(DOMAINS)}")
+    return domain
+
+
+def _load(path: str | Path, domain: str | None):
+    """A dataset file's domain and contents; a ``domain`` it does not declare is refused."""
+    found = file_domain(path)
+    if domain is not None and found != domain:
+        raise ValueError(f"{path} is a {found} dataset, not {domain} (--domain {domain})")
+    return found, (GridDataset.load(path) if found == GRID else Dataset.load(path))
+
+
+def _bench_dataset(name: str, domain: str | None):
+    """``--dataset`` and ``--domain`` of ``bench run``: the standard set of the domain
+    (Karel's by default), or a file, whose declared domain wins over none given."""
+    if name != "standard":
+        return _load(name, domain)
+    if domain == GRID:
+        return GRID, GridDataset.standard()
+    return "karel", Dataset.standard()
 
 
 def _problems(data: Dataset, ids: list[str] | None) -> list:
@@ -384,11 +442,16 @@ def build_parser() -> argparse.ArgumentParser:
         "generate",
         help="generate a dataset with the thesis' generator",
         description="Draw programs of each target depth uniformly (at most --max-size nodes), "
-        "run them on random worlds, keep those that pass the filters (a pick-then-drop and "
-        "exactly --actions actions on some world), deduplicate, and add held-out worlds. "
-        "Seeded and deterministic; the defaults make the thesis' set.",
+        "run them on random worlds, keep those that pass the filters (Karel: a pick-then-drop "
+        "and exactly --actions actions on some world; robotball-grid: every world changes, at "
+        "most --max-actions changes per world, a grab-carry-drop on some world), deduplicate, "
+        "and add held-out worlds. Seeded and deterministic; the defaults make the shipped "
+        "standard set of the domain.",
     )
     generate.add_argument("--out", type=Path, required=True, help="the dataset file to write")
+    generate.add_argument(
+        "--domain", choices=DOMAINS, default="karel", help="the domain (default karel)"
+    )
     generate.add_argument(
         "--depths", type=int, nargs="+", default=[6, 7, 8], help="target depths (default 6 7 8)"
     )
@@ -402,7 +465,23 @@ def build_parser() -> argparse.ArgumentParser:
     generate.add_argument(
         "--no-pick-then-drop", action="store_true", help="drop the pick-then-drop filter"
     )
-    generate.add_argument("--max-size", type=int, default=14, help="most program nodes (14)")
+    generate.add_argument(
+        "--max-size", type=int, help="most program nodes (karel 14, robotball-grid 18)"
+    )
+    generate.add_argument(
+        "--sizes",
+        type=int,
+        nargs=2,
+        default=(4, 8),
+        metavar=("MIN", "MAX"),
+        help="robotball-grid: grid sides (default 4 8)",
+    )
+    generate.add_argument(
+        "--max-actions", type=int, default=20, help="robotball-grid: most changes per world (20)"
+    )
+    generate.add_argument(
+        "--no-carry", action="store_true", help="robotball-grid: drop the carry filter"
+    )
     generate.add_argument(
         "--max-attempts", type=int, default=2_000_000, help="attempts per depth (2000000)"
     )
@@ -434,7 +513,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     run_bench.add_argument("--out", type=Path, required=True, help="the results file (JSONL)")
     run_bench.add_argument(
-        "--dataset", default="standard", help="a dataset file, or 'standard' (default)"
+        "--dataset",
+        default="standard",
+        help="a dataset file (its domain is read from it), or 'standard' (default)",
+    )
+    run_bench.add_argument(
+        "--domain",
+        choices=DOMAINS,
+        help="the domain: of 'standard' (default karel), or the one a file must have",
     )
     run_bench.add_argument(
         "--configs",
@@ -444,7 +530,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     run_bench.add_argument("--budget", type=int, default=100_000, help="programs (100000)")
     run_bench.add_argument("--max-depth", type=int, default=8, help="max depth (default 8)")
-    run_bench.add_argument("--max-size", type=int, default=12, help="max nodes (default 12)")
+    run_bench.add_argument(
+        "--max-size", type=int, help="max nodes (default karel 12, robotball-grid 18)"
+    )
     run_bench.add_argument("--beam", type=int, help="the thesis' shape beam of this width")
     run_bench.add_argument("--cycle", type=int, help="Probe's cycle length (thesis: 20000)")
     run_bench.add_argument(

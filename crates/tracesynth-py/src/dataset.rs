@@ -4,7 +4,7 @@ use crate::{guard, value_error, PyProblem, PyProgram, PyWorld};
 use pyo3::exceptions::{PyIndexError, PyKeyError, PyValueError};
 use pyo3::prelude::*;
 use std::path::PathBuf;
-use tracesynth_engine::MatchMode;
+use tracesynth_engine::{MatchMode, Progress};
 use tracesynth_karel::{
     BenchmarkProblem, Dataset, Generator, LlmSamples, Prior, RandomWorld, StandInPrior,
 };
@@ -242,6 +242,20 @@ impl PyBenchmarkProblem {
     }
 }
 
+/// With `on`, a bench progress line on stderr, updated about a hundred times per run so that
+/// a log of it stays short.
+pub(crate) fn progress_line(on: bool) -> impl Fn(Progress) + Sync {
+    move |p: Progress| {
+        let step = (p.total / 100).max(1);
+        if on && (p.done % step == 0 || p.done == p.total) {
+            eprint!("\rbench: {}/{} rows, {} solved", p.done, p.total, p.solved);
+            if p.done == p.total {
+                eprintln!();
+            }
+        }
+    }
+}
+
 /// The problem a `synthesize` argument stands for: a `Problem`, or a `BenchmarkProblem` as
 /// an exact-match problem.
 pub(crate) fn problem_of(value: &Bound<'_, PyAny>) -> PyResult<PyProblem> {
@@ -333,16 +347,7 @@ pub(crate) fn py_bench(
         .map(|c| overrides.apply(crate::config(Some(c))?))
         .collect::<PyResult<Vec<_>>>()?;
     let limits = crate::limits(budget, max_depth, max_size, None)?;
-    // About a hundred updates per run, so that a log of it stays short.
-    let show = |p: tracesynth_karel::Progress| {
-        let step = (p.total / 100).max(1);
-        if progress && (p.done % step == 0 || p.done == p.total) {
-            eprint!("\rbench: {}/{} rows, {} solved", p.done, p.total, p.solved);
-            if p.done == p.total {
-                eprintln!();
-            }
-        }
-    };
+    let show = progress_line(progress);
     let rows = py.detach(|| {
         guard(|| {
             tracesynth_karel::run_bench(

@@ -13,6 +13,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 mod dataset;
 mod env;
+mod grid_dataset;
 mod prior;
 use tracesynth_engine::{
     run_config, Config, Equivalence, Example, FitSignal, Limits, MatchMode, Problem, ShapeBeam,
@@ -797,6 +798,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<dataset::PyDataset>()?;
     m.add_class::<dataset::PyBenchmarkProblem>()?;
     m.add_function(wrap_pyfunction!(dataset::py_bench, m)?)?;
+    m.add_class::<grid_dataset::PyGridDataset>()?;
+    m.add_class::<grid_dataset::PyGridProblem>()?;
+    m.add_function(wrap_pyfunction!(grid_dataset::py_grid_bench, m)?)?;
     m.add_function(wrap_pyfunction!(py_synthesize, m)?)?;
     m.add_function(wrap_pyfunction!(py_configs, m)?)?;
     m.add_class::<prior::PyPriorCounts>()?;
