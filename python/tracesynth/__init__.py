@@ -80,6 +80,7 @@ _gym.register(
     entry_point="tracesynth.envs:KarelDemoEnv",
     vector_entry_point="tracesynth.envs:KarelDemoVecEnv",
 )
+_gym.register(id="RobotBallGrid-v0", entry_point="tracesynth.grid:RobotBallGridEnv")
 
 __all__ = [
     "BenchmarkProblem",

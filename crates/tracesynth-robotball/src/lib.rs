@@ -40,12 +40,17 @@
 mod dataset;
 mod error;
 mod generate;
+mod grid_env;
 
 pub use dataset::{
     grid_domain, GridDataset, GridHeldOut, GridProblem, GRID_DATASET_VERSION, GRID_DOMAIN,
 };
 pub use error::RobotBallError;
 pub use generate::{carries, generate_grid, GridGenerator};
+pub use grid_env::{
+    program_actions, render_ascii, render_rgb, Episode, GridEnv, GridReward, GridStep, Sampler,
+    GRID_CELL_PIXELS, OBSERVATION_LEN,
+};
 
 use std::fmt::Write;
 use tracesynth_engine::Domain;

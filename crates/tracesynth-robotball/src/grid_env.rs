@@ -1,0 +1,456 @@
+//! The grid world as an environment's core (`RobotBallGrid-v0` wraps it): episodes drawn by
+//! seed, one primitive per step, a potential-shaped reward, a compact observation, ASCII and
+//! RGB rendering.
+//!
+//! The reward of a step from `s` to `s'` is `step + shaping * (phi(s') - phi(s))`, plus `goal`
+//! when `s'` has the ball lying, not held, on the goal cell. The potential `phi` is minus the
+//! fewest primitives left: the robot's Manhattan distance to the ball, a grab, the ball's
+//! distance to the goal and a drop (while held: the distance to the goal and a drop; 0 once
+//! the ball lies on the goal). Shaping by a potential leaves the optimal policies unchanged.
+//!
+//! ```
+//! use tracesynth_robotball::{Episode, GridEnv, GridReward, GridState, Primitive};
+//! let start = GridState { robot: (0, 0), ball: (0, 0), holds: false, size: 4 };
+//! let mut env = GridEnv::fixed(Episode { start, goal: (2, 0) }, 50, GridReward::default());
+//! env.reset(0);
+//! for p in [Primitive::Grab, Primitive::MoveRight, Primitive::MoveRight] {
+//!     assert!(!env.step(p).terminated);
+//! }
+//! let last = env.step(Primitive::Drop);
+//! assert!(last.terminated && last.reward > 1.0);
+//! ```
+
+use crate::{run, GridDomain, GridState, Primitive, RobotBallError};
+use std::sync::Arc;
+use tracesynth_grammar::Program;
+
+/// One episode's start and the cell the ball must be put down on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Episode {
+    /// The start state.
+    pub start: GridState,
+    /// The goal cell, `(x, y)`.
+    pub goal: (u8, u8),
+}
+
+impl Episode {
+    /// Whether `state` has the ball lying, not held, on the goal cell.
+    pub fn solved_by(&self, state: &GridState) -> bool {
+        !state.holds && state.ball == self.goal
+    }
+
+    /// Checks that both cells lie inside the grid.
+    pub fn check(&self) -> Result<(), RobotBallError> {
+        let s = &self.start;
+        let inside = |(x, y): (u8, u8)| x < s.size && y < s.size;
+        let holds_right = !s.holds || s.ball == s.robot;
+        if s.size == 0 || !inside(s.robot) || !inside(s.ball) || !inside(self.goal) {
+            return Err(RobotBallError::invalid(format!(
+                "robot {:?}, ball {:?} and goal {:?} must lie inside a {n}x{n} grid (n >= 1)",
+                s.robot,
+                s.ball,
+                self.goal,
+                n = s.size
+            )));
+        }
+        if !holds_right {
+            return Err(RobotBallError::invalid(
+                "a held ball lies on the robot's cell",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The reward's parts (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GridReward {
+    /// On reaching the goal.
+    pub goal: f64,
+    /// Every step.
+    pub step: f64,
+    /// The weight of the potential's change.
+    pub shaping: f64,
+}
+
+impl Default for GridReward {
+    /// `goal` 1, `step` -0.01, `shaping` 0.1, as the Karel env's tasks.
+    fn default() -> Self {
+        GridReward {
+            goal: 1.0,
+            step: -0.01,
+            shaping: 0.1,
+        }
+    }
+}
+
+/// What a step returns.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GridStep {
+    /// The step's reward.
+    pub reward: f64,
+    /// The ball lies on the goal.
+    pub terminated: bool,
+    /// The step limit was reached first.
+    pub truncated: bool,
+}
+
+/// Draws the episode of a seed.
+pub type Sampler = Arc<dyn Fn(u64) -> Episode + Send + Sync>;
+
+/// The environment's core: the current episode, state and step count.
+#[derive(Clone)]
+pub struct GridEnv {
+    sampler: Sampler,
+    max_side: u8,
+    max_steps: u32,
+    reward: GridReward,
+    episode: Episode,
+    state: GridState,
+    steps: u32,
+}
+
+/// Length of [`GridEnv::observation`].
+pub const OBSERVATION_LEN: usize = 8;
+
+fn distance(a: (u8, u8), b: (u8, u8)) -> u32 {
+    u32::from(a.0.abs_diff(b.0)) + u32::from(a.1.abs_diff(b.1))
+}
+
+impl GridEnv {
+    /// An env whose episodes `sampler` draws by seed, on grids of side at most `max_side`.
+    pub fn new(sampler: Sampler, max_side: u8, max_steps: u32, reward: GridReward) -> GridEnv {
+        let episode = sampler(0);
+        GridEnv {
+            sampler,
+            max_side,
+            max_steps,
+            reward,
+            episode,
+            state: episode.start,
+            steps: 0,
+        }
+    }
+
+    /// An env that plays `episode` whatever the seed.
+    pub fn fixed(episode: Episode, max_steps: u32, reward: GridReward) -> GridEnv {
+        GridEnv::new(
+            Arc::new(move |_| episode),
+            episode.start.size,
+            max_steps,
+            reward,
+        )
+    }
+
+    /// An env of uniformly random episodes: a side in `sizes`, the robot, the ball and the
+    /// goal on uniform cells, the goal away from the ball.
+    pub fn random(
+        sizes: (u8, u8),
+        max_steps: u32,
+        reward: GridReward,
+    ) -> Result<GridEnv, RobotBallError> {
+        if sizes.0 < 2 || sizes.0 > sizes.1 {
+            return Err(RobotBallError::invalid(format!(
+                "sizes must satisfy 2 <= min <= max, got {sizes:?}"
+            )));
+        }
+        let sampler: Sampler = Arc::new(move |seed| random_episode(sizes, seed));
+        Ok(GridEnv::new(sampler, sizes.1, max_steps, reward))
+    }
+
+    /// Starts the episode of `seed`.
+    pub fn reset(&mut self, seed: u64) {
+        self.episode = (self.sampler)(seed);
+        self.state = self.episode.start;
+        self.steps = 0;
+    }
+
+    /// Performs `action`.
+    pub fn step(&mut self, action: Primitive) -> GridStep {
+        let before = potential(&self.episode, &self.state);
+        self.state = action.apply(self.state);
+        self.steps += 1;
+        let terminated = self.episode.solved_by(&self.state);
+        let change = potential(&self.episode, &self.state) - before;
+        let reward = self.reward.step
+            + self.reward.shaping * change
+            + if terminated { self.reward.goal } else { 0.0 };
+        GridStep {
+            reward,
+            terminated,
+            truncated: !terminated && self.steps >= self.max_steps,
+        }
+    }
+
+    /// The state now.
+    pub fn state(&self) -> &GridState {
+        &self.state
+    }
+
+    /// The episode.
+    pub fn episode(&self) -> &Episode {
+        &self.episode
+    }
+
+    /// Steps taken in the episode.
+    pub fn steps(&self) -> u32 {
+        self.steps
+    }
+
+    /// The step limit.
+    pub fn max_steps(&self) -> u32 {
+        self.max_steps
+    }
+
+    /// The largest grid side an episode can have.
+    pub fn max_side(&self) -> u8 {
+        self.max_side
+    }
+
+    /// `[robot x, robot y, ball x, ball y, holds, size, goal x, goal y]`.
+    pub fn observation(&self) -> [u8; OBSERVATION_LEN] {
+        let (s, g) = (&self.state, self.episode.goal);
+        [
+            s.robot.0,
+            s.robot.1,
+            s.ball.0,
+            s.ball.1,
+            u8::from(s.holds),
+            s.size,
+            g.0,
+            g.1,
+        ]
+    }
+}
+
+/// Minus the fewest primitives that put the ball on the goal from `state`.
+fn potential(episode: &Episode, state: &GridState) -> f64 {
+    let left = if episode.solved_by(state) {
+        0
+    } else if state.holds {
+        distance(state.robot, episode.goal) + 1
+    } else {
+        distance(state.robot, state.ball) + 1 + distance(state.ball, episode.goal) + 1
+    };
+    -f64::from(left)
+}
+
+fn random_episode(sizes: (u8, u8), seed: u64) -> Episode {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let n = rng.random_range(sizes.0..=sizes.1);
+    let mut cell = || (rng.random_range(0..n), rng.random_range(0..n));
+    let (robot, ball) = (cell(), cell());
+    let goal = loop {
+        let g = cell();
+        if g != ball {
+            break g;
+        }
+    };
+    Episode {
+        start: GridState {
+            robot,
+            ball,
+            holds: false,
+            size: n,
+        },
+        goal,
+    }
+}
+
+/// The primitive that takes `a` to `b`, if one does.
+fn primitive_between(a: &GridState, b: &GridState) -> Option<Primitive> {
+    Primitive::ALL.into_iter().find(|p| p.apply(*a) == *b)
+}
+
+/// The primitives `program` performs from `start` that change the state, in order: the
+/// program as an open-loop policy, one action per step.
+pub fn program_actions(
+    domain: &GridDomain,
+    program: &Program,
+    start: &GridState,
+) -> Vec<Primitive> {
+    run(domain, program, start)
+        .windows(2)
+        .map(|w| primitive_between(&w[0], &w[1]).expect("a trace step is one primitive"))
+        .collect()
+}
+
+/// The state drawn in text: `.` empty, `G` the goal, `o` the ball, `R` the robot, `r` the
+/// robot on the lying ball, `H` the robot holding the ball; rows top to bottom.
+pub fn render_ascii(state: &GridState, goal: (u8, u8)) -> String {
+    let mut out = String::new();
+    for y in 0..state.size {
+        for x in 0..state.size {
+            let c = (x, y);
+            out.push(match (c == state.robot, c == state.ball, state.holds) {
+                (true, _, true) => 'H',
+                (true, true, false) => 'r',
+                (true, false, _) => 'R',
+                (false, true, false) => 'o',
+                _ if c == goal => 'G',
+                _ => '.',
+            });
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// Pixels per cell of [`render_rgb`].
+pub const GRID_CELL_PIXELS: usize = 16;
+
+/// The state drawn as RGB, `(height, width, 3)` row-major, on a canvas of `canvas x canvas`
+/// cells (at least the grid's side; cells beyond the grid are dark): light cells, the goal
+/// green, the robot a blue square, the ball a red disc (small and on the robot while held).
+pub fn render_rgb(state: &GridState, goal: (u8, u8), canvas: u8) -> (Vec<u8>, usize, usize) {
+    let cells = usize::from(canvas.max(state.size));
+    let side = cells * GRID_CELL_PIXELS;
+    let mut pixels = vec![0u8; side * side * 3];
+    for (i, px) in pixels.chunks_exact_mut(3).enumerate() {
+        let (x, y) = (i % side, i / side);
+        px.copy_from_slice(&pixel(state, goal, x, y));
+    }
+    (pixels, side, side)
+}
+
+fn pixel(state: &GridState, goal: (u8, u8), x: usize, y: usize) -> [u8; 3] {
+    let c = GRID_CELL_PIXELS;
+    let cell = ((x / c) as u8, (y / c) as u8);
+    let (dx, dy) = ((x % c) as i32 - c as i32 / 2, (y % c) as i32 - c as i32 / 2);
+    if usize::from(cell.0) >= usize::from(state.size)
+        || usize::from(cell.1) >= usize::from(state.size)
+    {
+        return [40, 40, 40];
+    }
+    let ball_radius = if state.holds { 3 } else { 5 };
+    if cell == state.ball && dx * dx + dy * dy <= ball_radius * ball_radius {
+        return [220, 40, 40];
+    }
+    if cell == state.robot && dx.abs() <= 6 && dy.abs() <= 6 {
+        return [40, 80, 220];
+    }
+    if x % c == 0 || y % c == 0 {
+        return [180, 180, 180];
+    }
+    if cell == goal {
+        [120, 210, 120]
+    } else {
+        [245, 245, 245]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn episode() -> Episode {
+        Episode {
+            start: GridState {
+                robot: (0, 1),
+                ball: (1, 1),
+                holds: false,
+                size: 3,
+            },
+            goal: (2, 2),
+        }
+    }
+
+    #[test]
+    fn the_potential_counts_the_primitives_left() {
+        let e = episode();
+        // moveRight, grab, moveRight, moveDown, drop.
+        assert_eq!(potential(&e, &e.start), -5.0);
+        let mut env = GridEnv::fixed(e, 10, GridReward::default());
+        env.reset(7);
+        let plan = [
+            Primitive::MoveRight,
+            Primitive::Grab,
+            Primitive::MoveRight,
+            Primitive::MoveDown,
+        ];
+        for p in plan {
+            let s = env.step(p);
+            assert!((s.reward - (-0.01 + 0.1)).abs() < 1e-12, "{p:?}: {s:?}");
+            assert!(!s.terminated && !s.truncated);
+        }
+        let last = env.step(Primitive::Drop);
+        assert!(last.terminated && !last.truncated);
+        assert!((last.reward - (-0.01 + 0.1 + 1.0)).abs() < 1e-12);
+        assert_eq!(env.observation(), [2, 2, 2, 2, 0, 3, 2, 2]);
+    }
+
+    #[test]
+    fn episodes_end_at_the_step_limit_and_depend_only_on_the_seed() {
+        let mut env = GridEnv::fixed(episode(), 2, GridReward::default());
+        env.reset(0);
+        let first = env.step(Primitive::MoveUp);
+        assert!(!first.truncated && first.reward < 0.0, "away from the ball");
+        assert!(
+            env.step(Primitive::MoveUp).truncated,
+            "a no-op counts as a step"
+        );
+        let mut a = GridEnv::random((4, 8), 50, GridReward::default()).unwrap();
+        let mut b = a.clone();
+        a.reset(11);
+        b.reset(11);
+        assert_eq!(a.episode(), b.episode());
+        let seen: std::collections::HashSet<_> = (0..20)
+            .map(|seed| {
+                a.reset(seed);
+                let e = *a.episode();
+                assert!(e.check().is_ok() && e.goal != e.start.ball);
+                assert!((4..=8).contains(&e.start.size));
+                e
+            })
+            .collect();
+        assert!(seen.len() > 15, "seeds give other episodes");
+        let bad = GridEnv::random((1, 3), 5, GridReward::default())
+            .err()
+            .unwrap();
+        assert!(bad.to_string().contains("2 <= min <= max"));
+    }
+
+    #[test]
+    fn a_program_as_a_policy_reaches_the_goal() {
+        let d = GridDomain::new();
+        let e = Episode {
+            start: GridState {
+                robot: (0, 2),
+                ball: (0, 2),
+                holds: false,
+                size: 5,
+            },
+            goal: (4, 2),
+        };
+        let program = d
+            .parse_tree("(grab; WHILE(notAtRight, moveRight); drop)")
+            .unwrap();
+        let actions = program_actions(&d, &program, &e.start);
+        assert_eq!(actions.len(), 6, "a grab, four moves and a drop");
+        let mut env = GridEnv::fixed(e, 20, GridReward::default());
+        env.reset(0);
+        let ends: Vec<bool> = actions.iter().map(|&a| env.step(a).terminated).collect();
+        assert_eq!(ends.iter().filter(|&&t| t).count(), 1);
+        assert!(ends[5]);
+    }
+
+    #[test]
+    fn drawings_show_each_thing_where_it_is() {
+        let e = episode();
+        assert_eq!(render_ascii(&e.start, e.goal), "...\nRo.\n..G\n");
+        let held = Primitive::Grab.apply(Primitive::MoveRight.apply(e.start));
+        assert_eq!(render_ascii(&held, e.goal), "...\n.H.\n..G\n");
+        let (px, h, w) = render_rgb(&e.start, e.goal, 4);
+        assert_eq!((h, w, px.len()), (64, 64, 64 * 64 * 3));
+        let at = |cx: usize, cy: usize| {
+            let (x, y) = (cx * 16 + 8, cy * 16 + 8);
+            let i = (y * w + x) * 3;
+            [px[i], px[i + 1], px[i + 2]]
+        };
+        assert_eq!(at(0, 1), [40, 80, 220], "the robot");
+        assert_eq!(at(1, 1), [220, 40, 40], "the ball");
+        assert_eq!(at(3, 0), [40, 40, 40], "beyond the 3x3 grid");
+        assert_ne!(at(2, 2), at(2, 0), "the goal stands out");
+    }
+}
