@@ -295,6 +295,19 @@ mod tests {
     }
 
     #[test]
+    fn program_sizes_and_depths_are_as_the_docs_say() {
+        let d = grid_domain();
+        for (text, size, depth) in [
+            ("moveRight", 4, 3),
+            ("(grab; moveRight; drop)", 10, 5),
+            ("(grab; WHILE(notAtRight, moveRight); drop)", 14, 7),
+        ] {
+            let p = d.parse_tree(text).unwrap();
+            assert_eq!((p.size(), p.depth()), (size, depth), "{text}");
+        }
+    }
+
+    #[test]
     fn generation_is_deterministic_filtered_and_thread_independent() {
         let params = GridGenerator {
             depths: vec![6, 7],
