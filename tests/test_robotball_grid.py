@@ -125,8 +125,9 @@ def test_command_line_detects_the_domain_and_refuses_a_mismatch(tmp_path, capfd)
     out = tmp_path / "r.jsonl"
     run = ["bench", "run", "--dataset", str(data), "--out", str(out), "--quiet"]
     assert main(run + ["--configs", "baseline", "--budget", "20000"]) == 0
-    row = json.loads(out.read_text().splitlines()[0])
-    assert row["limits"]["max_size"] == 18 and row["problem"] == "d6-000"
+    rows = [json.loads(line) for line in out.read_text().splitlines()]
+    assert sorted(r["problem"] for r in rows) == ["d6-000", "d6-001"]
+    assert all(r["limits"]["max_size"] == 18 for r in rows)
     assert main(run + ["--domain", "karel"]) == 2
     assert "is a robotball-grid dataset, not karel" in capfd.readouterr().err
     karel = tmp_path / "karel.json"
