@@ -248,20 +248,7 @@ impl Dataset {
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so
 /// that readers see the old file or the new one, never a part.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), KarelError> {
-    let fail =
-        |e: std::io::Error| KarelError::invalid(format!("cannot write {}: {e}", path.display()));
-    let name = path
-        .file_name()
-        .ok_or_else(|| KarelError::invalid(format!("{} is not a file path", path.display())))?;
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(name);
-    tmp_name.push(format!(".tmp{}", std::process::id()));
-    let tmp = path.with_file_name(tmp_name);
-    std::fs::write(&tmp, bytes).map_err(fail)?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        fail(e)
-    })
+    tracesynth_engine::write_atomically(path, bytes).map_err(|e| KarelError::invalid(e.0))
 }
 
 fn read_problem(
@@ -311,7 +298,7 @@ fn read_problem(
             return Err(at(
                 &format!("examples[{j}]"),
                 format!(
-                    "the program does not reproduce this trace under the {} semantics",
+                    "the program does not end with this trace under the {} semantics",
                     semantics.name
                 ),
             ));
@@ -330,7 +317,7 @@ fn read_problem(
         if run.outcome != Outcome::Finished || run.final_world != output {
             return Err(at(
                 &format!("held_out[{j}]"),
-                "the program does not produce this output".into(),
+                "the program does not end in this output".into(),
             ));
         }
         held_out.push(HeldOut { input, output });
@@ -443,7 +430,7 @@ mod tests {
             ),
             (
                 with(&|v| v["problems"][1]["held_out"][2]["output"] = v["problems"][1]["held_out"][3]["input"].clone()),
-                "problem 1 (\"d6-001\"), held_out[2]: the program does not produce",
+                "problem 1 (\"d6-001\"), held_out[2]: the program does not end in",
             ),
             (with(&|v| v["problems"][1].as_object_mut().unwrap().remove("depth").map(drop).unwrap()), "problem 1 (\"d6-001\"), fields: missing field `depth`"),
             (error("{"), "not a dataset"),

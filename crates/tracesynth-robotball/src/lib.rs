@@ -47,11 +47,22 @@ pub mod abstraction;
 pub mod continuous;
 pub mod controller;
 pub mod cursor;
+mod dataset;
 mod error;
+mod generate;
+mod grid_env;
 pub mod physics;
 pub mod task;
 
+pub use dataset::{
+    grid_domain, GridDataset, GridHeldOut, GridProblem, GRID_DATASET_VERSION, GRID_DOMAIN,
+};
 pub use error::RobotBallError;
+pub use generate::{carries, generate_grid, GridGenerator};
+pub use grid_env::{
+    program_actions, render_ascii, render_rgb, Episode, GridEnv, GridReward, GridStep, Sampler,
+    GRID_CELL_PIXELS, OBSERVATION_LEN as GRID_OBSERVATION_LEN,
+};
 pub use task::{Instance, ReadyTask, Task, TaskSet, WorldParams};
 
 use std::fmt::Write;
