@@ -16,6 +16,9 @@ The Rust core lives in :mod:`tracesynth._core`; this package adds the Pythonic l
   its native vector env and a stable-baselines3 ``VecEnv``.
 - :mod:`tracesynth.grid` -- the Gymnasium environment ``RobotBallGrid-v0`` (registered on
   import): the robot-and-ball grid.
+- :mod:`tracesynth.robotball_demos` -- demos in the continuous ``RobotBall-v0``, abstracted
+  into grid traces, a grid program synthesized from them, and :class:`RobotBallProgramPolicy`
+  driving the physical robot with it.
 - ``tracesynth`` -- the command line (:mod:`tracesynth.cli`).
 """
 
@@ -38,6 +41,13 @@ from tracesynth._core import (
 from tracesynth._core import bench as _bench
 from tracesynth._core import grid_bench as _grid_bench
 from tracesynth._core import synthesize as _synthesize
+from tracesynth.robotball_demos import (
+    RobotBallDemo,
+    RobotBallProgramPolicy,
+    collect_robotball_demos,
+    evaluate_robotball_transfer,
+    synthesize_robotball,
+)
 from tracesynth.demos import (
     Demo,
     ProgramPolicy,
@@ -83,6 +93,11 @@ _gym.register(
 _gym.register(id="RobotBallGrid-v0", entry_point="tracesynth.grid:RobotBallGridEnv")
 
 __all__ = [
+    "RobotBallDemo",
+    "RobotBallProgramPolicy",
+    "collect_robotball_demos",
+    "evaluate_robotball_transfer",
+    "synthesize_robotball",
     "BenchmarkProblem",
     "Dataset",
     "Demo",

@@ -312,6 +312,10 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     import tracesynth
     from tracesynth import envs
 
+    if args.env == "RobotBall-v0":
+        return _cmd_demo_robotball(args)
+    if args.policy not in ("expert", "ppo"):
+        raise ValueError(f"--policy {args.policy} is for RobotBall-v0; KarelDemo-v0 takes expert or ppo")
     task = args.task or envs.default_task()
     policy = "expert"
     if args.policy == "ppo":
@@ -337,7 +341,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         match="output" if noisy else "exact",
         cut_loops=noisy,
         budget=args.budget,
-        max_size=args.max_size,
+        max_size=args.max_size or 14,
     )
     seconds = time.perf_counter() - start
     print(
@@ -362,6 +366,47 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     print("\n| policy | worlds | success rate | mean return |\n|---|---|---:|---:|")
     for row, name in zip(rows, ["synthesized program", args.policy], strict=True):
         print(f"| {name} | {worlds} | {row.success_rate:.2f} | {row.mean_return:.3f} |")
+    return 0
+
+
+def _cmd_demo_robotball(args: argparse.Namespace) -> int:
+    import time
+
+    from tracesynth import robotball_demos as rb
+
+    policy = "scripted" if args.policy in ("expert", "scripted") else args.policy
+    if policy != "scripted":
+        start = time.perf_counter()
+        policy = rb.train_robotball_agent(args.policy, args.task, args.timesteps, args.seed)
+        seconds = time.perf_counter() - start
+        print(f"trained {args.policy.upper()} for {args.timesteps} steps in {seconds:.1f} s")
+    demos = rb.collect_robotball_demos(args.demos, args.task, policy, seed=args.seed)
+    reached = sum(d.success for d in demos)
+    print(f"{args.env} task {args.task or 'carry-right'}: {args.demos} demos, {reached} succeeded")
+    if not reached:
+        print("no successful demo to learn from")
+        return 1
+    start = time.perf_counter()
+    program, stats = rb.synthesize_robotball(
+        demos,
+        "exact" if policy == "scripted" else "output",
+        config=args.config,
+        budget=args.budget,
+        max_size=args.max_size or 18,
+    )
+    seconds = time.perf_counter() - start
+    print(f"{stats['enumerated']:,} programs in {seconds:.2f} s")
+    if program is None:
+        print(f"no program found ({stats['stop']})")
+        return 1
+    print(f"program: {program}")
+    rows = rb.evaluate_robotball_transfer(
+        program, args.task, args.episodes, seed=args.seed + 10_000, demonstrator=policy
+    )
+    name = args.policy if args.policy != "expert" else "scripted"
+    print("\n| policy | episodes | success rate | mean return |\n|---|---|---:|---:|")
+    for row, label in zip(rows, ["synthesized program", name], strict=True):
+        print(f"| {label} | {row.episodes} fresh | {row.success_rate:.2f} | {row.mean_return:.2f} |")
     return 0
 
 
@@ -574,20 +619,31 @@ def build_parser() -> argparse.ArgumentParser:
     _prior_commands(commands)
     demo = commands.add_parser(
         "demo",
-        help="demos in KarelDemo-v0 -> a program -> transfer to fresh worlds",
+        help="demos in KarelDemo-v0 or RobotBall-v0 -> a program -> transfer to fresh worlds",
         description="Collect demos of a task from a policy (the task's reference program, "
-        "'expert', or PPO trained here), synthesize a program from them, and evaluate it as a "
-        "policy on fresh worlds beside the demonstrator.",
+        "'expert' or 'scripted', or an SB3 agent trained here: PPO, or SAC on RobotBall-v0), "
+        "synthesize a program from them, and evaluate it as a policy on fresh worlds beside "
+        "the demonstrator.",
     )
-    demo.add_argument("--task", help="a task (default: corridor) or bench:<problem id>")
-    demo.add_argument("--policy", choices=("expert", "ppo"), default="expert")
+    demo.add_argument(
+        "--env", choices=("KarelDemo-v0", "RobotBall-v0"), default="KarelDemo-v0", help="the env"
+    )
+    demo.add_argument(
+        "--task",
+        help="a task (KarelDemo-v0: corridor or bench:<problem id>; RobotBall-v0: carry-right)",
+    )
+    demo.add_argument(
+        "--policy", choices=("expert", "scripted", "ppo", "sac"), default="expert"
+    )
     demo.add_argument("--demos", type=int, default=5, help="demos to collect (5)")
     demo.add_argument("--episodes", type=int, default=100, help="fresh worlds to test on (100)")
     demo.add_argument("--seed", type=int, default=0, help="seed of demos, PPO, test worlds (0)")
-    demo.add_argument("--timesteps", type=int, default=30_000, help="PPO training steps")
+    demo.add_argument("--timesteps", type=int, default=30_000, help="agent training steps")
     demo.add_argument("--config", help="synthesis configuration (default probe+traces+depth+keep)")
     demo.add_argument("--budget", type=int, default=1_000_000, help="programs (1000000)")
-    demo.add_argument("--max-size", type=int, default=14, help="max program nodes (14)")
+    demo.add_argument(
+        "--max-size", type=int, help="max program nodes (14 on Karel, 18 on the grid)"
+    )
     demo.add_argument(
         "--eval-layout",
         help="JSON updates to the layout for testing, e.g. '{\"length\": [20, 40]}'",

@@ -136,9 +136,21 @@ class ProgramPolicy:
     Loops are capped as under the semantics, by the observation's canvas (which may be larger
     than the world); this differs from a run on the world only for loops that make no
     progress.
+
+    With ``env="RobotBall-v0"`` (or a ``RobotBall-v0`` env) the program is a grid program and
+    the policy a :class:`tracesynth.robotball_demos.RobotBallProgramPolicy`.
     """
 
-    def __init__(self, program, semantics: str = "thesis", grammar: str = "thesis") -> None:
+    def __new__(cls, program, *args, env=None, **kwargs):
+        if _is_robotball(env):
+            from tracesynth.robotball_demos import RobotBallProgramPolicy
+
+            return RobotBallProgramPolicy(program)
+        return super().__new__(cls)
+
+    def __init__(
+        self, program, semantics: str = "thesis", grammar: str = "thesis", env=None
+    ) -> None:
         if isinstance(program, str):
             program = karel.parse(program, grammar=grammar)
         self.program = program
@@ -158,6 +170,16 @@ class ProgramPolicy:
 
     def reset(self) -> None:
         self.core.reset()
+
+
+def _is_robotball(env) -> bool:
+    """Whether ``env`` (an env id or an env) is ``RobotBall-v0``."""
+    if env is None:
+        return False
+    if isinstance(env, str):
+        return env.removeprefix("tracesynth:") == "RobotBall-v0"
+    spec = getattr(env, "spec", None)
+    return spec is not None and spec.id.removeprefix("tracesynth:") == "RobotBall-v0"
 
 
 @dataclass

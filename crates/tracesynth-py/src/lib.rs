@@ -15,6 +15,7 @@ mod dataset;
 mod env;
 mod grid_dataset;
 mod prior;
+mod robotball;
 mod robotball_grid;
 use tracesynth_engine::{
     run_config, Config, Equivalence, Example, FitSignal, Limits, MatchMode, Problem, ShapeBeam,
@@ -761,9 +762,21 @@ fn py_synthesize(
         )),
         None => None,
     };
+    Ok(PySynthesisResult {
+        program,
+        stats: result_stats(py, &result, &config)?,
+    })
+}
+
+/// A search's statistics as the `stats` dict of a result.
+pub(crate) fn result_stats(
+    py: Python<'_>,
+    result: &tracesynth_engine::SearchResult,
+    config: &Config,
+) -> PyResult<Py<PyAny>> {
     let json = py.import("json")?;
     let config_json =
-        serde_json::to_string(&config).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        serde_json::to_string(config).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     let stats = pyo3::types::PyDict::new(py);
     stats.set_item("stop", stop_name(result.stop))?;
     stats.set_item("enumerated", result.enumerated)?;
@@ -774,10 +787,7 @@ fn py_synthesize(
     stats.set_item("cost", result.cost)?;
     stats.set_item("seconds", result.seconds)?;
     stats.set_item("config", json.call_method1("loads", (config_json,))?)?;
-    Ok(PySynthesisResult {
-        program,
-        stats: stats.into_any().unbind(),
-    })
+    Ok(stats.into_any().unbind())
 }
 
 /// The names of the configurations `synthesize` accepts.
@@ -807,6 +817,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         robotball_grid::py_grid_program_actions,
         m
     )?)?;
+    m.add_function(wrap_pyfunction!(robotball::py_abstract_trace, m)?)?;
+    m.add_function(wrap_pyfunction!(robotball::py_grid_synthesize, m)?)?;
+    m.add_function(wrap_pyfunction!(robotball::py_grid_execute, m)?)?;
+    m.add_class::<robotball::PyDriver>()?;
     m.add_function(wrap_pyfunction!(py_synthesize, m)?)?;
     m.add_function(wrap_pyfunction!(py_configs, m)?)?;
     m.add_class::<prior::PyPriorCounts>()?;

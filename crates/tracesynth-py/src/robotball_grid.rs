@@ -21,7 +21,7 @@ fn cell(value: &Bound<'_, PyAny>, what: &str) -> PyResult<(u8, u8)> {
 }
 
 /// A state from a dict with `robot` and `ball` as `(x, y)`, `size`, and optionally `holds`.
-fn state_of(d: &Bound<'_, PyDict>) -> PyResult<GridState> {
+pub(crate) fn state_of(d: &Bound<'_, PyDict>) -> PyResult<GridState> {
     let get = |key: &str| {
         d.get_item(key)?
             .ok_or_else(|| PyValueError::new_err(format!("a state needs {key:?}")))

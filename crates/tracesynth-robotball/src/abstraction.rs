@@ -17,6 +17,9 @@
 
 use crate::GridState;
 
+/// One instant of a trajectory: the robot's position, the ball's, and whether it is held.
+pub type Point = ([f32; 2], [f32; 2], bool);
+
 /// The share of a cell's side a body must be inside a new cell before it counts as there.
 pub const DEFAULT_MARGIN: f32 = 0.2;
 
@@ -96,12 +99,14 @@ fn hysteresis(current: u8, p: f32, cell: f32, margin: f32, size: u8) -> u8 {
 }
 
 /// The symbolic trace of a trajectory of `(robot position, ball position, holding)`
-/// samples: the first sample's state and every state that differs from the one before it.
-pub fn trace(size: u8, cell: f32, samples: &[([f32; 2], [f32; 2], bool)]) -> Vec<GridState> {
+/// samples under hysteresis of `margin` ([`Abstraction::margin`]): the first sample's state
+/// and every state that differs from the one before it.
+pub fn trace(size: u8, cell: f32, margin: f32, samples: &[Point]) -> Vec<GridState> {
     let Some(&(robot, ball, holding)) = samples.first() else {
         return Vec::new();
     };
     let mut a = Abstraction::new(size, cell, robot, ball);
+    a.margin = margin;
     let mut out = vec![a.update(robot, ball, holding)];
     for &(robot, ball, holding) in &samples[1..] {
         let s = a.update(robot, ball, holding);
@@ -119,12 +124,7 @@ mod tests {
 
     /// A clean trajectory: the robot walks cell centre to cell centre along `path`, in
     /// `per_cell` samples a cell, grabbing at `grab` and dropping at `drop` (path indices).
-    fn walk(
-        path: &[(u8, u8)],
-        per_cell: usize,
-        grab: usize,
-        drop: usize,
-    ) -> Vec<([f32; 2], [f32; 2], bool)> {
+    fn walk(path: &[(u8, u8)], per_cell: usize, grab: usize, drop: usize) -> Vec<Point> {
         let centre = |c: (u8, u8)| [f32::from(c.0) + 0.5, f32::from(c.1) + 0.5];
         let mut ball = centre(path[grab]);
         let mut out = vec![(centre(path[0]), ball, false)];
@@ -168,7 +168,7 @@ mod tests {
     #[test]
     fn a_clean_walk_gives_one_state_per_cell_and_grip_change() {
         let p = [(0, 0), (1, 0), (2, 0), (2, 1)];
-        let t = trace(4, 1.0, &walk(&p, 10, 1, 3));
+        let t = trace(4, 1.0, DEFAULT_MARGIN, &walk(&p, 10, 1, 3));
         let robots: Vec<_> = t.iter().map(|s| s.robot).collect();
         assert_eq!(robots, [(0, 0), (1, 0), (1, 0), (2, 0), (2, 1), (2, 1)]);
         let holds: Vec<_> = t.iter().map(|s| s.holds).collect();
@@ -213,7 +213,7 @@ mod tests {
                 .iter()
                 .map(|&(r, b, h)| ([r[0] + noise(), r[1] + noise()], [b[0] + noise(), b[1] + noise()], h))
                 .collect();
-            prop_assert_eq!(trace(5, 1.0, &noisy), trace(5, 1.0, &clean));
+            prop_assert_eq!(trace(5, 1.0, DEFAULT_MARGIN, &noisy), trace(5, 1.0, DEFAULT_MARGIN, &clean));
         }
     }
 }

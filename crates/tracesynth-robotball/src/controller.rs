@@ -223,3 +223,94 @@ impl Driver {
         self.active.map(|c| c.primitive)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::TaskSet;
+
+    fn still(robot: [f32; 2], ball: [f32; 2], holding: bool) -> Sample {
+        Sample {
+            robot: [robot[0], robot[1], 0.0, 0.0],
+            ball: [ball[0], ball[1], 0.0, 0.0],
+            holding,
+        }
+    }
+
+    fn grid(robot: (u8, u8), ball: (u8, u8), holds: bool) -> GridState {
+        GridState {
+            robot,
+            ball,
+            holds,
+            size: 4,
+        }
+    }
+
+    #[test]
+    fn a_move_that_makes_no_progress_times_out() {
+        let params = TaskSet::standard().world;
+        let state = grid((1, 1), (3, 3), false);
+        let mut c = Controller::new(Primitive::MoveRight, &state, &params);
+        let now = still([1.5, 1.5], [3.5, 3.5], false);
+        for _ in 0..c.timeout {
+            assert_eq!(c.act(&now, &state, &params), Drive::Act([1.0, 0.0, -1.0]));
+        }
+        assert_eq!(
+            c.act(&now, &state, &params),
+            Drive::Failed(Failure::Timeout(Primitive::MoveRight))
+        );
+    }
+
+    #[test]
+    fn primitives_that_change_nothing_on_the_grid_do_nothing() {
+        let params = TaskSet::standard().world;
+        let cases = [
+            (
+                Primitive::MoveRight,
+                grid((3, 1), (0, 0), false),
+                still([3.5, 1.5], [0.5, 0.5], false),
+            ),
+            (
+                Primitive::MoveUp,
+                grid((2, 0), (0, 0), false),
+                still([2.5, 0.5], [0.5, 0.5], false),
+            ),
+            (
+                Primitive::Grab,
+                grid((1, 1), (2, 1), false),
+                still([1.5, 1.5], [2.5, 1.5], false),
+            ),
+            (
+                Primitive::Drop,
+                grid((1, 1), (2, 1), false),
+                still([1.5, 1.5], [2.5, 1.5], false),
+            ),
+        ];
+        for (p, state, now) in cases {
+            let mut c = Controller::new(p, &state, &params);
+            assert_eq!(c.act(&now, &state, &params), Drive::Finished, "{p:?}");
+        }
+    }
+
+    #[test]
+    fn a_move_arrives_at_the_next_cell_centre_and_a_grab_chases_the_ball() {
+        let params = TaskSet::standard().world;
+        let state = grid((1, 1), (1, 1), true);
+        let mut c = Controller::new(Primitive::MoveDown, &state, &params);
+        let near = still([1.5, 2.45], [1.5, 2.45], true);
+        let Drive::Act(a) = c.act(&near, &state, &params) else {
+            panic!("still moving");
+        };
+        assert_eq!((a[0], a[2]), (0.0, 1.0));
+        assert!(
+            (a[1] - 0.5).abs() < 1e-5,
+            "dead-beat: 0.05 m at 0.1 m per full step: {a:?}"
+        );
+        let there = still([1.5, 2.49], [1.5, 2.49], true);
+        assert_eq!(c.act(&there, &state, &params), Drive::Finished);
+        let state = grid((1, 1), (1, 1), false);
+        let mut g = Controller::new(Primitive::Grab, &state, &params);
+        let apart = still([1.3, 1.5], [1.7, 1.5], false);
+        assert_eq!(g.act(&apart, &state, &params), Drive::Act([1.0, 0.0, 1.0]));
+    }
+}

@@ -1,0 +1,283 @@
+//! Bindings for learning robot-and-ball programs from continuous demonstrations: the
+//! abstraction of trajectories into grid traces, synthesis over grid traces, and the driver
+//! that runs a grid program as a policy in the continuous world.
+
+use crate::grid_dataset::state_dict;
+use crate::robotball_grid::state_of;
+use crate::{config, guard, limits, result_stats, Overrides};
+use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use tracesynth_engine::{run_config, Example, Problem};
+use tracesynth_grammar::Program;
+use tracesynth_robotball::abstraction::{trace, DEFAULT_MARGIN};
+use tracesynth_robotball::continuous::{sample_of, OBSERVATION_LEN};
+use tracesynth_robotball::controller::{Drive, Driver, Failure};
+use tracesynth_robotball::{GridDomain, GridState, TaskSet, WorldParams};
+
+fn world() -> WorldParams {
+    TaskSet::standard().world
+}
+
+fn parse(domain: &GridDomain, text: &str) -> PyResult<Program> {
+    domain
+        .parse_tree(text)
+        .map_err(|e| PyValueError::new_err(format!("not a grid program: {e}")))
+}
+
+fn observation(obs: &[f32]) -> PyResult<&[f32]> {
+    if obs.len() != OBSERVATION_LEN || obs.iter().any(|x| !x.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "a RobotBall-v0 observation is {OBSERVATION_LEN} finite floats, got {obs:?}"
+        )));
+    }
+    let side = obs[11];
+    if !(2.0..=64.0).contains(&side) || side.fract() != 0.0 {
+        return Err(PyValueError::new_err(format!(
+            "an observation's last float is the arena side in cells, got {side}"
+        )));
+    }
+    Ok(obs)
+}
+
+/// The grid trace of a trajectory of `RobotBall-v0` observations (one per row, 12 floats),
+/// with hysteresis of `margin` of a cell (default 0.2): the first state and every change.
+#[pyfunction(name = "abstract_trace")]
+#[pyo3(signature = (observations, margin=None))]
+pub(crate) fn py_abstract_trace<'py>(
+    py: Python<'py>,
+    observations: PyReadonlyArray2<'py, f32>,
+    margin: Option<f32>,
+) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    let rows = observations.as_array();
+    let samples = rows
+        .rows()
+        .into_iter()
+        .map(|row| {
+            let row = row.to_vec();
+            let s = sample_of(observation(&row)?);
+            Ok((
+                s.robot_position(),
+                s.ball_position(),
+                s.holding,
+                row[11] as u8,
+            ))
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let Some(&(.., size)) = samples.first() else {
+        return Ok(Vec::new());
+    };
+    if samples.iter().any(|s| s.3 != size) {
+        return Err(PyValueError::new_err("a trajectory stays in one arena"));
+    }
+    let margin = margin.unwrap_or(DEFAULT_MARGIN);
+    if !(0.0..0.5).contains(&margin) {
+        return Err(PyValueError::new_err(format!(
+            "margin must be in [0, 0.5), got {margin}"
+        )));
+    }
+    let points: Vec<_> = samples.iter().map(|&(r, b, h, _)| (r, b, h)).collect();
+    trace(size, world().cell, margin, &points)
+        .iter()
+        .map(|s| state_dict(py, s))
+        .collect()
+}
+
+fn checked(state: GridState) -> PyResult<GridState> {
+    let inside = |c: (u8, u8)| c.0 < state.size && c.1 < state.size;
+    if state.size < 2 || !inside(state.robot) || !inside(state.ball) {
+        return Err(PyValueError::new_err(format!(
+            "a state off its grid: {state:?}"
+        )));
+    }
+    if state.holds && state.ball != state.robot {
+        return Err(PyValueError::new_err(format!(
+            "a held ball is on the robot's cell: {state:?}"
+        )));
+    }
+    Ok(state)
+}
+
+/// Searches the grid DSL for a program that reproduces grid traces (lists of state dicts,
+/// from `abstract_trace`), matched `"exact"`ly (every trace) or on their `"output"`s. The
+/// other arguments are `synthesize`'s; the GIL is released while it runs. Returns the program
+/// text, or `None`, and the search's stats.
+#[pyfunction(name = "grid_synthesize")]
+#[pyo3(signature = (traces, r#match="exact", config=None, budget=1_000_000, max_depth=8, max_size=18, time_limit=None, equivalence=None))]
+#[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
+pub(crate) fn py_grid_synthesize(
+    py: Python<'_>,
+    traces: Vec<Vec<Bound<'_, PyDict>>>,
+    r#match: &str,
+    config: Option<&Bound<'_, PyAny>>,
+    budget: u64,
+    max_depth: usize,
+    max_size: usize,
+    time_limit: Option<f64>,
+    equivalence: Option<bool>,
+) -> PyResult<(Option<String>, Py<PyAny>)> {
+    let mode = crate::match_mode(r#match)?;
+    let examples = traces
+        .iter()
+        .map(|t| {
+            let trace = t
+                .iter()
+                .map(|d| state_of(d).and_then(checked))
+                .collect::<PyResult<Vec<_>>>()?;
+            match (trace.first(), trace.last()) {
+                (Some(&input), Some(&output)) => Ok(Example {
+                    input,
+                    output,
+                    trace,
+                }),
+                _ => Err(PyValueError::new_err("a trace holds at least its start")),
+            }
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    if examples.is_empty() {
+        return Err(PyValueError::new_err("synthesis needs at least one trace"));
+    }
+    let overrides = Overrides {
+        beam: None,
+        equivalence,
+        cycle: None,
+        max_states: None,
+    };
+    let config = overrides.apply(self::config(config)?)?;
+    if config.prior.is_some() {
+        return Err(PyValueError::new_err(format!(
+            "{} needs a prior, which grid traces do not come with; use a prior-free configuration",
+            config.name
+        )));
+    }
+    let limits = limits(budget, max_depth, max_size, time_limit)?;
+    let domain = GridDomain::new();
+    let problem = Problem::new(examples, mode);
+    let result = py
+        .detach(|| guard(|| Ok(run_config(&domain, &problem, &config, None, &limits))))?
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let program = result.program.as_ref().map(|p| domain.print(p));
+    Ok((program, result_stats(py, &result, &config)?))
+}
+
+/// Runs a grid program from a state: the trace (state dicts) and whether it ended (`False`
+/// when a `WHILE` ran past its cap or the run past its primitive budget).
+#[pyfunction(name = "grid_execute")]
+pub(crate) fn py_grid_execute<'py>(
+    py: Python<'py>,
+    program: &str,
+    state: &Bound<'py, PyDict>,
+) -> PyResult<(Bound<'py, PyList>, bool)> {
+    let domain = GridDomain::new();
+    let program = parse(&domain, program)?;
+    let run = tracesynth_robotball::execute(&domain, &program, &checked(state_of(state)?)?);
+    let states = run
+        .trace
+        .iter()
+        .map(|s| state_dict(py, s))
+        .collect::<PyResult<Vec<_>>>()?;
+    Ok((PyList::new(py, states)?, run.finished))
+}
+
+/// A grid program driving the continuous robot of `RobotBall-v0`: each primitive a
+/// closed-loop controller with a timeout, conditions read from the grid abstraction of the
+/// observations. Starts at the first `act`.
+#[pyclass(module = "tracesynth._core", name = "RobotBallDriver")]
+pub(crate) struct PyDriver {
+    domain: GridDomain,
+    program: Program,
+    text: String,
+    driver: Option<Driver>,
+    last: Option<Drive>,
+}
+
+#[pymethods]
+impl PyDriver {
+    #[new]
+    fn new(program: &str) -> PyResult<PyDriver> {
+        let domain = GridDomain::new();
+        let program = parse(&domain, program)?;
+        Ok(PyDriver {
+            text: domain.print(&program),
+            domain,
+            program,
+            driver: None,
+            last: None,
+        })
+    }
+
+    /// The program, as the grid printer writes it.
+    #[getter]
+    fn program(&self) -> String {
+        self.text.clone()
+    }
+
+    /// The action for this observation (a float32 array of 3), or `None` once the program
+    /// has ended (see `status`).
+    fn act<'py>(
+        &mut self,
+        py: Python<'py>,
+        obs: PyReadonlyArray1<'py, f32>,
+    ) -> PyResult<Option<Bound<'py, PyArray1<f32>>>> {
+        let obs = obs.as_slice()?;
+        let now = sample_of(observation(obs)?);
+        let size = obs[11] as u8;
+        let params = world();
+        let (domain, program) = (&self.domain, &self.program);
+        let driver = self
+            .driver
+            .get_or_insert_with(|| Driver::new(domain, program, &params, &now, size));
+        let drive = guard(|| Ok(driver.act(&now)))?;
+        self.last = Some(drive);
+        Ok(match drive {
+            Drive::Act(a) => Some(PyArray1::from_slice(py, &a)),
+            _ => None,
+        })
+    }
+
+    /// `"ready"`, `"running"`, `"finished"`, `"timeout <primitive>"` or `"failed"` (the program
+    /// failed on the grid's terms).
+    #[getter]
+    fn status(&self) -> String {
+        match self.last {
+            None => "ready".into(),
+            Some(Drive::Act(_)) => "running".into(),
+            Some(Drive::Finished) => "finished".into(),
+            Some(Drive::Failed(Failure::Timeout(p))) => format!("timeout {}", p.name()),
+            Some(Drive::Failed(Failure::Program)) => "failed".into(),
+        }
+    }
+
+    /// The grid state the driver last saw, or `None` before the first `act`.
+    #[getter]
+    fn state<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        self.driver
+            .as_ref()
+            .map(|d| state_dict(py, &d.state()))
+            .transpose()
+    }
+
+    /// The primitive in progress, if any.
+    #[getter]
+    fn primitive(&self) -> Option<&'static str> {
+        self.driver
+            .as_ref()
+            .and_then(Driver::primitive)
+            .map(|p| p.name())
+    }
+
+    /// Back to the start; the next `act` starts the program afresh.
+    fn restart(&mut self) {
+        self.driver = None;
+        self.last = None;
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "RobotBallDriver({:?}, status={:?})",
+            self.text,
+            self.status()
+        )
+    }
+}

@@ -1,0 +1,208 @@
+"""Learning robot-and-ball programs from continuous demonstrations: the loop from a policy
+acting in ``RobotBall-v0`` to a grid program driving the physical robot again.
+
+- :func:`collect_robotball_demos` runs a policy (``"scripted"``: the task's reference
+  program through the closed-loop controllers; an SB3 model; or a callable ``obs -> action``)
+  for ``n`` episodes and records each :class:`RobotBallDemo` (observations, actions, rewards).
+- :meth:`RobotBallDemo.trace` abstracts an episode into a grid trace: the robot's cell, the
+  ball's cell and the grip, with hysteresis at cell borders (``_core.abstract_trace``).
+- :func:`synthesize_robotball` searches the grid DSL for a program that reproduces the
+  successful demos' traces (``match="exact"``) or their end states (``match="output"``, for
+  demonstrators that wander, such as trained agents).
+- :class:`RobotBallProgramPolicy` runs a grid program as a policy: each primitive a
+  closed-loop controller with a timeout, conditions read from the observation's abstraction;
+  ``predict`` has SB3's signature. ``tracesynth.ProgramPolicy(program, env="RobotBall-v0")``
+  makes one too.
+- :func:`evaluate_robotball_transfer` measures a program on fresh episodes beside the
+  demonstrator on the same episodes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import gymnasium as gym
+import numpy as np
+
+from tracesynth import _core
+from tracesynth.demos import TransferRow
+
+ENV_ID = "RobotBall-v0"
+
+#: An idle action: stand still with the gripper open.
+IDLE = np.array([0.0, 0.0, -1.0], dtype=np.float32)
+
+
+@dataclass
+class RobotBallDemo:
+    """One episode: the observations (the reset one, then one per step), the actions and
+    rewards, and whether it succeeded."""
+
+    observations: list
+    actions: list = field(default_factory=list)
+    rewards: list[float] = field(default_factory=list)
+    success: bool = False
+
+    def trace(self, margin: float | None = None) -> list[dict]:
+        """The episode as a grid trace (state dicts ``robot``, ``ball``, ``holds``, ``size``):
+        the first state and every change, a body changing cell only once it is ``margin`` of
+        a cell (default 0.2) inside the new one."""
+        rows = np.asarray(self.observations, dtype=np.float32)
+        return _core.abstract_trace(rows, margin)
+
+
+class RobotBallProgramPolicy:
+    """A grid program acting as a policy in ``RobotBall-v0``. ``predict`` has SB3's signature
+    and takes one observation ``(12,)`` or a batch ``(N, 12)``, each env with its own driver;
+    ``episode_start`` (as ``evaluate_policy`` passes it) or :meth:`reset` starts the program
+    anew. Once a program has ended (or failed: see :attr:`status`) its env gets the idle
+    action, gripper open."""
+
+    def __init__(self, program: str) -> None:
+        self.program = _core.RobotBallDriver(program).program
+        self._drivers: list = []
+
+    def _drivers_for(self, n: int) -> list:
+        if len(self._drivers) != n:
+            self._drivers = [_core.RobotBallDriver(self.program) for _ in range(n)]
+        return self._drivers
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        obs = np.asarray(observation, dtype=np.float32)
+        single = obs.ndim == 1
+        batch = np.ascontiguousarray(obs[None] if single else obs)
+        drivers = self._drivers_for(len(batch))
+        if episode_start is not None:
+            for driver, start in zip(drivers, np.atleast_1d(episode_start), strict=True):
+                if start:
+                    driver.restart()
+        actions = np.stack([_act(d, o) for d, o in zip(drivers, batch, strict=True)])
+        return (actions[0] if single else actions), state
+
+    @property
+    def status(self) -> list[str]:
+        """Each env's program: ``ready``, ``running``, ``finished``, ``timeout <primitive>``
+        or ``failed``."""
+        return [d.status for d in self._drivers]
+
+    def reset(self) -> None:
+        for d in self._drivers:
+            d.restart()
+
+
+def _act(driver, obs) -> np.ndarray:
+    action = driver.act(obs)
+    return IDLE.copy() if action is None else action
+
+
+def _actor(policy, env) -> Callable:
+    """``(obs, episode_start) -> action`` for a policy given as ``"scripted"``, a program
+    policy, an SB3 model or a callable."""
+    if isinstance(policy, str) and policy == "scripted":
+        policy = RobotBallProgramPolicy(env.unwrapped.task_program)
+    if isinstance(policy, str):
+        policy = RobotBallProgramPolicy(policy)
+    if hasattr(policy, "predict"):
+        return lambda obs, start: policy.predict(obs, episode_start=[start], deterministic=True)[0]
+    return lambda obs, start: policy(obs)
+
+
+def _env(task, **kwargs) -> gym.Env:
+    return gym.make(ENV_ID, **({} if task is None else {"task": task}), **kwargs)
+
+
+def collect_robotball_demos(
+    n: int, task=None, policy="scripted", seed: int = 0, **env_kwargs
+) -> list[RobotBallDemo]:
+    """Runs ``policy`` for ``n`` episodes of ``task`` (episode ``k`` reset with seed
+    ``seed + k``) and records them. ``policy`` is ``"scripted"`` (the task's reference
+    program), a program text, an SB3 model, or a callable ``obs -> action``."""
+    env = _env(task, **env_kwargs)
+    act = _actor(policy, env)
+    demos = []
+    for k in range(n):
+        obs, _ = env.reset(seed=seed + k)
+        demo = RobotBallDemo([obs])
+        start = True
+        while True:
+            action = np.asarray(act(obs, start), dtype=np.float32)
+            start = False
+            obs, reward, terminated, truncated, _ = env.step(action)
+            demo.observations.append(obs)
+            demo.actions.append(action)
+            demo.rewards.append(float(reward))
+            if terminated or truncated:
+                demo.success = bool(terminated)
+                break
+        demos.append(demo)
+    env.close()
+    return demos
+
+
+def synthesize_robotball(
+    demos: list[RobotBallDemo], match: str = "exact", margin: float | None = None, **kwargs
+):
+    """A grid program for the successful ``demos`` (failed episodes are left out): their
+    traces matched ``"exact"``ly or on their end states (``"output"``). The keyword arguments
+    are ``_core.grid_synthesize``'s (``config``, ``budget``, ``max_depth``, ``max_size``,
+    ``time_limit``, ``equivalence``). Returns the program text (or ``None``) and the stats."""
+    kept = [d for d in demos if d.success]
+    if not kept:
+        raise ValueError("no demo to learn from: none succeeded")
+    return _core.grid_synthesize([d.trace(margin) for d in kept], match, **kwargs)
+
+
+def _evaluate(act, env, episodes: int, seed: int) -> tuple[float, float]:
+    successes, returns = 0, []
+    for k in range(episodes):
+        obs, _ = env.reset(seed=seed + k)
+        total, start = 0.0, True
+        while True:
+            obs, reward, terminated, truncated, _ = env.step(act(obs, start))
+            start = False
+            total += float(reward)
+            if terminated or truncated:
+                successes += bool(terminated)
+                break
+        returns.append(total)
+    return successes / episodes, float(np.mean(returns))
+
+
+def evaluate_robotball_transfer(
+    program, task=None, episodes: int = 100, seed: int = 10_000, demonstrator=None, **env_kwargs
+) -> list[TransferRow]:
+    """Success rate and mean return of a grid program (its text or a
+    :class:`RobotBallProgramPolicy`) on ``episodes`` fresh episodes of ``task`` (episode ``k``
+    reset with ``seed + k``), and the same for ``demonstrator`` (``"scripted"``, an SB3 model
+    or a callable) on the same episodes. A program that ends before success idles until the
+    episode is truncated."""
+    env = _env(task, **env_kwargs)
+    rows = []
+    candidates = [("program", program)]
+    if demonstrator is not None:
+        candidates.append(("demonstrator", demonstrator))
+    for label, policy in candidates:
+        rate, mean = _evaluate(_actor(policy, env), env, episodes, seed)
+        rows.append(TransferRow(label, episodes, rate, mean))
+    env.close()
+    return rows
+
+
+def train_robotball_agent(algo: str = "sac", task=None, timesteps: int = 20_000, seed: int = 0):
+    """An SB3 agent (``"sac"`` or ``"ppo"``, default hyperparameters, on the CPU) trained on
+    ``RobotBall-v0`` for ``timesteps`` steps with ``seed``. Needs stable-baselines3
+    (``pip install 'tracesynth[rl]'``)."""
+    try:
+        from stable_baselines3 import PPO, SAC
+    except ImportError as e:
+        raise ValueError(
+            "training an agent needs stable-baselines3: pip install 'tracesynth[rl]'"
+        ) from e
+    algos = {"sac": SAC, "ppo": PPO}
+    if algo not in algos:
+        raise ValueError(f"algo is one of {sorted(algos)}, got {algo!r}")
+    env = _env(task)
+    model = algos[algo]("MlpPolicy", env, seed=seed, device="cpu", verbose=0)
+    model.learn(timesteps)
+    return model
