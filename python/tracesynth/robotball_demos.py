@@ -19,6 +19,7 @@ acting in ``RobotBall-v0`` to a grid program driving the physical robot again.
 
 from __future__ import annotations
 
+import json
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -100,12 +101,21 @@ def _actor(policy, env) -> Callable:
     """``(obs, episode_start) -> action`` for a policy given as ``"scripted"``, a program
     policy, an SB3 model or a callable."""
     if isinstance(policy, str) and policy == "scripted":
-        policy = RobotBallProgramPolicy(env.unwrapped.task_program)
+        policy = RobotBallProgramPolicy(task_program(env.unwrapped.task))
     if isinstance(policy, str):
         policy = RobotBallProgramPolicy(policy)
     if hasattr(policy, "predict"):
         return lambda obs, start: policy.predict(obs, episode_start=[start], deterministic=True)[0]
     return lambda obs, start: policy(obs)
+
+
+def task_program(task: str | None = None) -> str:
+    """The reference program of a shipped task (default: the default task)."""
+    shipped = json.loads(_core.robotball_tasks_json())
+    name = shipped["default"] if task is None else task
+    if name not in shipped["tasks"]:
+        raise ValueError(f"unknown task {name!r}; known: {', '.join(sorted(shipped['tasks']))}")
+    return shipped["tasks"][name]["program"]
 
 
 def _env(task, **kwargs) -> gym.Env:

@@ -821,6 +821,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(robotball::py_grid_synthesize, m)?)?;
     m.add_function(wrap_pyfunction!(robotball::py_grid_execute, m)?)?;
     m.add_class::<robotball::PyDriver>()?;
+    m.add_function(wrap_pyfunction!(robotball::py_robotball_tasks_json, m)?)?;
     m.add_function(wrap_pyfunction!(py_synthesize, m)?)?;
     m.add_function(wrap_pyfunction!(py_configs, m)?)?;
     m.add_class::<prior::PyPriorCounts>()?;

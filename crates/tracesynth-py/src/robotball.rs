@@ -281,3 +281,20 @@ impl PyDriver {
         )
     }
 }
+
+/// The shipped robot-and-ball tasks (`envs/robotball/tasks.json`) as JSON text: the file's
+/// tasks by name, and the default.
+#[pyfunction(name = "robotball_tasks_json")]
+pub(crate) fn py_robotball_tasks_json() -> PyResult<String> {
+    let tasks = TaskSet::standard();
+    let entries: serde_json::Map<String, serde_json::Value> = tasks
+        .names()
+        .map(|name| {
+            let task = &tasks.get(name).expect("a listed task").task;
+            let value = serde_json::to_value(task).expect("tasks serialize");
+            (name.to_string(), value)
+        })
+        .collect();
+    let file = serde_json::json!({"default": tasks.default, "tasks": entries});
+    Ok(file.to_string())
+}
