@@ -52,6 +52,7 @@ mod error;
 mod generate;
 mod grid_env;
 pub mod physics;
+pub mod render;
 pub mod task;
 
 pub use dataset::{
