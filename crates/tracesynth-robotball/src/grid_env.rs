@@ -1,5 +1,6 @@
 //! The grid world as an environment's core (`RobotBallGrid-v0` wraps it): episodes drawn by
-//! seed, one primitive per step, a potential-shaped reward, a compact observation, ASCII and
+//! seed (a task's instances, [`GridEnv::task`]; uniformly random ones; or one fixed episode),
+//! one primitive per step, a potential-shaped reward, a compact observation, ASCII and
 //! RGB rendering.
 //!
 //! The reward of a step from `s` to `s'` is `step + shaping * (phi(s') - phi(s))`, plus `goal`
@@ -20,7 +21,7 @@
 //! assert!(last.terminated && last.reward > 1.0);
 //! ```
 
-use crate::{run, GridDomain, GridState, Primitive, RobotBallError};
+use crate::{run, GridDomain, GridState, Primitive, ReadyTask, RobotBallError};
 use std::sync::Arc;
 use tracesynth_grammar::Program;
 
@@ -140,6 +141,21 @@ impl GridEnv {
             max_steps,
             reward,
         )
+    }
+
+    /// An env of `task`'s episodes: the episode of seed `s` is the task's instance `s`
+    /// ([`ReadyTask::instance`]), on grids of the task's sides, with the task's grid step
+    /// limit.
+    pub fn task(task: &ReadyTask, reward: GridReward) -> GridEnv {
+        let t = task.clone();
+        let sampler: Sampler = Arc::new(move |seed| {
+            let i = t.instance(seed);
+            Episode {
+                start: i.start,
+                goal: i.goal,
+            }
+        });
+        GridEnv::new(sampler, task.task.size.1, task.task.max_steps.grid, reward)
     }
 
     /// An env of uniformly random episodes: a side in `sizes`, the robot, the ball and the
@@ -409,6 +425,26 @@ mod tests {
             .err()
             .unwrap();
         assert!(bad.to_string().contains("2 <= min <= max"));
+    }
+
+    #[test]
+    fn a_task_env_plays_the_tasks_instances_and_its_program_solves_them() {
+        let tasks = crate::TaskSet::standard();
+        let d = GridDomain::new();
+        for name in tasks.names() {
+            let task = tasks.get(name).unwrap();
+            let mut env = GridEnv::task(task, GridReward::default());
+            assert_eq!(env.max_steps(), task.task.max_steps.grid);
+            assert_eq!(env.max_side(), task.task.size.1);
+            for seed in 0..20 {
+                env.reset(seed);
+                let i = task.instance(seed);
+                assert_eq!((env.episode().start, env.episode().goal), (i.start, i.goal));
+                let actions = program_actions(&d, &task.program, &i.start);
+                let last = actions.iter().map(|&a| env.step(a)).last().unwrap();
+                assert!(last.terminated, "{name} seed {seed}");
+            }
+        }
     }
 
     #[test]
