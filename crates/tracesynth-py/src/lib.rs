@@ -15,6 +15,7 @@ mod dataset;
 mod env;
 mod grid_dataset;
 mod prior;
+mod robotball_env;
 mod robotball_grid;
 use tracesynth_engine::{
     run_config, Config, Equivalence, Example, FitSignal, Limits, MatchMode, Problem, ShapeBeam,
@@ -803,6 +804,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<grid_dataset::PyGridProblem>()?;
     m.add_function(wrap_pyfunction!(grid_dataset::py_grid_bench, m)?)?;
     m.add_class::<robotball_grid::PyGridEnvCore>()?;
+    m.add_class::<robotball_env::PyContinuousEnvCore>()?;
+    m.add_class::<robotball_env::PyContinuousVecEnvCore>()?;
     m.add_function(wrap_pyfunction!(
         robotball_grid::py_grid_program_actions,
         m

@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use tracesynth_robotball::{
     grid_domain, program_actions, render_ascii, render_rgb, Episode, GridEnv, GridReward,
-    GridState, Primitive,
+    GridState, Primitive, Task,
 };
 
 /// A cell from any sequence of two integers.
@@ -46,9 +46,12 @@ fn primitive(action: i64) -> PyResult<Primitive> {
 }
 
 /// One grid env: `RobotBallGridCore(start=None, goal=None, sizes=(4, 8), max_steps=100,
-/// goal_reward=1.0, step_reward=-0.01, shaping=0.1)`. With `start` (a state dict) and `goal`
-/// (a cell) every episode is that one; without, episodes are random (a side in `sizes`, the
-/// robot, the ball and the goal on uniform cells, the goal away from the ball).
+/// goal_reward=1.0, step_reward=-0.01, shaping=0.1, task=None)`. With `task`, a `(name,
+/// task JSON)` pair in the format of `envs/robotball/tasks.json`, episodes are the task's
+/// instances and the step limit is the task's grid limit (`max_steps` is then ignored); with
+/// `start` (a state dict) and `goal` (a cell) every episode is that one; with neither,
+/// episodes are random (a side in `sizes`, the robot, the ball and the goal on uniform cells,
+/// the goal away from the ball).
 #[pyclass(module = "tracesynth._core", name = "RobotBallGridCore")]
 pub(crate) struct PyGridEnvCore {
     inner: GridEnv,
@@ -57,7 +60,7 @@ pub(crate) struct PyGridEnvCore {
 #[pymethods]
 impl PyGridEnvCore {
     #[new]
-    #[pyo3(signature = (start=None, goal=None, sizes=(4, 8), max_steps=100, goal_reward=1.0, step_reward=-0.01, shaping=0.1))]
+    #[pyo3(signature = (start=None, goal=None, sizes=(4, 8), max_steps=100, goal_reward=1.0, step_reward=-0.01, shaping=0.1, task=None))]
     #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
     fn new(
         start: Option<&Bound<'_, PyDict>>,
@@ -67,6 +70,7 @@ impl PyGridEnvCore {
         goal_reward: f64,
         step_reward: f64,
         shaping: f64,
+        task: Option<(String, String)>,
     ) -> PyResult<PyGridEnvCore> {
         if max_steps == 0 {
             return Err(PyValueError::new_err("max_steps must be at least 1"));
@@ -76,8 +80,19 @@ impl PyGridEnvCore {
             step: step_reward,
             shaping,
         };
-        let inner = match (start, goal) {
-            (Some(start), Some(goal)) => {
+        let inner = match (start, goal, task) {
+            (None, None, Some((name, json))) => {
+                let task: Task = serde_json::from_str(&json)
+                    .map_err(|e| PyValueError::new_err(format!("task {name:?}: {e}")))?;
+                let ready = guard(|| task.ready(&name).map_err(grid_error))?;
+                GridEnv::task(&ready, reward)
+            }
+            (Some(_), _, Some(_)) | (_, Some(_), Some(_)) => {
+                return Err(PyValueError::new_err(
+                    "give a task or a fixed start and goal, not both",
+                ))
+            }
+            (Some(start), Some(goal), None) => {
                 let episode = Episode {
                     start: state_of(start)?,
                     goal,
@@ -85,7 +100,7 @@ impl PyGridEnvCore {
                 episode.check().map_err(grid_error)?;
                 GridEnv::fixed(episode, max_steps, reward)
             }
-            (None, None) => GridEnv::random(sizes, max_steps, reward).map_err(grid_error)?,
+            (None, None, None) => GridEnv::random(sizes, max_steps, reward).map_err(grid_error)?,
             _ => {
                 return Err(PyValueError::new_err(
                     "give both start and goal, or neither for random episodes",

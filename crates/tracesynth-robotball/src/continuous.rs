@@ -64,6 +64,50 @@ pub fn check_action(action: &[f32]) -> Result<[f32; 3], RobotBallError> {
     }
 }
 
+/// The observation's bounds, `(low, high)`, for `task` in a world of `params`: positions in
+/// `[0, n * cell]` and the goal's centre in `[cell / 2, (n - 1/2) * cell]` with `n` the task's
+/// largest side, velocities within `±`[`VELOCITY_BOUND`]` * max_speed`, holding in `[0, 1]`
+/// and the side within the task's sides.
+pub fn observation_bounds(
+    task: &ReadyTask,
+    params: &WorldParams,
+) -> ([f32; OBSERVATION_LEN], [f32; OBSERVATION_LEN]) {
+    let (lo, hi) = task.task.size;
+    let (far, c) = (f32::from(hi) * params.cell, params.cell);
+    let v = VELOCITY_BOUND * params.max_speed;
+    let (goal_lo, goal_hi) = (c / 2.0, far - c / 2.0);
+    (
+        [
+            0.0,
+            0.0,
+            -v,
+            -v,
+            0.0,
+            0.0,
+            -v,
+            -v,
+            0.0,
+            goal_lo,
+            goal_lo,
+            f32::from(lo),
+        ],
+        [
+            far,
+            far,
+            v,
+            v,
+            far,
+            far,
+            v,
+            v,
+            1.0,
+            goal_hi,
+            goal_hi,
+            f32::from(hi),
+        ],
+    )
+}
+
 impl ContinuousEnv {
     /// An env of `task` in a world of `params`, at the episode of seed 0.
     pub fn new(task: ReadyTask, params: WorldParams) -> ContinuousEnv {
@@ -427,6 +471,31 @@ mod tests {
         };
         assert_eq!(run(8), run(8));
         assert_ne!(run(8), run(9));
+    }
+
+    #[test]
+    fn observations_stay_within_their_bounds() {
+        for task in TaskSet::standard().names() {
+            let mut e = env(task);
+            let (low, high) = observation_bounds(e.task(), e.params());
+            let mut rng = ChaCha8Rng::seed_from_u64(1);
+            let mut obs = [0.0; OBSERVATION_LEN];
+            for seed in 0..10 {
+                e.reset(seed);
+                for i in 0..200 {
+                    e.write_observation(&mut obs);
+                    for (k, o) in obs.iter().enumerate() {
+                        assert!(
+                            (low[k]..=high[k]).contains(o),
+                            "{task} {seed} {i}: obs[{k}] = {o}"
+                        );
+                    }
+                    // Long pushes into the walls with the grip toggled now and then.
+                    let a = [(); 3].map(|()| if rng.random_bool(0.9) { 1.0 } else { -1.0 });
+                    e.step([a[0] * if seed % 2 == 0 { 1.0 } else { -1.0 }, a[1], a[2]]);
+                }
+            }
+        }
     }
 
     #[test]

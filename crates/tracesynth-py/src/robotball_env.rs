@@ -1,0 +1,329 @@
+//! The continuous robot-and-ball env's Rust core from Python (`RobotBall-v0`); the Gymnasium
+//! classes in `tracesynth.robotball` wrap these.
+
+use crate::grid_dataset::{grid_error, state_dict};
+use crate::guard;
+use numpy::{
+    PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods,
+};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use tracesynth_robotball::continuous::{
+    check_action, observation_bounds, ContinuousEnv, ContinuousVecEnv, OBSERVATION_LEN,
+};
+use tracesynth_robotball::render::{frame_size, render_rgb_into, CELL_PIXELS};
+use tracesynth_robotball::{Instance, ReadyTask, Task, TaskSet};
+
+/// A task from its name and its JSON (the format of a task in `envs/robotball/tasks.json`),
+/// checked as the task file's are.
+fn ready(name: &str, json: &str) -> PyResult<ReadyTask> {
+    let task: Task = serde_json::from_str(json)
+        .map_err(|e| PyValueError::new_err(format!("task {name:?}: {e}")))?;
+    task.ready(name).map_err(grid_error)
+}
+
+/// An action from a float32 array (the fast path) or any sequence of three numbers.
+fn action(value: &Bound<'_, PyAny>) -> PyResult<[f32; 3]> {
+    if let Ok(array) = value.cast::<PyArray1<f32>>() {
+        if let Ok(slice) = array.readonly().as_slice() {
+            return check_action(slice).map_err(grid_error);
+        }
+    }
+    match value.extract::<Vec<f32>>() {
+        Ok(v) => check_action(&v).map_err(grid_error),
+        Err(_) => Err(PyValueError::new_err(format!(
+            "an action is [vx, vy, grip], three numbers each in [-1, 1]; got {}",
+            value.repr().map_or_else(|_| "?".into(), |r| r.to_string())
+        ))),
+    }
+}
+
+/// An episode's instance as a dict: `start` (a grid state dict) and `goal` (a cell).
+fn instance_dict<'py>(py: Python<'py>, i: &Instance) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("start", state_dict(py, &i.start)?)?;
+    d.set_item("goal", i.goal)?;
+    Ok(d)
+}
+
+/// The observation's `(low, high)` bounds as lists.
+type Bounds = (Vec<f32>, Vec<f32>);
+
+fn bounds(env: &ContinuousEnv) -> Bounds {
+    let (low, high) = observation_bounds(env.task(), env.params());
+    (low.to_vec(), high.to_vec())
+}
+
+/// One continuous env: `RobotBallEnvCore(name, task_json)`, in the shipped world.
+#[pyclass(module = "tracesynth._core", name = "RobotBallEnvCore")]
+pub(crate) struct PyContinuousEnvCore {
+    inner: ContinuousEnv,
+}
+
+#[pymethods]
+impl PyContinuousEnvCore {
+    #[new]
+    fn new(name: &str, task_json: &str) -> PyResult<PyContinuousEnvCore> {
+        guard(|| {
+            let task = ready(name, task_json)?;
+            Ok(PyContinuousEnvCore {
+                inner: ContinuousEnv::new(task, TaskSet::standard().world),
+            })
+        })
+    }
+
+    /// The shipped task `name` as JSON (the format of a task in `envs/robotball/tasks.json`).
+    #[staticmethod]
+    fn task_json(name: &str) -> PyResult<String> {
+        let set = TaskSet::standard();
+        let task = set.get(name).map_err(grid_error)?;
+        serde_json::to_string(&task.task).map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+
+    /// The shipped tasks' names and the default one.
+    #[staticmethod]
+    fn task_names() -> (Vec<String>, String) {
+        let set = TaskSet::standard();
+        (set.names().map(String::from).collect(), set.default.clone())
+    }
+
+    /// The shipped world's parameters as JSON (the `world` of `envs/robotball/tasks.json`).
+    #[staticmethod]
+    fn world_json() -> PyResult<String> {
+        serde_json::to_string(&TaskSet::standard().world)
+            .map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+
+    /// The observation's `(low, high)` bounds.
+    #[getter]
+    fn observation_bounds(&self) -> Bounds {
+        bounds(&self.inner)
+    }
+
+    /// The task's step limit.
+    #[getter]
+    fn max_steps(&self) -> u32 {
+        self.inner.task().task.max_steps.continuous
+    }
+
+    /// Steps taken in the episode.
+    #[getter]
+    fn steps(&self) -> u32 {
+        self.inner.steps()
+    }
+
+    /// Starts the episode of `seed`; returns its first observation.
+    fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        guard(|| {
+            self.inner.reset(seed);
+            Ok(())
+        })?;
+        self.observation(py)
+    }
+
+    /// Performs `action` (`[vx, vy, grip]`, each in `[-1, 1]`: a float32 array or any sequence
+    /// of three numbers; anything else is a `ValueError`); returns `(observation, reward,
+    /// terminated, truncated)`.
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        action: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyArray1<f32>>, f64, bool, bool)> {
+        let a = self::action(action)?;
+        let s = guard(|| Ok(self.inner.step(a)))?;
+        Ok((
+            self.observation(py)?,
+            f64::from(s.reward),
+            s.terminated,
+            s.truncated,
+        ))
+    }
+
+    /// The observation now, a new float32 array of 12.
+    fn observation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        let mut obs = [0.0; OBSERVATION_LEN];
+        guard(|| {
+            self.inner.write_observation(&mut obs);
+            Ok(())
+        })?;
+        Ok(PyArray1::from_slice(py, &obs))
+    }
+
+    /// Whether the ball lies, not held, at rest inside the goal cell.
+    fn succeeded(&self) -> bool {
+        self.inner.succeeded()
+    }
+
+    /// The episode's grid instance: `{"start": state dict, "goal": (x, y)}`.
+    fn instance<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        instance_dict(py, &self.inner.instance())
+    }
+
+    /// The world drawn as RGB, `(height, width, 3)` uint8, on a canvas of the task's largest
+    /// arena, `cell` pixels per cell (at least 8).
+    #[pyo3(signature = (cell=CELL_PIXELS))]
+    fn render_rgb<'py>(&self, py: Python<'py>, cell: usize) -> PyResult<Bound<'py, PyArray3<u8>>> {
+        let canvas = self.inner.task().task.size.1;
+        let (h, w) = frame_size(canvas, cell)
+            .ok_or_else(|| PyValueError::new_err(format!("{cell}-pixel cells are too large")))?;
+        let frame = PyArray3::<u8>::zeros(py, [h, w, 3], false);
+        {
+            let mut pixels = frame.readwrite();
+            let out = pixels.as_slice_mut().expect("a new array is contiguous");
+            let env = &self.inner;
+            guard(|| {
+                render_rgb_into(env.world(), env.instance().goal, canvas, cell, out)
+                    .map_err(grid_error)
+            })?;
+        }
+        Ok(frame)
+    }
+}
+
+/// A vector env's buffers: observations, rewards, terminated and truncated flags.
+type Buffers<'py> = (
+    Bound<'py, PyArray2<f32>>,
+    Bound<'py, PyArray1<f32>>,
+    Bound<'py, PyArray1<bool>>,
+    Bound<'py, PyArray1<bool>>,
+);
+
+/// `n` continuous envs stepped together in Rust: `RobotBallVecEnvCore(name, task_json, n)`.
+/// `reset`, `step` and `reset_ended` write into arrays the core owns (`obs` `(n, 12)`,
+/// `rewards`, `terminated`, `truncated`), overwritten by the next call.
+#[pyclass(module = "tracesynth._core", name = "RobotBallVecEnvCore")]
+pub(crate) struct PyContinuousVecEnvCore {
+    inner: ContinuousVecEnv,
+    obs: Py<PyArray2<f32>>,
+    rewards: Py<PyArray1<f32>>,
+    terminated: Py<PyArray1<bool>>,
+    truncated: Py<PyArray1<bool>>,
+}
+
+fn contiguous(e: numpy::AsSliceError) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+#[pymethods]
+impl PyContinuousVecEnvCore {
+    #[new]
+    fn new(
+        py: Python<'_>,
+        name: &str,
+        task_json: &str,
+        n: usize,
+    ) -> PyResult<PyContinuousVecEnvCore> {
+        let task = ready(name, task_json)?;
+        let inner = guard(|| {
+            ContinuousVecEnv::new(&task, TaskSet::standard().world, n).map_err(grid_error)
+        })?;
+        Ok(PyContinuousVecEnvCore {
+            obs: PyArray2::zeros(py, [n, OBSERVATION_LEN], false).unbind(),
+            rewards: PyArray1::zeros(py, n, false).unbind(),
+            terminated: PyArray1::zeros(py, n, false).unbind(),
+            truncated: PyArray1::zeros(py, n, false).unbind(),
+            inner,
+        })
+    }
+
+    /// The buffers: `(obs, rewards, terminated, truncated)`.
+    fn buffers<'py>(&self, py: Python<'py>) -> Buffers<'py> {
+        (
+            self.obs.bind(py).clone(),
+            self.rewards.bind(py).clone(),
+            self.terminated.bind(py).clone(),
+            self.truncated.bind(py).clone(),
+        )
+    }
+
+    /// The observation's `(low, high)` bounds, the same for every env.
+    #[getter]
+    fn observation_bounds(&self) -> Bounds {
+        bounds(&self.inner.envs()[0])
+    }
+
+    /// New episodes everywhere, their seeds drawn from `seed`; writes `obs`.
+    fn reset(&mut self, py: Python<'_>, seed: u64) -> PyResult<()> {
+        let mut obs = self.obs.bind(py).readwrite();
+        let obs = obs.as_slice_mut().map_err(contiguous)?;
+        let inner = &mut self.inner;
+        py.detach(|| {
+            guard(|| {
+                inner.reset(seed, obs);
+                Ok(())
+            })
+        })
+    }
+
+    /// Steps every env with its row of `actions`, a float32 array of shape `(n, 3)`, each
+    /// number in `[-1, 1]` (checked in Rust before any env steps), with next-step autoreset;
+    /// writes the buffers. The GIL is released while the envs step (in parallel from 64).
+    fn step(&mut self, py: Python<'_>, actions: PyReadonlyArrayDyn<'_, f32>) -> PyResult<()> {
+        let n = self.inner.envs().len();
+        if actions.shape() != [n, 3] {
+            return Err(PyValueError::new_err(format!(
+                "actions must have shape ({n}, 3), got {:?}",
+                actions.shape()
+            )));
+        }
+        // A copy, so that no Python thread can write to the actions while the envs step.
+        let actions: Vec<f32> = match actions.as_slice() {
+            Ok(slice) => slice.to_vec(),
+            Err(_) => actions.as_array().iter().copied().collect(),
+        };
+        let actions = &actions[..];
+        let (mut obs, mut rewards) = (
+            self.obs.bind(py).readwrite(),
+            self.rewards.bind(py).readwrite(),
+        );
+        let (mut te, mut tr) = (
+            self.terminated.bind(py).readwrite(),
+            self.truncated.bind(py).readwrite(),
+        );
+        let (obs, rewards) = (
+            obs.as_slice_mut().map_err(contiguous)?,
+            rewards.as_slice_mut().map_err(contiguous)?,
+        );
+        let (te, tr) = (
+            te.as_slice_mut().map_err(contiguous)?,
+            tr.as_slice_mut().map_err(contiguous)?,
+        );
+        let inner = &mut self.inner;
+        py.detach(|| {
+            guard(|| {
+                inner
+                    .step(actions, obs, rewards, te, tr)
+                    .map_err(grid_error)
+            })
+        })
+    }
+
+    /// Resets now the envs whose episode ended on the last step (same-step autoreset, as
+    /// stable-baselines3 does), writing their first observations into `obs`. Returns how many.
+    fn reset_ended(&mut self, py: Python<'_>) -> PyResult<usize> {
+        let mut obs = self.obs.bind(py).readwrite();
+        let obs = obs.as_slice_mut().map_err(contiguous)?;
+        let inner = &mut self.inner;
+        py.detach(|| guard(|| Ok(inner.reset_ended(obs))))
+    }
+
+    /// The grid instance of env `i`'s episode: `{"start": state dict, "goal": (x, y)}`.
+    fn instance<'py>(&self, py: Python<'py>, i: usize) -> PyResult<Bound<'py, PyDict>> {
+        let env = self
+            .inner
+            .envs()
+            .get(i)
+            .ok_or_else(|| PyValueError::new_err(format!("no env {i}")))?;
+        instance_dict(py, &env.instance())
+    }
+
+    /// Per env: whether its ball lies, not held, at rest inside the goal cell.
+    fn succeeded(&self) -> Vec<bool> {
+        self.inner
+            .envs()
+            .iter()
+            .map(ContinuousEnv::succeeded)
+            .collect()
+    }
+}
