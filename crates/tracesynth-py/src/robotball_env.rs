@@ -310,12 +310,12 @@ impl PyContinuousVecEnvCore {
 
     /// The grid instance of env `i`'s episode: `{"start": state dict, "goal": (x, y)}`.
     fn instance<'py>(&self, py: Python<'py>, i: usize) -> PyResult<Bound<'py, PyDict>> {
-        let env = self
-            .inner
-            .envs()
-            .get(i)
-            .ok_or_else(|| PyValueError::new_err(format!("no env {i}")))?;
-        instance_dict(py, &env.instance())
+        instance_dict(py, &self.env(i)?.instance())
+    }
+
+    /// The seed of env `i`'s episode: a single core reset with it plays the same episode.
+    fn episode_seed(&self, i: usize) -> PyResult<u64> {
+        Ok(self.env(i)?.seed())
     }
 
     /// Per env: whether its ball lies, not held, at rest inside the goal cell.
@@ -325,5 +325,14 @@ impl PyContinuousVecEnvCore {
             .iter()
             .map(ContinuousEnv::succeeded)
             .collect()
+    }
+}
+
+impl PyContinuousVecEnvCore {
+    fn env(&self, i: usize) -> PyResult<&ContinuousEnv> {
+        self.inner
+            .envs()
+            .get(i)
+            .ok_or_else(|| PyValueError::new_err(format!("no env {i}")))
     }
 }

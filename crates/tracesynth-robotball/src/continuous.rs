@@ -50,6 +50,7 @@ pub struct ContinuousEnv {
     params: WorldParams,
     instance: Instance,
     world: ContinuousWorld,
+    seed: u64,
     steps: u32,
     potential: f32,
 }
@@ -118,6 +119,7 @@ impl ContinuousEnv {
             params,
             instance,
             world,
+            seed: 0,
             steps: 0,
             potential: 0.0,
         };
@@ -131,6 +133,7 @@ impl ContinuousEnv {
         let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6a09_e667_f3bc_c908);
         let offsets = [(); 4].map(|()| rng.random_range(-START_JITTER..=START_JITTER));
         self.world = ContinuousWorld::new(&self.params, &self.instance.start, offsets);
+        self.seed = seed;
         self.steps = 0;
         self.potential = self.potential_now();
     }
@@ -210,6 +213,11 @@ impl ContinuousEnv {
     /// The episode's grid instance: the start and the goal cell.
     pub fn instance(&self) -> Instance {
         self.instance
+    }
+
+    /// The seed of this episode: [`ContinuousEnv::reset`] with it replays the episode.
+    pub fn seed(&self) -> u64 {
+        self.seed
     }
 
     /// Steps taken in this episode.
