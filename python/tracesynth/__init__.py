@@ -16,6 +16,8 @@ The Rust core lives in :mod:`tracesynth._core`; this package adds the Pythonic l
   its native vector env and a stable-baselines3 ``VecEnv``.
 - :mod:`tracesynth.grid` -- the Gymnasium environment ``RobotBallGrid-v0`` (registered on
   import): the robot-and-ball grid.
+- :mod:`tracesynth.robotball` -- the Gymnasium environment ``RobotBall-v0`` (registered on
+  import): the continuous robot-and-ball world, its native vector env and an SB3 ``VecEnv``.
 - ``tracesynth`` -- the command line (:mod:`tracesynth.cli`).
 """
 
@@ -81,6 +83,11 @@ _gym.register(
     vector_entry_point="tracesynth.envs:KarelDemoVecEnv",
 )
 _gym.register(id="RobotBallGrid-v0", entry_point="tracesynth.grid:RobotBallGridEnv")
+_gym.register(
+    id="RobotBall-v0",
+    entry_point="tracesynth.robotball:RobotBallEnv",
+    vector_entry_point="tracesynth.robotball:RobotBallVecEnv",
+)
 
 __all__ = [
     "BenchmarkProblem",

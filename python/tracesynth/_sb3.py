@@ -1,5 +1,6 @@
-"""The stable-baselines3 ``VecEnv`` over the Rust Karel core (see
-:func:`tracesynth.envs.sb3_vec_env`); imported only when stable-baselines3 is wanted."""
+"""stable-baselines3 ``VecEnv`` s over the Rust env cores (see
+:func:`tracesynth.envs.sb3_vec_env` and :func:`tracesynth.robotball.robotball_sb3_vec_env`);
+imported only when stable-baselines3 is wanted."""
 
 from __future__ import annotations
 
@@ -9,18 +10,21 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 from tracesynth.envs import KarelDemoVecEnv
 
 
-class KarelSB3VecEnv(VecEnv):
-    """SB3's vector-env protocol over :class:`KarelDemoVecEnv`'s core: ``reset()`` returns
-    observations only; ``step_wait`` returns ``(obs, rewards, dones, infos)`` and resets a
-    finished env in the same step, its last observation in ``info["terminal_observation"]``
-    and ``info["TimeLimit.truncated"]`` telling truncation from termination."""
+class RustSB3VecEnv(VecEnv):
+    """SB3's vector-env protocol over a native vector env's core (``venv``, built with
+    ``copy=False``; its core has ``reset_ended``): ``reset()`` returns observations only;
+    ``step_wait`` returns ``(obs, rewards, dones, infos)`` and resets a finished env in the
+    same step, its last observation in ``info["terminal_observation"]``,
+    ``info["TimeLimit.truncated"]`` telling truncation from termination and
+    ``info["is_success"]`` whether it terminated (reached the goal)."""
 
-    def __init__(self, num_envs: int, task=None, **kwargs) -> None:
-        self.venv = KarelDemoVecEnv(num_envs, task, copy=False, **kwargs)
-        super().__init__(
-            num_envs, self.venv.single_observation_space, self.venv.single_action_space
-        )
-        self._actions = np.zeros(num_envs, dtype=np.int64)
+    def __init__(self, venv) -> None:
+        self.venv = venv
+        super().__init__(venv.num_envs, venv.single_observation_space, venv.single_action_space)
+        space = venv.single_action_space
+        self._action_shape = (venv.num_envs, *space.shape)
+        self._action_dtype = space.dtype
+        self._actions = np.zeros(self._action_shape, dtype=self._action_dtype)
         self._seed = None
 
     def reset(self):
@@ -33,7 +37,7 @@ class KarelSB3VecEnv(VecEnv):
         return [seed] * self.num_envs
 
     def step_async(self, actions) -> None:
-        self._actions = np.asarray(actions).reshape(self.num_envs)
+        self._actions = np.asarray(actions, dtype=self._action_dtype).reshape(self._action_shape)
 
     def step_wait(self):
         obs, rewards, terminated, truncated, _ = self.venv.step(self._actions)
@@ -42,6 +46,7 @@ class KarelSB3VecEnv(VecEnv):
         for i in np.flatnonzero(dones):
             infos[i]["terminal_observation"] = obs[i].copy()
             infos[i]["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
+            infos[i]["is_success"] = bool(terminated[i])
         if dones.any():
             self.venv.core.reset_ended()
         return obs.copy(), rewards.astype(np.float32), dones.copy(), infos
@@ -55,14 +60,16 @@ class KarelSB3VecEnv(VecEnv):
         elif hasattr(self.venv, attr_name):
             value = getattr(self.venv, attr_name)
         else:
-            raise AttributeError(f"KarelSB3VecEnv has no attribute {attr_name!r}")
+            raise AttributeError(f"{type(self).__name__} has no attribute {attr_name!r}")
         return [value for _ in self._indices(indices)]
 
     def set_attr(self, attr_name, value, indices=None) -> None:
-        raise AttributeError(f"KarelSB3VecEnv's envs live in Rust; cannot set {attr_name!r}")
+        raise AttributeError(f"{type(self).__name__}'s envs live in Rust; cannot set {attr_name!r}")
 
     def env_method(self, method_name, *args, indices=None, **kwargs):
-        raise AttributeError(f"KarelSB3VecEnv's envs live in Rust; no method {method_name!r}")
+        raise AttributeError(
+            f"{type(self).__name__}'s envs live in Rust; no method {method_name!r}"
+        )
 
     def env_is_wrapped(self, wrapper_class, indices=None):
         return [False for _ in self._indices(indices)]
@@ -71,3 +78,10 @@ class KarelSB3VecEnv(VecEnv):
         if indices is None:
             return range(self.num_envs)
         return [indices] if isinstance(indices, int) else indices
+
+
+class KarelSB3VecEnv(RustSB3VecEnv):
+    """:class:`RustSB3VecEnv` over :class:`KarelDemoVecEnv`."""
+
+    def __init__(self, num_envs: int, task=None, **kwargs) -> None:
+        super().__init__(KarelDemoVecEnv(num_envs, task, copy=False, **kwargs))

@@ -1,0 +1,238 @@
+"""The continuous robot-and-ball world (rapier2d, stepped in Rust) as a Gymnasium environment,
+``RobotBall-v0``, its native vector env, and a stable-baselines3 ``VecEnv`` over the same core.
+
+``import tracesynth`` registers ``RobotBall-v0``; ``gym.make("tracesynth:RobotBall-v0")`` works
+without the import. The tasks (``envs/robotball/tasks.json``) are shared with
+``RobotBallGrid-v0``: an episode of seed ``s`` starts from the task's grid instance ``s``.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import NamedTuple
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from tracesynth import _core
+
+_Core = _core.RobotBallEnvCore
+
+
+class GridStart(NamedTuple):
+    """An episode's grid start: cells as ``(x, y)``."""
+
+    robot: tuple[int, int]
+    ball: tuple[int, int]
+    holds: bool
+    size: int
+
+
+class Instance(NamedTuple):
+    """An episode's grid instance: where it starts and the goal cell. Immutable, so every
+    step's info can carry it without copying."""
+
+    start: GridStart
+    goal: tuple[int, int]
+
+
+def _instance(d: dict) -> Instance:
+    return Instance(GridStart(**d["start"]), d["goal"])
+
+
+def tasks() -> list[str]:
+    """The shipped tasks' names (``envs/robotball/tasks.json``)."""
+    return _Core.task_names()[0]
+
+
+def default_task() -> str:
+    """The task an env runs when none is named."""
+    return _Core.task_names()[1]
+
+
+def world() -> dict:
+    """The shipped world's physical parameters (the ``world`` of ``envs/robotball/tasks.json``)."""
+    return json.loads(_Core.world_json())
+
+
+def task_spec(task: str | dict | None = None, *, max_steps=None):
+    """A task's name and definition (the format of a task in ``envs/robotball/tasks.json``):
+    a shipped task by name (``None``: the default) or a definition given as a dict (its
+    ``name`` key, if any, names it). ``max_steps`` replaces ``RobotBall-v0``'s step limit
+    (``max_steps.continuous``)."""
+    if task is None:
+        task = default_task()
+    if isinstance(task, dict):
+        name, spec = task.get("name", "custom"), {k: v for k, v in task.items() if k != "name"}
+    else:
+        name, spec = task, json.loads(_Core.task_json(task))
+    if max_steps is not None:
+        spec["max_steps"] = {**spec["max_steps"], "continuous": int(max_steps)}
+    return name, spec
+
+
+def _observation_space(bounds) -> spaces.Box:
+    low, high = (np.array(b, dtype=np.float32) for b in bounds)
+    return spaces.Box(low=low, high=high, dtype=np.float32)
+
+
+def _action_space() -> spaces.Box:
+    return spaces.Box(low=-1.0, high=1.0, shape=(3,), dtype=np.float32)
+
+
+class RobotBallEnv(gym.Env):
+    """The continuous robot-and-ball world: carry the ball to the goal cell and put it down.
+
+    ## Description
+    A disc robot (a gripper above the table) moves in a walled ``n x n`` arena of 1 m cells
+    (``x`` to the right, ``y`` downward, ``(0, 0)`` the top-left corner) under velocity
+    control; walls stop it, and it passes over the ball. Closing the grip within 0.35 m of the
+    ball takes it with a joint; opening it drops the ball, which rolls on, damped, and bounces
+    off walls. The tasks are the grid env's (``envs/robotball/tasks.json``): ``carry-right``
+    (default) and ``carry-up``. rapier2d physics, stepped in Rust: 0.05 s per step in 2
+    substeps.
+
+    ## Action Space
+    ``Box(-1, 1, (3,), float32)``; anything else (NaN, out of range, another shape) raises
+    ``ValueError``.
+
+    | index | meaning |
+    |---|---|
+    | 0, 1 | velocity ``vx``, ``vy`` in units of the top speed (2 m/s) |
+    | 2 | grip: ``> 0`` closes (takes the ball if in reach), ``<= 0`` opens (drops it) |
+
+    ## Observation Space
+    ``Box(low, high, (12,), float32)``, ``m`` the task's largest side (metres):
+
+    | index | meaning | bounds |
+    |---|---|---|
+    | 0-3 | robot ``x, y, vx, vy`` | ``[0, m]``, velocities ``±8`` (clipped) |
+    | 4-7 | ball ``x, y, vx, vy`` | the same |
+    | 8 | 1 while holding the ball | ``[0, 1]`` |
+    | 9, 10 | the goal cell's centre ``x, y`` | ``[0.5, m - 0.5]`` |
+    | 11 | the arena's side ``n`` in cells | the task's sides |
+
+    ## Rewards
+    The change of the potential ``-(robot-to-ball distance, unless holding) - ball-to-goal
+    distance``, ``-0.01`` per step, and ``+10`` on success (potential-based shaping).
+
+    ## Starting State
+    The task's grid instance drawn from ``reset(seed=...)`` (which seeds ``self.np_random``,
+    which draws the core's episode seed: the same seed, the same episode), the robot and the
+    ball moved off their cell centres by up to a quarter cell, the grip open.
+
+    ## Episode End
+    Terminated (success) when the ball lies, not held, inside the goal cell slower than
+    0.05 m/s. Truncated after the task's ``max_steps.continuous`` steps (300).
+
+    ## Info
+    ``info["success"]`` (the same as terminated) and ``info["instance"]``: the episode's grid
+    instance, an :class:`Instance` (``.start.robot``, ``.start.ball``, ``.start.size``,
+    ``.goal``; cells as ``(x, y)``).
+
+    ## Arguments
+    | argument | default | meaning |
+    |---|---|---|
+    | ``task`` | ``"carry-right"`` | a task name or a task dict (the format of ``tasks.json``) |
+    | ``max_steps`` | the task's | the step limit |
+    | ``render_mode`` | ``None`` | ``"rgb_array"``: 32 pixels per cell on the largest arena |
+
+    ``gym.make_vec("RobotBall-v0", num_envs=N, vectorization_mode="vector_entry_point")`` gives
+    :class:`RobotBallVecEnv`; :func:`robotball_sb3_vec_env` an SB3 ``VecEnv``.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
+
+    def __init__(self, task=None, max_steps=None, render_mode=None) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}")
+        self.task, self.task_definition = task_spec(task, max_steps=max_steps)
+        self.core = _Core(self.task, json.dumps(self.task_definition))
+        self.observation_space = _observation_space(self.core.observation_bounds)
+        self.action_space = _action_space()
+        self.render_mode = render_mode
+        self._instance = _instance(self.core.instance())
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        obs = self.core.reset(int(self.np_random.integers(2**63)))
+        self._instance = _instance(self.core.instance())
+        return obs, {"success": False, "instance": self._instance}
+
+    def step(self, action):
+        obs, reward, terminated, truncated = self.core.step(action)
+        return (
+            obs,
+            reward,
+            terminated,
+            truncated,
+            {"success": terminated, "instance": self._instance},
+        )
+
+    def render(self):
+        if self.render_mode == "rgb_array":
+            return self.core.render_rgb()
+        return None
+
+
+class RobotBallVecEnv(VectorEnv):
+    """``num_envs`` RobotBall envs stepped together in Rust (GIL released; in parallel with
+    rayon from 64 envs). Next-step autoreset: an env whose episode ended on one step is reset
+    by the next, which ignores its action and returns the new episode's first observation
+    with reward 0. Actions are a float32 ``(num_envs, 3)`` array, checked in Rust before any
+    env steps (``ValueError``). ``terminated`` is success; ``core.instance(i)`` is env ``i``'s
+    grid instance (a dict). With ``copy=False`` the returned arrays are the core's own buffers,
+    rewritten in place by the next step: copy what you keep. Arguments as
+    :class:`RobotBallEnv`; ``max_episode_steps`` (what ``gym.make_vec`` passes) sets the limit.
+    """
+
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        task=None,
+        max_steps=None,
+        max_episode_steps=None,
+        copy: bool = True,
+        render_mode=None,
+    ) -> None:
+        if render_mode is not None:
+            raise ValueError("the vector env does not render; render a single RobotBall-v0")
+        limit = max_episode_steps or max_steps
+        self.task, self.task_definition = task_spec(task, max_steps=limit)
+        self.core = _core.RobotBallVecEnvCore(self.task, json.dumps(self.task_definition), num_envs)
+        self.num_envs = num_envs
+        self.copy = copy
+        self.render_mode = None
+        self.single_observation_space = _observation_space(self.core.observation_bounds)
+        self.single_action_space = _action_space()
+        self.observation_space = batch_space(self.single_observation_space, num_envs)
+        self.action_space = batch_space(self.single_action_space, num_envs)
+        self._buffers = self.core.buffers()
+
+    def _out(self, array):
+        return array.copy() if self.copy else array
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.core.reset(int(self.np_random.integers(2**63)))
+        return self._out(self._buffers[0]), {}
+
+    def step(self, actions):
+        self.core.step(np.asarray(actions, dtype=np.float32))
+        obs, rewards, terminated, truncated = self._buffers
+        return self._out(obs), self._out(rewards), self._out(terminated), self._out(truncated), {}
+
+
+def robotball_sb3_vec_env(num_envs: int = 8, task=None, **kwargs):
+    """A stable-baselines3 ``VecEnv`` of ``num_envs`` RobotBall envs stepped in Rust, with SB3's
+    same-step autoreset (``info["terminal_observation"]``, ``info["TimeLimit.truncated"]``,
+    ``info["is_success"]``), so ``PPO("MlpPolicy", robotball_sb3_vec_env(8))`` trains on it.
+    Needs stable-baselines3."""
+    from tracesynth._sb3 import RustSB3VecEnv
+
+    return RustSB3VecEnv(RobotBallVecEnv(num_envs, task, copy=False, **kwargs))
