@@ -191,7 +191,7 @@ def test_a_program_run_as_a_policy_reaches_the_goal():
 
 
 def test_truncation_rendering_and_bad_input():
-    env = RobotBallGridEnv(max_steps=3, render_mode="rgb_array", sizes=(4, 6))
+    env = RobotBallGridEnv(max_steps=3, render_mode="rgb_array", task="random", sizes=(4, 6))
     env.reset(seed=1)
     ends = [env.step(3)[3] for _ in range(3)]
     assert ends == [False, False, True]
@@ -208,4 +208,4 @@ def test_truncation_rendering_and_bad_input():
     with pytest.raises(ValueError, match="render_mode"):
         RobotBallGridEnv(render_mode="human")
     with pytest.raises(ValueError, match="2 <= min <= max"):
-        RobotBallGridEnv(sizes=(5, 4))
+        RobotBallGridEnv(task="random", sizes=(5, 4))

@@ -8,11 +8,14 @@ performs from a state, so a synthesized program runs back in the env as a policy
 
 from __future__ import annotations
 
+import json
+
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
 from tracesynth import _core
+from tracesynth.robotball import task_spec
 
 ACTIONS = ("moveRight", "moveDown", "moveLeft", "moveUp", "drop", "grab")
 """The action indices' primitives (the grid DSL's, in its grammar's order)."""
@@ -34,9 +37,11 @@ class RobotBallGridEnv(gym.Env):
     DSL (``moveRight``, ``moveDown``, ``moveLeft``, ``moveUp``, ``drop``, ``grab``, ``IF``,
     ``WHILE`` over the edge conditions) the synthesizer searches. Nothing ever fails: a move
     off the grid, a grab away from the ball or with the ball held, and a drop with nothing
-    held do nothing. A held ball travels with the robot. Episodes are random (a side drawn
-    from ``sizes``, the robot, the ball and the goal on uniform cells, the goal away from the
-    ball) or one fixed episode given as ``start`` and ``goal``. The world is stepped in Rust.
+    held do nothing. A held ball travels with the robot. Episodes are a task's instances
+    (``envs/robotball/tasks.json``, shared with ``RobotBall-v0``: ``carry-right``, the
+    default, and ``carry-up``), uniformly random ones (``task="random"``: a side drawn from
+    ``sizes``, the robot, the ball and the goal on uniform cells, the goal away from the
+    ball), or one fixed episode given as ``start`` and ``goal``. The world is stepped in Rust.
 
     ## Action Space
     ``Discrete(6)``, the primitives:
@@ -70,11 +75,12 @@ class RobotBallGridEnv(gym.Env):
 
     ## Starting State
     Drawn from ``reset(seed=...)``: the seed seeds ``self.np_random``, which draws the
-    episode's seed for the Rust core; the same seed gives the same episode and steps.
+    episode's seed for the Rust core (for a task: the task's instance of that seed, as in
+    ``RobotBall-v0``); the same seed gives the same episode and steps.
 
     ## Episode End
     Terminated when the ball lies, not held, on the goal cell. Truncated after ``max_steps``
-    steps (default 100).
+    steps (default: the task's ``max_steps.grid``, 40; 100 for random or fixed episodes).
 
     ## Info
     ``info["state"]``: the state as a dict (``robot``, ``ball``, ``holds``, ``size``);
@@ -84,9 +90,10 @@ class RobotBallGridEnv(gym.Env):
     | argument | default | meaning |
     |---|---|---|
     | ``render_mode`` | ``None`` | ``"ansi"`` (text, below) or ``"rgb_array"`` |
-    | ``sizes`` | ``(4, 8)`` | the smallest and largest side of random episodes |
-    | ``start``, ``goal`` | ``None`` | one fixed episode: a state dict and a cell |
-    | ``max_steps`` | ``100`` | the step limit |
+    | ``task`` | ``"carry-right"`` | a task name, a task dict, or ``"random"`` |
+    | ``sizes`` | ``(4, 8)`` | the smallest and largest side of ``task="random"`` episodes |
+    | ``start``, ``goal`` | ``None`` | one fixed episode: a state dict and a cell (no task) |
+    | ``max_steps`` | the task's, or 100 | the step limit |
     | ``goal_reward``, ``step_reward``, ``shaping`` | ``1.0``, ``-0.01``, ``0.1`` | the reward |
 
     ``"ansi"`` draws one character per cell, rows top to bottom: ``.`` empty, ``G`` the goal,
@@ -95,7 +102,8 @@ class RobotBallGridEnv(gym.Env):
     beyond the grid dark): the goal green, the robot a blue square, the ball a red disc.
 
     ## Version History
-    - v0: initial version.
+    - v0: initial version; episodes from the shared tasks by default (``task="random"`` is
+      the earlier default).
     """
 
     metadata = {"render_modes": ["ansi", "rgb_array"], "render_fps": 4}
@@ -103,24 +111,34 @@ class RobotBallGridEnv(gym.Env):
     def __init__(
         self,
         render_mode=None,
-        sizes=(4, 8),
+        sizes=None,
         start=None,
         goal=None,
-        max_steps=100,
+        max_steps=None,
         goal_reward=1.0,
         step_reward=-0.01,
         shaping=0.1,
+        task=None,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}")
+        fixed = start is not None or goal is not None
+        if fixed and task is not None:
+            raise ValueError("give a task or a fixed start and goal, not both")
+        if sizes is not None and task != "random":
+            raise ValueError("sizes applies to task='random'; a task sets its own sides")
+        self.task = self.task_definition = None
+        if not fixed and task != "random":
+            self.task, self.task_definition = task_spec(task)
         self.core = _core.RobotBallGridCore(
             start,
             None if goal is None else tuple(goal),
-            tuple(sizes),
-            int(max_steps),
+            tuple(sizes or (4, 8)),
+            None if max_steps is None else int(max_steps),
             float(goal_reward),
             float(step_reward),
             float(shaping),
+            None if self.task is None else (self.task, json.dumps(self.task_definition)),
         )
         m = self.core.max_side
         high = np.array([m - 1, m - 1, m - 1, m - 1, 1, m, m - 1, m - 1], dtype=np.int64)

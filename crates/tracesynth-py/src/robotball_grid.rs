@@ -12,6 +12,9 @@ use tracesynth_robotball::{
     GridState, Primitive, Task,
 };
 
+/// The step limit of random and fixed episodes when none is given.
+const DEFAULT_MAX_STEPS: u32 = 100;
+
 /// A cell from any sequence of two integers.
 fn cell(value: &Bound<'_, PyAny>, what: &str) -> PyResult<(u8, u8)> {
     match value.extract::<Vec<u8>>()?[..] {
@@ -45,10 +48,11 @@ fn primitive(action: i64) -> PyResult<Primitive> {
         .ok_or_else(|| PyValueError::new_err(format!("action {action} is not in 0..6")))
 }
 
-/// One grid env: `RobotBallGridCore(start=None, goal=None, sizes=(4, 8), max_steps=100,
+/// One grid env: `RobotBallGridCore(start=None, goal=None, sizes=(4, 8), max_steps=None,
 /// goal_reward=1.0, step_reward=-0.01, shaping=0.1, task=None)`. With `task`, a `(name,
 /// task JSON)` pair in the format of `envs/robotball/tasks.json`, episodes are the task's
-/// instances and the step limit is the task's grid limit (`max_steps` is then ignored); with
+/// instances and the step limit is the task's grid limit unless `max_steps` is given (which
+/// may be shorter than the task's program needs); with
 /// `start` (a state dict) and `goal` (a cell) every episode is that one; with neither,
 /// episodes are random (a side in `sizes`, the robot, the ball and the goal on uniform cells,
 /// the goal away from the ball).
@@ -60,19 +64,19 @@ pub(crate) struct PyGridEnvCore {
 #[pymethods]
 impl PyGridEnvCore {
     #[new]
-    #[pyo3(signature = (start=None, goal=None, sizes=(4, 8), max_steps=100, goal_reward=1.0, step_reward=-0.01, shaping=0.1, task=None))]
+    #[pyo3(signature = (start=None, goal=None, sizes=(4, 8), max_steps=None, goal_reward=1.0, step_reward=-0.01, shaping=0.1, task=None))]
     #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
     fn new(
         start: Option<&Bound<'_, PyDict>>,
         goal: Option<(u8, u8)>,
         sizes: (u8, u8),
-        max_steps: u32,
+        max_steps: Option<u32>,
         goal_reward: f64,
         step_reward: f64,
         shaping: f64,
         task: Option<(String, String)>,
     ) -> PyResult<PyGridEnvCore> {
-        if max_steps == 0 {
+        if max_steps == Some(0) {
             return Err(PyValueError::new_err("max_steps must be at least 1"));
         }
         let reward = GridReward {
@@ -84,7 +88,10 @@ impl PyGridEnvCore {
             (None, None, Some((name, json))) => {
                 let task: Task = serde_json::from_str(&json)
                     .map_err(|e| PyValueError::new_err(format!("task {name:?}: {e}")))?;
-                let ready = guard(|| task.ready(&name).map_err(grid_error))?;
+                let mut ready = guard(|| task.ready(&name).map_err(grid_error))?;
+                if let Some(m) = max_steps {
+                    ready.task.max_steps.grid = m;
+                }
                 GridEnv::task(&ready, reward)
             }
             (Some(_), _, Some(_)) | (_, Some(_), Some(_)) => {
@@ -98,9 +105,12 @@ impl PyGridEnvCore {
                     goal,
                 };
                 episode.check().map_err(grid_error)?;
-                GridEnv::fixed(episode, max_steps, reward)
+                GridEnv::fixed(episode, max_steps.unwrap_or(DEFAULT_MAX_STEPS), reward)
             }
-            (None, None, None) => GridEnv::random(sizes, max_steps, reward).map_err(grid_error)?,
+            (None, None, None) => {
+                GridEnv::random(sizes, max_steps.unwrap_or(DEFAULT_MAX_STEPS), reward)
+                    .map_err(grid_error)?
+            }
             _ => {
                 return Err(PyValueError::new_err(
                     "give both start and goal, or neither for random episodes",
