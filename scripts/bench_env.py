@@ -21,11 +21,9 @@ from __future__ import annotations
 
 import argparse
 import itertools
-import json
 import os
 import platform
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -33,6 +31,7 @@ import gymnasium as gym
 import minigrid
 import numpy as np
 import tracesynth
+from _bench import measure, ratio, write_json
 
 KAREL = "KarelDemo-v0"
 MINIGRID = next(
@@ -40,24 +39,6 @@ MINIGRID = next(
 )
 ACTIONS = {KAREL: 5, MINIGRID: 4}  # KarelDemo: Discrete(5); MiniGrid: left, right, forward, pickup
 POOL = 4096  # pre-drawn actions (single env) or rows of N actions (vector envs), cycled
-
-
-def measure(step, min_seconds: float, warmup: float = 0.2) -> float:
-    """Calls per second of ``step()``: a warm-up of ``warmup * min_seconds``, then chunks of
-    calls, growing while a chunk stays under a tenth of the budget, until ``min_seconds``."""
-
-    def run(seconds):
-        calls, chunk, start = 0, 1, time.perf_counter()
-        while (elapsed := time.perf_counter() - start) < seconds:
-            for _ in range(chunk):
-                step()
-            calls += chunk
-            if (time.perf_counter() - start - elapsed) * 2 < seconds / 10:
-                chunk *= 2
-        return calls / (time.perf_counter() - start)
-
-    run(warmup * min_seconds)
-    return run(min_seconds)
 
 
 def single_stepper(env, env_id: str):
@@ -127,12 +108,6 @@ def bench_vector(sizes: list[int], seconds: float) -> tuple[list[dict], list[str
     return rows, skipped
 
 
-def ratio(a: float | None, b: float | None) -> str:
-    if not (a and b):
-        return "-"
-    return f"{a / b:.1f}x" if a >= b else f"{a / b:.3f}x"
-
-
 def print_tables(results: dict) -> None:
     m = results["machine"]
     print(f"cpu_count {m['cpu_count']}, Python {m['python']}, {m['platform']}")
@@ -159,13 +134,6 @@ def print_tables(results: dict) -> None:
         print(f"| {n} | {name} | {rate:,.0f} | {1e6 / rate:.3f} | {vs_k} | {vs_mg} |")
     for line in results["skipped"]:
         print(f"\nskipped: {line}")
-
-
-def write_json(path: Path, results: dict) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.NamedTemporaryFile("w", dir=path.parent, suffix=".tmp", delete=False) as f:
-        json.dump(results, f, indent=2)
-    os.replace(f.name, path)
 
 
 def main() -> None:
