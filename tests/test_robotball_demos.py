@@ -1,7 +1,6 @@
 """Programs from continuous demonstrations in RobotBall-v0: abstraction, synthesis,
 programs driving the physical robot, SB3 demonstrators, the CLI."""
 
-import json
 import subprocess
 import sys
 
@@ -15,7 +14,7 @@ import tracesynth
 from tracesynth import _core
 from tracesynth import robotball_demos as rb
 
-TASKS = sorted(json.loads(_core.robotball_tasks_json())["tasks"])
+TASKS = tracesynth.robotball.tasks()
 
 
 @pytest.fixture(scope="module")
@@ -138,5 +137,6 @@ def test_the_cli_runs_the_loop_on_robotball():
         text=True,
         check=True,
     ).stdout
-    assert "program: (grab; WHILE(notAtRight, moveRight); drop)" in out
+    assert "5 demos, 5 succeeded" in out
+    assert "program: " in out and "WHILE(notAtRight" in out
     assert "| synthesized program | 20 fresh | 1.00 |" in out

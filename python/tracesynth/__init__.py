@@ -19,6 +19,8 @@ The Rust core lives in :mod:`tracesynth._core`; this package adds the Pythonic l
 - :mod:`tracesynth.robotball_demos` -- demos in the continuous ``RobotBall-v0``, abstracted
   into grid traces, a grid program synthesized from them, and :class:`RobotBallProgramPolicy`
   driving the physical robot with it.
+- :mod:`tracesynth.robotball` -- the Gymnasium environment ``RobotBall-v0`` (registered on
+  import): the continuous robot-and-ball world, its native vector env and an SB3 ``VecEnv``.
 - ``tracesynth`` -- the command line (:mod:`tracesynth.cli`).
 """
 
@@ -91,6 +93,11 @@ _gym.register(
     vector_entry_point="tracesynth.envs:KarelDemoVecEnv",
 )
 _gym.register(id="RobotBallGrid-v0", entry_point="tracesynth.grid:RobotBallGridEnv")
+_gym.register(
+    id="RobotBall-v0",
+    entry_point="tracesynth.robotball:RobotBallEnv",
+    vector_entry_point="tracesynth.robotball:RobotBallVecEnv",
+)
 
 __all__ = [
     "RobotBallDemo",

@@ -19,14 +19,13 @@ acting in ``RobotBall-v0`` to a grid program driving the physical robot again.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import gymnasium as gym
 import numpy as np
 
-from tracesynth import _core
+from tracesynth import _core, robotball
 from tracesynth.demos import TransferRow
 
 ENV_ID = "RobotBall-v0"
@@ -101,7 +100,7 @@ def _actor(policy, env) -> Callable:
     """``(obs, episode_start) -> action`` for a policy given as ``"scripted"``, a program
     policy, an SB3 model or a callable."""
     if isinstance(policy, str) and policy == "scripted":
-        policy = RobotBallProgramPolicy(task_program(env.unwrapped.task))
+        policy = RobotBallProgramPolicy(env.unwrapped.task_definition["program"])
     if isinstance(policy, str):
         policy = RobotBallProgramPolicy(policy)
     if hasattr(policy, "predict"):
@@ -109,13 +108,10 @@ def _actor(policy, env) -> Callable:
     return lambda obs, start: policy(obs)
 
 
-def task_program(task: str | None = None) -> str:
-    """The reference program of a shipped task (default: the default task)."""
-    shipped = json.loads(_core.robotball_tasks_json())
-    name = shipped["default"] if task is None else task
-    if name not in shipped["tasks"]:
-        raise ValueError(f"unknown task {name!r}; known: {', '.join(sorted(shipped['tasks']))}")
-    return shipped["tasks"][name]["program"]
+def task_program(task: str | dict | None = None) -> str:
+    """The reference program of a task (a shipped task's name, a task dict, or ``None`` for
+    the default task)."""
+    return robotball.task_spec(task)[1]["program"]
 
 
 def _env(task, **kwargs) -> gym.Env:

@@ -16,6 +16,7 @@ mod env;
 mod grid_dataset;
 mod prior;
 mod robotball;
+mod robotball_env;
 mod robotball_grid;
 use tracesynth_engine::{
     run_config, Config, Equivalence, Example, FitSignal, Limits, MatchMode, Problem, ShapeBeam,
@@ -813,6 +814,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<grid_dataset::PyGridProblem>()?;
     m.add_function(wrap_pyfunction!(grid_dataset::py_grid_bench, m)?)?;
     m.add_class::<robotball_grid::PyGridEnvCore>()?;
+    m.add_class::<robotball_env::PyContinuousEnvCore>()?;
+    m.add_class::<robotball_env::PyContinuousVecEnvCore>()?;
     m.add_function(wrap_pyfunction!(
         robotball_grid::py_grid_program_actions,
         m
@@ -821,7 +824,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(robotball::py_grid_synthesize, m)?)?;
     m.add_function(wrap_pyfunction!(robotball::py_grid_execute, m)?)?;
     m.add_class::<robotball::PyDriver>()?;
-    m.add_function(wrap_pyfunction!(robotball::py_robotball_tasks_json, m)?)?;
     m.add_function(wrap_pyfunction!(py_synthesize, m)?)?;
     m.add_function(wrap_pyfunction!(py_configs, m)?)?;
     m.add_class::<prior::PyPriorCounts>()?;
