@@ -7,10 +7,9 @@ import sys
 import gymnasium as gym
 import numpy as np
 import pytest
+import tracesynth
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-import tracesynth
 from tracesynth import _core
 from tracesynth import robotball_demos as rb
 
@@ -60,9 +59,7 @@ def test_noisy_observations_give_the_clean_trace(scripted, seed, amplitude):
     demo = scripted["carry-right"][1]
     rng = np.random.default_rng(seed)
     noisy = np.array(demo.observations, dtype=np.float32)
-    noisy[:, [0, 1, 4, 5]] += rng.uniform(-amplitude, amplitude, (len(noisy), 4)).astype(
-        np.float32
-    )
+    noisy[:, [0, 1, 4, 5]] += rng.uniform(-amplitude, amplitude, (len(noisy), 4)).astype(np.float32)
     assert rb.RobotBallDemo(list(noisy)).trace() == demo.trace()
 
 
@@ -116,23 +113,31 @@ def test_bad_input_is_a_clear_error():
 
 
 def test_an_sb3_agent_demonstrates_and_its_program_transfers_beside_it():
-    agent = rb.train_robotball_agent("sac", "carry-right", timesteps=SAC_STEPS, seed=0)
+    agent = rb.train_robotball_agent("ppo", "carry-right", timesteps=100_000, seed=0)
     demos = rb.collect_robotball_demos(20, "carry-right", agent, seed=0)
-    succeeded = [d for d in demos if d.success]
-    assert succeeded, "the trained agent succeeds on some demos"
+    assert any(d.success for d in demos), "the trained agent succeeds on some demos"
     program, stats = rb.synthesize_robotball(demos, match="output")
     assert program is not None, stats
-    rows = rb.evaluate_robotball_transfer(program, "carry-right", 50, seed=9_000, demonstrator=agent)
+    rows = rb.evaluate_robotball_transfer(
+        program, "carry-right", 50, seed=9_000, demonstrator=agent
+    )
     assert rows[0].success_rate >= 0.95, program
-    assert rows[1].episodes == 50
-
-
-SAC_STEPS = 20_000
+    assert [r.policy for r in rows] == ["program", "demonstrator"]
+    assert rows[1].episodes == 50 and 0.0 <= rows[1].success_rate <= 1.0
 
 
 def test_the_cli_runs_the_loop_on_robotball():
     out = subprocess.run(
-        [sys.executable, "-m", "tracesynth.cli", "demo", "--env", "RobotBall-v0", "--episodes", "20"],
+        [
+            sys.executable,
+            "-m",
+            "tracesynth.cli",
+            "demo",
+            "--env",
+            "RobotBall-v0",
+            "--episodes",
+            "20",
+        ],
         capture_output=True,
         text=True,
         check=True,

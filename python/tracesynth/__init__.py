@@ -43,13 +43,6 @@ from tracesynth._core import (
 from tracesynth._core import bench as _bench
 from tracesynth._core import grid_bench as _grid_bench
 from tracesynth._core import synthesize as _synthesize
-from tracesynth.robotball_demos import (
-    RobotBallDemo,
-    RobotBallProgramPolicy,
-    collect_robotball_demos,
-    evaluate_robotball_transfer,
-    synthesize_robotball,
-)
 from tracesynth.demos import (
     Demo,
     ProgramPolicy,
@@ -57,6 +50,13 @@ from tracesynth.demos import (
     collect_demos,
     demo_problem,
     evaluate_transfer,
+)
+from tracesynth.robotball_demos import (
+    RobotBallDemo,
+    RobotBallProgramPolicy,
+    collect_robotball_demos,
+    evaluate_robotball_transfer,
+    synthesize_robotball,
 )
 
 

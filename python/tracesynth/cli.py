@@ -315,7 +315,9 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     if args.env == "RobotBall-v0":
         return _cmd_demo_robotball(args)
     if args.policy not in ("expert", "ppo"):
-        raise ValueError(f"--policy {args.policy} is for RobotBall-v0; KarelDemo-v0 takes expert or ppo")
+        raise ValueError(
+            f"--policy {args.policy} is for RobotBall-v0; KarelDemo-v0 takes expert or ppo"
+        )
     task = args.task or envs.default_task()
     policy = "expert"
     if args.policy == "ppo":
@@ -329,9 +331,10 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         venv.seed(args.seed)
         policy = PPO("MlpPolicy", venv, n_steps=64, batch_size=128, seed=args.seed, device="cpu")
         start = time.perf_counter()
-        policy.learn(args.timesteps)
-        print(f"trained PPO for {args.timesteps} steps in {time.perf_counter() - start:.1f} s")
-    demos = tracesynth.collect_demos(task, policy, n=args.demos, seed=args.seed)
+        steps = args.timesteps or 30_000
+        policy.learn(steps)
+        print(f"trained PPO for {steps} steps in {time.perf_counter() - start:.1f} s")
+    demos = tracesynth.collect_demos(task, policy, n=args.demos or 5, seed=args.seed)
     reached = sum(d.success for d in demos)
     noisy = args.policy != "expert"
     start = time.perf_counter()
@@ -345,7 +348,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     )
     seconds = time.perf_counter() - start
     print(
-        f"task {task}: {args.demos} demos from {args.policy} ({reached} reached the goal); "
+        f"task {task}: {args.demos or 5} demos from {args.policy} ({reached} reached the goal); "
         f"{result.stats['enumerated']:,} programs in {seconds:.2f} s"
     )
     if not result.solved:
@@ -377,12 +380,14 @@ def _cmd_demo_robotball(args: argparse.Namespace) -> int:
     policy = "scripted" if args.policy in ("expert", "scripted") else args.policy
     if policy != "scripted":
         start = time.perf_counter()
-        policy = rb.train_robotball_agent(args.policy, args.task, args.timesteps, args.seed)
+        steps = args.timesteps or 100_000
+        policy = rb.train_robotball_agent(args.policy, args.task, steps, args.seed)
         seconds = time.perf_counter() - start
-        print(f"trained {args.policy.upper()} for {args.timesteps} steps in {seconds:.1f} s")
-    demos = rb.collect_robotball_demos(args.demos, args.task, policy, seed=args.seed)
+        print(f"trained {args.policy.upper()} for {steps} steps in {seconds:.1f} s")
+    n = args.demos or (5 if policy == "scripted" else 20)
+    demos = rb.collect_robotball_demos(n, args.task, policy, seed=args.seed)
     reached = sum(d.success for d in demos)
-    print(f"{args.env} task {args.task or 'carry-right'}: {args.demos} demos, {reached} succeeded")
+    print(f"{args.env} task {args.task or 'carry-right'}: {n} demos, {reached} succeeded")
     if not reached:
         print("no successful demo to learn from")
         return 1
@@ -406,7 +411,9 @@ def _cmd_demo_robotball(args: argparse.Namespace) -> int:
     name = args.policy if args.policy != "expert" else "scripted"
     print("\n| policy | episodes | success rate | mean return |\n|---|---|---:|---:|")
     for row, label in zip(rows, ["synthesized program", name], strict=True):
-        print(f"| {label} | {row.episodes} fresh | {row.success_rate:.2f} | {row.mean_return:.2f} |")
+        print(
+            f"| {label} | {row.episodes} fresh | {row.success_rate:.2f} | {row.mean_return:.2f} |"
+        )
     return 0
 
 
@@ -632,13 +639,15 @@ def build_parser() -> argparse.ArgumentParser:
         "--task",
         help="a task (KarelDemo-v0: corridor or bench:<problem id>; RobotBall-v0: carry-right)",
     )
+    demo.add_argument("--policy", choices=("expert", "scripted", "ppo", "sac"), default="expert")
     demo.add_argument(
-        "--policy", choices=("expert", "scripted", "ppo", "sac"), default="expert"
+        "--demos", type=int, help="demos to collect (5; 20 from a RobotBall-v0 agent)"
     )
-    demo.add_argument("--demos", type=int, default=5, help="demos to collect (5)")
     demo.add_argument("--episodes", type=int, default=100, help="fresh worlds to test on (100)")
     demo.add_argument("--seed", type=int, default=0, help="seed of demos, PPO, test worlds (0)")
-    demo.add_argument("--timesteps", type=int, default=30_000, help="agent training steps")
+    demo.add_argument(
+        "--timesteps", type=int, help="agent training steps (30000 on Karel, 100000 on RobotBall)"
+    )
     demo.add_argument("--config", help="synthesis configuration (default probe+traces+depth+keep)")
     demo.add_argument("--budget", type=int, default=1_000_000, help="programs (1000000)")
     demo.add_argument(

@@ -195,20 +195,24 @@ def evaluate_robotball_transfer(
     return rows
 
 
-def train_robotball_agent(algo: str = "sac", task=None, timesteps: int = 20_000, seed: int = 0):
-    """An SB3 agent (``"sac"`` or ``"ppo"``, default hyperparameters, on the CPU) trained on
-    ``RobotBall-v0`` for ``timesteps`` steps with ``seed``. Needs stable-baselines3
-    (``pip install 'tracesynth[rl]'``)."""
+def train_robotball_agent(algo: str = "ppo", task=None, timesteps: int = 100_000, seed: int = 0):
+    """An SB3 agent trained on ``RobotBall-v0`` for ``timesteps`` steps with ``seed``, on the
+    CPU: ``"ppo"`` on 8 envs of the native SB3 vector env (rollouts of 256 steps, batches of
+    256; 100,000 steps take about 17 s on 2 cores) or ``"sac"`` on one env (SB3's defaults;
+    far slower per step). Needs stable-baselines3 (``pip install 'tracesynth[rl]'``)."""
     try:
         from stable_baselines3 import PPO, SAC
     except ImportError as e:
         raise ValueError(
             "training an agent needs stable-baselines3: pip install 'tracesynth[rl]'"
         ) from e
-    algos = {"sac": SAC, "ppo": PPO}
-    if algo not in algos:
-        raise ValueError(f"algo is one of {sorted(algos)}, got {algo!r}")
-    env = _env(task)
-    model = algos[algo]("MlpPolicy", env, seed=seed, device="cpu", verbose=0)
+    if algo == "ppo":
+        venv = robotball.robotball_sb3_vec_env(8, task=task)
+        venv.seed(seed)
+        model = PPO("MlpPolicy", venv, n_steps=256, batch_size=256, seed=seed, device="cpu")
+    elif algo == "sac":
+        model = SAC("MlpPolicy", _env(task), seed=seed, device="cpu")
+    else:
+        raise ValueError(f"algo is 'ppo' or 'sac', got {algo!r}")
     model.learn(timesteps)
     return model
