@@ -255,6 +255,10 @@ pub struct ContinuousVecEnv {
     envs: Vec<ContinuousEnv>,
     rng: ChaCha8Rng,
     ended: Vec<bool>,
+    /// The checked actions of the step in progress, kept so a step allocates nothing.
+    actions: Vec<[f32; 3]>,
+    /// The reset seeds of the step in progress (for envs whose episode ended).
+    seeds: Vec<Option<u64>>,
 }
 
 impl ContinuousVecEnv {
@@ -271,6 +275,8 @@ impl ContinuousVecEnv {
                 .collect(),
             rng: ChaCha8Rng::seed_from_u64(0),
             ended: vec![false; n],
+            actions: vec![[0.0; 3]; n],
+            seeds: vec![None; n],
         })
     }
 
@@ -332,27 +338,13 @@ impl ContinuousVecEnv {
                 "a step of {n} envs needs {n} actions of 3 and buffers for {n}"
             )));
         }
-        let actions = actions
-            .chunks_exact(3)
-            .map(check_action)
-            .collect::<Result<Vec<_>, _>>()?;
-        let seeds: Vec<Option<u64>> = self
-            .ended
-            .iter()
-            .map(|&e| e.then(|| self.rng.random()))
-            .collect();
-        let lanes = self
-            .envs
-            .iter_mut()
-            .zip(obs.chunks_exact_mut(OBSERVATION_LEN))
-            .zip(actions.iter().zip(&seeds))
-            .zip(
-                rewards
-                    .iter_mut()
-                    .zip(terminated.iter_mut().zip(truncated.iter_mut())),
-            )
-            .zip(self.ended.iter_mut());
-        let one = |((((env, out), (a, seed)), (r, (te, tr))), ended): Lane<'_>| {
+        for (slot, a) in self.actions.iter_mut().zip(actions.chunks_exact(3)) {
+            *slot = check_action(a)?;
+        }
+        for (seed, &ended) in self.seeds.iter_mut().zip(&self.ended) {
+            *seed = ended.then(|| self.rng.random());
+        }
+        let one = |(((((((env, out), a), seed), r), te), tr), ended): Lane<'_>| {
             let s = match seed {
                 Some(seed) => {
                     env.reset(*seed);
@@ -369,21 +361,47 @@ impl ContinuousVecEnv {
             *ended = s.terminated || s.truncated;
         };
         if n >= PARALLEL_FROM {
-            lanes.collect::<Vec<_>>().into_par_iter().for_each(one);
+            self.envs
+                .par_iter_mut()
+                .zip(obs.par_chunks_exact_mut(OBSERVATION_LEN))
+                .zip(self.actions.par_iter())
+                .zip(self.seeds.par_iter())
+                .zip(rewards.par_iter_mut())
+                .zip(terminated.par_iter_mut())
+                .zip(truncated.par_iter_mut())
+                .zip(self.ended.par_iter_mut())
+                .for_each(one);
         } else {
-            lanes.for_each(one);
+            self.envs
+                .iter_mut()
+                .zip(obs.chunks_exact_mut(OBSERVATION_LEN))
+                .zip(self.actions.iter())
+                .zip(self.seeds.iter())
+                .zip(rewards.iter_mut())
+                .zip(terminated.iter_mut())
+                .zip(truncated.iter_mut())
+                .zip(self.ended.iter_mut())
+                .for_each(one);
         }
         Ok(())
     }
 }
 
+/// One env's part of a vector step: the env, its observation, action and reset seed, and
+/// where its reward and end flags go.
 type Lane<'a> = (
     (
         (
-            (&'a mut ContinuousEnv, &'a mut [f32]),
-            (&'a [f32; 3], &'a Option<u64>),
+            (
+                (
+                    ((&'a mut ContinuousEnv, &'a mut [f32]), &'a [f32; 3]),
+                    &'a Option<u64>,
+                ),
+                &'a mut f32,
+            ),
+            &'a mut bool,
         ),
-        (&'a mut f32, (&'a mut bool, &'a mut bool)),
+        &'a mut bool,
     ),
     &'a mut bool,
 );
