@@ -16,7 +16,7 @@
 //!   depth-aware or flat (its schedules live in the search loop);
 //! - [`config`]: the thesis' rows (baseline, HYSYNTH, Probe, Probe + traces, with and without
 //!   depth and smoothing, and their combinations) as named, serializable configurations;
-//! - [`bench`]: configurations over a domain's benchmark problems into a resumable JSONL file
+//! - [`mod@bench`]: configurations over a domain's benchmark problems into a resumable JSONL file
 //!   of [`BenchRow`]s, and the stand-in prior every domain can use.
 
 #![deny(missing_docs)]
