@@ -282,3 +282,21 @@ def test_the_grid_env_plays_the_shared_tasks_by_default():
         RobotBallGridEnv(sizes=(4, 6))
     with pytest.raises(ValueError, match="not both"):
         RobotBallGridEnv(task="carry-up", start={"robot": [0, 0], "ball": [0, 0], "size": 3})
+
+
+def test_the_shipped_tasks_match_their_schema_and_the_schema_refuses_bad_ones():
+    import copy
+    import json
+    from pathlib import Path
+
+    import jsonschema
+
+    root = Path(__file__).resolve().parent.parent / "envs" / "robotball"
+    schema = json.loads((root / "tasks.schema.json").read_text())
+    tasks = json.loads((root / "tasks.json").read_text())
+    jsonschema.validate(tasks, schema)
+    for field, value in [("ball", "held"), ("size", [1, 4]), ("robot", {"x": "middle", "y": 0})]:
+        bad = copy.deepcopy(tasks)
+        bad["tasks"]["carry-up"][field] = value
+        with pytest.raises(jsonschema.ValidationError):
+            jsonschema.validate(bad, schema)
