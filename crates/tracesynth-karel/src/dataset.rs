@@ -298,7 +298,7 @@ fn read_problem(
             return Err(at(
                 &format!("examples[{j}]"),
                 format!(
-                    "the program does not end with this trace under the {} semantics",
+                    "the program does not reproduce this trace under the {} semantics",
                     semantics.name
                 ),
             ));
@@ -317,7 +317,7 @@ fn read_problem(
         if run.outcome != Outcome::Finished || run.final_world != output {
             return Err(at(
                 &format!("held_out[{j}]"),
-                "the program does not end in this output".into(),
+                "the program does not produce this output".into(),
             ));
         }
         held_out.push(HeldOut { input, output });
@@ -430,7 +430,7 @@ mod tests {
             ),
             (
                 with(&|v| v["problems"][1]["held_out"][2]["output"] = v["problems"][1]["held_out"][3]["input"].clone()),
-                "problem 1 (\"d6-001\"), held_out[2]: the program does not end in",
+                "problem 1 (\"d6-001\"), held_out[2]: the program does not produce",
             ),
             (with(&|v| v["problems"][1].as_object_mut().unwrap().remove("depth").map(drop).unwrap()), "problem 1 (\"d6-001\"), fields: missing field `depth`"),
             (error("{"), "not a dataset"),
