@@ -112,8 +112,7 @@ pub fn observation_bounds(
 impl ContinuousEnv {
     /// An env of `task` in a world of `params`, at the episode of seed 0.
     pub fn new(task: ReadyTask, params: WorldParams) -> ContinuousEnv {
-        let instance = task.instance(0);
-        let world = ContinuousWorld::new(&params, &instance.start, [0.0; 4]);
+        let (instance, world) = episode(&task, &params, 0);
         let mut env = ContinuousEnv {
             task,
             params,
@@ -123,16 +122,13 @@ impl ContinuousEnv {
             steps: 0,
             potential: 0.0,
         };
-        env.reset(0);
+        env.potential = env.potential_now();
         env
     }
 
     /// Starts the episode of seed `seed`.
     pub fn reset(&mut self, seed: u64) {
-        self.instance = self.task.instance(seed);
-        let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6a09_e667_f3bc_c908);
-        let offsets = [(); 4].map(|()| rng.random_range(-START_JITTER..=START_JITTER));
-        self.world = ContinuousWorld::new(&self.params, &self.instance.start, offsets);
+        (self.instance, self.world) = episode(&self.task, &self.params, seed);
         self.seed = seed;
         self.steps = 0;
         self.potential = self.potential_now();
@@ -234,6 +230,16 @@ impl ContinuousEnv {
     pub fn params(&self) -> &WorldParams {
         &self.params
     }
+}
+
+/// The episode of seed `seed`: the task's instance and its world, the bodies jittered off
+/// their cell centres by offsets drawn from the seed too.
+fn episode(task: &ReadyTask, params: &WorldParams, seed: u64) -> (Instance, ContinuousWorld) {
+    let instance = task.instance(seed);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6a09_e667_f3bc_c908);
+    let offsets = [(); 4].map(|()| rng.random_range(-START_JITTER..=START_JITTER));
+    let world = ContinuousWorld::new(params, &instance.start, offsets);
+    (instance, world)
 }
 
 /// A [`Sample`] read back from an observation.
