@@ -191,7 +191,43 @@ class KarelDemoEnv(gym.Env):
             self._figure = None
 
 
-class KarelDemoVecEnv(VectorEnv):
+class RustVectorEnv(VectorEnv):
+    """Gymnasium's vector-env protocol over a Rust vector-env core (``core.buffers()``,
+    ``core.reset(seed)``, ``core.step(actions)``), shared by the native vector envs. With
+    ``copy=False`` the returned arrays are the core's own buffers, rewritten by the next step.
+    Subclasses call :meth:`_attach` and say how actions reach the core
+    (:meth:`_core_actions`)."""
+
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
+
+    def _attach(
+        self, core, num_envs: int, single_observation_space, single_action_space, copy: bool
+    ) -> None:
+        self.core = core
+        self.num_envs = num_envs
+        self.copy = copy
+        self.render_mode = None
+        self.single_observation_space = single_observation_space
+        self.single_action_space = single_action_space
+        self.observation_space = batch_space(single_observation_space, self.num_envs)
+        self.action_space = batch_space(single_action_space, self.num_envs)
+        self._buffers = core.buffers()
+
+    def _out(self, array):
+        return array.copy() if self.copy else array
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.core.reset(int(self.np_random.integers(2**63)))
+        return self._out(self._buffers[0]), {}
+
+    def step(self, actions):
+        self.core.step(self._core_actions(actions))
+        obs, rewards, terminated, truncated = self._buffers
+        return self._out(obs), self._out(rewards), self._out(terminated), self._out(truncated), {}
+
+
+class KarelDemoVecEnv(RustVectorEnv):
     """``num_envs`` KarelDemo envs stepped together in Rust (GIL released; in parallel with
     rayon from 1024 envs). Next-step autoreset: an env whose episode ended on one step is
     reset by the next, which ignores its action and returns the new episode's first
@@ -200,8 +236,6 @@ class KarelDemoVecEnv(VectorEnv):
     to them, since a step rewrites only the cells it changes. Arguments as
     :class:`KarelDemoEnv`; ``max_episode_steps`` (what ``gym.make_vec`` passes) sets the step
     limit."""
-
-    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
 
     def __init__(
         self,
@@ -217,29 +251,12 @@ class KarelDemoVecEnv(VectorEnv):
         if render_mode is not None:
             raise ValueError("the vector env does not render; render a single KarelDemo-v0")
         self.task, spec = task_spec(task, layout=layout, max_steps=max_episode_steps or max_steps)
-        self.core = _core.KarelVecEnvCore(self.task, json.dumps(spec), num_envs, canvas)
-        self.num_envs = num_envs
-        self.copy = copy
-        self.render_mode = None
-        shape = self.core.buffers()[0].shape[1:]
-        self.single_observation_space = _observation_space(shape)
-        self.single_action_space = spaces.Discrete(5)
-        self.observation_space = batch_space(self.single_observation_space, num_envs)
-        self.action_space = batch_space(self.single_action_space, num_envs)
-        self._buffers = self.core.buffers()
+        core = _core.KarelVecEnvCore(self.task, json.dumps(spec), num_envs, canvas)
+        shape = core.buffers()[0].shape[1:]
+        self._attach(core, num_envs, _observation_space(shape), spaces.Discrete(5), copy)
 
-    def _out(self, array):
-        return array.copy() if self.copy else array
-
-    def reset(self, *, seed=None, options=None):
-        super().reset(seed=seed)
-        self.core.reset(int(self.np_random.integers(2**63)))
-        return self._out(self._buffers[0]), {}
-
-    def step(self, actions):
-        self.core.step(np.asarray(actions, dtype=np.int64).reshape(-1))
-        obs, rewards, terminated, truncated = self._buffers
-        return self._out(obs), self._out(rewards), self._out(terminated), self._out(truncated), {}
+    def _core_actions(self, actions):
+        return np.asarray(actions, dtype=np.int64).reshape(-1)
 
 
 def sb3_vec_env(num_envs: int = 8, task=None, **kwargs):

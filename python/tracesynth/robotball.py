@@ -14,10 +14,9 @@ from typing import NamedTuple
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
-from gymnasium.vector import AutoresetMode, VectorEnv
-from gymnasium.vector.utils import batch_space
 
 from tracesynth import _core
+from tracesynth.envs import RustVectorEnv
 
 _Core = _core.RobotBallEnvCore
 
@@ -178,7 +177,7 @@ class RobotBallEnv(gym.Env):
         return None
 
 
-class RobotBallVecEnv(VectorEnv):
+class RobotBallVecEnv(RustVectorEnv):
     """``num_envs`` RobotBall envs stepped together in Rust (GIL released; in parallel with
     rayon from 64 envs). Next-step autoreset: an env whose episode ended on one step is reset
     by the next, which ignores its action and returns the new episode's first observation
@@ -188,8 +187,6 @@ class RobotBallVecEnv(VectorEnv):
     rewritten in place by the next step: copy what you keep. Arguments as
     :class:`RobotBallEnv`; ``max_episode_steps`` (what ``gym.make_vec`` passes) sets the limit.
     """
-
-    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
 
     def __init__(
         self,
@@ -204,28 +201,12 @@ class RobotBallVecEnv(VectorEnv):
             raise ValueError("the vector env does not render; render a single RobotBall-v0")
         limit = max_episode_steps or max_steps
         self.task, self.task_definition = task_spec(task, max_steps=limit)
-        self.core = _core.RobotBallVecEnvCore(self.task, json.dumps(self.task_definition), num_envs)
-        self.num_envs = num_envs
-        self.copy = copy
-        self.render_mode = None
-        self.single_observation_space = _observation_space(self.core.observation_bounds)
-        self.single_action_space = _action_space()
-        self.observation_space = batch_space(self.single_observation_space, num_envs)
-        self.action_space = batch_space(self.single_action_space, num_envs)
-        self._buffers = self.core.buffers()
+        core = _core.RobotBallVecEnvCore(self.task, json.dumps(self.task_definition), num_envs)
+        bounds = core.observation_bounds
+        self._attach(core, num_envs, _observation_space(bounds), _action_space(), copy)
 
-    def _out(self, array):
-        return array.copy() if self.copy else array
-
-    def reset(self, *, seed=None, options=None):
-        super().reset(seed=seed)
-        self.core.reset(int(self.np_random.integers(2**63)))
-        return self._out(self._buffers[0]), {}
-
-    def step(self, actions):
-        self.core.step(np.asarray(actions, dtype=np.float32))
-        obs, rewards, terminated, truncated = self._buffers
-        return self._out(obs), self._out(rewards), self._out(terminated), self._out(truncated), {}
+    def _core_actions(self, actions):
+        return np.asarray(actions, dtype=np.float32)
 
 
 def robotball_sb3_vec_env(num_envs: int = 8, task=None, **kwargs):
