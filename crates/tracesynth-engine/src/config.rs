@@ -158,12 +158,12 @@ impl Config {
         })
     }
 
-    /// The initial cost model for a grammar of `rules` rules searched to height `max_height`.
+    /// The initial cost model for a grammar of `rules` rules searched to depth `max_depth`.
     pub fn costs(
         &self,
         rules: usize,
         prior: Option<&RuleCounts>,
-        max_height: usize,
+        max_depth: usize,
     ) -> Result<CostModel, ConfigError> {
         let Some(used) = self.prior else {
             return Ok(CostModel::uniform());
@@ -176,7 +176,7 @@ impl Config {
             ))));
         }
         let model = if used.depth_aware {
-            CostModel::depth_pcfg(counts, &used.params, None, max_height.saturating_sub(1))
+            CostModel::depth_pcfg(counts, &used.params, None, max_depth.saturating_sub(1))
         } else {
             CostModel::pcfg(counts, &used.params, None)
         };
@@ -192,7 +192,7 @@ pub fn run_config<D: Domain>(
     prior: Option<&RuleCounts>,
     limits: &Limits,
 ) -> Result<SearchResult, ConfigError> {
-    let costs = config.costs(domain.grammar().len(), prior, limits.max_height)?;
+    let costs = config.costs(domain.grammar().len(), prior, limits.max_depth)?;
     let options = Options {
         probe: config.probe,
         equivalence: config.equivalence,

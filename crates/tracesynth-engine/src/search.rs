@@ -223,11 +223,12 @@ impl<S> Problem<S> {
 pub struct Limits {
     /// At most this many candidates are enumerated and evaluated.
     pub budget: u64,
-    /// Candidates have height at most this (a single node has height 1, so a program of depth
-    /// `d`, its deepest node at depth `d` from the root, has height `d + 1`). The enumerator
-    /// recurses once per level, so keep it modest (the thesis' max depth 8 is height 9; the
-    /// Python API allows depth 64).
-    pub max_height: usize,
+    /// Candidates have depth at most this, depth counted as the thesis and Herb.jl count it:
+    /// the number of nodes on the longest root-to-leaf path, so a single node has depth 1 and
+    /// the thesis' four-action sequences `Start(Block(A; Block(A; Block(A; Block(A)))))` have
+    /// depth 6. The enumerator recurses once per level, so keep it modest (the thesis: 8; the
+    /// Python API allows 64).
+    pub max_depth: usize,
     /// Candidates have at most this many nodes.
     pub max_size: usize,
     /// Wall-clock limit, if any (the only limit that can make results depend on the machine).
@@ -235,12 +236,11 @@ pub struct Limits {
 }
 
 impl Default for Limits {
-    /// The thesis' setting: 100,000 programs, max depth 8 (height 9); 12 nodes as its shape
-    /// pruning.
+    /// The thesis' setting: 100,000 programs, max depth 8; 12 nodes as its shape pruning.
     fn default() -> Self {
         Limits {
             budget: 100_000,
-            max_height: 9,
+            max_depth: 8,
             max_size: 12,
             time_limit: None,
         }
@@ -403,7 +403,7 @@ pub fn search_with<D: Domain>(
             candidates.nodes(&mut nodes);
             learner.learn(&nodes, run.fit, candidates.size());
         }
-        match learner.end_of_cycle(costs, grammar, limits.max_height) {
+        match learner.end_of_cycle(costs, grammar, limits.max_depth) {
             Cycle::Continue => {}
             Cycle::Reset(updated) => {
                 pruned += candidates.pruned();
@@ -459,7 +459,7 @@ impl<'p, D: Domain> Candidates<'p, D> {
         limits: &Limits,
         options: &Options,
     ) -> Candidates<'p, D> {
-        let (grammar, height, size) = (domain.grammar(), limits.max_height, limits.max_size);
+        let (grammar, height, size) = (domain.grammar(), limits.max_depth, limits.max_size);
         match options.beam {
             None => {
                 let admit = Bank::new(domain, contexts, options.equivalence, height);
@@ -974,7 +974,7 @@ mod tests {
         );
         let limits = Limits {
             budget: 500,
-            max_height: 4,
+            max_depth: 4,
             ..Limits::default()
         };
         let run = |equivalence| {
@@ -994,7 +994,7 @@ mod tests {
         // Every distinct op list up to 8 ops is enumerated exactly once among the others.
         let limits = Limits {
             budget: 1_000_000,
-            max_height: 4,
+            max_depth: 4,
             max_size: 7,
             ..Limits::default()
         };

@@ -125,7 +125,7 @@ fn stop_reasons_say_why_the_search_ended() {
         (StopReason::BudgetSpent, 50, None)
     );
     let tiny = Limits {
-        max_height: 3,
+        max_depth: 3,
         ..Limits::default()
     };
     let result = search(&d, &hard, &CostModel::uniform(), &tiny);

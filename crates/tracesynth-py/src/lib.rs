@@ -676,7 +676,7 @@ pub(crate) fn limits(
         .transpose()?;
     Ok(Limits {
         budget,
-        max_height: max_depth + 1,
+        max_depth,
         max_size,
         time_limit,
     })
