@@ -45,7 +45,7 @@
 //! assert_eq!(result.program.unwrap().display(domain.grammar()).to_string(), "seq(inc, dbl)");
 //! ```
 
-use crate::beam::{ShapeBeam, ShapeEnumerator};
+use crate::beam::{root_depths, ShapeBeam, ShapeEnumerator};
 use crate::cost::CostModel;
 use crate::enumerate::{Admit, Enumerator};
 use crate::fit::{measure, used_states, Measure, TraceFit};
@@ -103,6 +103,21 @@ pub trait Domain {
     /// whole state; a domain whose steps change little can hash only what a step can change.
     fn fingerprint(&self, state: &Self::State, hasher: &mut dyn Hasher) {
         state.hash(&mut &mut *hasher);
+    }
+
+    /// Whether programs of nonterminal `nt` run on their own. The thesis' beam yields the
+    /// programs of every shape it keeps, of any type; those of a type that does not run (a
+    /// condition, a count) are counted and match nothing. The default: only the start symbol.
+    fn runs(&self, nt: NonterminalId) -> bool {
+        nt == self.grammar().start()
+    }
+
+    /// Whether `rule` prints as its only child (`Start = Block`), so that programs differing
+    /// only in such rules print alike: the thesis' driver skips a program printed as an
+    /// earlier one. The default: no rule does.
+    fn prints_as_child(&self, rule: RuleId) -> bool {
+        let _ = rule;
+        false
     }
 
     /// Empties `arena` for reuse (the thesis' beam compiles each candidate afresh). The
@@ -284,13 +299,20 @@ pub enum Schedule {
     KeepSearching,
 }
 
-/// Probe: learn rule costs from partial solutions while searching.
+/// Probe: learn rule costs from partial solutions while searching, as the thesis' code does
+/// (`src/main.jl`, `run_depth_iter_for_problem`; `../shared/thesis-data/README.md`, point 8).
 ///
-/// Every candidate that reaches part of the demonstrations is a partial solution; each rule
-/// keeps the best fit of a partial solution using it (per depth). Every `cycle` candidates
-/// since the last reset, if the best partial solution improved, the bank is reset and the
-/// search restarts under [`crate::probe_update`] of the *initial* costs with those fits (at
-/// most `max_resets` times; after that it goes on without resetting).
+/// A candidate reaching at least one demonstrated state (one example's output, with IO fit)
+/// is a partial solution. Only a partial solution that *improves* on the best so far (more
+/// states reached; or as many and fewer extra states; or as many of both and fewer nodes)
+/// updates the costs: each rule it uses, at the depth it uses it, keeps the best fit, and the
+/// costs become [`crate::probe_update`] of the *initial* costs at once. Under the thesis' beam
+/// the new costs rank the next combine step and cost the shapes it keeps; exact enumeration
+/// fixes its costs per bank, so there they apply from the next reset. Every `cycle` programs
+/// evaluated since the last reset (a printed duplicate is not evaluated, so it does not count),
+/// if the best improved in the cycle the bank resets (at most `max_resets` times; after that
+/// the search goes on without resetting), else the search stops or, with
+/// [`Schedule::KeepSearching`], goes on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Probe {
@@ -336,6 +358,11 @@ pub struct SearchResult {
     pub equivalent: u64,
     /// Subprograms left out of the bank as equivalent to an earlier one ([`Equivalence`]).
     pub pruned: u64,
+    /// Candidates counted but not evaluated because they print as an earlier one (the
+    /// thesis' beam yields a program once per type that can hold it: `move` as an Action,
+    /// a Block and a Start program).
+    #[serde(default)]
+    pub duplicates: u64,
     /// Bank resets by Probe.
     pub resets: u32,
     /// The best partial-solution fit seen (in `[0, 1]`; 1 for a solved problem), with Probe.
@@ -365,15 +392,18 @@ pub fn search_with<D: Domain>(
 ) -> SearchResult {
     let started = Instant::now();
     let grammar = domain.grammar();
-    let mut learner = options.probe.map(|p| Learner::new(p, grammar.len()));
+    let mut learner = options
+        .probe
+        .map(|p| Learner::new(p, costs, limits.max_depth, grammar.len()));
     let evaluator = Evaluator::new(problem, options);
     let contexts = contexts(problem);
-    let mut candidates = Candidates::new(domain, &contexts, costs, limits, options);
-    let mut seen = Seen::default();
-    let (mut enumerated, mut equivalent, mut pruned) = (0, 0, 0);
+    let roots = root_depths(grammar, |nt| domain.runs(nt));
+    let mut candidates = Candidates::new(domain, &contexts, costs, limits, options, &roots);
+    let (mut seen, mut printed) = (Seen::default(), Seen::default());
+    let (mut enumerated, mut equivalent, mut duplicates, mut pruned) = (0, 0, 0, 0);
     let mut nodes = Vec::new();
     let (stop, found) = loop {
-        if enumerated >= limits.budget {
+        if !candidates.counts_like_the_thesis() && enumerated >= limits.budget {
             break (StopReason::BudgetSpent, None);
         }
         if limits
@@ -382,35 +412,48 @@ pub fn search_with<D: Domain>(
         {
             break (StopReason::TimeLimit, None);
         }
-        let Some(cost) = candidates.next(domain) else {
+        let Some(cost) = candidates.next() else {
             break (StopReason::SpaceExhausted, None);
         };
         enumerated += 1;
-        let run = match candidates.compiled() {
+        // The thesis' driver counts the program that reaches its budget without evaluating it.
+        if candidates.counts_like_the_thesis() && enumerated >= limits.budget {
+            break (StopReason::BudgetSpent, None);
+        }
+        if candidates
+            .printed(domain)
+            .is_some_and(|key| !printed.insert(key))
+        {
+            duplicates += 1;
+            continue;
+        }
+        if learner.as_mut().is_some_and(|l| !l.tick()) {
+            break (StopReason::NoImprovement, None);
+        }
+        let run = match candidates.compiled(domain) {
             (arena, Some(part)) => evaluator.evaluate(domain, arena, part),
             (_, None) => Run::nothing(),
         };
         if run.solved {
-            break (StopReason::Solved, Some((candidates.program(), cost)));
+            let program = wrapped(grammar, candidates.lhs(grammar), candidates.program());
+            break (StopReason::Solved, Some((program, cost)));
         }
         let fresh = run.signature.is_none_or(|h| seen.insert(h));
         equivalent += u64::from(!fresh);
         let Some(learner) = learner.as_mut() else {
             continue;
         };
-        learner.since_reset += 1;
-        if fresh && run.fit.reached > 0 {
+        if fresh {
             candidates.nodes(&mut nodes);
-            learner.learn(&nodes, run.fit, candidates.size());
-        }
-        match learner.end_of_cycle(costs, grammar, limits.max_depth) {
-            Cycle::Continue => {}
-            Cycle::Reset(updated) => {
-                pruned += candidates.pruned();
-                candidates = Candidates::new(domain, &contexts, &updated, limits, options);
-                seen.clear();
+            if learner.learn(&nodes, run.fit, candidates.size(), grammar) {
+                candidates.set_costs(&learner.costs);
             }
-            Cycle::Stop => break (StopReason::NoImprovement, None),
+        }
+        if learner.reset_now() {
+            pruned += candidates.pruned();
+            candidates =
+                Candidates::new(domain, &contexts, &learner.costs, limits, options, &roots);
+            seen.clear();
         }
     };
     let solved = found.is_some();
@@ -422,6 +465,7 @@ pub fn search_with<D: Domain>(
         enumerated,
         equivalent,
         pruned: pruned + candidates.pruned(),
+        duplicates,
         resets: learner.as_ref().map_or(0, |l| l.resets),
         best_fit: learner.as_ref().map(|l| {
             if solved {
@@ -444,7 +488,7 @@ enum Candidates<'p, D: Domain> {
     },
     /// Each candidate is compiled afresh into `arena` from its nodes, children first.
     Beam {
-        shapes: ShapeEnumerator<'p>,
+        shapes: ShapeEnumerator,
         arena: D::Arena,
         parts: Vec<Option<D::Part>>,
         children: Vec<D::Part>,
@@ -458,18 +502,19 @@ impl<'p, D: Domain> Candidates<'p, D> {
         costs: &CostModel,
         limits: &Limits,
         options: &Options,
+        roots: &[usize],
     ) -> Candidates<'p, D> {
-        let (grammar, height, size) = (domain.grammar(), limits.max_depth, limits.max_size);
+        let (grammar, depth, size) = (domain.grammar(), limits.max_depth, limits.max_size);
         match options.beam {
             None => {
-                let admit = Bank::new(domain, contexts, options.equivalence, height);
+                let admit = Bank::new(domain, contexts, options.equivalence, depth);
                 Candidates::Exact {
-                    bank: Enumerator::with_admit(grammar, costs, height, size, admit),
+                    bank: Enumerator::with_admit(grammar, costs, depth, size, admit),
                     index: 0,
                 }
             }
             Some(beam) => Candidates::Beam {
-                shapes: ShapeEnumerator::new(grammar, costs, height, size, beam),
+                shapes: ShapeEnumerator::new(grammar, costs, depth, size, beam, roots),
                 arena: D::Arena::default(),
                 parts: Vec::new(),
                 children: Vec::new(),
@@ -477,39 +522,49 @@ impl<'p, D: Domain> Candidates<'p, D> {
         }
     }
 
+    /// Whether steps are counted as the thesis' driver counts them (under its beam).
+    fn counts_like_the_thesis(&self) -> bool {
+        matches!(self, Candidates::Beam { .. })
+    }
+
     /// Makes the next candidate current; its cost.
-    fn next(&mut self, domain: &D) -> Option<f64> {
+    fn next(&mut self) -> Option<f64> {
         match self {
             Candidates::Exact { bank, index } => {
                 let (i, cost) = bank.next_candidate()?;
                 *index = i;
                 Some(cost)
             }
-            Candidates::Beam {
-                shapes,
-                arena,
-                parts,
-                children,
-            } => {
-                let cost = shapes.next_candidate()?;
-                domain.reset(arena);
-                parts.clear();
-                parts.resize(shapes.size(), None);
-                for at in (0..shapes.size()).rev() {
-                    let (rule, _, kids) = shapes.node(at);
-                    children.clear();
-                    children.extend(kids.iter().filter_map(|&k| parts[k]));
-                    if children.len() == kids.len() {
-                        parts[at] = domain.compose(arena, rule, children);
-                    }
-                }
-                Some(cost)
-            }
+            Candidates::Beam { shapes, .. } => shapes.next_candidate(),
         }
     }
 
-    /// The current candidate's arena and part (`None` when it did not compile).
-    fn compiled(&self) -> (&D::Arena, Option<D::Part>) {
+    /// Under the beam, a hash of how the current candidate prints: its rules in preorder
+    /// without those that print as their child ([`Domain::prints_as_child`]); a rule's arity
+    /// is fixed, so the sequence determines the printed tree.
+    fn printed(&self, domain: &D) -> Option<u64> {
+        let Candidates::Beam { shapes, .. } = self else {
+            return None;
+        };
+        let mut hasher = ResultHasher::default();
+        for (rule, _, _) in shapes.nodes() {
+            if !domain.prints_as_child(rule) {
+                hasher.write_u64(u64::from(rule.0));
+            }
+        }
+        Some(hasher.finish())
+    }
+
+    /// Replaces the costs of a beam at once (exact enumeration keeps its costs until a reset).
+    fn set_costs(&mut self, costs: &CostModel) {
+        if let Candidates::Beam { shapes, .. } = self {
+            shapes.set_costs(costs);
+        }
+    }
+
+    /// The current candidate's arena and part, compiled under the beam from its nodes,
+    /// children first (`None` when it did not compile, or its type does not run).
+    fn compiled(&mut self, domain: &D) -> (&D::Arena, Option<D::Part>) {
         match self {
             Candidates::Exact { bank, index } => {
                 let admitted = bank.admitter();
@@ -519,7 +574,35 @@ impl<'p, D: Domain> Candidates<'p, D> {
                     Some(admitted.parts[0][start.0 as usize][*index]),
                 )
             }
-            Candidates::Beam { arena, parts, .. } => (arena, parts.first().copied().flatten()),
+            Candidates::Beam {
+                shapes,
+                arena,
+                parts,
+                children,
+            } => {
+                domain.reset(arena);
+                parts.clear();
+                parts.resize(shapes.size(), None);
+                if domain.runs(shapes.lhs()) {
+                    for at in (0..shapes.size()).rev() {
+                        let (rule, _, kids) = shapes.node(at);
+                        children.clear();
+                        children.extend(kids.iter().filter_map(|&k| parts[k]));
+                        if children.len() == kids.len() {
+                            parts[at] = domain.compose(arena, rule, children);
+                        }
+                    }
+                }
+                (arena, parts.first().copied().flatten())
+            }
+        }
+    }
+
+    /// The nonterminal of the current candidate.
+    fn lhs(&self, grammar: &Grammar) -> NonterminalId {
+        match self {
+            Candidates::Exact { .. } => grammar.start(),
+            Candidates::Beam { shapes, .. } => shapes.lhs(),
         }
     }
 
@@ -530,12 +613,14 @@ impl<'p, D: Domain> Candidates<'p, D> {
         }
     }
 
+    /// The current candidate's (rule, cost row) per node: the row of a node at depth `d`
+    /// (the root at 1) is `d - 1`.
     fn nodes(&self, out: &mut Vec<(RuleId, usize)>) {
         match self {
             Candidates::Exact { bank, index } => bank.nodes(*index, out),
             Candidates::Beam { shapes, .. } => {
                 out.clear();
-                out.extend(shapes.nodes().map(|(rule, depth, _)| (rule, depth)));
+                out.extend(shapes.nodes().map(|(rule, depth, _)| (rule, depth - 1)));
             }
         }
     }
@@ -554,6 +639,42 @@ impl<'p, D: Domain> Candidates<'p, D> {
             Candidates::Beam { .. } => 0,
         }
     }
+}
+
+/// `program`, of nonterminal `lhs`, as a program of the start symbol: under the shortest
+/// chain of one-child rules from the start symbol down to `lhs` (`Start(Block=Action(move))`
+/// for the action `move`), which changes nothing it does. Returned as it is when there is no
+/// such chain.
+fn wrapped(grammar: &Grammar, lhs: NonterminalId, program: Program) -> Program {
+    // Breadth-first from `lhs` up through the rules that wrap one nonterminal.
+    let mut via: Vec<Option<Option<RuleId>>> = vec![None; grammar.nonterminals().len()];
+    via[lhs.0 as usize] = Some(None);
+    let mut frontier = vec![lhs];
+    while !frontier.is_empty() && via[grammar.start().0 as usize].is_none() {
+        let mut next = Vec::new();
+        for (i, rule) in grammar.rules().iter().enumerate() {
+            if let [child] = rule.children[..] {
+                if frontier.contains(&child) && via[rule.lhs.0 as usize].is_none() {
+                    via[rule.lhs.0 as usize] = Some(Some(RuleId(i as u16)));
+                    next.push(rule.lhs);
+                }
+            }
+        }
+        frontier = next;
+    }
+    let mut at = grammar.start();
+    let mut chain = Vec::new();
+    while let Some(Some(rule)) = via[at.0 as usize] {
+        chain.push(rule);
+        at = grammar.rule(rule).children[0];
+    }
+    if at != lhs {
+        return program;
+    }
+    chain
+        .into_iter()
+        .rev()
+        .fold(program, |inner, rule| Program::new(rule, vec![inner]))
 }
 
 /// The states a subprogram can start from in a solution: every input and demonstrated state,
@@ -827,64 +948,95 @@ impl Progress {
 /// Probe's state during one search.
 struct Learner {
     probe: Probe,
+    /// The initial costs, which every update starts from.
+    base: CostModel,
+    /// The costs in force: the initial ones updated by the fits so far.
+    costs: CostModel,
+    /// Cost rows of the update: the search's depths when depth-aware, else one.
+    rows: usize,
     fits: RuleFits,
     best: Option<Progress>,
     improved: bool,
     since_reset: u64,
+    reset_due: bool,
     resets: u32,
 }
 
-enum Cycle {
-    Continue,
-    Reset(CostModel),
-    Stop,
-}
-
 impl Learner {
-    fn new(probe: Probe, rules: usize) -> Learner {
+    fn new(probe: Probe, costs: &CostModel, max_depth: usize, rules: usize) -> Learner {
         Learner {
             probe,
+            base: costs.clone(),
+            costs: costs.clone(),
+            rows: if probe.depth_aware {
+                max_depth.max(1)
+            } else {
+                1
+            },
             fits: RuleFits::new(rules),
             best: None,
             improved: false,
             since_reset: 0,
+            reset_due: false,
             resets: 0,
         }
     }
 
-    /// Learns from a partial solution: its rules at their depths, and whether it is the best.
-    fn learn(&mut self, nodes: &[(RuleId, usize)], fit: TraceFit, size: usize) {
-        self.fits.record(nodes.iter().copied(), fit.fraction());
-        let progress = Progress { fit, size };
-        if self.best.is_none_or(|b| progress.better_than(&b)) {
-            self.best = Some(progress);
-            self.improved = true;
-        }
-    }
-
-    /// At the end of a cycle: reset under updated costs, stop, or go on.
-    fn end_of_cycle(&mut self, base: &CostModel, grammar: &Grammar, max_height: usize) -> Cycle {
+    /// Counts a program about to be evaluated toward the cycle. At the cycle's end, after an
+    /// improvement, a reset falls due; without one, `false` when the search stops.
+    fn tick(&mut self) -> bool {
+        self.since_reset += 1;
         if self.since_reset < self.probe.cycle {
-            return Cycle::Continue;
+            return true;
         }
         self.since_reset = 0;
-        if !std::mem::take(&mut self.improved) {
-            return match self.probe.schedule {
-                Schedule::StopWithoutImprovement => Cycle::Stop,
-                Schedule::KeepSearching => Cycle::Continue,
-            };
+        if std::mem::take(&mut self.improved) {
+            self.reset_due = true;
+            return true;
         }
-        if self.resets >= self.probe.max_resets {
-            return Cycle::Continue;
+        self.probe.schedule == Schedule::KeepSearching
+    }
+
+    /// Learns from a candidate that reached a demonstrated state, if it improves on the best
+    /// partial solution: its rules keep the fit at their rows (the deepest row standing for
+    /// all below, as the thesis' fit matrix has it) and the costs are updated. Whether it did.
+    fn learn(
+        &mut self,
+        nodes: &[(RuleId, usize)],
+        fit: TraceFit,
+        size: usize,
+        grammar: &Grammar,
+    ) -> bool {
+        let progress = Progress { fit, size };
+        if fit.reached == 0 || self.best.is_some_and(|b| !progress.better_than(&b)) {
+            return false;
         }
-        self.resets += 1;
-        Cycle::Reset(probe_update(
-            base,
+        self.best = Some(progress);
+        self.improved = true;
+        let last = self.rows - 1;
+        self.fits.record(
+            nodes.iter().map(|&(rule, row)| (rule, row.min(last))),
+            fit.fraction(),
+        );
+        self.costs = probe_update(
+            &self.base,
             &self.fits,
             grammar,
             self.probe.depth_aware,
-            max_height,
-        ))
+            self.rows,
+        );
+        true
+    }
+
+    /// Whether the bank resets now: a reset is due and fewer than `max_resets` were made.
+    fn reset_now(&mut self) -> bool {
+        if !std::mem::take(&mut self.reset_due) || self.resets >= self.probe.max_resets {
+            return false;
+        }
+        self.resets += 1;
+        self.since_reset = 0;
+        self.improved = false;
+        true
     }
 }
 

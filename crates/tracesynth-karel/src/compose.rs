@@ -4,7 +4,7 @@
 use crate::ast::{Action, Cond, Test};
 use crate::code::Op;
 use crate::grammar::{GrammarStyle, Ids, KarelGrammar};
-use tracesynth_grammar::{Grammar, RuleId};
+use tracesynth_grammar::{Grammar, NonterminalId, RuleId};
 
 /// A compiled part of a Karel program, as the engine's bank keeps it: the code of a block or
 /// statement (a range of a shared code buffer), or the value of an action, condition or count.
@@ -158,6 +158,24 @@ impl KarelGrammar {
         };
         let len = u32::try_from(buffer.len()).ok()? - start;
         Some(Part::Code { start, len })
+    }
+}
+
+impl KarelGrammar {
+    /// Whether programs of nonterminal `nt` run: blocks, statements and actions do;
+    /// conditions and REPEAT counts do not.
+    pub fn runs(&self, nt: NonterminalId) -> bool {
+        !self
+            .grammar()
+            .rules_for(nt)
+            .iter()
+            .any(|&r| matches!(self.kind(r), Kind::Test(_) | Kind::Not | Kind::Count(_)))
+    }
+
+    /// Whether `rule` prints as its only child (`Start`, `Block=Action`, `Block=ControlFlow`,
+    /// `Cond=Test`, ...).
+    pub fn prints_as_child(&self, rule: RuleId) -> bool {
+        matches!(self.kind(rule), Kind::Pass | Kind::Statement)
     }
 }
 

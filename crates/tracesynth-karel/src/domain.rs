@@ -10,7 +10,7 @@ use crate::world::World;
 use std::cell::RefCell;
 use std::hash::Hasher;
 use tracesynth_engine::Domain;
-use tracesynth_grammar::{Grammar, RuleId};
+use tracesynth_grammar::{Grammar, NonterminalId, RuleId};
 
 /// A Karel grammar and the semantics its candidates run under.
 ///
@@ -85,6 +85,14 @@ impl Domain for KarelDomain {
         hasher.write_u32(world.bag());
     }
 
+    fn runs(&self, nt: NonterminalId) -> bool {
+        self.grammar.runs(nt)
+    }
+
+    fn prints_as_child(&self, rule: RuleId) -> bool {
+        self.grammar.prints_as_child(rule)
+    }
+
     fn reset(&self, code: &mut Vec<Op>) {
         code.clear();
     }
@@ -96,7 +104,10 @@ impl Domain for KarelDomain {
         input: &World,
         step: &mut dyn FnMut(&World),
     ) -> bool {
-        self.run_code(program.code(code), input, step)
+        match program {
+            Part::Action(a) => self.run_code(&[Op::Act(a)], input, step),
+            _ => self.run_code(program.code(code), input, step),
+        }
     }
 
     fn observe(

@@ -335,7 +335,7 @@ fn the_thesis_beam_solves_small_problems_and_can_run_out_of_shapes() {
     let mut config = Config::named("baseline").unwrap();
     config.beam = Some(ShapeBeam {
         width: 1,
-        rules_per_height: Some(2),
+        ..ShapeBeam::thesis()
     });
     let narrow = run_config(&d, &hard, &config, None, &Limits::default()).unwrap();
     assert_eq!(narrow.stop, StopReason::SpaceExhausted, "{narrow:?}");

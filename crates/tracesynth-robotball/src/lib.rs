@@ -68,7 +68,7 @@ pub use task::{Instance, ReadyTask, Task, TaskSet, WorldParams};
 
 use std::fmt::Write;
 use tracesynth_engine::Domain;
-use tracesynth_grammar::{Grammar, Program, RuleId};
+use tracesynth_grammar::{Grammar, NonterminalId, Program, RuleId};
 
 /// A state of the grid world.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -452,6 +452,19 @@ impl Domain for GridDomain {
             step,
         };
         self.exec(arena, program, &mut run)
+    }
+
+    /// Sequences, operations and primitives run; conditions do not.
+    fn runs(&self, nt: NonterminalId) -> bool {
+        !self
+            .grammar
+            .rules_for(nt)
+            .iter()
+            .all(|&r| matches!(self.kind(r), Kind::Cond(_)))
+    }
+
+    fn prints_as_child(&self, rule: RuleId) -> bool {
+        self.kind(rule) == Kind::Pass
     }
 
     fn reset(&self, arena: &mut Arena) {
