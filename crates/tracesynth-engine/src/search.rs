@@ -1159,4 +1159,179 @@ mod tests {
         // Programs of size 1, 3, 5, 7 are 1, 2, 3, 4 ops; 2 + 4 + 8 + 16 distinct op lists.
         assert_eq!(all.enumerated - all.equivalent, 2 + 4 + 8 + 16);
     }
+
+    /// S = C (printing as C); C = inc | dbl | seq(C, C); counts its runs.
+    struct Wrapped(Counter, std::cell::Cell<u64>);
+
+    impl Domain for Wrapped {
+        type State = i64;
+        type Part = (usize, usize);
+        type Arena = Vec<u16>;
+        fn grammar(&self) -> &Grammar {
+            &self.0 .0
+        }
+        fn compose(
+            &self,
+            ops: &mut Vec<u16>,
+            rule: RuleId,
+            kids: &[(usize, usize)],
+        ) -> Option<(usize, usize)> {
+            self.0.compose(ops, RuleId(rule.0.saturating_sub(1)), kids)
+        }
+        fn run(
+            &self,
+            ops: &Vec<u16>,
+            part: (usize, usize),
+            input: &i64,
+            step: &mut dyn FnMut(&i64),
+        ) -> bool {
+            self.1.set(self.1.get() + 1);
+            self.0.run(ops, part, input, step)
+        }
+        fn runs(&self, _: NonterminalId) -> bool {
+            true
+        }
+        fn prints_as_child(&self, rule: RuleId) -> bool {
+            rule.0 == 0
+        }
+    }
+
+    fn wrapped() -> Wrapped {
+        let mut b = Grammar::builder("wrapped", "S");
+        let (s, c) = (b.nonterminal("S"), b.nonterminal("C"));
+        b.rule("S", s, &[c]);
+        b.rule("inc", c, &[]);
+        b.rule("dbl", c, &[]);
+        b.rule("seq", c, &[c, c]);
+        Wrapped(Counter(b.build().unwrap()), std::cell::Cell::new(0))
+    }
+
+    fn unreachable_problem() -> Problem<i64> {
+        let example = Example {
+            input: 5,
+            trace: vec![5, 1000],
+            output: 1000,
+        };
+        Problem::new(vec![example], MatchMode::Exact)
+    }
+
+    #[test]
+    fn point_7_under_the_beam_duplicates_and_the_budgeth_program_are_counted_not_run() {
+        let d = wrapped();
+        let limits = Limits {
+            budget: 60,
+            ..Limits::default()
+        };
+        let options = Options {
+            beam: Some(ShapeBeam::thesis()),
+            ..Options::default()
+        };
+        let r = search_with(
+            &d,
+            &unreachable_problem(),
+            &CostModel::uniform(),
+            &limits,
+            &options,
+        );
+        assert_eq!((r.stop, r.enumerated), (StopReason::BudgetSpent, 60));
+        // inc and dbl come as C programs, then again as S(inc), S(dbl): printed alike.
+        assert!(r.duplicates >= 2, "{r:?}");
+        assert_eq!(d.1.get(), 60 - 1 - r.duplicates, "runs: {r:?}");
+        // Exact enumeration yields start programs only, each once, and runs its budget.
+        let exact = search_with(
+            &d,
+            &unreachable_problem(),
+            &CostModel::uniform(),
+            &limits,
+            &Options::default(),
+        );
+        assert_eq!((exact.enumerated, exact.duplicates), (60, 0));
+    }
+
+    #[test]
+    fn a_solution_of_another_type_is_returned_under_the_start_symbol() {
+        let d = wrapped();
+        let example = Example {
+            input: 3,
+            trace: vec![3, 4, 8],
+            output: 8,
+        };
+        let problem = Problem::new(vec![example], MatchMode::Exact);
+        let options = Options {
+            beam: Some(ShapeBeam::thesis()),
+            ..Options::default()
+        };
+        let r = search_with(
+            &d,
+            &problem,
+            &CostModel::uniform(),
+            &Limits::default(),
+            &options,
+        );
+        assert_eq!(r.stop, StopReason::Solved);
+        let program = r.program.unwrap();
+        assert_eq!(program.display(d.grammar()).to_string(), "S(seq(inc, dbl))");
+    }
+
+    fn fit(reached: usize, extra: usize) -> TraceFit {
+        TraceFit {
+            reached,
+            total: 4,
+            extra,
+        }
+    }
+
+    #[test]
+    fn probe_learns_only_from_improving_partial_solutions_at_once() {
+        let g = wrapped().0 .0;
+        let probe = Probe {
+            cycle: 3,
+            ..Probe::thesis(true)
+        };
+        let base = CostModel::uniform();
+        let mut learner = Learner::new(probe, &base, 4, g.len());
+        let (inc, dbl, seq) = (RuleId(1), RuleId(2), RuleId(3));
+        let at = |rule, row| (rule, row);
+        // (nodes, fit, size, improves?)
+        let sequence: Vec<(Vec<(RuleId, usize)>, TraceFit, usize, bool)> = vec![
+            (vec![at(inc, 1)], fit(0, 0), 1, false), // reaches nothing
+            (vec![at(seq, 1), at(inc, 2), at(dbl, 2)], fit(2, 3), 3, true),
+            (vec![at(dbl, 1)], fit(2, 3), 3, false), // equal everywhere: not better
+            (vec![at(dbl, 1)], fit(2, 3), 4, false), // bigger
+            (vec![at(inc, 1)], fit(2, 2), 9, true),  // fewer extra states
+            (vec![at(dbl, 1)], fit(2, 2), 1, true),  // as good, smaller
+            (vec![at(seq, 3)], fit(1, 0), 1, false), // fewer states reached
+            (vec![at(seq, 1), at(inc, 7)], fit(3, 9), 30, true), // more states; row 7 is row 3
+        ];
+        let mut fits = RuleFits::new(g.len());
+        let mut expected = base.clone();
+        for (i, (nodes, f, size, improves)) in sequence.into_iter().enumerate() {
+            let learned = learner.learn(&nodes, f, size, &g);
+            assert_eq!(learned, improves, "partial solution {i}");
+            if improves {
+                fits.record(nodes.iter().map(|&(r, d)| (r, d.min(3))), f.fraction());
+                expected = probe_update(&base, &fits, &g, true, 4);
+            }
+            assert_eq!(learner.costs, expected, "after {i}");
+        }
+        assert_eq!(
+            fits.at(inc, 3),
+            0.75,
+            "the deepest row stands for the rows below it"
+        );
+        assert_eq!(
+            fits.at(seq, 3),
+            0.0,
+            "a non-improving program teaches nothing"
+        );
+        // The cycle: after an improvement a reset falls due at the third program...
+        assert!(learner.tick() && learner.tick() && learner.tick());
+        assert!(learner.reset_now() && !learner.reset_now());
+        assert_eq!(learner.resets, 1);
+        // ...and a cycle without one stops the search, unless it keeps searching.
+        assert!(learner.tick() && learner.tick() && !learner.tick());
+        learner.probe.schedule = Schedule::KeepSearching;
+        assert!(learner.tick() && learner.tick() && learner.tick());
+        assert!(!learner.reset_now());
+    }
 }
