@@ -1293,7 +1293,8 @@ mod tests {
         let (inc, dbl, seq) = (RuleId(1), RuleId(2), RuleId(3));
         let at = |rule, row| (rule, row);
         // (nodes, fit, size, improves?)
-        let sequence: Vec<(Vec<(RuleId, usize)>, TraceFit, usize, bool)> = vec![
+        type Partial = (Vec<(RuleId, usize)>, TraceFit, usize, bool);
+        let sequence: Vec<Partial> = vec![
             (vec![at(inc, 1)], fit(0, 0), 1, false), // reaches nothing
             (vec![at(seq, 1), at(inc, 2), at(dbl, 2)], fit(2, 3), 3, true),
             (vec![at(dbl, 1)], fit(2, 3), 3, false), // equal everywhere: not better
