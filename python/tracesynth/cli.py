@@ -186,24 +186,28 @@ def _cmd_bench_run(args: argparse.Namespace) -> int:
         raise ValueError(
             "LLM samples (--prior-samples) are Karel-only; on robotball-grid use --prior stand-in"
         )
-    rows = bench(
-        data,
-        _config_names(args.configs, args.prior or args.prior_samples),
-        args.out,
-        budget=args.budget,
-        max_depth=args.max_depth,
-        max_size=_max_size(args.max_size, domain, 1),
-        beam=args.beam,
-        cycle=args.cycle,
-        max_states=args.max_states,
-        equivalence=True if args.equivalence else None,
-        prior=args.prior,
-        prior_samples=args.prior_samples,
-        stand_in_samples=args.stand_in_samples,
-        stand_in_rate=args.stand_in_rate,
-        seed=args.seed,
-        progress=not args.quiet,
-    )
+    if args.tie_seeds and args.beam is None:
+        raise ValueError("--tie-seeds orders the beam's ties: give --beam WIDTH too")
+    for tie_seed in args.tie_seeds or [None]:
+        rows = bench(
+            data,
+            _config_names(args.configs, args.prior or args.prior_samples),
+            args.out,
+            budget=args.budget,
+            max_depth=args.max_depth,
+            max_size=_max_size(args.max_size, domain, 1),
+            beam=args.beam,
+            tie_seed=tie_seed,
+            cycle=args.cycle,
+            max_states=args.max_states,
+            equivalence=True if args.equivalence else None,
+            prior=args.prior,
+            prior_samples=args.prior_samples,
+            stand_in_samples=args.stand_in_samples,
+            stand_in_rate=args.stand_in_rate,
+            seed=args.seed,
+            progress=not args.quiet,
+        )
     solved = sum(r["solved"] for r in rows)
     print(f"{len(rows)} rows in {args.out}, {solved} solved")
     return 0
@@ -586,6 +590,14 @@ def build_parser() -> argparse.ArgumentParser:
         "--max-size", type=int, help="max nodes (default karel 12, robotball-grid 18)"
     )
     run_bench.add_argument("--beam", type=int, help="the thesis' shape beam of this width")
+    run_bench.add_argument(
+        "--tie-seeds",
+        type=int,
+        nargs="+",
+        metavar="SEED",
+        help="with --beam: run once per seed of the order among shapes of equal bound "
+        "(the thesis' order is arbitrary; default: seed 0)",
+    )
     run_bench.add_argument("--cycle", type=int, help="Probe's cycle length (thesis: 20000)")
     run_bench.add_argument(
         "--max-states", type=int, help="use the first N intermediate states of each trace (RQ3)"

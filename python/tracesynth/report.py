@@ -153,7 +153,7 @@ def setting(row: dict) -> str:
 
 def _limit_parts(row: dict) -> int:
     limits = row["limits"]
-    return (limits["max_size"] != 12) + (limits["max_height"] != 9)
+    return (limits["max_size"] != 12) + (limits["max_depth"] != 8)
 
 
 def _setting_parts(row: dict) -> list[str]:
@@ -170,39 +170,82 @@ def _setting_parts(row: dict) -> list[str]:
     parts.append(f"budget {limits['budget']}")
     if limits["max_size"] != 12:
         parts.append(f"size {limits['max_size']}")
-    if limits["max_height"] != 9:
-        parts.append(f"depth {limits['max_height'] - 1}")
+    if limits["max_depth"] != 8:
+        parts.append(f"depth {limits['max_depth']}")
     return parts
 
 
+def tie_seed(row: dict) -> int | None:
+    """The seed of the beam's order among shapes of equal bound (``None`` without a beam)."""
+    beam = row["config"].get("beam")
+    return beam.get("tie_seed", 0) if beam else None
+
+
 def summarise(rows: list[dict]) -> dict[str, dict]:
-    """Per run: problems, solved and mean steps overall and per depth, mean transfer."""
+    """Per run: problems, solved and mean steps overall and per depth, mean transfer. A run
+    under the beam with several tie seeds gives the mean over its seeds, with the least and
+    most solved in ``solved_range`` (and per depth)."""
     runs: dict[str, list[dict]] = defaultdict(list)
     for row in rows:
         runs[run_label(row)].append(row)
     out = {}
     for label, mine in runs.items():
-        depths = sorted({r["depth"] for r in mine})
-        found = [r["transfer"] for r in mine if r["solved"] and r["transfer"] is not None]
+        seeds: dict = defaultdict(list)
+        for r in mine:
+            seeds[tie_seed(r)].append(r)
+        per_seed = [_one_order(rs) for rs in seeds.values()]
         fit = (mine[0]["config"].get("probe") or {}).get("fit")
+        found = [r["transfer"] for r in mine if r["solved"] and r["transfer"] is not None]
+        depths = sorted({d for s in per_seed for d in s["by_depth"]})
         out[label] = {
             "name": mine[0]["config"]["name"],
             "setting": setting(mine[0]),
             "prior": prior_label(mine[0]["prior"]) if mine[0].get("prior") else None,
             "max_states": fit["Trace"]["max_states"] if isinstance(fit, dict) else None,
-            "problems": len(mine),
-            "solved": sum(r["solved"] for r in mine),
-            "mean_steps": sum(r["enumerated"] for r in mine) / len(mine),
+            "seeds": len(per_seed),
+            "problems": per_seed[0]["problems"],
+            "solved": _mean([s["solved"] for s in per_seed]),
+            "solved_range": _range([s["solved"] for s in per_seed]),
+            "mean_steps": _mean([s["mean_steps"] for s in per_seed]),
             "transfer": sum(found) / len(found) if found else None,
             "by_depth": {
                 d: {
-                    "solved": sum(r["solved"] for r in mine if r["depth"] == d),
-                    "mean_steps": _mean([r["enumerated"] for r in mine if r["depth"] == d]),
+                    "solved": _mean([s["by_depth"][d]["solved"] for s in per_seed]),
+                    "solved_range": _range([s["by_depth"][d]["solved"] for s in per_seed]),
+                    "mean_steps": _mean([s["by_depth"][d]["mean_steps"] for s in per_seed]),
                 }
                 for d in depths
             },
         }
     return out
+
+
+def _one_order(mine: list[dict]) -> dict:
+    """Problems, solved and mean steps of one tie order's rows, overall and per depth."""
+    depths = sorted({r["depth"] for r in mine})
+    return {
+        "problems": len(mine),
+        "solved": sum(r["solved"] for r in mine),
+        "mean_steps": _mean([r["enumerated"] for r in mine]),
+        "by_depth": {
+            d: {
+                "solved": sum(r["solved"] for r in mine if r["depth"] == d),
+                "mean_steps": _mean([r["enumerated"] for r in mine if r["depth"] == d]),
+            }
+            for d in depths
+        },
+    }
+
+
+def _range(values: list[float]) -> tuple:
+    return (min(values), max(values))
+
+
+def _solved(count: float, spread: tuple | None = None) -> str:
+    """A solved count: whole for one order, else the mean over seeds with its least-most."""
+    if spread is None or spread[0] == spread[1]:
+        return f"{count:g}" if count == int(count) else f"{count:.1f}"
+    return f"{count:.1f} ({spread[0]}-{spread[1]})"
 
 
 def _mean(values: list[float]) -> float:
@@ -218,9 +261,8 @@ def _overall_table(runs: dict[str, dict], labels: list[str]) -> list[str]:
         s = runs[label]
         transfer = "-" if s["transfer"] is None else f"{s['transfer']:.2f}"
         rate = 100 * s["solved"] / s["problems"]
-        lines.append(
-            f"| {label} | {s['solved']} | {rate:.2f} | {s['mean_steps']:.2f} | {transfer} |"
-        )
+        solved = _solved(s["solved"], s.get("solved_range"))
+        lines.append(f"| {label} | {solved} | {rate:.2f} | {s['mean_steps']:.2f} | {transfer} |")
     return lines
 
 
@@ -232,55 +274,34 @@ def _depth_table(runs: dict[str, dict], labels: list[str]) -> list[str]:
         cells = []
         for d in depths:
             by = runs[label]["by_depth"].get(d)
-            cells += ["-", "-"] if by is None else [str(by["solved"]), f"{by['mean_steps']:.2f}"]
+            if by is None:
+                cells += ["-", "-"]
+            else:
+                cells += [_solved(by["solved"], by.get("solved_range")), f"{by['mean_steps']:.2f}"]
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
     return lines
 
 
-def _cell(solved: int, mean_steps: float, transfer: float | None = None) -> str:
-    cell = f"{solved} / {mean_steps:,.0f}"
+def _cell(
+    solved: float, mean_steps: float, transfer: float | None = None, spread: tuple | None = None
+) -> str:
+    cell = f"{_solved(solved, spread)} / {mean_steps:,.0f}"
     return cell if transfer is None else f"{cell} / {transfer:.2f}"
 
 
 def side_by_side(rows: list[dict]) -> str:
-    """The thesis' Karel tables with the thesis' numbers beside this run's, one column per
-    setting (exact or beam, limits): cells are solved / mean steps (/ held-out transfer).
-    HYSYNTH rows that ran on different priors get a section each."""
+    """The thesis' Karel tables with the thesis' numbers beside this run's prior-free rows, one
+    column per setting (exact or beam, limits): cells are solved / mean steps (/ held-out
+    transfer); under the beam with several tie seeds, the mean solved over the seeds with its
+    least-most. HYSYNTH rows get a table of their own per prior, without the thesis' column:
+    the thesis' came from DeepSeek answers, and the stand-in prior leaks the reference."""
     runs = summarise(rows)
-    priors = sorted({r["prior"] for r in runs.values() if r["prior"]}) or [None]
-    out = []
-    for prior in priors:
-        mine = {
-            label: r
-            for label, r in runs.items()
-            if r["prior"] in (None, prior) and r["max_states"] is None
-        }
-        settings = sorted({r["setting"] for r in mine.values()})
-        if prior:
-            out += [f"### HYSYNTH rows on the {prior}", ""]
-        for _, (overall, by_depth), title, names in THESIS_TABLES:
-            out += [f"Table {overall} ({title}): solved / mean steps (/ held-out transfer)", ""]
-            out += ["| Method | thesis | " + " | ".join(settings) + " |"]
-            out += ["|---|" + "---:|" * (len(settings) + 1)]
-            for name in names:
-                solved, mean_steps, _ = THESIS_RESULTS[name]
-                cells = [_cell(solved, mean_steps)]
-                for setting_ in settings:
-                    r = _find(mine, name, setting_)
-                    cells.append("-" if r is None else _cell(*_overall(r)))
-                out.append(f"| {name} | " + " | ".join(cells) + " |")
-            out += ["", f"Table {by_depth}: solved / mean steps at depths 6, 7, 8", ""]
-            out += ["| Method | run | depth 6 | depth 7 | depth 8 |", "|---|---|---:|---:|---:|"]
-            for name in names:
-                per_depth = THESIS_RESULTS[name][2]
-                out.append(
-                    f"| {name} | thesis | " + " | ".join(_cell(*c) for c in per_depth) + " |"
-                )
-                for setting_ in settings:
-                    r = _find(mine, name, setting_)
-                    if r is not None:
-                        out.append(f"| {name} | {setting_} | " + _depth_cells(r) + " |")
-            out.append("")
+    free = {k: r for k, r in runs.items() if r["prior"] is None and r["max_states"] is None}
+    out = _thesis_tables(free, with_thesis=True, keep=lambda n: not n.startswith("hysynth"))
+    for prior in sorted({r["prior"] for r in runs.values() if r["prior"]}):
+        mine = {k: r for k, r in runs.items() if r["prior"] == prior and r["max_states"] is None}
+        out += [f"### HYSYNTH rows on the {prior} (not comparable with the thesis' LLM rows)", ""]
+        out += _thesis_tables(mine, with_thesis=False, keep=lambda n: n.startswith("hysynth"))
     out += [
         "Table 6.12 (probe+traces+depth, at most k intermediate states): solved / mean steps",
         "",
@@ -297,19 +318,56 @@ def side_by_side(rows: list[dict]) -> str:
     return "\n".join(out + [""])
 
 
+def _thesis_tables(mine: dict[str, dict], with_thesis: bool, keep) -> list[str]:
+    """The thesis' overall and per-depth tables for the rows of `mine` whose names `keep`."""
+    settings = sorted({r["setting"] for r in mine.values()})
+    out: list[str] = []
+    for _, (overall, by_depth), title, all_names in THESIS_TABLES:
+        names = [n for n in all_names if keep(n)]
+        if not names:
+            continue
+        head = ["thesis"] if with_thesis else []
+        out += [f"Table {overall} ({title}): solved / mean steps (/ held-out transfer)", ""]
+        out += ["| Method | " + " | ".join(head + settings) + " |"]
+        out += ["|---|" + "---:|" * (len(settings) + len(head))]
+        for name in names:
+            solved, mean_steps, _ = THESIS_RESULTS[name]
+            cells = [_cell(solved, mean_steps)] if with_thesis else []
+            for setting_ in settings:
+                r = _find(mine, name, setting_)
+                cells.append("-" if r is None else _cell(*_overall(r)))
+            out.append(f"| {name} | " + " | ".join(cells) + " |")
+        out += ["", f"Table {by_depth}: solved / mean steps at depths 6, 7, 8", ""]
+        out += ["| Method | run | depth 6 | depth 7 | depth 8 |", "|---|---|---:|---:|---:|"]
+        for name in names:
+            if with_thesis:
+                per_depth = THESIS_RESULTS[name][2]
+                out.append(
+                    f"| {name} | thesis | " + " | ".join(_cell(*c) for c in per_depth) + " |"
+                )
+            for setting_ in settings:
+                r = _find(mine, name, setting_)
+                if r is not None:
+                    out.append(f"| {name} | {setting_} | " + _depth_cells(r) + " |")
+        out.append("")
+    return out
+
+
 def _find(runs: dict[str, dict], name: str, setting_: str) -> dict | None:
     return next((r for r in runs.values() if r["name"] == name and r["setting"] == setting_), None)
 
 
 def _overall(r: dict) -> tuple:
-    return r["solved"], r["mean_steps"], r["transfer"]
+    return r["solved"], r["mean_steps"], r["transfer"], r.get("solved_range")
 
 
 def _depth_cells(r: dict) -> str:
     cells = []
     for d in (6, 7, 8):
         by = r["by_depth"].get(d)
-        cells.append("-" if by is None else _cell(by["solved"], by["mean_steps"]))
+        cells.append(
+            "-" if by is None else _cell(by["solved"], by["mean_steps"], None, by["solved_range"])
+        )
     return " | ".join(cells)
 
 
@@ -322,10 +380,13 @@ def markdown(rows: list[dict]) -> str:
     out += _depth_table(runs, labels) + [""]
     out += ["## Side by side with the thesis", "", side_by_side(rows)]
     for figure, (overall, by_depth), title, names in THESIS_TABLES:
+        # Runs with a prior never stand beside the thesis' rows: its prior was DeepSeek's.
         present = [
             label
             for label in labels
-            if runs[label]["name"] in names and runs[label]["max_states"] is None
+            if runs[label]["name"] in names
+            and runs[label]["max_states"] is None
+            and runs[label]["prior"] is None
         ]
         missing = [n for n in names if not any(runs[label]["name"] == n for label in present)]
         side = dict(runs)

@@ -289,7 +289,7 @@ pub(crate) fn problem_of(value: &Bound<'_, PyAny>) -> PyResult<PyProblem> {
 /// on stderr shows the rows done and solved so far. Returns every row of `out` as a dict. The
 /// GIL is released.
 #[pyfunction(name = "bench")]
-#[pyo3(signature = (dataset, configs, out, *, budget=100_000, max_depth=8, max_size=12, beam=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, progress=true))]
+#[pyo3(signature = (dataset, configs, out, *, budget=100_000, max_depth=8, max_size=12, beam=None, tie_seed=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, progress=true))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
 pub(crate) fn py_bench(
     py: Python<'_>,
@@ -300,6 +300,7 @@ pub(crate) fn py_bench(
     max_depth: usize,
     max_size: usize,
     beam: Option<usize>,
+    tie_seed: Option<u64>,
     cycle: Option<u64>,
     max_states: Option<usize>,
     equivalence: Option<bool>,
@@ -338,6 +339,7 @@ pub(crate) fn py_bench(
     };
     let overrides = crate::Overrides {
         beam,
+        tie_seed,
         equivalence,
         cycle,
         max_states,

@@ -230,7 +230,7 @@ impl PyGridProblem {
 /// 18 nodes, as the shipped set has). The HYSYNTH rows take `prior="stand-in"`; LLM samples
 /// are Karel-only. Returns every row of `out` as a dict. The GIL is released.
 #[pyfunction(name = "grid_bench")]
-#[pyo3(signature = (dataset, configs, out, *, budget=100_000, max_depth=8, max_size=18, beam=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, progress=true))]
+#[pyo3(signature = (dataset, configs, out, *, budget=100_000, max_depth=8, max_size=18, beam=None, tie_seed=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, progress=true))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
 pub(crate) fn py_grid_bench(
     py: Python<'_>,
@@ -241,6 +241,7 @@ pub(crate) fn py_grid_bench(
     max_depth: usize,
     max_size: usize,
     beam: Option<usize>,
+    tie_seed: Option<u64>,
     cycle: Option<u64>,
     max_states: Option<usize>,
     equivalence: Option<bool>,
@@ -276,6 +277,7 @@ pub(crate) fn py_grid_bench(
     };
     let overrides = crate::Overrides {
         beam,
+        tie_seed,
         equivalence,
         cycle,
         max_states,

@@ -609,6 +609,7 @@ const DEFAULT_CONFIG: &str = "probe+traces+depth+keep";
 /// What `synthesize` and `bench` let a caller change in a configuration.
 pub(crate) struct Overrides {
     pub(crate) beam: Option<usize>,
+    pub(crate) tie_seed: Option<u64>,
     pub(crate) equivalence: Option<bool>,
     pub(crate) cycle: Option<u64>,
     pub(crate) max_states: Option<usize>,
@@ -624,6 +625,12 @@ impl Overrides {
                 width,
                 ..ShapeBeam::thesis()
             });
+        }
+        if let Some(seed) = self.tie_seed {
+            let beam = config.beam.as_mut().ok_or_else(|| {
+                PyValueError::new_err("tie_seed orders the beam's ties: give a beam width too")
+            })?;
+            beam.tie_seed = seed;
         }
         if let Some(on) = self.equivalence {
             config.equivalence = if on {
@@ -656,7 +663,7 @@ impl Overrides {
     }
 }
 
-/// The limits of a search from the Python arguments, depth counted from the root at 0.
+/// The limits of a search from the Python arguments, depth counted as the thesis counts it.
 pub(crate) fn limits(
     budget: u64,
     max_depth: usize,
@@ -702,12 +709,12 @@ pub(crate) fn config(value: Option<&Bound<'_, PyAny>>) -> PyResult<Config> {
 ///
 /// `problem` is a `Problem` or a `BenchmarkProblem` (matched exactly). `config` is a configuration name (see `configs()`), a configuration dict (the `config` of
 /// a result's stats), or `None` for `"probe+traces+depth+keep"`. `beam` (a width) switches to the
-/// thesis' shape beam and `equivalence` turns observational equivalence on or off, over
+/// thesis' shape beam, `tie_seed` orders its ties (see `ShapeBeam`), and `equivalence` turns observational equivalence on or off, over
 /// what the configuration says. The HYSYNTH configurations take their costs from `prior`:
 /// `PriorCounts`, or a list of LLM answers (read and counted in the problem's grammar). The
 /// GIL is released while it runs.
 #[pyfunction(name = "synthesize")]
-#[pyo3(signature = (problem, config=None, budget=100_000, max_depth=8, max_size=12, time_limit=None, beam=None, equivalence=None, prior=None))]
+#[pyo3(signature = (problem, config=None, budget=100_000, max_depth=8, max_size=12, time_limit=None, beam=None, tie_seed=None, equivalence=None, prior=None))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
 fn py_synthesize(
     py: Python<'_>,
@@ -718,6 +725,7 @@ fn py_synthesize(
     max_size: usize,
     time_limit: Option<f64>,
     beam: Option<usize>,
+    tie_seed: Option<u64>,
     equivalence: Option<bool>,
     prior: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PySynthesisResult> {
@@ -727,6 +735,7 @@ fn py_synthesize(
         .transpose()?;
     let overrides = Overrides {
         beam,
+        tie_seed,
         equivalence,
         cycle: None,
         max_states: None,

@@ -140,6 +140,7 @@ pub(crate) fn py_grid_synthesize(
     }
     let overrides = Overrides {
         beam: None,
+        tie_seed: None,
         equivalence,
         cycle: None,
         max_states: None,
