@@ -67,7 +67,12 @@ def test_thesis_beam_and_observational_equivalence():
     problem = tracesynth.Problem(examples)
     plain = tracesynth.synthesize(problem, config="baseline")
     beam = tracesynth.synthesize(problem, config="baseline", beam=10)
-    assert beam.stats["config"]["beam"] == {"width": 10, "rules_per_height": 2}
+    thesis = {"width": 10, "nodes_per_depth": 2, "max_shape_depth": 9, "tie_seed": 0}
+    assert beam.stats["config"]["beam"] == thesis
+    seeded = tracesynth.synthesize(problem, config="baseline", beam=10, tie_seed=3)
+    assert seeded.stats["config"]["beam"] == {**thesis, "tie_seed": 3}
+    with pytest.raises(ValueError, match="give a beam width"):
+        tracesynth.synthesize(problem, config="baseline", tie_seed=3)
     same = tracesynth.synthesize(problem, config=beam.stats["config"])
     assert (str(same.program), same.stats["enumerated"]) == (
         str(beam.program),
