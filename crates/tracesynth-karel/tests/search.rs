@@ -341,3 +341,64 @@ fn the_thesis_beam_solves_small_problems_and_can_run_out_of_shapes() {
     assert_eq!(narrow.stop, StopReason::SpaceExhausted, "{narrow:?}");
     assert!(narrow.enumerated < 100_000);
 }
+
+/// The experiment behind the README's account of the baseline row: under uniform costs the
+/// thesis' beam, as its code reads, never yields a program of four actions in sequence,
+/// whatever the tie order, and runs out of shapes long before the budget. (The thesis reports
+/// 48 of its 50 depth-6 problems solved by its baseline, eleven of which are such sequences.)
+#[test]
+fn under_uniform_costs_the_thesis_beam_never_reaches_four_actions_in_sequence() {
+    use tracesynth_engine::{beam::root_depths, Domain, ShapeBeam, ShapeEnumerator};
+    let d = domain();
+    let g = d.grammar.grammar();
+    let roots = root_depths(g, |nt| d.runs(nt));
+    for tie_seed in 0..5 {
+        let beam = ShapeBeam {
+            tie_seed,
+            ..ShapeBeam::thesis()
+        };
+        let mut shapes = ShapeEnumerator::new(g, &CostModel::uniform(), 8, 12, beam, &roots);
+        let (mut programs, mut longest) = (0u64, 0);
+        while shapes.next_candidate().is_some() {
+            programs += 1;
+            if let Some(n) = actions_in_sequence(g, &shapes.program()) {
+                longest = longest.max(n);
+            }
+        }
+        assert!(programs < 100_000, "seed {tie_seed}: {programs} programs");
+        assert_eq!(longest, 3, "seed {tie_seed}: the longest action sequence");
+    }
+    // A wider beam keeps the four-action shape: the measure above does see such programs.
+    let wide = ShapeBeam {
+        width: 30,
+        ..ShapeBeam::thesis()
+    };
+    let mut shapes = ShapeEnumerator::new(g, &CostModel::uniform(), 8, 12, wide, &roots);
+    let mut longest = 0;
+    for _ in 0..200_000 {
+        if shapes.next_candidate().is_none() {
+            break;
+        }
+        longest = longest.max(actions_in_sequence(g, &shapes.program()).unwrap_or(0));
+    }
+    assert!(
+        longest >= 4,
+        "width 30 reaches {longest} actions in sequence"
+    );
+}
+
+/// How many actions `program` (of any nonterminal) runs in sequence, if it is nothing else.
+fn actions_in_sequence(
+    g: &tracesynth_grammar::Grammar,
+    p: &tracesynth_grammar::Program,
+) -> Option<usize> {
+    match g.rule(p.rule).name.as_str() {
+        "Start" | "Block=Action" => actions_in_sequence(g, &p.children[0]),
+        "Block=(Action; Block)" => Some(1 + actions_in_sequence(g, &p.children[1])?),
+        _ if p.children.is_empty() => {
+            let action = ["move", "turnLeft", "turnRight", "pickMarker", "putMarker"];
+            action.contains(&g.rule(p.rule).name.as_str()).then_some(1)
+        }
+        _ => None,
+    }
+}
