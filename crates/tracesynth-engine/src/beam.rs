@@ -18,10 +18,13 @@
 //!    sum over nodes of the cheapest rule of the node's group at the node's depth. The root's
 //!    depth depends on the shape's type ([`root_depths`]: in the thesis grammar Start 1,
 //!    Block 2, Action and ControlFlow 3, the others 1); children are one deeper; depths past
-//!    the cost model's rows use its last row. Candidates of equal bound have no order in the
-//!    thesis' code (its heap's order on ties follows Julia `Dict` iteration), so here they are
-//!    ordered by a seeded hash of the shape ([`ShapeBeam::tie_seed`]): one seed is one
-//!    arbitrary but fixed order, and several seeds measure how much the order matters.
+//!    the cost model's rows use its last row. On equal bounds the thesis' heap (DataStructures'
+//!    `BinaryMaxHeap`, which moves an element up only past a strictly smaller one, and evicts
+//!    its root) mostly keeps the candidate offered first, and it offers candidates group by
+//!    group in grammar order, each group's tuples in the iteration order of a Julia `Dict` over
+//!    the bank: arbitrary, but fixed. So ties go to the earlier group, and within a group to a
+//!    seeded hash of the shape ([`ShapeBeam::tie_seed`]): one seed is one arbitrary order, and
+//!    several seeds measure how much the order matters.
 //! 5. **Emission:** after a combine step, the concrete programs of every kept shape, of every
 //!    type (a `Block` or `Condition` shape is a program too), merged in nondecreasing cost
 //!    (costs within 1e-6 are equal, as HerbSearch's `indices_at_cost` has it); at equal cost,
@@ -165,10 +168,12 @@ struct Proposal {
 }
 
 impl Proposal {
-    /// Better proposals come first: a lower bound, then the seeded tie order.
+    /// Better proposals come first: a lower bound, then an earlier group, then the seeded
+    /// order.
     fn order(&self, other: &Proposal) -> Ordering {
         self.bound
             .total_cmp(&other.bound)
+            .then(self.group.cmp(&other.group))
             .then(self.tie.cmp(&other.tie))
     }
 }
@@ -882,24 +887,59 @@ mod tests {
     }
 
     #[test]
-    fn point_4_ties_are_ordered_by_the_seed() {
+    fn point_4_ties_go_to_the_earlier_group_then_follow_the_seed() {
         let g = karel_like();
         let roots = root_depths(&g, runs_karel_like);
-        let kept = |seed: u64| {
+        for seed in 0..4 {
             let beam = ShapeBeam {
                 width: 3,
                 tie_seed: seed,
                 ..ShapeBeam::thesis()
             };
             let mut e = ShapeEnumerator::new(&g, &CostModel::uniform(), 8, 12, beam, &roots);
-            for _ in 0..3 {
+            for step in 0..4 {
+                let fresh = e.fresh.clone();
+                let mut offered: Vec<(f64, usize)> = admissible(&e, &fresh)
+                    .into_iter()
+                    .map(|(gi, t)| (e.proposal(gi, &t).bound, gi))
+                    .collect();
+                offered.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                let before = e.shapes.len();
                 e.combine();
+                let mut kept: Vec<(f64, usize)> = e.shapes[before..]
+                    .iter()
+                    .map(|s| {
+                        (
+                            e.bound_at(s, roots[e.groups[s.group].lhs.0 as usize]),
+                            s.group,
+                        )
+                    })
+                    .collect();
+                kept.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                assert_eq!(kept, offered[..kept.len()], "seed {seed}, step {step}");
             }
-            e.shapes.iter().map(|s| s.key).collect::<Vec<u64>>()
+        }
+        // E = x | y | u(E) | p(E, E) with one shape per step and a dear u: after P =
+        // p({x,y}, {x,y}), p({x,y}, P) and p(P, {x,y}) tie in bound and group, and the seed
+        // picks one.
+        let g = unary_binary();
+        let third = |seed: u64| {
+            let beam = ShapeBeam {
+                width: 1,
+                tie_seed: seed,
+                ..unbounded()
+            };
+            let model = CostModel::Pcfg {
+                cost: vec![1.0, 1.0, 5.0, 0.5],
+            };
+            let mut e = ShapeEnumerator::new(&g, &model, 9, 12, beam, &[1]);
+            e.combine();
+            e.combine();
+            e.shapes.last().map(|s| s.key)
         };
-        assert_eq!(kept(4), kept(4), "one seed, one order");
-        let distinct: BTreeSet<Vec<u64>> = (0..8).map(kept).collect();
-        assert!(distinct.len() >= 2, "uniform costs tie, so seeds differ");
+        assert_eq!(third(4), third(4), "one seed, one order");
+        let distinct: BTreeSet<Option<u64>> = (0..8).map(third).collect();
+        assert!(distinct.len() >= 2, "ties within a group follow the seed");
     }
 
     /// E = x | y | u(E) | p(E, E).

@@ -342,10 +342,11 @@ fn the_thesis_beam_solves_small_problems_and_can_run_out_of_shapes() {
     assert!(narrow.enumerated < 100_000);
 }
 
-/// The experiment behind the README's account of the baseline row: under uniform costs the
-/// thesis' beam, as its code reads, never yields a program of four actions in sequence,
-/// whatever the tie order, and runs out of shapes long before the budget. (The thesis reports
-/// 48 of its 50 depth-6 problems solved by its baseline, eleven of which are such sequences.)
+/// Under uniform costs the thesis' beam, as its code reads, never yields a program of four
+/// actions in sequence, whatever the tie order, and runs out of shapes long before the budget:
+/// the eleven four-action sequences among the thesis' depth-6 problems are solved (by its
+/// baseline, 48 of 50 at depth 6, and by ours) only through programs such as
+/// `(a; b; c; IF(cond, d))` whose condition holds in every demonstration.
 #[test]
 fn under_uniform_costs_the_thesis_beam_never_reaches_four_actions_in_sequence() {
     use tracesynth_engine::{beam::root_depths, Domain, ShapeBeam, ShapeEnumerator};
