@@ -6,7 +6,10 @@ The Rust core lives in :mod:`tracesynth._core`; this package adds the Pythonic l
 - :class:`Problem`, :func:`synthesize`, :func:`configs` -- the synthesis engine on Karel
   demonstrations.
 - :class:`Dataset`, :class:`BenchmarkProblem` -- benchmark sets: the thesis' generator and the
-  versioned JSON format; :func:`bench` runs configurations over one, resumably.
+  versioned JSON format, the standard set and the thesis' own (``Dataset.thesis()``,
+  converted by :mod:`tracesynth.thesis_import` from its Julia file, which
+  :mod:`tracesynth.julia_serialization` reads); :func:`bench` runs configurations over one,
+  resumably.
 - :class:`GridDataset`, :class:`GridProblem` -- the same for the robot-and-ball grid domain;
   :func:`bench` takes them too.
 - :mod:`tracesynth.prior` -- HYSYNTH priors from LLMs: prompts, an OpenAI-compatible client,

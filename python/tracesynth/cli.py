@@ -4,7 +4,8 @@
 with no arguments it uses the embedded example below, offline. ``tracesynth karel parse``
 converts between the thesis syntax and the token syntax; ``tracesynth karel world`` prints a
 seeded random world. ``tracesynth dataset generate`` makes a benchmark set with the thesis'
-generator (``--domain robotball-grid`` for the robot-and-ball grid) and ``tracesynth dataset
+generator (``--domain robotball-grid`` for the robot-and-ball grid), ``tracesynth dataset
+import-thesis`` converts the thesis' own set from its Julia file, and ``tracesynth dataset
 check`` validates one and summarises it. ``tracesynth bench run`` runs configurations over a
 dataset of either domain into a resumable JSONL file. ``tracesynth prior
 prompt | sample | build`` makes HYSYNTH priors from an LLM. ``tracesynth demo`` runs the whole
@@ -150,8 +151,26 @@ def _max_size(given: int | None, domain: str, which: int) -> int:
     return MAX_SIZE[domain][which] if given is None else given
 
 
+def _cmd_dataset_import_thesis(args: argparse.Namespace) -> int:
+    from tracesynth.thesis_import import convert
+
+    doc, left_out = convert(args.jls)
+    data = Dataset.from_json(json.dumps(doc))
+    data.save(args.out)
+    for reason in left_out:
+        print(f"tracesynth: warning: {reason}", file=sys.stderr)
+    print(f"wrote {len(data)} problems to {args.out}")
+    if left_out:
+        print(
+            f"{len(left_out)} of {len(data) + len(left_out)} problems could not be represented "
+            "and are left out (the warnings above; the file's source.notes lists them)"
+        )
+    return 0
+
+
 def _cmd_dataset_check(args: argparse.Namespace) -> int:
-    _, data = _load(args.path, None)
+    shipped = args.path in Dataset.SHIPPED
+    data = Dataset.named(args.path) if shipped else _load(args.path, None)[1]
     depths: dict[int, int] = {}
     for i in range(len(data)):
         depths[data[i].depth] = depths.get(data[i].depth, 0) + 1
@@ -222,7 +241,8 @@ def _cmd_bench_report(args: argparse.Namespace) -> int:
 
 
 def _dataset(name: str) -> Dataset:
-    return Dataset.standard() if name == "standard" else Dataset.load(name)
+    """A shipped set by name (``Dataset.SHIPPED``), or a dataset file."""
+    return Dataset.named(name) if name in Dataset.SHIPPED else Dataset.load(name)
 
 
 def file_domain(path: str | Path) -> str:
@@ -248,12 +268,15 @@ def _load(path: str | Path, domain: str | None):
 
 def _bench_dataset(name: str, domain: str | None):
     """``--dataset`` and ``--domain`` of ``bench run``: the standard set of the domain
-    (Karel's by default), or a file, whose declared domain wins over none given."""
-    if name != "standard":
+    (Karel's by default), the thesis' own Karel set, or a file, whose declared domain wins over
+    none given."""
+    if name not in Dataset.SHIPPED:
         return _load(name, domain)
-    if domain == GRID:
+    if domain == GRID and name == "standard":
         return GRID, GridDataset.standard()
-    return "karel", Dataset.standard()
+    if domain == GRID:
+        raise ValueError(f"the {name!r} set is Karel's; {GRID} ships only 'standard'")
+    return "karel", Dataset.named(name)
 
 
 def _problems(data: Dataset, ids: list[str] | None) -> list:
@@ -489,7 +512,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     dataset = commands.add_parser(
         "dataset",
-        help="benchmark datasets: generate, check",
+        help="benchmark datasets: generate, import-thesis, check",
         description="Karel benchmark datasets in the versioned JSON format "
         "(envs/karel/dataset.schema.json).",
     )
@@ -545,13 +568,25 @@ def build_parser() -> argparse.ArgumentParser:
     generate.add_argument("--semantics", default="thesis", choices=karel.SEMANTICS)
     _random_world_flags(generate)
     generate.set_defaults(func=_cmd_dataset_generate)
+    import_thesis = dataset_sub.add_parser(
+        "import-thesis",
+        help="convert the thesis' own Karel set from its Julia file",
+        description="Read the thesis' karel_dataset_experiments.jls (Julia's Serialization "
+        "format), convert its programs and worlds, check that every reference program "
+        "reproduces its traces, and write the dataset atomically (the shipped "
+        "envs/karel/thesis-benchmark.json is this command's output). Problems that cannot be "
+        "represented are left out with a warning, and listed in the file's source.notes.",
+    )
+    import_thesis.add_argument("jls", type=Path, help="the thesis' .jls file")
+    import_thesis.add_argument("--out", type=Path, required=True, help="the dataset to write")
+    import_thesis.set_defaults(func=_cmd_dataset_import_thesis)
     check = dataset_sub.add_parser(
         "check",
         help="validate a dataset and summarise it",
         description="Read a dataset, check every problem (the error names the problem and "
         "field) and print how many problems it has per depth.",
     )
-    check.add_argument("path", type=Path)
+    check.add_argument("path", help="a dataset file, or a shipped set: 'standard' or 'thesis'")
     check.set_defaults(func=_cmd_dataset_check)
 
     bench_cmd = commands.add_parser(
@@ -571,7 +606,8 @@ def build_parser() -> argparse.ArgumentParser:
     run_bench.add_argument(
         "--dataset",
         default="standard",
-        help="a dataset file (its domain is read from it), or 'standard' (default)",
+        help="a dataset file (its domain is read from it), or a shipped set: 'standard' "
+        "(default) or 'thesis' (the thesis' own Karel set)",
     )
     run_bench.add_argument(
         "--domain",
@@ -717,7 +753,9 @@ def _prior_commands(commands) -> None:
     sample.add_argument("--problems", nargs="+", metavar="ID", help="only these problems")
     sample.add_argument("--quiet", action="store_true", help="no progress line")
     for p in (prompt, sample):
-        p.add_argument("--dataset", default="standard", help="a dataset file, or 'standard'")
+        p.add_argument(
+            "--dataset", default="standard", help="a dataset file, 'standard' or 'thesis'"
+        )
         p.add_argument(
             "--template", default="karel", help="'karel' (default), 'sygus' or a template file"
         )
@@ -734,7 +772,9 @@ def _prior_commands(commands) -> None:
         "rules favoured at each depth; --out writes the counts as JSON.",
     )
     build.add_argument("samples", type=Path, help="a samples file (JSONL)")
-    build.add_argument("--dataset", default="standard", help="a dataset file, or 'standard'")
+    build.add_argument(
+        "--dataset", default="standard", help="a dataset file, 'standard' or 'thesis'"
+    )
     build.add_argument("--out", type=Path, help="write the counts here (JSON)")
     build.add_argument("--top", type=int, default=3, help="rules shown per depth (3)")
     build.set_defaults(func=_cmd_prior_build)

@@ -5,6 +5,7 @@
 //! ```text
 //! { "format": "tracesynth-karel-dataset", "version": 1,
 //!   "generator": { ...the parameters that made it, or null... },
+//!   "source": { ...where a set made otherwise comes from (optional)... },
 //!   "problems": [ { "id": "d6-000", "grammar": "thesis", "semantics": "thesis",
 //!                   "program": "(move; ...)", "depth": 6,
 //!                   "examples": [ { "input": W, "trace": [W, ...], "output": W } ],
@@ -59,13 +60,37 @@ pub const DATASET_VERSION: u32 = 1;
 /// The standard set, as shipped in `envs/karel/benchmark.json`.
 const STANDARD: &str = include_str!("../../../envs/karel/benchmark.json");
 
+/// The thesis' own problem set, converted, as shipped in `envs/karel/thesis-benchmark.json`.
+const THESIS: &str = include_str!("../../../envs/karel/thesis-benchmark.json");
+
+/// The names of the sets shipped in the library, for [`Dataset::named`].
+pub const SHIPPED: [&str; 2] = ["standard", "thesis"];
+
 /// A set of Karel synthesis problems.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Dataset {
     /// The generator parameters that made the set, when it was generated.
     pub generator: Option<Generator>,
+    /// Where a set made otherwise comes from, when it says.
+    pub source: Option<Source>,
     /// The problems, in order.
     pub problems: Vec<BenchmarkProblem>,
+}
+
+/// The provenance of a set converted from elsewhere, and what converting it changed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Source {
+    /// The repository the set comes from.
+    pub repository: String,
+    /// The file in that repository.
+    pub path: String,
+    /// The commit the file was taken at.
+    pub commit: String,
+    /// The tool that converted it.
+    pub converted_by: String,
+    /// What the conversion changed, problem by problem, and what it left out.
+    pub notes: Vec<String>,
 }
 
 /// One benchmark problem: demonstrations of a reference program, and held-out worlds.
@@ -135,6 +160,8 @@ struct RawDataset {
     version: u32,
     #[serde(default)]
     generator: Option<Generator>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    source: Option<Source>,
     problems: Vec<serde_json::Value>,
 }
 
@@ -200,6 +227,7 @@ impl Dataset {
         }
         Ok(Dataset {
             generator: raw.generator,
+            source: raw.source,
             problems,
         })
     }
@@ -215,6 +243,7 @@ impl Dataset {
             format: DATASET_FORMAT.into(),
             version: DATASET_VERSION,
             generator: self.generator.clone(),
+            source: self.source.clone(),
             problems,
         };
         serde_json::to_string_pretty(&raw).expect("plain data serializes") + "\n"
@@ -229,6 +258,31 @@ impl Dataset {
             Dataset::from_json(STANDARD).expect("the shipped set is valid (a test checks it)")
         })
         .clone()
+    }
+
+    /// The thesis' own problem set (its `karel_dataset_experiments.jls`, converted by
+    /// `tracesynth dataset import-thesis`), shipped in `envs/karel/thesis-benchmark.json` and
+    /// embedded in the library: every world a demonstration, none held out; [`Dataset::source`]
+    /// says what converting it changed and which problems it could not represent. It is read
+    /// and checked once per process; later calls copy it.
+    pub fn thesis() -> Dataset {
+        static SET: std::sync::OnceLock<Dataset> = std::sync::OnceLock::new();
+        SET.get_or_init(|| {
+            Dataset::from_json(THESIS).expect("the shipped set is valid (a test checks it)")
+        })
+        .clone()
+    }
+
+    /// A shipped set by name (one of [`SHIPPED`]).
+    pub fn named(name: &str) -> Result<Dataset, KarelError> {
+        match name {
+            "standard" => Ok(Dataset::standard()),
+            "thesis" => Ok(Dataset::thesis()),
+            _ => Err(KarelError::invalid(format!(
+                "no shipped dataset {name:?}; known: {}",
+                SHIPPED.join(", ")
+            ))),
+        }
     }
 
     /// Reads a dataset file.
@@ -392,6 +446,30 @@ mod tests {
             );
         }
         assert_eq!(data.generator, Some(Generator::default()));
+        assert_eq!(data.source, None);
+    }
+
+    #[test]
+    fn the_thesis_set_has_its_provenance_and_no_held_out_worlds() {
+        let data = Dataset::named("thesis").unwrap();
+        let source = data
+            .source
+            .as_ref()
+            .expect("a converted set says where it comes from");
+        assert_eq!(source.commit, "fa18c5c8");
+        assert!(source.path.ends_with("karel_dataset_experiments.jls"));
+        assert_eq!(data.generator, None);
+        let (first, last) = (&data.problems[0], data.problems.last().unwrap());
+        assert_eq!((first.id.as_str(), last.id.as_str()), ("t6-000", "t8-049"));
+        for p in &data.problems {
+            assert_eq!((p.examples.len(), p.held_out.len()), (5, 0), "{}", p.id);
+            assert_eq!(p.transfer(&p.program), None);
+        }
+        // Saving writes the provenance back; a set without one writes no `source` field.
+        assert_eq!(Dataset::from_json(&data.to_json()).unwrap(), data);
+        assert!(!Dataset::standard().to_json().contains("\"source\""));
+        let unknown = Dataset::named("nope").unwrap_err().to_string();
+        assert!(unknown.contains("standard, thesis"), "{unknown}");
     }
 
     #[test]

@@ -151,6 +151,7 @@ pub fn generate(params: &Generator) -> Result<Dataset, KarelError> {
     }
     Ok(Dataset {
         generator: Some(params.clone()),
+        source: None,
         problems,
     })
 }

@@ -64,7 +64,8 @@ pub use code::Op;
 pub use compose::Part;
 pub use cursor::ProgramCursor;
 pub use dataset::{
-    write_atomically, BenchmarkProblem, Dataset, HeldOut, DATASET_FORMAT, DATASET_VERSION,
+    write_atomically, BenchmarkProblem, Dataset, HeldOut, Source, DATASET_FORMAT, DATASET_VERSION,
+    SHIPPED,
 };
 pub use domain::KarelDomain;
 pub use env::{action, KarelEnv, KarelVecEnv, Step};

@@ -87,6 +87,36 @@ impl PyDataset {
         Ok(PyDataset { inner })
     }
 
+    /// The thesis' own problem set (`envs/karel/thesis-benchmark.json`), converted from its
+    /// `karel_dataset_experiments.jls` by `tracesynth dataset import-thesis`: every world a
+    /// demonstration, none held out; `source` says what converting it changed.
+    #[staticmethod]
+    fn thesis(py: Python<'_>) -> PyResult<PyDataset> {
+        let inner = py.detach(|| guard(|| Ok(Dataset::thesis())))?;
+        Ok(PyDataset { inner })
+    }
+
+    /// A shipped set by name: one of `Dataset.SHIPPED` (`"standard"`, `"thesis"`).
+    #[staticmethod]
+    fn named(py: Python<'_>, name: &str) -> PyResult<PyDataset> {
+        let inner = py.detach(|| guard(|| Dataset::named(name).map_err(value_error)))?;
+        Ok(PyDataset { inner })
+    }
+
+    /// The names `Dataset.named` takes.
+    #[classattr]
+    #[allow(non_snake_case)] // a constant of the Python class
+    fn SHIPPED() -> Vec<&'static str> {
+        tracesynth_karel::SHIPPED.to_vec()
+    }
+
+    /// The format version this tracesynth reads and writes (the `version` field).
+    #[classattr]
+    #[allow(non_snake_case)] // a constant of the Python class
+    fn VERSION() -> u32 {
+        tracesynth_karel::DATASET_VERSION
+    }
+
     /// Reads and validates a dataset file; `ValueError` names the problem and field at fault.
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf) -> PyResult<PyDataset> {
@@ -115,6 +145,15 @@ impl PyDataset {
     #[getter]
     fn generator(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         let json = serde_json::to_string(&self.inner.generator)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(py.import("json")?.call_method1("loads", (json,))?.unbind())
+    }
+
+    /// Where a set converted from elsewhere comes from and what converting it changed (a
+    /// dict: `repository`, `path`, `commit`, `converted_by`, `notes`), or `None`.
+    #[getter]
+    fn source(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let json = serde_json::to_string(&self.inner.source)
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
         Ok(py.import("json")?.call_method1("loads", (json,))?.unbind())
     }
