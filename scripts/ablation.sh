@@ -1,24 +1,28 @@
 #!/usr/bin/env bash
-# The README's results: the thesis' whole Karel ablation on the standard set, at its budget
-# (100,000) with its beam (10) and with exact enumeration, RQ3's state caps, and the HYSYNTH
-# rows on the stand-in prior (not an LLM) with room for the 13-14-node references, and
-# synthesize's default (probe+traces+depth+keep); then the report. Resumable: a rerun skips
-# finished rows. Usage: bash scripts/ablation.sh [DIR]
+# The README's results: the thesis' Karel ablation on the thesis' own problems (--dataset
+# thesis), at its budget of 100,000 programs. Its prior-free rows and RQ3's state caps under
+# its beam of width 10, once per tie order (5 seeds), and with exact enumeration beside them;
+# then the HYSYNTH rows on the stand-in prior (not an LLM), which the report keeps apart from
+# the thesis' DeepSeek figures; then the report, and the README's section from it.
+# Resumable: a rerun skips finished rows. Usage: bash scripts/ablation.sh [DIR] [DATASET]
 set -euo pipefail
 out=${1:-ablation}
+dataset=${2:-thesis}
 mkdir -p "$out"
 rows="$out/results.jsonl"
+seeds=(0 1 2 3 4)
+run() { tracesynth bench run --dataset "$dataset" --out "$rows" --budget 100000 "$@"; }
 start=$SECONDS
-run() { tracesynth bench run --out "$rows" --budget 100000 "$@"; }
-run --configs all --prior stand-in --beam 10
-run --configs all --prior stand-in
+run --configs prior-free --beam 10 --tie-seeds "${seeds[@]}"
+run --configs prior-free
 for k in 0 1 2 3 5; do
-    run --configs probe+traces+depth --beam 10 --max-states "$k"
+    run --configs probe+traces+depth --beam 10 --tie-seeds "${seeds[@]}" --max-states "$k"
     run --configs probe+traces+depth --max-states "$k"
 done
-run --configs all --prior stand-in --max-size 14
-for extra in "" "--beam 10" "--max-size 14"; do
-    run --configs probe+traces+depth+keep $extra   # the default of synthesize, not a thesis row
-done
+echo "ablation, prior-free: $((SECONDS - start)) s"
+hysynth=(hysynth hysynth+depth hysynth+depth+smoothing hysynth+probe hysynth+traces+probe
+    hysynth+probe+depth hysynth+traces+probe+depth hysynth+traces+probe+depth+smoothing)
+run --configs "${hysynth[@]}" --prior stand-in --beam 10 --tie-seeds "${seeds[@]}"
+run --configs "${hysynth[@]}" --prior stand-in
 echo "ablation: $((SECONDS - start)) s"
 tracesynth bench report "$rows" --out "$out"

@@ -197,3 +197,35 @@ def test_runs_under_other_limits_are_reported_apart(small, tmp_path):
     assert "3 runs" in text
     assert "| baseline, budget 3000, size 14 |" in text
     assert "| baseline, budget 3000, depth 6 |" in text
+
+
+def test_tie_seeds_give_one_run_with_its_spread_and_the_readme_section(small, tmp_path):
+    import gzip
+
+    from tracesynth.report import README_BEGIN, README_END, read_rows, summarise, update_readme
+
+    out = tmp_path / "results.jsonl"
+    args = ["bench", "run", "--out", str(out), "--configs", "baseline", "--budget", "3000"]
+    assert main([*args, "--beam", "10", "--tie-seeds", "0", "1", "2", "--quiet"]) == 0
+    with pytest.raises(ValueError, match="--beam"):
+        main([*args, "--tie-seeds", "1", "--quiet"])
+    rows = read_rows(out)
+    assert sorted({r["config"]["beam"]["tie_seed"] for r in rows}) == [0, 1, 2]
+    (run,) = summarise(rows).values()
+    solved = [sum(r["solved"] for r in rows if r["config"]["beam"]["tie_seed"] == s) for s in (0, 1, 2)]
+    assert run["problems"] == len(small) and run["seeds"] == 3
+    assert run["solved"] == pytest.approx(sum(solved) / 3)
+    assert run["solved_range"] == (min(solved), max(solved))
+    # The results read the same gzipped, and --readme rewrites only the marked section.
+    packed = tmp_path / "results.jsonl.gz"
+    packed.write_bytes(gzip.compress(out.read_bytes()))
+    assert read_rows(packed) == rows
+    readme = tmp_path / "README.md"
+    readme.write_text(f"# Title\n\nbefore\n{README_BEGIN}\nold tables\n{README_END}\nafter\n")
+    assert main(["bench", "report", str(packed), "--readme", str(readme)]) == 0
+    text = readme.read_text()
+    assert text.startswith("# Title\n\nbefore\n") and text.endswith(f"{README_END}\nafter\n")
+    assert "old tables" not in text and "| baseline | 84 / 19,462 |" in text
+    readme.write_text("no markers")
+    with pytest.raises(ValueError, match="section"):
+        main(["bench", "report", str(packed), "--readme", str(readme)])

@@ -233,8 +233,11 @@ def _cmd_bench_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_bench_report(args: argparse.Namespace) -> int:
-    from tracesynth.report import write_report
+    from tracesynth.report import update_readme, write_report
 
+    if args.readme:
+        print(f"wrote {update_readme(args.results, args.readme)}")
+        return 0
     for path in write_report(args.results, args.out):
         print(f"wrote {path}")
     return 0
@@ -670,6 +673,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     report.add_argument("results", type=Path, help="a results file of tracesynth bench run")
     report.add_argument("--out", type=Path, default=Path("report"), help="directory (report)")
+    report.add_argument(
+        "--readme",
+        type=Path,
+        metavar="FILE",
+        help="instead, put the side-by-side tables into FILE between its bench-report markers",
+    )
     report.set_defaults(func=_cmd_bench_report)
     _prior_commands(commands)
     demo = commands.add_parser(

@@ -12,6 +12,7 @@ Plots need matplotlib (``pip install tracesynth[report]``).
 
 from __future__ import annotations
 
+import gzip
 import json
 from collections import defaultdict
 from pathlib import Path
@@ -116,8 +117,12 @@ def _thesis_run(name: str, solved, mean_steps, by_depth) -> dict:
 
 
 def read_rows(path: str | Path) -> list[dict]:
-    """The rows of a results file (a torn last line, from a killed run, is skipped)."""
-    lines = Path(path).read_text().splitlines()
+    """The rows of a results file, plain or gzipped (``.gz``); a torn last line, from a killed
+    run, is skipped."""
+    data = Path(path).read_bytes()
+    if Path(path).suffix == ".gz":
+        data = gzip.decompress(data)
+    lines = data.decode().splitlines()
     rows = []
     for i, line in enumerate(lines):
         try:
@@ -502,6 +507,29 @@ def write_report(results: str | Path, out_dir: str | Path) -> list[Path]:
         tmp.replace(path)
         written.append(path)
     return written
+
+
+README_BEGIN = "<!-- bench report: begin (tracesynth bench report RESULTS --readme README.md) -->"
+README_END = "<!-- bench report: end -->"
+
+
+def readme_section(rows: list[dict]) -> str:
+    """What ``--readme`` puts between the README's markers: the side-by-side tables."""
+    return side_by_side(rows)
+
+
+def update_readme(results: str | Path, readme: str | Path) -> Path:
+    """Replaces the text between the README's bench-report markers by
+    :func:`readme_section` of the results."""
+    path = Path(readme)
+    text = path.read_text()
+    if README_BEGIN not in text or README_END not in text:
+        raise ValueError(f"{path}: no '{README_BEGIN}' ... '{README_END}' section to replace")
+    head, rest = text.split(README_BEGIN, 1)
+    _, tail = rest.split(README_END, 1)
+    section = readme_section(read_rows(results))
+    _write_atomically(path, f"{head}{README_BEGIN}\n\n{section}\n{README_END}{tail}")
+    return path
 
 
 def _write_atomically(path: Path, text: str) -> None:
