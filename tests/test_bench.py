@@ -202,7 +202,7 @@ def test_runs_under_other_limits_are_reported_apart(small, tmp_path):
 def test_tie_seeds_give_one_run_with_its_spread_and_the_readme_section(small, tmp_path):
     import gzip
 
-    from tracesynth.report import README_BEGIN, README_END, read_rows, summarise, update_readme
+    from tracesynth.report import README_BEGIN, README_END, read_rows, summarise
 
     out = tmp_path / "results.jsonl"
     args = ["bench", "run", "--out", str(out), "--configs", "baseline", "--budget", "3000"]
@@ -212,7 +212,8 @@ def test_tie_seeds_give_one_run_with_its_spread_and_the_readme_section(small, tm
     rows = read_rows(out)
     assert sorted({r["config"]["beam"]["tie_seed"] for r in rows}) == [0, 1, 2]
     (run,) = summarise(rows).values()
-    solved = [sum(r["solved"] for r in rows if r["config"]["beam"]["tie_seed"] == s) for s in (0, 1, 2)]
+    seed = lambda r: r["config"]["beam"]["tie_seed"]  # noqa: E731
+    solved = [sum(r["solved"] for r in rows if seed(r) == s) for s in (0, 1, 2)]
     assert run["problems"] == len(small) and run["seeds"] == 3
     assert run["solved"] == pytest.approx(sum(solved) / 3)
     assert run["solved_range"] == (min(solved), max(solved))
