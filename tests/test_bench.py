@@ -199,16 +199,18 @@ def test_runs_under_other_limits_are_reported_apart(small, tmp_path):
     assert "| baseline, budget 3000, depth 6 |" in text
 
 
-def test_tie_seeds_give_one_run_with_its_spread_and_the_readme_section(small, tmp_path):
+def test_tie_seeds_give_one_run_with_its_spread_and_the_readme_section(small, tmp_path, capfd):
     import gzip
 
     from tracesynth.report import README_BEGIN, README_END, read_rows, summarise
 
-    out = tmp_path / "results.jsonl"
-    args = ["bench", "run", "--out", str(out), "--configs", "baseline", "--budget", "3000"]
+    out, data = tmp_path / "results.jsonl", tmp_path / "small.json"
+    small.save(data)
+    args = ["bench", "run", "--dataset", str(data), "--out", str(out), "--configs", "baseline"]
+    args += ["--budget", "3000"]
     assert main([*args, "--beam", "10", "--tie-seeds", "0", "1", "2", "--quiet"]) == 0
-    with pytest.raises(ValueError, match="--beam"):
-        main([*args, "--tie-seeds", "1", "--quiet"])
+    assert main([*args, "--tie-seeds", "1", "--quiet"]) != 0
+    assert "give --beam WIDTH too" in capfd.readouterr().err
     rows = read_rows(out)
     assert sorted({r["config"]["beam"]["tie_seed"] for r in rows}) == [0, 1, 2]
     (run,) = summarise(rows).values()
@@ -228,5 +230,5 @@ def test_tie_seeds_give_one_run_with_its_spread_and_the_readme_section(small, tm
     assert text.startswith("# Title\n\nbefore\n") and text.endswith(f"{README_END}\nafter\n")
     assert "old tables" not in text and "| baseline | 84 / 19,462 |" in text
     readme.write_text("no markers")
-    with pytest.raises(ValueError, match="section"):
-        main(["bench", "report", str(packed), "--readme", str(readme)])
+    assert main(["bench", "report", str(packed), "--readme", str(readme)]) != 0
+    assert "section to replace" in capfd.readouterr().err
