@@ -13,7 +13,7 @@ markdown table of ratios against the named baseline of each workload:
   without traces, against PyPI ``karel`` 1.3.0's rate on the ``karel`` workload.
 
 A workload (the contract shared with the criterion benchmark) is: scanning seeds 0, 1, 2, ...,
-``random_program(grammar, max_depth=9, seed)`` (height 10) on ``World.random(6, 6, seed=seed)``
+``random_program(grammar, max_depth=10, seed)`` on ``World.random(6, 6, seed=seed)``
 (8x8 with the border), keeping the first 256 pairs that execute at least 8 primitive actions
 under the preset.
 The script checks that its workload has the same total action count as the one criterion
@@ -38,7 +38,7 @@ from tracesynth import karel  # noqa: E402
 
 PAIRS = 256
 MIN_ACTIONS = 8
-MAX_DEPTH = 9  # depth from the root at 0: height 10, as the criterion benchmark
+MAX_DEPTH = 10  # as the criterion benchmark
 WORKLOADS = {"karel": "karel", "karel-for-synthesis": "karel-for-synthesis", "thesis": "thesis"}
 
 

@@ -21,10 +21,12 @@ def test_shipped_set_is_the_standard_one_and_fits_the_schema():
     assert data.to_json() == tracesynth.Dataset.standard().to_json()
     jsonschema.validate(json.loads(SHIPPED.read_text()), SCHEMA)
     # The generator's parameters are recorded, and rerunning them reproduces the set: the
-    # first problems of a depth do not depend on how many are asked for.
+    # first problems of a (depth, action target) pair do not depend on how many are asked for,
+    # and depth 7's first 13 are its target-3 share.
     params = data.generator
-    assert params["depths"] == [6, 7, 8] and params["max_size"] == 14
-    again = tracesynth.Dataset.generate(depths=[7], per_depth=4, seed=params["seed"])
+    assert params["depths"] == [6, 7, 8] and params["max_size"] == 12
+    assert params["actions"] == [3, 4, 5, 6]
+    again = tracesynth.Dataset.generate(depths=[7], actions=[3], per_depth=4, seed=params["seed"])
     shipped = [str(data[50 + i].program) for i in range(4)]
     assert [str(again[i].program) for i in range(4)] == shipped
 
@@ -34,14 +36,17 @@ def test_every_shipped_problem_reproduces_and_is_what_it_says():
     texts = set()
     for i in range(len(data)):
         p = data[i]
-        assert p.program.depth == p.depth and p.program.size <= 14
+        assert p.program.depth == p.depth and p.program.size <= 12
         texts.add(str(p.program))
         assert len(p.examples) == 5 and len(p.held_out) == 5
         for world, trace, output in p.examples:
             run = karel.run(p.program, world)
             assert (run.trace, run.final) == (trace, output)
             assert world.rows == world.cols == 6 and world.bag == 0
-        assert any(len(trace) == 6 for _, trace, _ in p.examples), p.id
+        # A depth's 50 problems are shared 13, 13, 12, 12 among the targets 3, 4, 5, 6; a trace
+        # holds the initial state and then one state per action.
+        target = 3 + sum(i % 50 >= start for start in (13, 26, 38))
+        assert any(len(trace) > target for _, trace, _ in p.examples), p.id
         for world, output in p.held_out:
             assert karel.run(p.program, world).final == output
         assert p.transfer(p.program) == 1.0
@@ -63,7 +68,7 @@ def test_a_set_written_by_another_tool_runs_as_it_is(tmp_path):
         )
     doc = {
         "format": "tracesynth-karel-dataset",
-        "version": 1,
+        "version": 2,
         "problems": [
             {
                 "id": "handmade",
@@ -129,6 +134,10 @@ def test_generate_and_check_from_the_command_line(tmp_path, capsys):
     bad.write_text(first.replace('"depth": 7', '"depth": 9', 1))
     assert main(["dataset", "check", str(bad)]) == 2
     assert 'problem 2 ("d7-000"), depth' in capsys.readouterr().err
-    impossible = ["dataset", "generate", "--out", str(out), "--depths", "2", "--per-depth", "1"]
-    assert main(impossible + ["--max-attempts", "2000"]) == 2
-    assert "only 0 of 1 problems of depth 2" in capsys.readouterr().err
+    # The thesis grammar's smallest programs, Start > Block=Action > an action, have depth 3;
+    # their one action makes fewer than the 3 actions of the first target.
+    impossible = ["dataset", "generate", "--out", str(out), "--per-depth", "1"]
+    assert main(impossible + ["--depths", "3", "--max-attempts", "2000"]) == 2
+    assert "only 0 of 1 problems of depth 3 (action target 3)" in capsys.readouterr().err
+    assert main(impossible + ["--depths", "2"]) == 2
+    assert "no program of depth 2" in capsys.readouterr().err

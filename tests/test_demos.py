@@ -8,16 +8,26 @@ import numpy as np
 import pytest
 import tracesynth
 from tracesynth import envs, karel
+from tracesynth.demos import task_max_depth
 
-# Limits that fit every shipped task's reference program (four-corners has 13 nodes).
+# Limits that fit every shipped task's reference program (four-corners has 13 nodes; its
+# depth, 9, is past the thesis' 8, so the tests that run it give task_max_depth's depth).
 LIMITS = {"budget": 1_000_000, "max_size": 14}
+
+
+def test_a_task_gets_the_thesis_depth_or_its_programs_if_deeper():
+    # REPEAT(R=4, (turnLeft; putMarker; WHILE(frontIsClear, move))): Start, Block, REPEAT,
+    # Block, Block after turnLeft, Block after putMarker, WHILE, Block, move: 9 nodes deep.
+    assert task_max_depth("four-corners") == 9
+    # WHILE(frontIsClear, move): Start, Block, WHILE, Block, move: depth 5, within 8.
+    assert task_max_depth("corridor") == 8
 
 
 @pytest.mark.parametrize("task", envs.tasks())
 def test_five_expert_demos_give_a_program_that_transfers(task):
     demos = tracesynth.collect_demos(task, "expert", n=5, seed=0)
     assert all(d.success for d in demos)
-    result = tracesynth.synthesize(demos, **LIMITS)
+    result = tracesynth.synthesize(demos, max_depth=task_max_depth(task), **LIMITS)
     assert result.solved, f"{task}: {result.stats}"
     program, demonstrator = tracesynth.evaluate_transfer(
         result.program, task=task, episodes=100, seed=1_000, demonstrator="expert"
@@ -70,7 +80,12 @@ def test_the_program_policy_acts_as_the_program_runs():
                 break
         if not ended:
             assert info["world"] == expected.final, f"{program} from seed {seed}"
-            policy.predict(obs)
+            try:
+                policy.predict(obs)
+            except ValueError as e:
+                # Started anew it would do nothing here either (a WHILE whose condition the
+                # run made false), so the policy refuses to act, as documented.
+                assert "performs no action" in str(e)
             assert policy.finished == [True], "the program has no action left"
             compared += 1
     assert compared >= 30

@@ -114,6 +114,16 @@ def test_random_worlds_are_seeded_and_keep_hero_and_markers_off_walls():
     assert karel.World.random(seed=1) != karel.World.random(seed=2)
 
 
+def test_depth_counts_nodes_on_the_longest_path_as_the_thesis_does():
+    # Start > Block=Action > move.
+    assert karel.parse("move").depth == 3
+    # The thesis' depth-6 problems: Start(Block=(A; Block=(A; Block=(A; Block=A)))), 9 nodes.
+    four = karel.parse("(pickMarker; move; putMarker; turnLeft)")
+    assert (four.depth, four.size) == (6, 9)
+    # Start > Block=ControlFlow > WHILE > Block=Action > move, and frontIsClear at depth 4.
+    assert karel.parse("WHILE(frontIsClear, move)").depth == 5
+
+
 @pytest.mark.parametrize("grammar", ["thesis", "karel", "karel-for-synthesis"])
 def test_random_programs_print_and_parse_back(grammar):
     for seed in range(300):

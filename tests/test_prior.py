@@ -248,7 +248,7 @@ def test_messy_answers_are_read_through_the_python_api():
     rules = counts.rules
     per_rule = {name: sum(row[i] for row in counts.rows) for i, name in enumerate(rules)}
     # "move" parsed: Start, Block=Action, move. The truncated answer names WHILE,
-    # frontIsClear and move, one use each spread over depths 0-8; the prose names nothing.
+    # frontIsClear and move, one use each spread over depths 1-8; the prose names nothing.
     assert per_rule["move"] == pytest.approx(2.0)
     assert per_rule["WHILE"] == pytest.approx(1.0) and per_rule["Start"] == 1.0
     assert sum(per_rule.values()) == pytest.approx(6.0)
@@ -304,7 +304,7 @@ def test_sample_build_and_bench_run_the_hysynth_rows_end_to_end(small, tmp_path,
         == 0
     )
     out = capfd.readouterr().out
-    assert "parse rate: mean 0.67 over 4 problems" in out and "depth 0: Start 1.00" in out
+    assert "parse rate: mean 0.67 over 4 problems" in out and "depth 1: Start 1.00" in out
     assert ", ".join(f"{pid} 2/3" for pid in small.ids) in out
     loaded = prior.load(tmp_path / "counts.json")
     built = prior.build(samples, small)

@@ -22,7 +22,7 @@ SHIPPED = ROOT / "envs" / "robotball" / "grid-benchmark.json"
 
 @pytest.fixture(scope="module")
 def small():
-    return GridDataset.generate(depths=[6, 7], per_depth=2, seed=4)
+    return GridDataset.generate(depths=[7, 8], per_depth=2, seed=4)
 
 
 def _generate_in_subprocess(threads: str | None) -> str:
@@ -50,7 +50,7 @@ def test_generation_is_seeded_and_independent_of_the_thread_count():
 def test_the_shipped_set_is_the_generators_default_and_fits_the_schema():
     doc = json.loads(SHIPPED.read_text())
     jsonschema.validate(doc, SCHEMA)
-    assert doc["domain"] == "robotball-grid" and doc["version"] == 1
+    assert doc["domain"] == "robotball-grid" and doc["version"] == 2
     assert GridDataset.generate().to_json() == SHIPPED.read_text()
     standard = GridDataset.standard()
     assert len(standard) == 150 and standard.ids == [p["id"] for p in doc["problems"]]
@@ -98,7 +98,8 @@ def test_grid_bench_resumes_without_duplicates_and_the_report_reads_it(small, tm
     base = [r for r in again if r["config"]["name"] == "baseline"]
     solved = sum(r["solved"] for r in base)
     mean = sum(r["enumerated"] for r in base) / len(base)
-    label = "baseline, budget 30000, size 18"
+    # The grid searches to depth 9 and 18 nodes, both past the thesis' Karel limits (8, 12).
+    label = "baseline, budget 30000, size 18, depth 9"
     assert f"| {label} | {solved} | {100 * solved / len(base):.2f} | {mean:.2f} |" in text
 
 
@@ -118,16 +119,16 @@ def test_grid_priors_are_the_stand_in_only(small, tmp_path):
 def test_command_line_detects_the_domain_and_refuses_a_mismatch(tmp_path, capfd):
     data = tmp_path / "grid.json"
     argv = ["dataset", "generate", "--domain", "robotball-grid", "--out", str(data)]
-    assert main(argv + ["--depths", "6", "--per-depth", "2", "--seed", "1"]) == 0
+    assert main(argv + ["--depths", "7", "--per-depth", "2", "--seed", "1"]) == 0
     assert "wrote 2 robotball-grid problems" in capfd.readouterr().out
     assert main(["dataset", "check", str(data)]) == 0
-    assert "2 valid problems (depth 6: 2)" in capfd.readouterr().out
+    assert "2 valid problems (depth 7: 2)" in capfd.readouterr().out
     out = tmp_path / "r.jsonl"
     run = ["bench", "run", "--dataset", str(data), "--out", str(out), "--quiet"]
     assert main(run + ["--configs", "baseline", "--budget", "20000"]) == 0
     rows = [json.loads(line) for line in out.read_text().splitlines()]
-    assert sorted(r["problem"] for r in rows) == ["d6-000", "d6-001"]
-    assert all(r["limits"]["max_size"] == 18 for r in rows)
+    assert sorted(r["problem"] for r in rows) == ["d7-000", "d7-001"]
+    assert all(r["limits"]["max_size"] == 18 and r["limits"]["max_depth"] == 9 for r in rows)
     assert main(run + ["--domain", "karel"]) == 2
     assert "is a robotball-grid dataset, not karel" in capfd.readouterr().err
     karel = tmp_path / "karel.json"

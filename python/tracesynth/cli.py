@@ -24,7 +24,14 @@ GRID = "robotball-grid"
 DOMAINS = ("karel", GRID)
 # The most program nodes by domain when --max-size is not given: (generate, bench run). The
 # grid grammar passes through three rules before any primitive, so its programs are larger.
-MAX_SIZE = {"karel": (14, 12), GRID: (18, 18)}
+MAX_SIZE = {"karel": (12, 12), GRID: (18, 18)}
+# By domain, when not given: the depths generate draws (those of the standard set) and bench
+# run's --max-depth. Depth counts as the thesis counts it (a leaf has depth 1); the grid's
+# shallowest useful depth is 7 (at 6 it has only three-primitive sequences).
+DEPTHS = {"karel": [6, 7, 8], GRID: [7, 8, 9]}
+MAX_DEPTH = {"karel": 8, GRID: 9}
+# Karel's action targets when --actions is not given: those of the standard set.
+ACTIONS = [3, 4, 5, 6]
 
 DEFAULT_PROGRAM = "WHILE(frontIsClear, (move; IF(markersPresent, pickMarker)))"
 DEFAULT_WORLD = """\
@@ -112,7 +119,7 @@ def _cmd_world(args: argparse.Namespace) -> int:
 
 def _cmd_dataset_generate(args: argparse.Namespace) -> int:
     shared = dict(
-        depths=args.depths,
+        depths=args.depths or DEPTHS[args.domain],
         per_depth=args.per_depth,
         worlds=args.worlds,
         held_out=args.held_out,
@@ -137,6 +144,7 @@ def _cmd_dataset_generate(args: argparse.Namespace) -> int:
             bag=args.bag,
             actions=args.actions,
             pick_then_drop=not args.no_pick_then_drop,
+            fill_without_pick_then_drop=not args.no_fill,
             max_size=_max_size(args.max_size, "karel", 0),
             grammar=args.grammar,
             semantics=args.semantics,
@@ -191,7 +199,7 @@ def _cmd_bench_run(args: argparse.Namespace) -> int:
         _config_names(args.configs, args.prior or args.prior_samples),
         args.out,
         budget=args.budget,
-        max_depth=args.max_depth,
+        max_depth=args.max_depth or MAX_DEPTH[domain],
         max_size=_max_size(args.max_size, domain, 1),
         beam=args.beam,
         cycle=args.cycle,
@@ -311,6 +319,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 
     import tracesynth
     from tracesynth import envs
+    from tracesynth.demos import task_max_depth
 
     if args.env == "RobotBall-v0":
         return _cmd_demo_robotball(args)
@@ -344,6 +353,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         match="output" if noisy else "exact",
         cut_loops=noisy,
         budget=args.budget,
+        max_depth=args.max_depth or task_max_depth(task),
         max_size=args.max_size or 14,
     )
     seconds = time.perf_counter() - start
@@ -397,6 +407,7 @@ def _cmd_demo_robotball(args: argparse.Namespace) -> int:
         "exact" if policy == "scripted" else "output",
         config=args.config,
         budget=args.budget,
+        max_depth=args.max_depth or MAX_DEPTH[GRID],
         max_size=args.max_size or 18,
     )
     seconds = time.perf_counter() - start
@@ -495,7 +506,8 @@ def build_parser() -> argparse.ArgumentParser:
         help="generate a dataset with the thesis' generator",
         description="Draw programs of each target depth uniformly (at most --max-size nodes), "
         "run them on random worlds, keep those that pass the filters (Karel: a pick-then-drop "
-        "and exactly --actions actions on some world; robotball-grid: every world changes, at "
+        "on some world and, for each action target, at least that many actions on some world; "
+        "robotball-grid: every world changes, at "
         "most --max-actions changes per world, a grab-carry-drop on some world), deduplicate, "
         "and add held-out worlds. Seeded and deterministic; the defaults make the shipped "
         "standard set of the domain.",
@@ -505,20 +517,34 @@ def build_parser() -> argparse.ArgumentParser:
         "--domain", choices=DOMAINS, default="karel", help="the domain (default karel)"
     )
     generate.add_argument(
-        "--depths", type=int, nargs="+", default=[6, 7, 8], help="target depths (default 6 7 8)"
+        "--depths",
+        type=int,
+        nargs="+",
+        help="target depths, a leaf at depth 1 as the thesis counts (karel 6 7 8, grid 7 8 9)",
     )
     generate.add_argument("--per-depth", type=int, default=50, help="problems per depth (50)")
     generate.add_argument("--worlds", type=int, default=5, help="worlds per problem (default 5)")
     generate.add_argument("--held-out", type=int, default=5, help="held-out worlds (default 5)")
     generate.add_argument("--bag", type=int, default=0, help="markers in the bag (default 0)")
     generate.add_argument(
-        "--actions", type=int, default=5, help="exact actions on some world (default 5)"
+        "--actions",
+        type=int,
+        nargs="+",
+        default=ACTIONS,
+        help="action targets; each depth's problems are shared among them, each with at least "
+        f"that many actions on some world (default {' '.join(map(str, ACTIONS))})",
     )
     generate.add_argument(
         "--no-pick-then-drop", action="store_true", help="drop the pick-then-drop filter"
     )
     generate.add_argument(
-        "--max-size", type=int, help="most program nodes (karel 14, robotball-grid 18)"
+        "--no-fill",
+        action="store_true",
+        help="fail, instead of filling a target's share with programs that pass every filter "
+        "but the pick-then-drop, when --max-attempts give too few",
+    )
+    generate.add_argument(
+        "--max-size", type=int, help="most program nodes (karel 12, robotball-grid 18)"
     )
     generate.add_argument(
         "--sizes",
@@ -535,7 +561,10 @@ def build_parser() -> argparse.ArgumentParser:
         "--no-carry", action="store_true", help="robotball-grid: drop the carry filter"
     )
     generate.add_argument(
-        "--max-attempts", type=int, default=2_000_000, help="attempts per depth (2000000)"
+        "--max-attempts",
+        type=int,
+        default=2_000_000,
+        help="attempts per depth and action target (2000000)",
     )
     generate.add_argument("--grammar", default="thesis", choices=karel.GRAMMARS)
     generate.add_argument("--semantics", default="thesis", choices=karel.SEMANTICS)
@@ -581,7 +610,9 @@ def build_parser() -> argparse.ArgumentParser:
         help="configuration names, 'prior-free' for the rows without a prior, or 'all'",
     )
     run_bench.add_argument("--budget", type=int, default=100_000, help="programs (100000)")
-    run_bench.add_argument("--max-depth", type=int, default=8, help="max depth (default 8)")
+    run_bench.add_argument(
+        "--max-depth", type=int, help="max depth, a leaf at 1 (default karel 8, robotball-grid 9)"
+    )
     run_bench.add_argument(
         "--max-size", type=int, help="max nodes (default karel 12, robotball-grid 18)"
     )
@@ -650,6 +681,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     demo.add_argument("--config", help="synthesis configuration (default probe+traces+depth+keep)")
     demo.add_argument("--budget", type=int, default=1_000_000, help="programs (1000000)")
+    demo.add_argument(
+        "--max-depth",
+        type=int,
+        help="max program depth, a leaf at 1 (Karel: 8, or the task's reference program's "
+        "depth where deeper; the grid: 9)",
+    )
     demo.add_argument(
         "--max-size", type=int, help="max program nodes (14 on Karel, 18 on the grid)"
     )

@@ -7,7 +7,7 @@
   nothing are dropped (repeated states collapse); ``cut_loops`` also cuts out every detour
   that comes back to a state already visited.
 - :func:`demo_problem` turns demos into a synthesis problem; ``tracesynth.synthesize`` takes
-  demos directly.
+  demos directly; :func:`task_max_depth` is a search depth that fits a task.
 - :class:`ProgramPolicy` acts out a program one primitive per step, evaluating conditions on
   the observation alone, with SB3's ``predict`` signature.
 - :func:`evaluate_transfer` measures a program (or policy) on fresh worlds, beside the
@@ -22,7 +22,10 @@ from dataclasses import dataclass, field
 import gymnasium as gym
 import numpy as np
 
-from tracesynth import _core, karel
+from tracesynth import _core, envs, karel
+
+THESIS_MAX_DEPTH = 8
+"""The thesis' search limit on depth (a leaf has depth 1, as ``Program.depth`` counts)."""
 
 
 @dataclass
@@ -123,6 +126,15 @@ def demo_problem(
         trace = demo.trace(cut_loops=cut_loops)
         examples.append((trace[0], trace, trace[-1]))
     return _core.Problem(examples, grammar=grammar, semantics=semantics, match=match)
+
+
+def task_max_depth(task=None) -> int:
+    """A search depth that fits ``task`` (a task name, ``"bench:<id>"`` or a definition): the
+    thesis' max depth 8, or the depth of the task's reference program where that is deeper
+    (``four-corners``' program has depth 9), so that the program the demos show is in reach."""
+    _, spec = envs.task_spec(task)
+    reference = karel.parse(spec["program"], grammar=spec.get("grammar", "thesis"))
+    return max(THESIS_MAX_DEPTH, reference.depth)
 
 
 class ProgramPolicy:

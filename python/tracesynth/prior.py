@@ -341,8 +341,10 @@ def build(samples: str | os.PathLike, dataset) -> dict[str, PriorCounts]:
 
 
 def summary(counts: dict[str, PriorCounts], top: int = 3) -> str:
-    """The parse rates (over all problems, and answers parsed per problem), and per depth the
-    rules the answers use most (their share of the depth's uses, over all problems)."""
+    """The parse rates (over all problems, and answers parsed per problem), and per node depth
+    the rules the answers use most (their share of the depth's uses, over all problems). Node
+    depths count as the thesis counts depth: the root is at depth 1, so ``depth 1`` is the
+    counts' first row."""
     if not counts:
         return "no problems"
     rates = sorted(c.parse_rate for c in counts.values())
@@ -367,13 +369,14 @@ def summary(counts: dict[str, PriorCounts], top: int = 3) -> str:
             continue
         best = sorted(range(len(names)), key=lambda r: -total[r])[:top]
         favoured = ", ".join(f"{names[r]} {total[r] / uses:.2f}" for r in best if total[r] > 0)
-        lines.append(f"depth {d}: {favoured}")
+        lines.append(f"depth {d + 1}: {favoured}")
     return "\n".join(lines)
 
 
 def save(counts: dict[str, PriorCounts], path: str | os.PathLike, samples: str = "") -> None:
-    """Writes counts as JSON (atomically): per problem its rows, answers, parsed answers and
-    parse rate. :func:`load` reads them back."""
+    """Writes counts as JSON (atomically): per problem its rows (row ``d`` counts the nodes at
+    depth ``d + 1``, the root's row first), answers, parsed answers and parse rate.
+    :func:`load` reads them back."""
     first = next(iter(counts.values()), None)
     data = {
         "format": "tracesynth-prior-counts",

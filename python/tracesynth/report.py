@@ -4,9 +4,11 @@ A *run* is one configuration under one setting (its name plus any beam, RQ3 cap,
 equivalence or prior it ran with, its budget, and its size and depth limits where they are not
 the thesis' 12 nodes and depth 8). For every run the tables give the problems solved,
 the solve rate and the mean steps (programs enumerated, an unsolved problem counted by all it
-enumerated), overall and per depth, in the layout of the thesis' Tables 6.1-6.12, and the
-mean held-out transfer of the programs found. A cactus plot shows, per run, how many problems
-are solved within a number of enumerated programs (log x), like the thesis' Figures 6.1-6.8.
+enumerated), overall and per depth (the reference program's depth, counted as the thesis
+counts it, so a set's depth-6 column lines up with the thesis' depth 6), in the layout of the
+thesis' Tables 6.1-6.12, and the mean held-out transfer of the programs found. A cactus plot
+shows, per run, how many problems are solved within a number of enumerated programs (log x),
+like the thesis' Figures 6.1-6.8.
 Plots need matplotlib (``pip install tracesynth[report]``).
 """
 
@@ -153,7 +155,7 @@ def setting(row: dict) -> str:
 
 def _limit_parts(row: dict) -> int:
     limits = row["limits"]
-    return (limits["max_size"] != 12) + (limits["max_height"] != 9)
+    return (limits["max_size"] != 12) + (limits["max_depth"] != 8)
 
 
 def _setting_parts(row: dict) -> list[str]:
@@ -170,8 +172,8 @@ def _setting_parts(row: dict) -> list[str]:
     parts.append(f"budget {limits['budget']}")
     if limits["max_size"] != 12:
         parts.append(f"size {limits['max_size']}")
-    if limits["max_height"] != 9:
-        parts.append(f"depth {limits['max_height'] - 1}")
+    if limits["max_depth"] != 8:
+        parts.append(f"depth {limits['max_depth']}")
     return parts
 
 

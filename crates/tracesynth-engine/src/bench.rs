@@ -49,7 +49,8 @@ fn fail(message: impl Into<String>) -> BenchError {
 pub trait BenchProblem: Sync {
     /// The problem's id, unique in its set.
     fn id(&self) -> &str;
-    /// The reference program's depth (deepest node, root at 0).
+    /// The reference program's depth, as [`tracesynth_grammar`'s docs](tracesynth_grammar#depth)
+    /// count it (a leaf has depth 1).
     fn depth(&self) -> usize;
     /// The grammar programs are searched in.
     fn grammar(&self) -> &Grammar;
@@ -146,7 +147,7 @@ impl PriorSource {
 /// It is **not an LLM**. It stands in for an LLM that has seen the examples, by sampling
 /// programs near the answer: each sample is the problem's reference program with every node
 /// replaced, with probability `rate`, by a random subtree of the same nonterminal (one rule
-/// drawn uniformly at each node, within [`STAND_IN_MAX_HEIGHT`]). The rules of the samples are
+/// drawn uniformly at each node, within [`STAND_IN_MAX_DEPTH`]). The rules of the samples are
 /// counted per node depth, as HYSYNTH counts an LLM's answers. Lower rates leak more of the
 /// answer, so a result with this prior says how much help it had, and every row and report
 /// names it.
@@ -161,8 +162,8 @@ pub struct StandInPrior {
     pub seed: u64,
 }
 
-/// The height edited samples stay within: the thesis' max depth 8.
-pub const STAND_IN_MAX_HEIGHT: usize = 9;
+/// The depth edited samples stay within: the thesis' max depth 8.
+pub const STAND_IN_MAX_DEPTH: usize = 8;
 
 impl StandInPrior {
     /// The samples for `problem`, deterministic for the seed and the problem's id.
@@ -204,25 +205,27 @@ impl<P: BenchProblem> BenchPrior<P> for StandInPrior {
     }
 }
 
-/// `tree` with each node replaced by a random subtree with probability `rate`.
+/// `tree`, whose root sits `above` nodes below the sample's root, with each node replaced by
+/// a random subtree with probability `rate`.
 fn edit(
     grammar: &Grammar,
     tree: &Program,
     rate: f64,
-    depth: usize,
+    above: usize,
     rng: &mut ChaCha8Rng,
 ) -> Program {
     if rng.random::<f64>() < rate {
         let lhs = grammar.rule(tree.rule).lhs;
-        let height = STAND_IN_MAX_HEIGHT.saturating_sub(depth);
-        if let Some(random) = grammar.random_program_at(rng, lhs, height) {
+        // The subtree's depth adds to the nodes above it.
+        let room = STAND_IN_MAX_DEPTH.saturating_sub(above);
+        if let Some(random) = grammar.random_program_at(rng, lhs, room) {
             return random;
         }
     }
     let children = tree
         .children
         .iter()
-        .map(|c| edit(grammar, c, rate, depth + 1, rng))
+        .map(|c| edit(grammar, c, rate, above + 1, rng))
         .collect();
     Program::new(tree.rule, children)
 }
@@ -240,7 +243,7 @@ pub fn fnv(text: &str) -> u64 {
 pub struct BenchRow {
     /// The problem's id.
     pub problem: String,
-    /// The reference program's depth.
+    /// The reference program's depth (a leaf has depth 1; see [`BenchProblem::depth`]).
     pub depth: usize,
     /// The configuration that ran.
     pub config: Config,

@@ -6,14 +6,21 @@
 //! which domain (Karel, robot-and-ball, SyGuS) a grammar describes.
 //!
 //! # Depth
-//! The thesis counts depth from the root, which is at depth 0, and two measures follow:
-//! - the **node depth** of a rule application, which depth-aware costs `cost(rule, depth)`
-//!   use; see [`Program::nodes_with_depth`];
-//! - the **depth** of a program, the node depth of its deepest node ([`Program::depth`]): the
-//!   benchmark's depth 6, 7 and 8 problems and the search's "max depth 8" use this one.
+//! This is the one place that defines depth for the whole project; everything else links here.
+//! Depth is counted in nodes, as Herb.jl's `depth` and the thesis count it (its benchmark's
+//! depth 6, 7 and 8 problems, §6.1.1-6.1.2, and its search limit "max depth 8"):
+//! - a node's **depth** is the number of nodes on the path from the root to it, the root
+//!   included, so the root has depth 1 and its children depth 2;
+//! - a program's **depth** ([`Program::depth`]) is the depth of its deepest node: the number
+//!   of nodes on its longest root-to-leaf path, so a leaf alone has depth 1. The thesis'
+//!   four-action sequences `Start(Block=(A; Block=(A; Block=(A; Block=A))))` have 9 nodes and
+//!   depth 6.
 //!
-//! The engine bounds programs by [`Program::height`], the number of nodes on the longest path
-//! (`depth + 1`, Herb.jl's `depth`), because that is what the bank's streams are indexed by.
+//! Per-depth tables (depth-aware costs `cost(rule, d)`, rule counts, Probe's fits) are stored
+//! with **row `d` for the nodes at depth `d + 1`**: [`Program::nodes_with_depth`] yields that
+//! row index (the root's is 0), which is the number of edges above the node, the "depth, root
+//! at 0" of the thesis' §5.2 and the row labels of its Tables 5.1 and 5.2. Where such a row is
+//! shown to a user it is labelled with the node depth, `d + 1`.
 //!
 //! ```
 //! use tracesynth_grammar::{Grammar, Program};
@@ -26,10 +33,12 @@
 //! let p = Program::new(plus, vec![Program::leaf(x), Program::new(plus, vec![Program::leaf(x), Program::leaf(x)])]);
 //! g.check(&p).unwrap();
 //! assert_eq!(p.size(), 5);
-//! assert_eq!(p.height(), 3);
-//! assert_eq!(p.depth(), 2);
-//! let depths: Vec<usize> = p.nodes_with_depth().map(|(_, d)| d).collect();
-//! assert_eq!(depths, vec![0, 1, 1, 2, 2]);
+//! // x + (x + x): three nodes on the longest path.
+//! assert_eq!(p.depth(), 3);
+//! assert_eq!(Program::leaf(x).depth(), 1);
+//! // Row indices, root 0: the root, its two children, the inner sum's two leaves.
+//! let rows: Vec<usize> = p.nodes_with_depth().map(|(_, d)| d).collect();
+//! assert_eq!(rows, vec![0, 1, 1, 2, 2]);
 //! ```
 
 #![deny(missing_docs)]
@@ -76,8 +85,8 @@ pub struct Grammar {
     start: NonterminalId,
     /// Rules of each nonterminal, indexed by nonterminal.
     by_lhs: Vec<Vec<RuleId>>,
-    /// Smallest height of a tree rooted at each nonterminal.
-    min_height: Vec<usize>,
+    /// Smallest depth of a tree rooted at each nonterminal.
+    min_depth: Vec<usize>,
 }
 
 /// Why a grammar or a program was rejected.
@@ -166,8 +175,8 @@ impl GrammarBuilder {
         for (i, r) in self.rules.iter().enumerate() {
             by_lhs[r.lhs.0 as usize].push(RuleId(i as u16));
         }
-        let min_height = min_heights(&self.rules, self.nonterminals.len());
-        if let Some(i) = min_height.iter().position(|&h| h == usize::MAX) {
+        let min_depth = min_depths(&self.rules, self.nonterminals.len());
+        if let Some(i) = min_depth.iter().position(|&h| h == usize::MAX) {
             return Err(GrammarError::Unproductive(self.nonterminals[i].clone()));
         }
         Ok(Grammar {
@@ -176,13 +185,13 @@ impl GrammarBuilder {
             rules: self.rules,
             start: NonterminalId(start as u16),
             by_lhs,
-            min_height,
+            min_depth,
         })
     }
 }
 
 /// Fixed point of `h(N) = 1 + min over rules of N of max h(child)`; `usize::MAX` = unproductive.
-fn min_heights(rules: &[Rule], n: usize) -> Vec<usize> {
+fn min_depths(rules: &[Rule], n: usize) -> Vec<usize> {
     let mut h = vec![usize::MAX; n];
     loop {
         let mut changed = false;
@@ -272,9 +281,9 @@ impl Grammar {
         &self.by_lhs[lhs.0 as usize]
     }
 
-    /// The smallest height of any tree rooted at `lhs`.
-    pub fn min_height(&self, lhs: NonterminalId) -> usize {
-        self.min_height[lhs.0 as usize]
+    /// The smallest [depth](crate#depth) of any tree rooted at `lhs`.
+    pub fn min_depth(&self, lhs: NonterminalId) -> usize {
+        self.min_depth[lhs.0 as usize]
     }
 
     /// Checks that `program` is a well-typed derivation from the start symbol.
@@ -304,29 +313,31 @@ impl Grammar {
             .try_for_each(|(&nt, child)| self.check_at(child, nt))
     }
 
-    /// Counts rule uses per node depth (root = 0): `counts[depth][rule]`.
+    /// Counts rule uses per node depth: `counts[row][rule]`, row `d` for the nodes at
+    /// [depth](crate#depth) `d + 1` (the root's row is 0).
     ///
-    /// The outer vector has one row per depth up to the program's deepest node, every row
+    /// The outer vector has one row per depth down to the program's deepest node, every row
     /// `self.len()` long. This is the frequency table of the thesis' Table 5.1.
     pub fn rule_counts_by_depth(&self, program: &Program) -> Vec<Vec<u32>> {
-        let mut counts = vec![vec![0u32; self.len()]; program.height()];
+        let mut counts = vec![vec![0u32; self.len()]; program.depth()];
         for (rule, depth) in program.nodes_with_depth() {
             counts[depth][rule.0 as usize] += 1;
         }
         counts
     }
 
-    /// Draws a random program of height at most `max_height` from the start symbol.
+    /// Draws a random program of [depth](crate#depth) at most `max_depth` from the start
+    /// symbol.
     ///
     /// At every node a rule is chosen uniformly among the rules of the node's nonterminal
-    /// that can still complete within the remaining height. Returns `None` only when no
-    /// program of that height exists. Deterministic for a given RNG state.
+    /// that can still complete within the remaining depth. Returns `None` only when no
+    /// program of that depth exists. Deterministic for a given RNG state.
     pub fn random_program<R: Rng + ?Sized>(
         &self,
         rng: &mut R,
-        max_height: usize,
+        max_depth: usize,
     ) -> Option<Program> {
-        self.random_at(rng, self.start, max_height)
+        self.random_at(rng, self.start, max_depth)
     }
 
     /// [`Grammar::random_program`] from `lhs` instead of the start symbol.
@@ -334,9 +345,9 @@ impl Grammar {
         &self,
         rng: &mut R,
         lhs: NonterminalId,
-        max_height: usize,
+        max_depth: usize,
     ) -> Option<Program> {
-        self.random_at(rng, lhs, max_height)
+        self.random_at(rng, lhs, max_depth)
     }
 
     fn random_at<R: Rng + ?Sized>(
@@ -349,7 +360,7 @@ impl Grammar {
             self.rule(*r)
                 .children
                 .iter()
-                .all(|c| self.min_height(*c) < budget)
+                .all(|c| self.min_depth(*c) < budget)
         };
         let candidates = self.rules_for(lhs).iter().filter(|r| fits(r)).count();
         if budget == 0 || candidates == 0 {
@@ -397,18 +408,21 @@ impl Program {
         1 + self.children.iter().map(Program::size).sum::<usize>()
     }
 
-    /// Number of nodes on the longest root-to-leaf path; a leaf has height 1.
-    pub fn height(&self) -> usize {
-        1 + self.children.iter().map(Program::height).max().unwrap_or(0)
-    }
-
-    /// The depth of the deepest node, the root at depth 0 (the thesis' depth of a program;
-    /// `height() - 1`).
+    /// The program's [depth](crate#depth): the number of nodes on its longest root-to-leaf
+    /// path, so a leaf has depth 1 (Herb.jl's `depth`, the thesis' depth of a program).
     pub fn depth(&self) -> usize {
-        self.height() - 1
+        1 + self.children.iter().map(Program::depth).max().unwrap_or(0)
     }
 
-    /// Every node's rule with its depth from the root (root = 0), in pre-order.
+    /// The same as [`Program::depth`], under the name the engine's beam and enumerator tests
+    /// still call; it goes when they call `depth`.
+    #[doc(hidden)]
+    pub fn height(&self) -> usize {
+        self.depth()
+    }
+
+    /// Every node's rule with its per-depth row index, in pre-order: 0 for the root, the
+    /// node's [depth](crate#depth) minus 1 in general (the index of cost and count rows).
     pub fn nodes_with_depth(&self) -> impl Iterator<Item = (RuleId, usize)> + '_ {
         let mut stack = vec![(self, 0usize)];
         std::iter::from_fn(move || {
@@ -514,13 +528,13 @@ mod tests {
     }
 
     #[test]
-    fn random_programs_respect_the_height_bound_and_are_well_typed() {
+    fn random_programs_respect_the_depth_bound_and_are_well_typed() {
         let (g, _, _) = toy();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-        for h in 1..6 {
+        for d in 1..6 {
             for _ in 0..50 {
-                let p = g.random_program(&mut rng, h).unwrap();
-                assert!(p.height() <= h);
+                let p = g.random_program(&mut rng, d).unwrap();
+                assert!(p.depth() <= d);
                 g.check(&p).unwrap();
             }
         }

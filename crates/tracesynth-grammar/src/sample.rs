@@ -1,11 +1,12 @@
-//! Exactly uniform sampling of programs by height and size, by counting.
+//! Exactly uniform sampling of programs by depth and size, by counting.
 //!
 //! [`Grammar::random_program`] picks a rule uniformly at each node, which favours small
-//! programs: most of its draws are far shallower than their height bound. A benchmark at a
-//! target depth needs every program of that height equally likely. [`ProgramCounts`] counts,
-//! for every nonterminal, height bound and size, how many programs there are, and samples
-//! top-down with those counts, so that each program of exactly the asked height (and at most
-//! the size bound) is drawn with the same probability.
+//! programs: most of its draws are far shallower than their depth bound. A benchmark at a
+//! target depth needs every program of that depth equally likely. [`ProgramCounts`] counts,
+//! for every nonterminal, depth bound and size, how many programs there are, and samples
+//! top-down with those counts, so that each program of exactly the asked depth (and at most
+//! the size bound) is drawn with the same probability. Depth is counted as the
+//! [crate docs](crate#depth) define it: a leaf has depth 1.
 //!
 //! Counts are `f64`: exact up to 2^53 and approximate (by relative 2^-53) beyond, which
 //! changes the sampling probabilities by as little.
@@ -23,9 +24,9 @@ pub fn stream_seed(seed: u64, depth: usize, k: u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// How many programs each nonterminal has, by height bound and size, and exactly uniform
-/// sampling by height from those counts: every program of exactly the asked height (and at
-/// most the size bound) is drawn with the same probability, unlike
+/// How many programs each nonterminal has, by [depth](crate#depth) bound and size, and exactly
+/// uniform sampling by depth from those counts: every program of exactly the asked depth (and
+/// at most the size bound) is drawn with the same probability, unlike
 /// [`Grammar::random_program`], which favours small programs. Counts are `f64`, exact up to
 /// 2^53 and off by a relative 2^-53 beyond, which changes the probabilities as little.
 ///
@@ -40,32 +41,32 @@ pub fn stream_seed(seed: u64, depth: usize, k: u64) -> u64 {
 /// b.rule("g", e, &[e, e]);
 /// let g = b.build().unwrap();
 /// let counts = ProgramCounts::new(&g, 3, 7);
-/// // Height exactly 2: f(x), g(x, x).
+/// // Depth exactly 2: f(x), g(x, x).
 /// assert_eq!(counts.exact(e, 2), 2.0);
 /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
 /// let p = counts.sample(&mut rng, e, 3).unwrap();
-/// assert_eq!(p.height(), 3);
+/// assert_eq!(p.depth(), 3);
 /// ```
 #[derive(Clone, Debug)]
 pub struct ProgramCounts<'g> {
     grammar: &'g Grammar,
-    max_height: usize,
+    max_depth: usize,
     max_size: usize,
-    /// `within[h][nt][s]`: programs rooted at `nt` of height at most `h` and exactly `s` nodes.
+    /// `within[d][nt][s]`: programs rooted at `nt` of depth at most `d` and exactly `s` nodes.
     within: Vec<Vec<Vec<f64>>>,
 }
 
 impl<'g> ProgramCounts<'g> {
-    /// Counts the programs of `grammar` up to height `max_height` and `max_size` nodes.
-    pub fn new(grammar: &'g Grammar, max_height: usize, max_size: usize) -> ProgramCounts<'g> {
+    /// Counts the programs of `grammar` up to depth `max_depth` and `max_size` nodes.
+    pub fn new(grammar: &'g Grammar, max_depth: usize, max_size: usize) -> ProgramCounts<'g> {
         let nts = grammar.nonterminals().len();
         let mut counts = ProgramCounts {
             grammar,
-            max_height,
+            max_depth,
             max_size,
             within: vec![vec![vec![0.0; max_size + 1]; nts]],
         };
-        for h in 1..=max_height {
+        for h in 1..=max_depth {
             let level = (0..nts)
                 .map(|nt| {
                     let mut by_size = vec![0.0; max_size + 1];
@@ -83,31 +84,31 @@ impl<'g> ProgramCounts<'g> {
         counts
     }
 
-    /// The number of programs rooted at `lhs` of height exactly `height` and at most the size
+    /// The number of programs rooted at `lhs` of depth exactly `depth` and at most the size
     /// bound.
-    pub fn exact(&self, lhs: NonterminalId, height: usize) -> f64 {
+    pub fn exact(&self, lhs: NonterminalId, depth: usize) -> f64 {
         (1..=self.max_size)
-            .map(|s| self.exact_sized(lhs, height, s))
+            .map(|s| self.exact_sized(lhs, depth, s))
             .sum()
     }
 
-    /// Draws uniformly among the programs rooted at `lhs` of height exactly `height` and at
-    /// most the size bound; `None` when there are none (or `height` is past the counted
+    /// Draws uniformly among the programs rooted at `lhs` of depth exactly `depth` and at
+    /// most the size bound; `None` when there are none (or `depth` is past the counted
     /// bound).
     pub fn sample<R: Rng + ?Sized>(
         &self,
         rng: &mut R,
         lhs: NonterminalId,
-        height: usize,
+        depth: usize,
     ) -> Option<Program> {
-        if height == 0 || height > self.max_height {
+        if depth == 0 || depth > self.max_depth {
             return None;
         }
         let sizes: Vec<f64> = (0..=self.max_size)
-            .map(|s| self.exact_sized(lhs, height, s))
+            .map(|s| self.exact_sized(lhs, depth, s))
             .collect();
         let size = pick(rng, &sizes)?;
-        Some(self.draw(rng, lhs, height, size, true))
+        Some(self.draw(rng, lhs, depth, size, true))
     }
 
     fn at(&self, h: usize, nt: NonterminalId, s: usize) -> f64 {
@@ -121,7 +122,7 @@ impl<'g> ProgramCounts<'g> {
         self.at(h, nt, s) - self.at(h - 1, nt, s)
     }
 
-    /// By total size: the ways to fill `rule`'s children with programs of height at most `h`.
+    /// By total size: the ways to fill `rule`'s children with programs of depth at most `h`.
     fn children_within(&self, rule: RuleId, h: usize) -> Vec<f64> {
         let dists: Vec<Vec<f64>> = self
             .grammar
@@ -133,8 +134,8 @@ impl<'g> ProgramCounts<'g> {
         convolve(&dists, self.max_size)
     }
 
-    /// The size distribution of each child of `rule` when child `first` is the first of height
-    /// exactly `h - 1` (those before it are lower, those after at most as high).
+    /// The size distribution of each child of `rule` when child `first` is the first of depth
+    /// exactly `h - 1` (those before it are shallower, those after at most as deep).
     fn exact_children(&self, rule: RuleId, h: usize, first: usize) -> Vec<Vec<f64>> {
         let children = &self.grammar.rule(rule).children;
         children
@@ -153,7 +154,7 @@ impl<'g> ProgramCounts<'g> {
             .collect()
     }
 
-    /// A uniform program rooted at `lhs` of exactly `size` nodes and height exactly `h` (when
+    /// A uniform program rooted at `lhs` of exactly `size` nodes and depth exactly `h` (when
     /// `exact`) or at most `h`; the counts say one exists.
     fn draw<R: Rng + ?Sized>(
         &self,
@@ -163,7 +164,7 @@ impl<'g> ProgramCounts<'g> {
         size: usize,
         exact: bool,
     ) -> Program {
-        // Every (rule, first child of height exactly h - 1, child size distributions) option,
+        // Every (rule, first child of depth exactly h - 1, child size distributions) option,
         // with its number of programs.
         let mut options: Vec<(RuleId, Option<usize>, Vec<Vec<f64>>)> = Vec::new();
         let mut weights = Vec::new();
@@ -274,7 +275,7 @@ mod tests {
         b.build().unwrap()
     }
 
-    /// Every program rooted at `nt` of height at most `h`, by brute force.
+    /// Every program rooted at `nt` of depth at most `h`, by brute force.
     fn all(g: &Grammar, nt: NonterminalId, h: usize) -> Vec<Program> {
         if h == 0 {
             return Vec::new();
@@ -308,7 +309,7 @@ mod tests {
             for nt in [NonterminalId(0), NonterminalId(1)] {
                 let exact = all(&g, nt, h)
                     .iter()
-                    .filter(|p| p.height() == h && p.size() <= size)
+                    .filter(|p| p.depth() == h && p.size() <= size)
                     .count();
                 assert_eq!(
                     counts.exact(nt, h),
@@ -320,13 +321,13 @@ mod tests {
     }
 
     #[test]
-    fn samples_are_uniform_over_programs_of_the_height() {
+    fn samples_are_uniform_over_programs_of_the_depth() {
         let g = grammar();
         let (h, size) = (4, 7);
         let counts = ProgramCounts::new(&g, h, size);
         let population: Vec<Program> = all(&g, g.start(), h)
             .into_iter()
-            .filter(|p| p.height() == h && p.size() <= size)
+            .filter(|p| p.depth() == h && p.size() <= size)
             .collect();
         let n = 60 * population.len();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
@@ -363,11 +364,11 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
         assert!(
             counts.sample(&mut rng, g.start(), 3).is_none(),
-            "height 3 needs 3 nodes"
+            "depth 3 needs 3 nodes"
         );
         assert!(
             counts.sample(&mut rng, g.start(), 4).is_none(),
-            "past the counted height"
+            "past the counted depth"
         );
         assert!(counts.sample(&mut rng, g.start(), 0).is_none());
     }

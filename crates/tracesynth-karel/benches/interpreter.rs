@@ -20,7 +20,7 @@ use tracesynth_karel::{
 
 const PAIRS: usize = 256;
 const MIN_ACTIONS: u64 = 8;
-const MAX_HEIGHT: usize = 10;
+const MAX_DEPTH: usize = 10;
 
 struct Workload {
     semantics: Semantics,
@@ -35,7 +35,7 @@ fn workload(preset: &str) -> Workload {
     let mut actions = 0;
     let mut seed = 0;
     while pairs.len() < PAIRS {
-        let program = random_program(&grammar, MAX_HEIGHT, seed).expect("height 10 is reachable");
+        let program = random_program(&grammar, MAX_DEPTH, seed).expect("depth 10 is reachable");
         let world = World::random(&RandomWorld::default(), seed).expect("default parameters");
         let ran = execute(&program, &world, &semantics, false).actions;
         if ran >= MIN_ACTIONS {

@@ -20,7 +20,8 @@
 //! still says something about the rules the model had in mind. As HYSYNTH's non-strict mode
 //! does, every word of its snippets that names a rule (`WHILE`, `move`, `NOT`, `R=3`, in any
 //! case) counts once for that rule; prose outside the snippets is not read. The depth of such
-//! a use is unknown, so its count is spread evenly over the depths `0..=`[`PRIOR_MAX_DEPTH`].
+//! a use is unknown, so its count is spread evenly over the node depths 1 to
+//! [`PRIOR_MAX_DEPTH`] (count rows `0..PRIOR_MAX_DEPTH`; [depth](tracesynth_grammar#depth)).
 //!
 //! ```
 //! use tracesynth_karel::{read_answer, KarelGrammar, Reading};
@@ -38,8 +39,8 @@ use crate::syntax::parse;
 use tracesynth_engine::RuleCounts;
 use tracesynth_grammar::RuleId;
 
-/// The deepest node depth a prior counts for a rule whose depth is unknown: the thesis'
-/// max depth 8.
+/// The deepest node [depth](tracesynth_grammar#depth) a prior counts for a rule whose depth
+/// is unknown: the thesis' max depth 8.
 pub const PRIOR_MAX_DEPTH: usize = 8;
 
 /// What [`read_answer`] found in an answer.
@@ -90,7 +91,7 @@ impl AnswerCounts {
 }
 
 /// Reads every answer and counts its rules: a program's nodes at their depths, an unparsed
-/// answer's named rules spread over the depths `0..=`[`PRIOR_MAX_DEPTH`].
+/// answer's named rules spread over the node depths 1 to [`PRIOR_MAX_DEPTH`].
 ///
 /// ```
 /// use tracesynth_karel::{count_answers, KarelGrammar};
@@ -107,7 +108,7 @@ pub fn count_answers<'a>(
 ) -> AnswerCounts {
     let mut counts = RuleCounts::new(grammar.grammar().len());
     let (mut total, mut parsed) = (0, 0);
-    let share = 1.0 / (PRIOR_MAX_DEPTH + 1) as f64;
+    let share = 1.0 / PRIOR_MAX_DEPTH as f64;
     for answer in answers {
         total += 1;
         match read_answer(answer, grammar) {
@@ -120,8 +121,8 @@ pub fn count_answers<'a>(
             }
             Reading::Rules(rules) => {
                 for rule in rules {
-                    for depth in 0..=PRIOR_MAX_DEPTH {
-                        counts.add(rule, depth, share);
+                    for row in 0..PRIOR_MAX_DEPTH {
+                        counts.add(rule, row, share);
                     }
                 }
             }
@@ -512,16 +513,18 @@ mod tests {
                 .unwrap()
         };
         let rows = c.counts.rows();
-        // (move; turnLeft) is Start(0) > Block=(Action; Block)(1) > move(2), Block=Action(2) > turnLeft(3).
+        // (move; turnLeft) is Start > Block=(Action; Block) > move, Block=Action > turnLeft:
+        // depths 1, 2, 3, 3, 4, rows one less.
         assert_eq!(rows[0][id("Start")], 1.0);
         assert_eq!(rows[1][id("Block=(Action; Block)")], 1.0);
         assert_eq!(rows[2][id("move")], 1.0);
         assert_eq!(rows[2][id("Block=Action")], 1.0);
         assert_eq!(rows[3][id("turnLeft")], 1.0);
-        assert_eq!(rows.len(), PRIOR_MAX_DEPTH + 1);
+        // The unparsed answer's WHILE and frontIsClear, one use each over depths 1 to 8.
+        assert_eq!(rows.len(), 8);
         for row in rows {
-            assert!((row[id("WHILE")] - 1.0 / 9.0).abs() < 1e-12);
-            assert!((row[id("frontIsClear")] - 1.0 / 9.0).abs() < 1e-12);
+            assert!((row[id("WHILE")] - 1.0 / 8.0).abs() < 1e-12);
+            assert!((row[id("frontIsClear")] - 1.0 / 8.0).abs() < 1e-12);
         }
     }
 

@@ -531,10 +531,10 @@ mod tests {
     fn random_code(gi: usize, parts: &[(u64, usize, u8)]) -> Vec<Op> {
         let name = ["thesis", "karel", "karel-for-synthesis"][gi];
         let g = KarelGrammar::by_name(name).unwrap();
-        let min = g.grammar().min_height(g.grammar().start());
+        let min = g.grammar().min_depth(g.grammar().start());
         let mut code = Vec::new();
-        for &(seed, height, wrap) in parts {
-            let part = random_program(&g, height.max(min), seed).unwrap().compile();
+        for &(seed, depth, wrap) in parts {
+            let part = random_program(&g, depth.max(min), seed).unwrap().compile();
             let body = part.len() as u32;
             let cond = Cond {
                 test: crate::Test::ALL[wrap as usize / 4 % 5],

@@ -3,7 +3,7 @@
 //! A dataset is one JSON document (schema: `envs/karel/dataset.schema.json`):
 //!
 //! ```text
-//! { "format": "tracesynth-karel-dataset", "version": 1,
+//! { "format": "tracesynth-karel-dataset", "version": 2,
 //!   "generator": { ...the parameters that made it, or null... },
 //!   "problems": [ { "id": "d6-000", "grammar": "thesis", "semantics": "thesis",
 //!                   "program": "(move; ...)", "depth": 6,
@@ -13,9 +13,14 @@
 //!
 //! Every world `W` is a string in the ASCII world format ([`World::from_ascii`]), the grid the
 //! thesis shows an LLM. A trace runs from the input to the output by the thesis' snapshot rule.
-//! `depth` is the reference program's depth: the depth of its deepest grammar-tree node, the
-//! root at 0, as the thesis counts it. Held-out worlds are never shown
-//! to the synthesizer; they test whether a found program transfers.
+//! `depth` is the reference program's [depth](tracesynth_grammar#depth) as the thesis counts
+//! it: the number of nodes on the longest root-to-leaf path of its grammar tree, so the
+//! thesis' four-action sequences have depth 6. Held-out worlds are never shown to the
+//! synthesizer; they test whether a found program transfers.
+//!
+//! Version 2 counts depth so and lists the generator's action targets (`"actions": [3, 4]`,
+//! each a minimum); version 1 counted depth from the root at 0 and had one exact target, and
+//! is refused rather than read with depths off by one.
 //!
 //! Reading checks everything a search relies on and names the problem and field of the first
 //! fault: known grammar and semantics, a program that parses (line and column) and has the
@@ -54,7 +59,7 @@ use tracesynth_engine::{Example, MatchMode, Problem};
 pub const DATASET_FORMAT: &str = "tracesynth-karel-dataset";
 
 /// The dataset version this crate reads and writes.
-pub const DATASET_VERSION: u32 = 1;
+pub const DATASET_VERSION: u32 = 2;
 
 /// The standard set, as shipped in `envs/karel/benchmark.json`.
 const STANDARD: &str = include_str!("../../../envs/karel/benchmark.json");
@@ -79,7 +84,7 @@ pub struct BenchmarkProblem {
     pub semantics: Semantics,
     /// The reference program.
     pub program: KarelProgram,
-    /// The reference program's depth (deepest node, root at 0).
+    /// The reference program's [depth](tracesynth_grammar#depth) (a leaf has depth 1).
     pub depth: usize,
     /// The demonstrations the synthesizer sees.
     pub examples: Vec<Example<World>>,
@@ -169,20 +174,12 @@ struct RawHeldOut {
 impl Dataset {
     /// Reads and validates a dataset; the error names the problem and field at fault.
     pub fn from_json(text: &str) -> Result<Dataset, KarelError> {
-        let raw: RawDataset = serde_json::from_str(text)
-            .map_err(|e| KarelError::invalid(format!("not a dataset: {e}")))?;
-        if raw.format != DATASET_FORMAT {
-            return Err(KarelError::invalid(format!(
-                "format is {:?}, expected {DATASET_FORMAT:?}",
-                raw.format
-            )));
-        }
-        if raw.version != DATASET_VERSION {
-            return Err(KarelError::invalid(format!(
-                "dataset version {} is not supported (this tracesynth reads version {DATASET_VERSION})",
-                raw.version
-            )));
-        }
+        let not_a_dataset =
+            |e: serde_json::Error| KarelError::invalid(format!("not a dataset: {e}"));
+        let value: serde_json::Value = serde_json::from_str(text).map_err(not_a_dataset)?;
+        // The header first: an older version's fields need not parse as this version's.
+        check_header(&value)?;
+        let raw: RawDataset = serde_json::from_value(value).map_err(not_a_dataset)?;
         let mut ids = HashSet::new();
         let mut problems = Vec::with_capacity(raw.problems.len());
         for (i, value) in raw.problems.into_iter().enumerate() {
@@ -221,7 +218,7 @@ impl Dataset {
     }
 
     /// The standard set shipped in `envs/karel/benchmark.json` (embedded in the library): 150
-    /// problems, 50 at each of depths 6, 7 and 8, made by [`Generator::default`]. It is read
+    /// problems, 50 at each of the thesis' depths 6, 7 and 8, made by [`Generator::default`]. It is read
     /// and checked once per process; later calls copy it.
     pub fn standard() -> Dataset {
         static SET: std::sync::OnceLock<Dataset> = std::sync::OnceLock::new();
@@ -242,6 +239,27 @@ impl Dataset {
     /// Writes the dataset to `path` atomically: to a temporary file beside it, then renamed.
     pub fn save(&self, path: &Path) -> Result<(), KarelError> {
         write_atomically(path, self.to_json().as_bytes())
+    }
+}
+
+fn check_header(value: &serde_json::Value) -> Result<(), KarelError> {
+    let format = &value["format"];
+    if format != DATASET_FORMAT {
+        return Err(KarelError::invalid(format!(
+            "format is {format}, expected {DATASET_FORMAT:?}"
+        )));
+    }
+    match value["version"].as_u64() {
+        Some(v) if v == u64::from(DATASET_VERSION) => Ok(()),
+        Some(1) => Err(KarelError::invalid(format!(
+            "dataset version 1 counted depth from the root at 0 and had one exact action target; \
+             this tracesynth reads version {DATASET_VERSION} (depth as the thesis counts it): \
+             regenerate the set with `tracesynth dataset generate`"
+        ))),
+        _ => Err(KarelError::invalid(format!(
+            "dataset version {} is not supported (this tracesynth reads version {DATASET_VERSION})",
+            value["version"]
+        ))),
     }
 }
 
@@ -406,7 +424,8 @@ mod tests {
         };
         use serde_json::json;
         let cases: Vec<(String, &str)> = vec![
-            (with(&|v| v["version"] = json!(2)), "version 2 is not supported"),
+            (with(&|v| v["version"] = json!(3)), "version 3 is not supported"),
+            (with(&|v| v["version"] = json!(1)), "version 1 counted depth from the root at 0"),
             (with(&|v| v["format"] = json!("other")), "format is \"other\""),
             (with(&|v| v["problems"][0]["grammar"] = json!("lisp")), "problem 0 (\"d6-000\"), grammar"),
             (with(&|v| v["problems"][0]["semantics"] = json!("x")), "problem 0 (\"d6-000\"), semantics"),
@@ -419,8 +438,9 @@ mod tests {
             (with(&|v| v["problems"][0]["examples"][2]["trace"][1] = json!("##\n")), "problem 0 (\"d6-000\"), examples[2].trace[1]"),
             (
                 with(&|v| {
+                    // A state repeated: no run's trace has that, whatever its length.
                     let t = v["problems"][0]["examples"][1]["trace"].as_array_mut().unwrap();
-                    t.swap(1, 2);
+                    t.insert(1, t[0].clone());
                 }),
                 "problem 0 (\"d6-000\"), examples[1]: the program does not reproduce",
             ),

@@ -1,18 +1,29 @@
 //! The thesis' dataset generator (Section 6.1.2), seeded and deterministic.
 //!
-//! For each target depth, attempts are numbered 0, 1, 2, ...; attempt `k` draws, from its own
-//! seeded stream, a program of exactly that depth (its deepest node at that depth from the
-//! root), uniformly among the programs of the grammar with that depth and at most `max_size`
-//! nodes ([`ProgramCounts`]), and `worlds` random worlds (plus `held_out` more). It runs the program on them with traces by the
-//! thesis' snapshot rule and accepts it when
+//! Each target depth's problems are shared among the action targets, as the thesis built its
+//! datasets for several action targets. For each (depth, target) pair, attempts are numbered
+//! 0, 1, 2, ...; attempt `k` draws, from its own seeded stream, a program of exactly that depth
+//! ([depth](tracesynth_grammar#depth) as the thesis counts it: a leaf has depth 1),
+//! uniformly among the programs of the grammar with that depth and at most `max_size` nodes
+//! ([`ProgramCounts`]), and `worlds` random worlds (plus `held_out` more). It runs the program
+//! on them with traces by the thesis' snapshot rule and accepts it when
 //!
 //! - it finishes on every world (no crash, no limit);
 //! - **pick-then-drop** (when asked): on at least one world the hero picks a marker at a cell
 //!   A, moves at least once, then drops one at a different cell B, never picks at B afterwards,
 //!   and at the end B holds more markers than at the start and A fewer;
-//! - **action count**: on at least one world the trace has exactly `actions` snapshots after
-//!   the initial state;
-//! - its printed text differs from every program accepted before at that depth.
+//! - **action count**: on at least one world the trace has at least the target's number of
+//!   snapshots after the initial state (the thesis: "a specified minimum number of
+//!   intermediate states");
+//! - its printed text differs from every program accepted before at that depth, for any
+//!   target.
+//!
+//! Few shallow programs carry: at depth 6 and 12 nodes only 15 do (the four-action sequences
+//! `(pickMarker; move; putMarker; turnLeft)` and the like). With `fill_without_pick_then_drop`,
+//! a pair whose `max_attempts` attempts give fewer than its share of problems takes the rest,
+//! in attempt order, from the attempts that passed every filter but the pick-then-drop; the
+//! thesis' released set has the same make-up at depth 6 (those 15 first, then programs such
+//! as `(turnLeft; IF(noMarkersPresent, turnRight))`).
 //!
 //! Attempts run in parallel batches but are accepted in attempt order, so the dataset depends
 //! only on the parameters, never on the thread count.
@@ -40,9 +51,10 @@ pub struct Generator {
     pub grammar: String,
     /// The semantics traces are made under.
     pub semantics: String,
-    /// Target depths (of the deepest node, the root at 0).
+    /// Target depths ([depth](tracesynth_grammar#depth): a leaf has depth 1).
     pub depths: Vec<usize>,
-    /// Problems per depth.
+    /// Problems per depth, shared as evenly as possible among the action targets (the first
+    /// targets take the remainder).
     pub per_depth: usize,
     /// Worlds shown to the synthesizer per problem.
     pub worlds: usize,
@@ -52,26 +64,30 @@ pub struct Generator {
     pub world: RandomWorld,
     /// Markers in the hero's bag at the start.
     pub bag: u32,
-    /// Snapshots after the initial state that at least one world's trace must have exactly.
-    pub actions: usize,
+    /// The action targets: a problem drawn for target `t` has a shown world whose trace has at
+    /// least `t` snapshots after the initial state.
+    pub actions: Vec<usize>,
     /// Whether at least one world must show a pick-then-drop.
     pub pick_then_drop: bool,
+    /// When a (depth, target) pair's `max_attempts` attempts give fewer problems that pass
+    /// every filter than its share, fill the rest with programs that pass every filter but the
+    /// pick-then-drop (in attempt order), as the thesis' released set does at depth 6.
+    pub fill_without_pick_then_drop: bool,
     /// The most nodes a program may have.
     pub max_size: usize,
     /// The seed of everything random.
     pub seed: u64,
-    /// Attempts per depth before giving up.
+    /// Attempts per (depth, action target) before giving up.
     pub max_attempts: u64,
 }
 
 impl Default for Generator {
-    /// The thesis' set: the thesis grammar and semantics, 50 problems at each of depths 6, 7
-    /// and 8, 5 worlds of 8x8 with the border (walls with probability 0.1, 1 to 5 markers, an
-    /// empty bag), exactly 5 actions and a pick-then-drop on some world, and 5 held-out worlds.
-    /// Programs have at most 14 nodes: the thesis' filters pass no depth-8 program of 12 nodes
-    /// or fewer (none in 2,000,000 attempts), and 14 is the smallest bound that yields them.
-    /// The thesis' search builds at most 12 nodes, so a depth-8 problem is solved by a smaller
-    /// program that behaves the same on its worlds, or not at all.
+    /// The standard set: the thesis grammar and semantics, 50 problems at each of the thesis'
+    /// depths 6, 7 and 8, 5 worlds of 8x8 with the border (walls with probability 0.1, 1 to 5
+    /// markers, an empty bag), action targets 3, 4, 5 and 6 (a carry takes 3 actions), a
+    /// pick-then-drop on some world where the attempts find enough (at depth 6 only 15
+    /// programs carry, so the rest are filled), 5 held-out worlds, and at most 12 nodes, the
+    /// thesis' shape limit, so that the thesis' search can build every reference program.
     fn default() -> Self {
         Generator {
             grammar: "thesis".into(),
@@ -82,9 +98,10 @@ impl Default for Generator {
             held_out: 5,
             world: RandomWorld::default(),
             bag: 0,
-            actions: 5,
+            actions: vec![3, 4, 5, 6],
             pick_then_drop: true,
-            max_size: 14,
+            fill_without_pick_then_drop: true,
+            max_size: 12,
             seed: 0,
             max_attempts: 2_000_000,
         }
@@ -94,6 +111,14 @@ impl Default for Generator {
 /// Attempts run together before accepting in order.
 const BATCH: u64 = 1024;
 
+/// What every attempt shares: the parameters, the grammar, the semantics and the counts.
+struct Context<'a> {
+    params: &'a Generator,
+    grammar: &'a KarelGrammar,
+    semantics: &'a Semantics,
+    counts: ProgramCounts<'a>,
+}
+
 /// Generates the dataset `params` describe.
 pub fn generate(params: &Generator) -> Result<Dataset, KarelError> {
     let grammar = KarelGrammar::by_name(&params.grammar)?;
@@ -101,39 +126,27 @@ pub fn generate(params: &Generator) -> Result<Dataset, KarelError> {
     if params.worlds == 0 {
         return Err(KarelError::invalid("a problem needs at least one world"));
     }
-    let max_height = params.depths.iter().copied().max().unwrap_or(0) + 1;
-    let counts = ProgramCounts::new(grammar.grammar(), max_height, params.max_size);
+    if params.actions.is_empty() {
+        return Err(KarelError::invalid("give at least one action target"));
+    }
+    let max_depth = params.depths.iter().copied().max().unwrap_or(0);
+    let counts = ProgramCounts::new(grammar.grammar(), max_depth, params.max_size);
+    let ctx = Context {
+        params,
+        grammar: &grammar,
+        semantics: &semantics,
+        counts,
+    };
     let mut problems = Vec::new();
     for &depth in &params.depths {
-        if counts.exact(grammar.grammar().start(), depth + 1) == 0.0 {
+        if ctx.counts.exact(grammar.grammar().start(), depth) == 0.0 {
             return Err(KarelError::invalid(format!(
                 "the {} grammar has no program of depth {depth} with at most {} nodes",
                 grammar.name(),
                 params.max_size
             )));
         }
-        let attempt = |k: u64| attempt(params, &grammar, &semantics, &counts, depth, k);
-        let mut seen = HashSet::new();
-        let mut found = Vec::new();
-        let mut next = 0;
-        while found.len() < params.per_depth {
-            if next >= params.max_attempts {
-                return Err(KarelError::invalid(format!(
-                    "only {} of {} problems of depth {depth} in {} attempts; relax the filters or raise max_attempts",
-                    found.len(),
-                    params.per_depth,
-                    params.max_attempts
-                )));
-            }
-            let end = (next + BATCH).min(params.max_attempts);
-            let batch: Vec<Option<Accepted>> = (next..end).into_par_iter().map(attempt).collect();
-            next = end;
-            for accepted in batch.into_iter().flatten() {
-                if found.len() < params.per_depth && seen.insert(accepted.program.to_string()) {
-                    found.push(accepted);
-                }
-            }
-        }
+        let found = at_depth(&ctx, depth)?;
         problems.extend(
             found
                 .into_iter()
@@ -155,24 +168,90 @@ pub fn generate(params: &Generator) -> Result<Dataset, KarelError> {
     })
 }
 
+/// How many of a depth's `per_depth` problems each action target gets: as even as possible,
+/// the first targets taking the remainder.
+fn shares(per_depth: usize, targets: usize) -> impl Iterator<Item = usize> {
+    (0..targets).map(move |i| per_depth / targets + usize::from(i < per_depth % targets))
+}
+
+/// The problems of one depth, target after target, with distinct texts across targets.
+fn at_depth(ctx: &Context, depth: usize) -> Result<Vec<Accepted>, KarelError> {
+    let params = ctx.params;
+    let mut seen = HashSet::new();
+    let mut found = Vec::new();
+    let targets = params.actions.iter();
+    for (&target, share) in targets.zip(shares(params.per_depth, params.actions.len())) {
+        found.extend(for_target(ctx, depth, target, share, &mut seen)?);
+    }
+    Ok(found)
+}
+
+/// `share` problems of `depth` for action `target` whose texts are not in `seen` (which
+/// takes theirs): those that pass every filter, in attempt order; if `max_attempts` give too
+/// few and `fill_without_pick_then_drop` is set, then those that pass every filter but the
+/// pick-then-drop, in attempt order.
+fn for_target(
+    ctx: &Context,
+    depth: usize,
+    target: usize,
+    share: usize,
+    seen: &mut HashSet<String>,
+) -> Result<Vec<Accepted>, KarelError> {
+    let params = ctx.params;
+    // Each pair has its own streams, so a target's problems do not depend on the others.
+    let seed = stream_seed(params.seed, depth, target as u64);
+    let attempt = |k: u64| attempt(ctx, depth, target, stream_seed(seed, depth, k));
+    let (mut found, mut spare) = (Vec::new(), Vec::new());
+    // `found` takes at most `share` texts that a spare may share, so twice `share` distinct
+    // spares leave enough.
+    let mut spare_texts = HashSet::new();
+    let mut next = 0;
+    while found.len() < share && next < params.max_attempts {
+        let end = (next + BATCH).min(params.max_attempts);
+        let batch: Vec<Option<Accepted>> = (next..end).into_par_iter().map(attempt).collect();
+        next = end;
+        for accepted in batch.into_iter().flatten() {
+            let text = accepted.program.to_string();
+            if !accepted.carried {
+                if spare.len() < 2 * share && !seen.contains(&text) && spare_texts.insert(text) {
+                    spare.push(accepted);
+                }
+            } else if found.len() < share && seen.insert(text) {
+                found.push(accepted);
+            }
+        }
+    }
+    for accepted in spare {
+        if found.len() < share && seen.insert(accepted.program.to_string()) {
+            found.push(accepted);
+        }
+    }
+    if found.len() < share {
+        return Err(KarelError::invalid(format!(
+            "only {} of {share} problems of depth {depth} (action target {target}) in {} attempts; relax the filters or raise max_attempts",
+            found.len(),
+            params.max_attempts
+        )));
+    }
+    Ok(found)
+}
+
 /// A program that passed the filters, with its demonstrations.
 struct Accepted {
     program: KarelProgram,
     examples: Vec<Example<World>>,
     held_out: Vec<HeldOut>,
+    /// Whether it passed the pick-then-drop filter (always, when that filter is off).
+    carried: bool,
 }
 
-fn attempt(
-    params: &Generator,
-    grammar: &KarelGrammar,
-    semantics: &Semantics,
-    counts: &ProgramCounts,
-    depth: usize,
-    k: u64,
-) -> Option<Accepted> {
-    let mut rng = ChaCha8Rng::seed_from_u64(stream_seed(params.seed, depth, k));
-    let tree = counts.sample(&mut rng, grammar.grammar().start(), depth + 1)?;
-    let program = grammar.from_tree(&tree).ok()?;
+fn attempt(ctx: &Context, depth: usize, target: usize, seed: u64) -> Option<Accepted> {
+    let (params, semantics) = (ctx.params, ctx.semantics);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let tree = ctx
+        .counts
+        .sample(&mut rng, ctx.grammar.grammar().start(), depth)?;
+    let program = ctx.grammar.from_tree(&tree).ok()?;
     let mut world = || {
         World::random(&params.world, rng.random::<u64>())
             .map(|w| w.with_bag(params.bag))
@@ -194,9 +273,10 @@ fn attempt(
             output: run.final_world,
         });
     }
-    let counted = examples.iter().any(|e| e.trace.len() == params.actions + 1);
+    // A trace holds the initial state and then one snapshot per action that changed it.
+    let counted = examples.iter().any(|e| e.trace.len() > target);
     let carried = !params.pick_then_drop || examples.iter().any(|e| pick_then_drop(&e.trace));
-    if !counted || !carried {
+    if !counted || !(carried || params.fill_without_pick_then_drop) {
         return None;
     }
     let mut held_out = Vec::with_capacity(held.len());
@@ -214,6 +294,7 @@ fn attempt(
         program,
         examples,
         held_out,
+        carried,
     })
 }
 
@@ -314,9 +395,10 @@ mod tests {
 
     #[test]
     fn generation_is_deterministic_filtered_and_thread_independent() {
+        // One problem per action target at each depth, all of them carrying.
         let params = Generator {
-            depths: vec![6, 7],
-            per_depth: 3,
+            depths: vec![7, 8],
+            per_depth: 4,
             seed: 11,
             ..Generator::default()
         };
@@ -327,10 +409,10 @@ mod tests {
             .unwrap();
         let b = pool.install(|| generate(&params).unwrap());
         assert_eq!(a, b);
-        assert_eq!(a.problems.len(), 6);
+        assert_eq!(a.problems.len(), 8);
         let grammar = KarelGrammar::by_name("thesis").unwrap();
         let mut texts = HashSet::new();
-        for p in &a.problems {
+        for (i, p) in a.problems.iter().enumerate() {
             assert!(
                 texts.insert(p.program.to_string()),
                 "duplicate {}",
@@ -340,7 +422,8 @@ mod tests {
             assert_eq!(tree.depth(), p.depth);
             assert!(tree.size() <= params.max_size);
             assert_eq!((p.examples.len(), p.held_out.len()), (5, 5));
-            assert!(p.examples.iter().any(|e| e.trace.len() == 6));
+            let target = params.actions[i % 4];
+            assert!(p.examples.iter().any(|e| e.trace.len() > target));
             assert!(p.examples.iter().any(|e| pick_then_drop(&e.trace)));
             for e in &p.examples {
                 assert_eq!((e.input.rows(), e.input.cols(), e.input.bag()), (6, 6, 0));
@@ -351,5 +434,75 @@ mod tests {
         }
         let other = generate(&Generator { seed: 12, ..params }).unwrap();
         assert_ne!(other.problems[0].program, a.problems[0].program);
+    }
+
+    #[test]
+    fn targets_share_a_depth_evenly_and_draw_on_their_own() {
+        assert_eq!(shares(50, 4).collect::<Vec<_>>(), vec![13, 13, 12, 12]);
+        assert_eq!(shares(2, 3).collect::<Vec<_>>(), vec![1, 1, 0]);
+        let both = Generator {
+            depths: vec![7],
+            per_depth: 4,
+            actions: vec![3, 5],
+            ..Generator::default()
+        };
+        let only_five = Generator {
+            per_depth: 2,
+            actions: vec![5],
+            ..both.clone()
+        };
+        let (both, only_five) = (generate(&both).unwrap(), generate(&only_five).unwrap());
+        // Target 5's draws do not depend on target 3's (which here took none of its texts).
+        let taken: HashSet<String> = both.problems[..2]
+            .iter()
+            .map(|p| p.program.to_string())
+            .collect();
+        let fives: Vec<String> = only_five
+            .problems
+            .iter()
+            .map(|p| p.program.to_string())
+            .collect();
+        assert!(fives.iter().all(|t| !taken.contains(t)));
+        let later: Vec<String> = both.problems[2..]
+            .iter()
+            .map(|p| p.program.to_string())
+            .collect();
+        assert_eq!(later, fives);
+        for p in &both.problems[2..] {
+            assert!(p.examples.iter().any(|e| e.trace.len() > 5));
+        }
+        let none = Generator {
+            actions: vec![],
+            ..Generator::default()
+        };
+        assert!(generate(&none).is_err());
+    }
+
+    #[test]
+    fn a_share_without_enough_carries_is_filled_or_fails() {
+        // No depth-6 program that carries makes 5 actions: a carry at depth 6 is a sequence
+        // of 4 actions, and deeper loops or a fifth action do not fit.
+        let params = Generator {
+            depths: vec![6],
+            per_depth: 2,
+            actions: vec![5],
+            max_attempts: 20_000,
+            ..Generator::default()
+        };
+        let filled = generate(&params).unwrap();
+        assert_eq!(filled.problems.len(), 2);
+        for p in &filled.problems {
+            assert!(p.examples.iter().all(|e| !pick_then_drop(&e.trace)));
+            assert!(p.examples.iter().any(|e| e.trace.len() > 5));
+        }
+        let strict = Generator {
+            fill_without_pick_then_drop: false,
+            ..params
+        };
+        let e = generate(&strict).unwrap_err().to_string();
+        assert!(
+            e.contains("only 0 of 2 problems of depth 6 (action target 5) in 20000 attempts"),
+            "{e}"
+        );
     }
 }

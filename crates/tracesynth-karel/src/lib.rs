@@ -76,7 +76,7 @@ pub use interp::{
 };
 pub use obs::channels;
 pub use prior::{LlmSamples, Prior, PriorSource, StandInPrior};
-pub use random::{random_program, MAX_RANDOM_HEIGHT};
+pub use random::{random_program, MAX_RANDOM_DEPTH};
 pub use render::{render_rgb, render_rgb_into, render_rgb_padded, CELL_PIXELS};
 pub use semantics::{BagRule, Budget, Counting, FailureRule, Semantics, WhileCap};
 pub use syntax::{parse, MAX_NESTING};

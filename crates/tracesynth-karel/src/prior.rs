@@ -198,7 +198,7 @@ mod tests {
         assert!(a.iter().any(|s| *s != tree), "edits happen at rate 0.3");
         for s in &a {
             problem.grammar.grammar().check(s).unwrap();
-            assert!(s.height() <= tracesynth_engine::bench::STAND_IN_MAX_HEIGHT);
+            assert!(s.depth() <= tracesynth_engine::bench::STAND_IN_MAX_DEPTH);
         }
         assert!(Prior::StandIn(noisy)
             .source()

@@ -6,29 +6,30 @@ use crate::grammar::KarelGrammar;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-/// The largest `max_height` [`random_program`] accepts: deeper trees would nest beyond what
+/// The largest `max_depth` [`random_program`] accepts: deeper trees would nest beyond what
 /// the parser reads back ([`crate::MAX_NESTING`]).
-pub const MAX_RANDOM_HEIGHT: usize = 256;
+pub const MAX_RANDOM_DEPTH: usize = 256;
 
-/// A random program of height at most `max_height` (grammar-tree height, Herb.jl's depth),
-/// drawn by [`tracesynth_grammar::Grammar::random_program`]; deterministic for `seed` on
-/// every platform.
+/// A random program of depth at most `max_depth` (grammar-tree depth as
+/// [`tracesynth_grammar`'s docs](tracesynth_grammar#depth) count it, a leaf at 1), drawn by
+/// [`tracesynth_grammar::Grammar::random_program`]; deterministic for `seed` on every
+/// platform.
 pub fn random_program(
     grammar: &KarelGrammar,
-    max_height: usize,
+    max_depth: usize,
     seed: u64,
 ) -> Result<KarelProgram, KarelError> {
-    if max_height > MAX_RANDOM_HEIGHT {
+    if max_depth > MAX_RANDOM_DEPTH {
         return Err(KarelError::invalid(format!(
-            "max height {max_height} is above {MAX_RANDOM_HEIGHT}, the most random programs may have"
+            "max depth {max_depth} is above {MAX_RANDOM_DEPTH}, the most random programs may have"
         )));
     }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let tree = grammar.grammar().random_program(&mut rng, max_height).ok_or_else(|| {
+    let tree = grammar.grammar().random_program(&mut rng, max_depth).ok_or_else(|| {
         KarelError::invalid(format!(
-            "the {} grammar has no program of height {max_height} or less (its smallest has height {})",
+            "the {} grammar has no program of depth {max_depth} or less (its smallest has depth {})",
             grammar.name(),
-            grammar.grammar().min_height(grammar.grammar().start())
+            grammar.grammar().min_depth(grammar.grammar().start())
         ))
     })?;
     grammar.from_tree(&tree)

@@ -5,7 +5,7 @@
 //!   nested, whitespace-laden and paren-less spellings read the same; the parser accepts a
 //!   program exactly when `KarelGrammar::validate` does.
 //! - Grammar trees: `from_tree(to_tree(p)) == p`, the tree checks, and random programs respect
-//!   their height bound.
+//!   their depth bound.
 //! - The interpreter: trace invariants under every semantics preset (first and last state,
 //!   one successful primitive action between consecutive states, counts, conservation of
 //!   markers with a finite bag, the marker cap of karel-for-synthesis, crash reasons);
@@ -33,7 +33,7 @@ use tracesynth_grammar::Program;
 use tracesynth_karel::{
     execute, parse, random_program, Action, BagRule, Block, Cond, Counting, Crash, Direction,
     Execution, FailureRule, GrammarStyle, KarelError, KarelProgram, NoTrace, Outcome, Position,
-    RandomWorld, Semantics, Stmt, Test, World, MAX_NESTING, MAX_RANDOM_HEIGHT,
+    RandomWorld, Semantics, Stmt, Test, World, MAX_NESTING, MAX_RANDOM_DEPTH,
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -103,20 +103,20 @@ fn config() -> ProptestConfig {
     }
 }
 
-/// The largest height the tests ask random programs of: the `karel` grammar is
-/// supercritical under uniform rule choice (median tree size 163 at height 16, 8,000 at 32,
-/// 65,000 at 40), so its random programs are only practical at small heights.
-fn max_test_height(gi: usize) -> usize {
+/// The largest depth the tests ask random programs of: the `karel` grammar is
+/// supercritical under uniform rule choice (median tree size 163 at depth 16, 8,000 at 32,
+/// 65,000 at 40), so its random programs are only practical at small depths.
+fn max_test_depth(gi: usize) -> usize {
     if GRAMMAR_NAMES[gi] == "karel" {
         16
     } else {
-        MAX_RANDOM_HEIGHT
+        MAX_RANDOM_DEPTH
     }
 }
 
-fn min_height(gi: usize) -> usize {
+fn min_depth(gi: usize) -> usize {
     let g = GRAMMARS[gi].grammar();
-    g.min_height(g.start())
+    g.min_depth(g.start())
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -952,28 +952,28 @@ proptest! {
         gi in 0..GRAMMARS.len(),
         h in prop_oneof![
             4 => 1usize..=10,
-            1 => 11..=MAX_RANDOM_HEIGHT,
-            1 => MAX_RANDOM_HEIGHT + 1..=1000,
+            1 => 11..=MAX_RANDOM_DEPTH,
+            1 => MAX_RANDOM_DEPTH + 1..=1000,
         ],
         seed in any::<u64>(),
     ) {
         let g = &GRAMMARS[gi];
-        if h > MAX_RANDOM_HEIGHT {
+        if h > MAX_RANDOM_DEPTH {
             prop_assert!(matches!(random_program(g, h, seed), Err(KarelError::Invalid(_))));
             return Ok(());
         }
-        let h = h.min(max_test_height(gi));
+        let h = h.min(max_test_depth(gi));
         match random_program(g, h, seed) {
             Ok(p) => {
-                prop_assert!(h >= min_height(gi));
+                prop_assert!(h >= min_depth(gi));
                 prop_assert!(g.validate(&p).is_ok());
                 let tree = g.to_tree(&p).unwrap();
-                prop_assert!(tree.height() <= h, "height {} > {} for {}", tree.height(), h, p);
+                prop_assert!(tree.depth() <= h, "depth {} > {} for {}", tree.depth(), h, p);
                 prop_assert_eq!(random_program(g, h, seed), Ok(p.clone()), "not deterministic");
                 check_round_trips(gi, &p)?;
             }
             Err(e) => {
-                prop_assert!(h < min_height(gi), "no program of height {} in {}: {}", h, g.name(), e);
+                prop_assert!(h < min_depth(gi), "no program of depth {} in {}: {}", h, g.name(), e);
                 prop_assert!(matches!(e, KarelError::Invalid(_)));
             }
         }
@@ -1124,7 +1124,7 @@ proptest! {
         params in prop_oneof![Just(RandomWorld::default()), random_params(8)],
         world_seed in any::<u64>(),
     ) {
-        let p = random_program(&GRAMMARS[gi], h.max(min_height(gi)), program_seed).unwrap();
+        let p = random_program(&GRAMMARS[gi], h.max(min_depth(gi)), program_seed).unwrap();
         let w = World::random(&params, world_seed).unwrap();
         for sem in presets() {
             check_run(&p, &w, &sem)?;
@@ -1157,7 +1157,7 @@ proptest! {
             arb_world(12, any_bag()),
         ],
     ) {
-        let p = random_program(&GRAMMARS[gi], h.max(min_height(gi)), program_seed).unwrap();
+        let p = random_program(&GRAMMARS[gi], h.max(min_depth(gi)), program_seed).unwrap();
         for sem in presets() {
             execute_or_hang(&p, &w, &sem)?;
             let mut scratch = w.clone();
@@ -1388,7 +1388,7 @@ proptest! {
         tokens in any::<bool>(),
         edits in vec(edit(), 1..=4),
     ) {
-        let p = random_program(&GRAMMARS[gi], h.max(min_height(gi)), seed).unwrap();
+        let p = random_program(&GRAMMARS[gi], h.max(min_depth(gi)), seed).unwrap();
         let base = if tokens { p.to_tokens() } else { p.to_string() };
         check_parse_total(&apply(&base, &edits))?;
     }

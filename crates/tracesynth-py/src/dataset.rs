@@ -30,10 +30,11 @@ fn world(w: &tracesynth_karel::World) -> PyWorld {
 #[pymethods]
 impl PyDataset {
     /// Generates a dataset with the thesis' generator (Section 6.1.2); every argument is one
-    /// of its parameters, the defaults make the thesis' set. Parallel, GIL released,
+    /// of its parameters (`depths` as the thesis counts depth, a leaf at 1; `actions` the list
+    /// of action targets), the defaults make the standard set. Parallel, GIL released,
     /// deterministic for `seed` whatever the thread count.
     #[staticmethod]
-    #[pyo3(signature = (*, depths=vec![6, 7, 8], per_depth=50, worlds=5, held_out=5, rows=6, cols=6, wall_prob=0.1, markers=(1, 5), bag=0, actions=5, pick_then_drop=true, max_size=14, seed=0, max_attempts=2_000_000, grammar="thesis", semantics="thesis"))]
+    #[pyo3(signature = (*, depths=vec![6, 7, 8], per_depth=50, worlds=5, held_out=5, rows=6, cols=6, wall_prob=0.1, markers=(1, 5), bag=0, actions=vec![3, 4, 5, 6], pick_then_drop=true, fill_without_pick_then_drop=true, max_size=12, seed=0, max_attempts=2_000_000, grammar="thesis", semantics="thesis"))]
     #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
     fn generate(
         py: Python<'_>,
@@ -46,8 +47,9 @@ impl PyDataset {
         wall_prob: f64,
         markers: (u32, u32),
         bag: u32,
-        actions: usize,
+        actions: Vec<usize>,
         pick_then_drop: bool,
+        fill_without_pick_then_drop: bool,
         max_size: usize,
         seed: u64,
         max_attempts: u64,
@@ -70,6 +72,7 @@ impl PyDataset {
             bag,
             actions,
             pick_then_drop,
+            fill_without_pick_then_drop,
             max_size,
             seed,
             max_attempts,
@@ -80,7 +83,7 @@ impl PyDataset {
     }
 
     /// The standard set shipped with tracesynth (`envs/karel/benchmark.json`): 150 problems,
-    /// 50 at each of depths 6, 7 and 8, made by the generator's defaults.
+    /// 50 at each of the thesis' depths 6, 7 and 8, made by the generator's defaults.
     #[staticmethod]
     fn standard(py: Python<'_>) -> PyResult<PyDataset> {
         let inner = py.detach(|| guard(|| Ok(Dataset::standard())))?;
@@ -164,7 +167,8 @@ impl PyBenchmarkProblem {
         self.inner.id.clone()
     }
 
-    /// The reference program's depth (its deepest node, the root at 0).
+    /// The reference program's depth (nodes on its longest root-to-leaf path, as the thesis
+    /// counts it).
     #[getter]
     fn depth(&self) -> usize {
         self.inner.depth

@@ -46,7 +46,7 @@ impl PyGridDataset {
     /// shipped standard set. Parallel, GIL released, deterministic for `seed` whatever the
     /// thread count.
     #[staticmethod]
-    #[pyo3(signature = (*, depths=vec![6, 7, 8], per_depth=50, worlds=5, held_out=5, sizes=(4, 8), max_actions=20, carry=true, max_size=18, seed=0, max_attempts=2_000_000))]
+    #[pyo3(signature = (*, depths=vec![7, 8, 9], per_depth=50, worlds=5, held_out=5, sizes=(4, 8), max_actions=20, carry=true, max_size=18, seed=0, max_attempts=2_000_000))]
     #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
     fn generate(
         py: Python<'_>,
@@ -78,7 +78,7 @@ impl PyGridDataset {
     }
 
     /// The standard set shipped with tracesynth (`envs/robotball/grid-benchmark.json`): 150
-    /// problems, 50 at each of depths 6, 7 and 8, made by the generator's defaults.
+    /// problems, 50 at each of depths 7, 8 and 9, made by the generator's defaults.
     #[staticmethod]
     fn standard(py: Python<'_>) -> PyResult<PyGridDataset> {
         let inner = py.detach(|| guard(|| Ok(GridDataset::standard())))?;
@@ -162,7 +162,8 @@ impl PyGridProblem {
         self.inner.id.clone()
     }
 
-    /// The reference program's depth (its deepest node, the root at 0).
+    /// The reference program's depth (nodes on its longest root-to-leaf path, as the thesis
+    /// counts it).
     #[getter]
     fn depth(&self) -> usize {
         self.inner.depth
@@ -226,11 +227,11 @@ impl PyGridProblem {
 
 /// Runs configurations over a grid dataset in parallel, appending one JSON row per (problem,
 /// configuration) to `out` and resuming from what `out` holds; rows have the format of
-/// `bench`'s. Arguments as `bench`'s, with the grid's limits by default (programs of at most
-/// 18 nodes, as the shipped set has). The HYSYNTH rows take `prior="stand-in"`; LLM samples
+/// `bench`'s. Arguments as `bench`'s, with the grid's limits by default (programs of depth at
+/// most 9 and at most 18 nodes, as the shipped set has). The HYSYNTH rows take `prior="stand-in"`; LLM samples
 /// are Karel-only. Returns every row of `out` as a dict. The GIL is released.
 #[pyfunction(name = "grid_bench")]
-#[pyo3(signature = (dataset, configs, out, *, budget=100_000, max_depth=8, max_size=18, beam=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, progress=true))]
+#[pyo3(signature = (dataset, configs, out, *, budget=100_000, max_depth=9, max_size=18, beam=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, progress=true))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
 pub(crate) fn py_grid_bench(
     py: Python<'_>,

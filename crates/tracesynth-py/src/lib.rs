@@ -315,8 +315,8 @@ impl PyProgram {
         guard(|| Ok(self.tree()?.size()))
     }
 
-    /// Depth of the program's grammar tree: the depth of its deepest node, the root at 0
-    /// (the thesis' depth).
+    /// Depth of the program's grammar tree: the number of nodes on its longest root-to-leaf
+    /// path, as the thesis and Herb.jl count it (`tracesynth_grammar`'s docs define it).
     #[getter]
     fn depth(&self) -> PyResult<usize> {
         guard(|| Ok(self.tree()?.depth()))
@@ -443,13 +443,14 @@ fn py_run(
         .map(|inner| PyExecution { inner })
 }
 
-/// A seeded random program of the grammar of depth at most `max_depth` (the root at 0).
+/// A seeded random program of the grammar of depth at most `max_depth` (a leaf has depth 1;
+/// see `tracesynth_grammar`'s docs).
 #[pyfunction(name = "random_program")]
 #[pyo3(signature = (grammar="thesis", max_depth=8, seed=0))]
 fn py_random_program(grammar: &str, max_depth: usize, seed: u64) -> PyResult<PyProgram> {
     guard(|| {
         let g = self::grammar(grammar)?;
-        let inner = random_program(&g, max_depth.saturating_add(1), seed).map_err(value_error)?;
+        let inner = random_program(&g, max_depth, seed).map_err(value_error)?;
         Ok(PyProgram::new(inner, g.name().to_string()))
     })
 }
@@ -656,7 +657,7 @@ impl Overrides {
     }
 }
 
-/// The limits of a search from the Python arguments, depth counted from the root at 0.
+/// The limits of a search from the Python arguments (`max_depth` counts as `Limits::max_depth`).
 pub(crate) fn limits(
     budget: u64,
     max_depth: usize,

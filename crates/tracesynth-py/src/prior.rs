@@ -10,8 +10,8 @@ use tracesynth_karel::{
 };
 
 /// Rule counts per node depth for the HYSYNTH rows, from LLM answers (`count_answers`) or
-/// given directly: `rows[d][r]` is how often rule `r` (named by `rules[r]`) was used at
-/// depth `d`.
+/// given directly: `rows[d][r]` is how often rule `r` (named by `rules[r]`) was used at nodes
+/// of depth `d + 1` (the root has depth 1, as `tracesynth_grammar`'s docs count it).
 #[pyclass(module = "tracesynth._core", name = "PriorCounts", frozen)]
 #[derive(Clone)]
 pub(crate) struct PyPriorCounts {
@@ -34,7 +34,8 @@ impl PyPriorCounts {
 
 #[pymethods]
 impl PyPriorCounts {
-    /// Counts given as rows (one per depth from 0, one entry per rule of `grammar`).
+    /// Counts given as rows (row `d` for node depth `d + 1`, the root's first; one entry per
+    /// rule of `grammar`).
     #[new]
     #[pyo3(signature = (rows, grammar="thesis"))]
     fn new(rows: Vec<Vec<f64>>, grammar: &str) -> PyResult<PyPriorCounts> {
@@ -72,7 +73,7 @@ impl PyPriorCounts {
             .collect())
     }
 
-    /// The counts, one row per depth from 0.
+    /// The counts, row `d` for node depth `d + 1` (the root's row first).
     #[getter]
     fn rows(&self) -> Vec<Vec<f64>> {
         self.counts.rows().to_vec()
@@ -126,7 +127,7 @@ pub(crate) fn py_read_answer(text: &str, grammar: &str) -> PyResult<Option<PyPro
 }
 
 /// Counts the rules of LLM answers per depth: a program's nodes at their depths, and for an
-/// answer without one, the rules its words name, spread over depths 0 to 8.
+/// answer without one, the rules its words name, spread over depths 1 to 8.
 #[pyfunction(name = "count_answers")]
 #[pyo3(signature = (answers, grammar="thesis"))]
 pub(crate) fn py_count_answers(answers: Vec<String>, grammar: &str) -> PyResult<PyPriorCounts> {

@@ -104,7 +104,7 @@ fn checked(state: GridState) -> PyResult<GridState> {
 /// other arguments are `synthesize`'s; the GIL is released while it runs. Returns the program
 /// text, or `None`, and the search's stats.
 #[pyfunction(name = "grid_synthesize")]
-#[pyo3(signature = (traces, r#match="exact", config=None, budget=1_000_000, max_depth=8, max_size=18, time_limit=None, equivalence=None))]
+#[pyo3(signature = (traces, r#match="exact", config=None, budget=1_000_000, max_depth=9, max_size=18, time_limit=None, equivalence=None))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
 pub(crate) fn py_grid_synthesize(
     py: Python<'_>,

@@ -3,9 +3,9 @@
 //! A dataset is one JSON document (schema: `envs/robotball/grid-dataset.schema.json`):
 //!
 //! ```text
-//! { "domain": "robotball-grid", "version": 1,
+//! { "domain": "robotball-grid", "version": 2,
 //!   "generator": { ...the parameters that made it, or null... },
-//!   "problems": [ { "id": "d7-000", "program": "(grab; moveRight; drop)", "depth": 5,
+//!   "problems": [ { "id": "d6-000", "program": "(grab; moveRight; drop)", "depth": 6,
 //!                   "examples": [ { "input": S, "trace": [S, ...], "output": S } ],
 //!                   "held_out": [ { "input": S, "output": S } ] } ] }
 //! ```
@@ -13,9 +13,11 @@
 //! Every state `S` is a string: `"n=5 robot=0,2 ball=3,2"` (an `n x n` grid, the robot at
 //! `x = 0, y = 2`, the ball lying at `(3, 2)`), or `"n=5 robot=3,2 ball=held"` while the
 //! robot holds the ball ([`GridState::to_text`]). A trace is the input and every state a
-//! primitive changed, ending at the output. `depth` is the reference program's depth (its
-//! deepest grammar-tree node, the root at 0). Held-out worlds are never shown to the
-//! synthesizer; they measure whether a found program transfers.
+//! primitive changed, ending at the output. `depth` is the reference program's
+//! [depth](tracesynth_grammar#depth), the number of nodes on its grammar tree's longest
+//! root-to-leaf path. Held-out worlds are never shown to the synthesizer; they measure whether a
+//! found program transfers. Version 1 counted depth from the root at 0 (one less) and is
+//! refused.
 //!
 //! Reading checks what a search relies on and names the problem and field of the first fault:
 //! the domain and version, unique ids, a program that parses and has the stated depth, states
@@ -24,13 +26,13 @@
 //!
 //! ```
 //! use tracesynth_robotball::{generate_grid, GridDataset, GridGenerator};
-//! let params = GridGenerator { depths: vec![6], per_depth: 2, ..GridGenerator::default() };
+//! let params = GridGenerator { depths: vec![7], per_depth: 2, ..GridGenerator::default() };
 //! let data = generate_grid(&params).unwrap();
 //! let back = GridDataset::from_json(&data.to_json()).unwrap();
 //! assert_eq!(back, data);
-//! let bad = data.to_json().replacen("\"depth\": 6", "\"depth\": 5", 1);
+//! let bad = data.to_json().replacen("\"depth\": 7", "\"depth\": 6", 1);
 //! let err = GridDataset::from_json(&bad).unwrap_err().to_string();
-//! assert!(err.contains("problem 0 (\"d6-000\"), depth"), "{err}");
+//! assert!(err.contains("problem 0 (\"d7-000\"), depth"), "{err}");
 //! ```
 
 use crate::error::RobotBallError;
@@ -50,7 +52,7 @@ use tracesynth_grammar::{Grammar, Program};
 pub const GRID_DOMAIN: &str = "robotball-grid";
 
 /// The grid dataset version this crate reads and writes.
-pub const GRID_DATASET_VERSION: u32 = 1;
+pub const GRID_DATASET_VERSION: u32 = 2;
 
 /// The standard set, as shipped in `envs/robotball/grid-benchmark.json`.
 const STANDARD: &str = include_str!("../../../envs/robotball/grid-benchmark.json");
@@ -77,7 +79,7 @@ pub struct GridProblem {
     pub id: String,
     /// The reference program's tree.
     pub program: Program,
-    /// The reference program's depth (deepest node, root at 0).
+    /// The reference program's [depth](tracesynth_grammar#depth) (a leaf has depth 1).
     pub depth: usize,
     /// The demonstrations the synthesizer sees.
     pub examples: Vec<Example<GridState>>,
@@ -262,6 +264,11 @@ impl GridDataset {
             return Err(RobotBallError::invalid(format!(
                 "domain is {:?}, expected {GRID_DOMAIN:?}",
                 raw.domain
+            )));
+        }
+        if raw.version == 1 {
+            return Err(RobotBallError::invalid(format!(
+                "grid dataset version 1 counted depth from the root at 0; this tracesynth reads version {GRID_DATASET_VERSION} (depth as the thesis counts it): regenerate the set"
             )));
         }
         if raw.version != GRID_DATASET_VERSION {
@@ -458,7 +465,7 @@ mod tests {
 
     fn small() -> String {
         let params = GridGenerator {
-            depths: vec![6],
+            depths: vec![7],
             per_depth: 2,
             ..GridGenerator::default()
         };
@@ -508,7 +515,7 @@ mod tests {
     fn the_standard_set_has_50_problems_per_depth() {
         let data = GridDataset::standard();
         assert_eq!(data.problems.len(), 150);
-        for depth in [6, 7, 8] {
+        for depth in [7, 8, 9] {
             assert_eq!(
                 data.problems.iter().filter(|p| p.depth == depth).count(),
                 50
@@ -528,14 +535,15 @@ mod tests {
             error(&v.to_string())
         };
         use serde_json::json;
-        let p0 = "problem 0 (\"d6-000\")";
-        let p1 = "problem 1 (\"d6-001\")";
+        let p0 = "problem 0 (\"d7-000\")";
+        let p1 = "problem 1 (\"d7-001\")";
         let cases: Vec<(String, String)> = vec![
-            (with(&|v| v["version"] = json!(2)), "version 2 is not supported".into()),
+            (with(&|v| v["version"] = json!(3)), "version 3 is not supported".into()),
+            (with(&|v| v["version"] = json!(1)), "version 1 counted depth from the root at 0".into()),
             (with(&|v| v["domain"] = json!("karel")), "domain is \"karel\"".into()),
             (with(&|v| v["problems"][1]["program"] = json!("(grab; ")), format!("{p1}, program")),
-            (with(&|v| v["problems"][1]["depth"] = json!(7)), format!("{p1}, depth: the program has depth 6, not 7")),
-            (with(&|v| v["problems"][1]["id"] = json!("d6-000")), "problem 1 (\"d6-000\"), id".into()),
+            (with(&|v| v["problems"][1]["depth"] = json!(8)), format!("{p1}, depth: the program has depth 7, not 8")),
+            (with(&|v| v["problems"][1]["id"] = json!("d7-000")), "problem 1 (\"d7-000\"), id".into()),
             (with(&|v| v["problems"][0]["extra"] = json!(1)), format!("{p0}, fields: unknown field `extra`")),
             (with(&|v| v["problems"][0]["examples"] = json!([])), format!("{p0}, examples: a problem needs")),
             (with(&|v| v["problems"][0]["examples"][0]["input"] = json!("n=2 robot=3,3 ball=0,0")), format!("{p0}, examples[0].input: state")),

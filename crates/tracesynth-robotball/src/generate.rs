@@ -2,8 +2,9 @@
 //! 6.1.2) carried over to the robot-and-ball grid.
 //!
 //! For each target depth, attempts are numbered 0, 1, 2, ...; attempt `k` draws, from its own
-//! seeded stream, a program of exactly that depth (its deepest node at that depth from the
-//! root), uniformly among the grid programs with that depth and at most `max_size` nodes
+//! seeded stream, a program of exactly that depth ([depth](tracesynth_grammar#depth) as the
+//! thesis counts it: a leaf has depth 1), uniformly among the grid programs with that depth and
+//! at most `max_size` nodes
 //! ([`ProgramCounts`]), and `worlds` random start states (plus `held_out` more): a side drawn
 //! uniformly from `sizes`, the robot on a uniform cell, the ball lying on a uniform cell (it
 //! may share the robot's). It runs the program on them with traces and accepts it when
@@ -16,9 +17,9 @@
 //! - its printed text differs from every program accepted before at that depth.
 //!
 //! The grid grammar passes through `Start`, `Sequence` and `Operation` before any primitive,
-//! so programs are large in nodes: `moveRight` alone has 4 nodes and depth 3, each further
+//! so programs are large in nodes: `moveRight` alone has 4 nodes and depth 4, each further
 //! operation of a sequence adds 3 nodes and 1 to the depth, and `(grab; moveRight; drop)` has
-//! 10 nodes and depth 5.
+//! 10 nodes and depth 6.
 //!
 //! Attempts run in parallel batches but are accepted in attempt order, so the dataset depends
 //! only on the parameters, never on the thread count.
@@ -39,7 +40,7 @@ use tracesynth_grammar::{stream_seed, Program, ProgramCounts};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GridGenerator {
-    /// Target depths (of the deepest node, the root at 0).
+    /// Target depths ([depth](tracesynth_grammar#depth): a leaf has depth 1).
     pub depths: Vec<usize>,
     /// Problems per depth.
     pub per_depth: usize,
@@ -63,14 +64,14 @@ pub struct GridGenerator {
 
 impl Default for GridGenerator {
     /// The standard grid set (`envs/robotball/grid-benchmark.json`): 50 problems at each of
-    /// depths 6, 7 and 8, 5 shown and 5 held-out worlds of sides 4 to 8, at most 20 changes
-    /// per shown trace, a carry on some world, programs of at most 18 nodes. Depth 5 holds
+    /// depths 7, 8 and 9, 5 shown and 5 held-out worlds of sides 4 to 8, at most 20 changes
+    /// per shown trace, a carry on some world, programs of at most 18 nodes. Depth 6 holds
     /// only three-primitive sequences (216 programs, a handful of which carry), so the set
-    /// starts at 6; 18 nodes leave room for a loop or a conditional at every depth (at 14,
-    /// depth 8 has 5,184 programs, at 18 129,600).
+    /// starts at 7; 18 nodes leave room for a loop or a conditional at every depth (at 14,
+    /// depth 9 has 5,184 programs, at 18 129,600).
     fn default() -> Self {
         GridGenerator {
-            depths: vec![6, 7, 8],
+            depths: vec![7, 8, 9],
             per_depth: 50,
             worlds: 5,
             held_out: 5,
@@ -91,11 +92,11 @@ const BATCH: u64 = 1024;
 pub fn generate_grid(params: &GridGenerator) -> Result<GridDataset, RobotBallError> {
     check(params)?;
     let grammar = grid_domain().grammar();
-    let max_height = params.depths.iter().copied().max().unwrap_or(0) + 1;
-    let counts = ProgramCounts::new(grammar, max_height, params.max_size);
+    let max_depth = params.depths.iter().copied().max().unwrap_or(0);
+    let counts = ProgramCounts::new(grammar, max_depth, params.max_size);
     let mut problems = Vec::new();
     for &depth in &params.depths {
-        if counts.exact(grammar.start(), depth + 1) == 0.0 {
+        if counts.exact(grammar.start(), depth) == 0.0 {
             return Err(RobotBallError::invalid(format!(
                 "the grid grammar has no program of depth {depth} with at most {} nodes",
                 params.max_size
@@ -190,7 +191,7 @@ fn attempt(
 ) -> Option<Accepted> {
     let domain = grid_domain();
     let mut rng = ChaCha8Rng::seed_from_u64(stream_seed(params.seed, depth, k));
-    let program = counts.sample(&mut rng, domain.grammar().start(), depth + 1)?;
+    let program = counts.sample(&mut rng, domain.grammar().start(), depth)?;
     let inputs: Vec<GridState> = (0..params.worlds)
         .map(|_| random_start(params.sizes, &mut rng))
         .collect();
@@ -300,9 +301,12 @@ mod tests {
     fn program_sizes_and_depths_are_as_the_docs_say() {
         let d = grid_domain();
         for (text, size, depth) in [
-            ("moveRight", 4, 3),
-            ("(grab; moveRight; drop)", 10, 5),
-            ("(grab; WHILE(notAtRight, moveRight); drop)", 14, 7),
+            // Start > Sequence > Operation > moveRight.
+            ("moveRight", 4, 4),
+            // Each further operation adds a Sequence, an Operation and a primitive.
+            ("(grab; moveRight; drop)", 10, 6),
+            // The loop body sits below Operation > WHILE > Sequence > Operation.
+            ("(grab; WHILE(notAtRight, moveRight); drop)", 14, 8),
         ] {
             let p = d.parse_tree(text).unwrap();
             assert_eq!((p.size(), p.depth()), (size, depth), "{text}");
@@ -312,7 +316,7 @@ mod tests {
     #[test]
     fn generation_is_deterministic_filtered_and_thread_independent() {
         let params = GridGenerator {
-            depths: vec![6, 7],
+            depths: vec![7, 8],
             per_depth: 4,
             seed: 5,
             ..GridGenerator::default()

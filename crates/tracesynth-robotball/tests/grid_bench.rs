@@ -9,7 +9,7 @@ use tracesynth_robotball::{generate_grid, grid_domain, run, GridGenerator, GridP
 
 fn problems() -> Vec<GridProblem> {
     let params = GridGenerator {
-        depths: vec![6, 7],
+        depths: vec![7, 8],
         per_depth: 2,
         seed: 9,
         ..GridGenerator::default()
