@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The README's results: the thesis' whole Karel ablation on the standard set, at its budget
-# (100,000) with its beam (10) and with exact enumeration, RQ3's state caps, and the HYSYNTH
-# rows on the stand-in prior (not an LLM) with room for the 13-14-node references, and
-# synthesize's default (probe+traces+depth+keep); then the report. Resumable: a rerun skips
-# finished rows. Usage: bash scripts/ablation.sh [DIR]
+# (100,000) with its beam (10) and with exact enumeration, RQ3's state caps, the HYSYNTH rows
+# on the stand-in prior (not an LLM), all 13 again with room for 14-node programs (past the
+# thesis' 12, which every reference fits), and synthesize's default (probe+traces+depth+keep);
+# then the report. Resumable: a rerun skips finished rows. Usage: bash scripts/ablation.sh [DIR]
 set -euo pipefail
 out=${1:-ablation}
 mkdir -p "$out"
