@@ -29,3 +29,15 @@ def test_python_example_runs(index):
 
 def test_there_are_python_examples():
     assert blocks("python"), "the README must show the Python API"
+
+
+def test_the_results_tables_are_the_report_of_the_committed_results():
+    from tracesynth.report import README_BEGIN, README_END, read_rows, readme_section
+
+    section = README.split(README_BEGIN, 1)[1].split(README_END, 1)[0]
+    rows = read_rows(ROOT / "results" / "thesis-ablation.jsonl.gz")
+    assert section.strip() == readme_section(rows).strip()
+    # The results are the thesis' problems, every prior-free row under 5 tie orders.
+    assert {r["problem"][:2] for r in rows} == {"t6", "t7", "t8"}
+    beam = [r for r in rows if r["config"]["beam"] and r["prior"] is None]
+    assert {r["config"]["beam"]["tie_seed"] for r in beam} == {0, 1, 2, 3, 4}
