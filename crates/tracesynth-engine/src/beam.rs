@@ -191,9 +191,9 @@ struct Slot {
 }
 
 /// The concrete programs of one kept shape: its cost tensor's cells in emission order.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 struct Expansion {
-    lhs: Option<NonterminalId>,
+    lhs: NonterminalId,
     slots: Vec<Slot>,
     /// (cost level, cell), in emission order.
     cells: Vec<(f64, u32)>,
@@ -388,7 +388,7 @@ impl ShapeEnumerator {
 
     /// The nonterminal of the current program.
     pub fn lhs(&self) -> NonterminalId {
-        self.current().lhs.expect("a kept shape has a type")
+        self.current().lhs
     }
 
     /// The current program's tree.
@@ -560,8 +560,10 @@ impl ShapeEnumerator {
     fn expand(&self, id: u32) -> Expansion {
         let lhs = self.groups[self.shapes[id as usize].group].lhs;
         let mut e = Expansion {
-            lhs: Some(lhs),
-            ..Expansion::default()
+            lhs,
+            slots: Vec::new(),
+            cells: Vec::new(),
+            next: 0,
         };
         let root = self.root_depth[lhs.0 as usize];
         if self.flatten(id, root, true, &mut e.slots) {
