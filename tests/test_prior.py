@@ -306,6 +306,8 @@ def test_sample_build_and_bench_run_the_hysynth_rows_end_to_end(small, tmp_path,
     out = capfd.readouterr().out
     assert "parse rate: mean 0.67 over 4 problems" in out and "depth 1: Start 1.00" in out
     assert ", ".join(f"{pid} 2/3" for pid in small.ids) in out
+    # The file says where its rows start: the root, at depth 1.
+    assert json.loads((tmp_path / "counts.json").read_text())["first_row_depth"] == 1
     loaded = prior.load(tmp_path / "counts.json")
     built = prior.build(samples, small)
     assert {k: v.rows for k, v in loaded.items()} == {k: v.rows for k, v in built.items()}

@@ -384,6 +384,8 @@ def save(counts: dict[str, PriorCounts], path: str | os.PathLike, samples: str =
         "samples": str(samples),
         "grammar": first.grammar if first else None,
         "rules": first.rules if first else [],
+        # Depth as the thesis counts it: the first row holds the root's uses.
+        "first_row_depth": 1,
         "problems": {
             pid: {
                 "answers": c.answers,
