@@ -4,7 +4,8 @@
 with no arguments it uses the embedded example below, offline. ``tracesynth karel parse``
 converts between the thesis syntax and the token syntax; ``tracesynth karel world`` prints a
 seeded random world. ``tracesynth dataset generate`` makes a benchmark set with the thesis'
-generator (``--domain robotball-grid`` for the robot-and-ball grid) and ``tracesynth dataset
+generator (``--domain robotball-grid`` for the robot-and-ball grid), ``tracesynth dataset
+import-thesis`` converts the thesis' own set from its Julia file, and ``tracesynth dataset
 check`` validates one and summarises it. ``tracesynth bench run`` runs configurations over a
 dataset of either domain into a resumable JSONL file. ``tracesynth prior
 prompt | sample | build`` makes HYSYNTH priors from an LLM. ``tracesynth demo`` runs the whole
@@ -158,8 +159,26 @@ def _max_size(given: int | None, domain: str, which: int) -> int:
     return MAX_SIZE[domain][which] if given is None else given
 
 
+def _cmd_dataset_import_thesis(args: argparse.Namespace) -> int:
+    from tracesynth.thesis_import import convert
+
+    doc, left_out = convert(args.jls)
+    data = Dataset.from_json(json.dumps(doc))
+    data.save(args.out)
+    for reason in left_out:
+        print(f"tracesynth: warning: {reason}", file=sys.stderr)
+    print(f"wrote {len(data)} problems to {args.out}")
+    if left_out:
+        print(
+            f"{len(left_out)} of {len(data) + len(left_out)} problems could not be represented "
+            "and are left out (the warnings above; the file's source.notes lists them)"
+        )
+    return 0
+
+
 def _cmd_dataset_check(args: argparse.Namespace) -> int:
-    _, data = _load(args.path, None)
+    shipped = args.path in Dataset.SHIPPED
+    data = Dataset.named(args.path) if shipped else _load(args.path, None)[1]
     depths: dict[int, int] = {}
     for i in range(len(data)):
         depths[data[i].depth] = depths.get(data[i].depth, 0) + 1
@@ -194,39 +213,47 @@ def _cmd_bench_run(args: argparse.Namespace) -> int:
         raise ValueError(
             "LLM samples (--prior-samples) are Karel-only; on robotball-grid use --prior stand-in"
         )
-    rows = bench(
-        data,
-        _config_names(args.configs, args.prior or args.prior_samples),
-        args.out,
-        budget=args.budget,
-        max_depth=args.max_depth or MAX_DEPTH[domain],
-        max_size=_max_size(args.max_size, domain, 1),
-        beam=args.beam,
-        cycle=args.cycle,
-        max_states=args.max_states,
-        equivalence=True if args.equivalence else None,
-        prior=args.prior,
-        prior_samples=args.prior_samples,
-        stand_in_samples=args.stand_in_samples,
-        stand_in_rate=args.stand_in_rate,
-        seed=args.seed,
-        progress=not args.quiet,
-    )
+    if args.tie_seeds and args.beam is None:
+        raise ValueError("--tie-seeds orders the beam's ties: give --beam WIDTH too")
+    for tie_seed in args.tie_seeds or [None]:
+        rows = bench(
+            data,
+            _config_names(args.configs, args.prior or args.prior_samples),
+            args.out,
+            budget=args.budget,
+            max_depth=args.max_depth or MAX_DEPTH[domain],
+            max_size=_max_size(args.max_size, domain, 1),
+            beam=args.beam,
+            tie_seed=tie_seed,
+            cycle=args.cycle,
+            max_states=args.max_states,
+            equivalence=True if args.equivalence else None,
+            prior=args.prior,
+            prior_samples=args.prior_samples,
+            stand_in_samples=args.stand_in_samples,
+            stand_in_rate=args.stand_in_rate,
+            seed=args.seed,
+            progress=not args.quiet,
+        )
     solved = sum(r["solved"] for r in rows)
     print(f"{len(rows)} rows in {args.out}, {solved} solved")
     return 0
 
 
 def _cmd_bench_report(args: argparse.Namespace) -> int:
-    from tracesynth.report import write_report
+    from tracesynth.report import update_readme, write_report
 
+    if args.readme:
+        print(f"wrote {update_readme(args.results, args.readme)}")
+        return 0
     for path in write_report(args.results, args.out):
         print(f"wrote {path}")
     return 0
 
 
 def _dataset(name: str) -> Dataset:
-    return Dataset.standard() if name == "standard" else Dataset.load(name)
+    """A shipped set by name (``Dataset.SHIPPED``), or a dataset file."""
+    return Dataset.named(name) if name in Dataset.SHIPPED else Dataset.load(name)
 
 
 def file_domain(path: str | Path) -> str:
@@ -252,12 +279,15 @@ def _load(path: str | Path, domain: str | None):
 
 def _bench_dataset(name: str, domain: str | None):
     """``--dataset`` and ``--domain`` of ``bench run``: the standard set of the domain
-    (Karel's by default), or a file, whose declared domain wins over none given."""
-    if name != "standard":
+    (Karel's by default), the thesis' own Karel set, or a file, whose declared domain wins over
+    none given."""
+    if name not in Dataset.SHIPPED:
         return _load(name, domain)
-    if domain == GRID:
+    if domain == GRID and name == "standard":
         return GRID, GridDataset.standard()
-    return "karel", Dataset.standard()
+    if domain == GRID:
+        raise ValueError(f"the {name!r} set is Karel's; {GRID} ships only 'standard'")
+    return "karel", Dataset.named(name)
 
 
 def _problems(data: Dataset, ids: list[str] | None) -> list:
@@ -496,7 +526,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     dataset = commands.add_parser(
         "dataset",
-        help="benchmark datasets: generate, check",
+        help="benchmark datasets: generate, import-thesis, check",
         description="Karel benchmark datasets in the versioned JSON format "
         "(envs/karel/dataset.schema.json).",
     )
@@ -570,13 +600,25 @@ def build_parser() -> argparse.ArgumentParser:
     generate.add_argument("--semantics", default="thesis", choices=karel.SEMANTICS)
     _random_world_flags(generate)
     generate.set_defaults(func=_cmd_dataset_generate)
+    import_thesis = dataset_sub.add_parser(
+        "import-thesis",
+        help="convert the thesis' own Karel set from its Julia file",
+        description="Read the thesis' karel_dataset_experiments.jls (Julia's Serialization "
+        "format), convert its programs and worlds, check that every reference program "
+        "reproduces its traces, and write the dataset atomically (the shipped "
+        "envs/karel/thesis-benchmark.json is this command's output). Problems that cannot be "
+        "represented are left out with a warning, and listed in the file's source.notes.",
+    )
+    import_thesis.add_argument("jls", type=Path, help="the thesis' .jls file")
+    import_thesis.add_argument("--out", type=Path, required=True, help="the dataset to write")
+    import_thesis.set_defaults(func=_cmd_dataset_import_thesis)
     check = dataset_sub.add_parser(
         "check",
         help="validate a dataset and summarise it",
         description="Read a dataset, check every problem (the error names the problem and "
         "field) and print how many problems it has per depth.",
     )
-    check.add_argument("path", type=Path)
+    check.add_argument("path", help="a dataset file, or a shipped set: 'standard' or 'thesis'")
     check.set_defaults(func=_cmd_dataset_check)
 
     bench_cmd = commands.add_parser(
@@ -596,7 +638,8 @@ def build_parser() -> argparse.ArgumentParser:
     run_bench.add_argument(
         "--dataset",
         default="standard",
-        help="a dataset file (its domain is read from it), or 'standard' (default)",
+        help="a dataset file (its domain is read from it), or a shipped set: 'standard' "
+        "(default) or 'thesis' (the thesis' own Karel set)",
     )
     run_bench.add_argument(
         "--domain",
@@ -617,6 +660,14 @@ def build_parser() -> argparse.ArgumentParser:
         "--max-size", type=int, help="max nodes (default karel 12, robotball-grid 18)"
     )
     run_bench.add_argument("--beam", type=int, help="the thesis' shape beam of this width")
+    run_bench.add_argument(
+        "--tie-seeds",
+        type=int,
+        nargs="+",
+        metavar="SEED",
+        help="with --beam: run once per seed of the order among shapes of equal bound "
+        "(the thesis' order is arbitrary; default: seed 0)",
+    )
     run_bench.add_argument("--cycle", type=int, help="Probe's cycle length (thesis: 20000)")
     run_bench.add_argument(
         "--max-states", type=int, help="use the first N intermediate states of each trace (RQ3)"
@@ -653,6 +704,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     report.add_argument("results", type=Path, help="a results file of tracesynth bench run")
     report.add_argument("--out", type=Path, default=Path("report"), help="directory (report)")
+    report.add_argument(
+        "--readme",
+        type=Path,
+        metavar="FILE",
+        help="instead, put the side-by-side tables into FILE between its bench-report markers",
+    )
     report.set_defaults(func=_cmd_bench_report)
     _prior_commands(commands)
     demo = commands.add_parser(
@@ -742,7 +799,9 @@ def _prior_commands(commands) -> None:
     sample.add_argument("--problems", nargs="+", metavar="ID", help="only these problems")
     sample.add_argument("--quiet", action="store_true", help="no progress line")
     for p in (prompt, sample):
-        p.add_argument("--dataset", default="standard", help="a dataset file, or 'standard'")
+        p.add_argument(
+            "--dataset", default="standard", help="a dataset file, 'standard' or 'thesis'"
+        )
         p.add_argument(
             "--template", default="karel", help="'karel' (default), 'sygus' or a template file"
         )
@@ -759,7 +818,9 @@ def _prior_commands(commands) -> None:
         "rules favoured at each depth; --out writes the counts as JSON.",
     )
     build.add_argument("samples", type=Path, help="a samples file (JSONL)")
-    build.add_argument("--dataset", default="standard", help="a dataset file, or 'standard'")
+    build.add_argument(
+        "--dataset", default="standard", help="a dataset file, 'standard' or 'thesis'"
+    )
     build.add_argument("--out", type=Path, help="write the counts here (JSON)")
     build.add_argument("--top", type=int, default=3, help="rules shown per depth (3)")
     build.set_defaults(func=_cmd_prior_build)

@@ -414,8 +414,8 @@ impl Program {
         1 + self.children.iter().map(Program::depth).max().unwrap_or(0)
     }
 
-    /// The same as [`Program::depth`], under the name the engine's beam and enumerator tests
-    /// still call; it goes when they call `depth`.
+    /// The same as [`Program::depth`], under the name a test of the engine's enumerator still
+    /// calls; it goes when that test calls `depth`.
     #[doc(hidden)]
     pub fn height(&self) -> usize {
         self.depth()

@@ -90,6 +90,36 @@ impl PyDataset {
         Ok(PyDataset { inner })
     }
 
+    /// The thesis' own problem set (`envs/karel/thesis-benchmark.json`), converted from its
+    /// `karel_dataset_experiments.jls` by `tracesynth dataset import-thesis`: every world a
+    /// demonstration, none held out; `source` says what converting it changed.
+    #[staticmethod]
+    fn thesis(py: Python<'_>) -> PyResult<PyDataset> {
+        let inner = py.detach(|| guard(|| Ok(Dataset::thesis())))?;
+        Ok(PyDataset { inner })
+    }
+
+    /// A shipped set by name: one of `Dataset.SHIPPED` (`"standard"`, `"thesis"`).
+    #[staticmethod]
+    fn named(py: Python<'_>, name: &str) -> PyResult<PyDataset> {
+        let inner = py.detach(|| guard(|| Dataset::named(name).map_err(value_error)))?;
+        Ok(PyDataset { inner })
+    }
+
+    /// The names `Dataset.named` takes.
+    #[classattr]
+    #[allow(non_snake_case)] // a constant of the Python class
+    fn SHIPPED() -> Vec<&'static str> {
+        tracesynth_karel::SHIPPED.to_vec()
+    }
+
+    /// The format version this tracesynth reads and writes (the `version` field).
+    #[classattr]
+    #[allow(non_snake_case)] // a constant of the Python class
+    fn VERSION() -> u32 {
+        tracesynth_karel::DATASET_VERSION
+    }
+
     /// Reads and validates a dataset file; `ValueError` names the problem and field at fault.
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf) -> PyResult<PyDataset> {
@@ -118,6 +148,15 @@ impl PyDataset {
     #[getter]
     fn generator(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         let json = serde_json::to_string(&self.inner.generator)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(py.import("json")?.call_method1("loads", (json,))?.unbind())
+    }
+
+    /// Where a set converted from elsewhere comes from and what converting it changed (a
+    /// dict: `repository`, `path`, `commit`, `converted_by`, `notes`), or `None`.
+    #[getter]
+    fn source(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let json = serde_json::to_string(&self.inner.source)
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
         Ok(py.import("json")?.call_method1("loads", (json,))?.unbind())
     }
@@ -293,7 +332,7 @@ pub(crate) fn problem_of(value: &Bound<'_, PyAny>) -> PyResult<PyProblem> {
 /// on stderr shows the rows done and solved so far. Returns every row of `out` as a dict. The
 /// GIL is released.
 #[pyfunction(name = "bench")]
-#[pyo3(signature = (dataset, configs, out, *, budget=100_000, max_depth=8, max_size=12, beam=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, progress=true))]
+#[pyo3(signature = (dataset, configs, out, *, budget=100_000, max_depth=8, max_size=12, beam=None, tie_seed=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, progress=true))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
 pub(crate) fn py_bench(
     py: Python<'_>,
@@ -304,6 +343,7 @@ pub(crate) fn py_bench(
     max_depth: usize,
     max_size: usize,
     beam: Option<usize>,
+    tie_seed: Option<u64>,
     cycle: Option<u64>,
     max_states: Option<usize>,
     equivalence: Option<bool>,
@@ -342,6 +382,7 @@ pub(crate) fn py_bench(
     };
     let overrides = crate::Overrides {
         beam,
+        tie_seed,
         equivalence,
         cycle,
         max_states,
