@@ -664,7 +664,7 @@ impl Overrides {
     }
 }
 
-/// The limits of a search from the Python arguments, depth counted as the thesis counts it.
+/// The limits of a search from the Python arguments (`max_depth` counts as `Limits::max_depth`).
 pub(crate) fn limits(
     budget: u64,
     max_depth: usize,
