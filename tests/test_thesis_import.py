@@ -148,11 +148,10 @@ def test_the_shipped_set_loads_and_reproduces_its_traces():
     assert source["commit"] == "fa18c5c8" and "HYSYNTH_julia" in source["repository"]
     by_thesis_depth = Counter(int(i[1]) for i in data.ids)
     assert by_thesis_depth == {6: 49, 7: 50, 8: 48}
-    # Herb.jl counts "move" as Start, Block, Action: depth 3; the format counts as it counts.
-    offset = 3 - karel.parse("move").depth
+    # The format counts depth as the thesis (Herb.jl) does, so the thesis' labels stand.
     for i in range(len(data)):
         p = data[i]
-        assert p.depth == p.program.depth == int(p.id[1]) - offset
+        assert p.depth == p.program.depth == int(p.id[1])
         assert len(p.examples) == 5 and p.held_out == [] and p.transfer(p.program) is None
         for world, trace, output in p.examples:
             run = karel.run(p.program, world, semantics="thesis")

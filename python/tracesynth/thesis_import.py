@@ -19,7 +19,7 @@ reproduces every trace under the ``thesis`` semantics, which loading the dataset
 - programs: ``begin a b end`` is the sequence ``(a; b)``; ``IF``, ``IFELSE``, ``WHILE``,
   ``NOT`` and ``REPEAT(R = n, ...)`` read as in the thesis syntax. The file's ``depth`` is
   checked against the program's Herb.jl depth (nodes on the longest root-to-leaf path,
-  ``Start`` included); the problem's ``depth`` field is the depth as this format counts it.
+  ``Start`` included), which is how the format counts the problem's ``depth`` too.
 
 What the file holds that tracesynth cannot, and what is done about it (``EXPLAINED``, and per
 problem in the document's ``source.notes``): the hero or markers on a wall cell (markers there
@@ -67,8 +67,8 @@ EXPLAINED = [
     "traces of every REPEAT problem show it; tracesynth's thesis semantics runs it R times); "
     "where the file's program does not reproduce its traces, its REPEAT counts are set to 5",
     "depth: the file's depth (Herb.jl's: the nodes on the longest root-to-leaf path, a leaf "
-    "at 1) was checked against each program and names the ids; each problem's depth field is "
-    "the program's depth as this dataset format version counts it",
+    "at 1) was checked against each program and names the ids; the format counts depth the "
+    "same way, so each problem's depth field is the file's",
 ]
 
 

@@ -228,8 +228,9 @@ impl PyGridProblem {
 /// Runs configurations over a grid dataset in parallel, appending one JSON row per (problem,
 /// configuration) to `out` and resuming from what `out` holds; rows have the format of
 /// `bench`'s. Arguments as `bench`'s, with the grid's limits by default (programs of depth at
-/// most 9 and at most 18 nodes, as the shipped set has). The HYSYNTH rows take `prior="stand-in"`; LLM samples
-/// are Karel-only. Returns every row of `out` as a dict. The GIL is released.
+/// most 9 and at most 18 nodes, as the shipped set has). The HYSYNTH rows take
+/// `prior="stand-in"`; LLM samples are Karel-only. Returns every row of `out` as a dict. The
+/// GIL is released.
 #[pyfunction(name = "grid_bench")]
 #[pyo3(signature = (dataset, configs, out, *, budget=100_000, max_depth=9, max_size=18, beam=None, tie_seed=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, progress=true))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
