@@ -310,7 +310,8 @@ impl CostModel {
         })
     }
 
-    /// The cost of `rule` applied at node depth `depth` (root = 0).
+    /// The cost of `rule` applied at a node in row `depth`: the nodes at depth `depth + 1` as
+    /// [`tracesynth_grammar`](tracesynth_grammar#depth) counts depth (the root in row 0).
     ///
     /// Rules outside the model's rows cost `f64::INFINITY`: they can never be chosen.
     pub fn cost(&self, rule: RuleId, depth: usize) -> f64 {

@@ -13,8 +13,9 @@
 //! whole program are the stream `(Start, 0)`, so they come out in exactly nondecreasing
 //! float cost, with no discretisation into cost levels.
 //!
-//! Heights bound the streams: a program of height at most `max_height` (a single node has
-//! height 1) has, at offset `o`, subtrees of height at most `max_height - o`, so every stream
+//! Depths bound the streams: a program of depth at most `max_depth` (a single node has
+//! depth 1, as `tracesynth_grammar` counts it) has, at offset `o`, subtrees of depth at most
+//! `max_depth - o`, so every stream
 //! is finite. Programs with more than `max_size` nodes are skipped, but their successors are
 //! still offered, so nothing smaller behind them is lost. Ties are broken by rule id and
 //! then child indices, so the order is deterministic.
@@ -131,7 +132,7 @@ struct Stream {
 pub struct Enumerator<'a, A: Admit = AdmitAll> {
     grammar: &'a Grammar,
     costs: CostModel,
-    max_height: usize,
+    max_depth: usize,
     max_size: usize,
     /// `streams[offset][nonterminal]`.
     streams: Vec<Vec<Stream>>,
@@ -143,15 +144,15 @@ pub struct Enumerator<'a, A: Admit = AdmitAll> {
 }
 
 impl<'a> Enumerator<'a> {
-    /// Enumerates programs from the start symbol of height at most `max_height` and at most
+    /// Enumerates programs from the start symbol of depth at most `max_depth` and at most
     /// `max_size` nodes, under (a copy of) `costs`.
     pub fn new(
         grammar: &'a Grammar,
         costs: &CostModel,
-        max_height: usize,
+        max_depth: usize,
         max_size: usize,
     ) -> Enumerator<'a> {
-        Enumerator::with_admit(grammar, costs, max_height, max_size, AdmitAll)
+        Enumerator::with_admit(grammar, costs, max_depth, max_size, AdmitAll)
     }
 }
 
@@ -160,11 +161,11 @@ impl<'a, A: Admit> Enumerator<'a, A> {
     pub fn with_admit(
         grammar: &'a Grammar,
         costs: &CostModel,
-        max_height: usize,
+        max_depth: usize,
         max_size: usize,
         admit: A,
     ) -> Enumerator<'a, A> {
-        let streams = (0..max_height)
+        let streams = (0..max_depth)
             .map(|_| {
                 (0..grammar.nonterminals().len())
                     .map(|_| Stream::default())
@@ -174,12 +175,12 @@ impl<'a, A: Admit> Enumerator<'a, A> {
         Enumerator {
             grammar,
             costs: costs.clone(),
-            max_height,
+            max_depth,
             max_size,
             streams,
             next_root: 0,
             admit,
-            scratch: vec![Vec::new(); max_height],
+            scratch: vec![Vec::new(); max_depth],
         }
     }
 
@@ -239,7 +240,7 @@ impl<'a, A: Admit> Enumerator<'a, A> {
     /// The cost of item `index` of stream `(lhs, offset)`, producing it if needed; `None` past
     /// the end.
     fn item(&mut self, lhs: NonterminalId, offset: usize, index: usize) -> Option<f64> {
-        if offset >= self.max_height {
+        if offset >= self.max_depth {
             return None;
         }
         while self.stream(lhs, offset).items.len() <= index {
@@ -386,7 +387,7 @@ mod tests {
             for (i, ((p, c), (e, _))) in found.iter().zip(&expected).enumerate() {
                 prop_assert!((c - e).abs() < 1e-9, "position {}: cost {} vs {}", i, c, e);
                 prop_assert!((model.program_cost(p) - c).abs() < 1e-9);
-                prop_assert!(p.height() <= height && p.size() <= max_size);
+                prop_assert!(p.depth() <= height && p.size() <= max_size);
                 g.check(p).unwrap();
             }
             let mut a: Vec<String> = found.iter().map(|(p, _)| format!("{p:?}")).collect();

@@ -7,7 +7,7 @@
 //!   so that depth-aware costs are charged exactly and candidates come out in nondecreasing
 //!   cost, with an [`Admit`] hook through which the search compiles and prunes each program;
 //! - [`beam`]: the thesis' beam, bottom-up over program shapes keeping the best few per step;
-//! - [`mod@search`]: the loop over candidates with a budget, height and size limits, a time
+//! - [`mod@search`]: the loop over candidates with a budget, depth and size limits, a time
 //!   limit and a stop reason, observational equivalence, through the [`Domain`] trait that
 //!   domains implement;
 //! - [`fit`]: trace fit (demonstrated states reached in order, with the RQ3 cap on

@@ -269,7 +269,7 @@ pub enum StopReason {
     Solved,
     /// The budget of candidates was spent.
     BudgetSpent,
-    /// Every program within the height and size limits was tried.
+    /// Every program within the depth and size limits was tried.
     SpaceExhausted,
     /// A Probe cycle ended without a better partial solution (the thesis' schedule).
     NoImprovement,
@@ -781,16 +781,16 @@ impl<'p, D: Domain> Bank<'p, D> {
         domain: &'p D,
         contexts: &'p [&'p D::State],
         equivalence: Equivalence,
-        max_height: usize,
+        max_depth: usize,
     ) -> Bank<'p, D> {
         let per_offset = |_| vec![Default::default(); domain.grammar().nonterminals().len()];
         Bank {
             domain,
             arena: D::Arena::default(),
-            parts: (0..max_height).map(per_offset).collect(),
+            parts: (0..max_depth).map(per_offset).collect(),
             children: Vec::new(),
             equivalence: (equivalence == Equivalence::Observational).then(|| {
-                let sets = (0..max_height)
+                let sets = (0..max_depth)
                     .map(|_| {
                         (0..domain.grammar().nonterminals().len())
                             .map(|_| Seen::default())

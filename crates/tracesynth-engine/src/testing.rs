@@ -4,7 +4,7 @@ use crate::cost::CostModel;
 use proptest::prelude::*;
 use tracesynth_grammar::{Grammar, NonterminalId, Program};
 
-/// Every program of height at most `h` rooted at `lhs`, by brute force.
+/// Every program of depth at most `h` rooted at `lhs`, by brute force.
 pub(crate) fn all(g: &Grammar, lhs: NonterminalId, h: usize) -> Vec<Program> {
     if h == 0 {
         return Vec::new();

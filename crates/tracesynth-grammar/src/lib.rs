@@ -414,13 +414,6 @@ impl Program {
         1 + self.children.iter().map(Program::depth).max().unwrap_or(0)
     }
 
-    /// The same as [`Program::depth`], under the name a test of the engine's enumerator still
-    /// calls; it goes when that test calls `depth`.
-    #[doc(hidden)]
-    pub fn height(&self) -> usize {
-        self.depth()
-    }
-
     /// Every node's rule with its per-depth row index, in pre-order: 0 for the root, the
     /// node's [depth](crate#depth) minus 1 in general (the index of cost and count rows).
     pub fn nodes_with_depth(&self) -> impl Iterator<Item = (RuleId, usize)> + '_ {
