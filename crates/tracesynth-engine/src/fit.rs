@@ -4,8 +4,10 @@
 //! input are reached *in order from the start*. The candidate's run is walked once; each of
 //! its states that equals the next demonstrated state counts that state as reached and moves
 //! on to the one after, other states of the run are *extra*. A run that never reaches the
-//! first demonstrated state reaches none, whatever it matches later. The fit is the number
-//! reached over all examples divided by the number demonstrated.
+//! first demonstrated state reaches none, whatever it matches later. [`TraceFit::fraction`]
+//! is the number reached over all examples divided by the number demonstrated; what Probe
+//! records is the thesis' `τ_s / |τ|` instead, the number reached over the number of traces
+//! (examples), at most 1 (see [`crate::Probe`]).
 //!
 //! The thesis' RQ3 caps how many intermediate states are used: with `max_states = Some(k)`
 //! only the first `k` intermediate states of each trace count, and the output state (the last

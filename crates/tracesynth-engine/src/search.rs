@@ -305,7 +305,8 @@ pub enum Schedule {
 /// A candidate reaching at least one demonstrated state (one example's output, with IO fit)
 /// is a partial solution. Only a partial solution that *improves* on the best so far (more
 /// states reached; or as many and fewer extra states; or as many of both and fewer nodes)
-/// updates the costs: each rule it uses, at the depth it uses it, keeps the best fit, and the
+/// updates the costs: each rule it uses, at the depth it uses it, keeps the best fit (what the
+/// candidate reached over the number of examples, at most 1: the thesis' `τ_s / |τ|`), and the
 /// costs become [`crate::probe_update`] of the *initial* costs at once. Under the thesis' beam
 /// the new costs rank the next combine step and cost the shapes it keeps; exact enumeration
 /// fixes its costs per bank, so there they apply from the next reset. Every `cycle` programs
@@ -392,9 +393,15 @@ pub fn search_with<D: Domain>(
 ) -> SearchResult {
     let started = Instant::now();
     let grammar = domain.grammar();
-    let mut learner = options
-        .probe
-        .map(|p| Learner::new(p, costs, limits.max_depth, grammar.len()));
+    let mut learner = options.probe.map(|p| {
+        Learner::new(
+            p,
+            costs,
+            limits.max_depth,
+            grammar.len(),
+            problem.examples.len(),
+        )
+    });
     let evaluator = Evaluator::new(problem, options);
     let contexts = contexts(problem);
     let roots = root_depths(grammar, |nt| domain.runs(nt));
@@ -954,6 +961,8 @@ struct Learner {
     costs: CostModel,
     /// Cost rows of the update: the search's depths when depth-aware, else one.
     rows: usize,
+    /// The problem's examples: its traces.
+    examples: usize,
     fits: RuleFits,
     best: Option<Progress>,
     improved: bool,
@@ -963,11 +972,18 @@ struct Learner {
 }
 
 impl Learner {
-    fn new(probe: Probe, costs: &CostModel, max_depth: usize, rules: usize) -> Learner {
+    fn new(
+        probe: Probe,
+        costs: &CostModel,
+        max_depth: usize,
+        rules: usize,
+        examples: usize,
+    ) -> Learner {
         Learner {
             probe,
             base: costs.clone(),
             costs: costs.clone(),
+            examples,
             rows: if probe.depth_aware {
                 max_depth.max(1)
             } else {
@@ -998,8 +1014,9 @@ impl Learner {
     }
 
     /// Learns from a candidate that reached a demonstrated state, if it improves on the best
-    /// partial solution: its rules keep the fit at their rows (the deepest row standing for
-    /// all below, as the thesis' fit matrix has it) and the costs are updated. Whether it did.
+    /// partial solution: its rules keep its [coverage](Learner::coverage) at their rows (the
+    /// deepest row standing for all below, as the thesis' fit matrix has it) and the costs
+    /// are updated. Whether it did.
     fn learn(
         &mut self,
         nodes: &[(RuleId, usize)],
@@ -1016,7 +1033,7 @@ impl Learner {
         let last = self.rows - 1;
         self.fits.record(
             nodes.iter().map(|&(rule, row)| (rule, row.min(last))),
-            fit.fraction(),
+            self.coverage(fit),
         );
         self.costs = probe_update(
             &self.base,
@@ -1026,6 +1043,15 @@ impl Learner {
             self.rows,
         );
         true
+    }
+
+    /// The fit Probe records, the thesis' `τ_s / |τ|` (§5.4): what the candidate reached over
+    /// the number of traces, one per example, at most 1, as its code computes it
+    /// (`clamp(hits / N, 0, 1)` in `update_fit_from_program!`). With trace fit `τ_s` counts
+    /// demonstrated states, so reaching one state of each example already fits fully; with IO
+    /// fit it counts the examples whose output is matched.
+    fn coverage(&self, fit: TraceFit) -> f64 {
+        (fit.reached as f64 / self.examples.max(1) as f64).min(1.0)
     }
 
     /// Whether the bank resets now: a reset is due and fewer than `max_resets` were made.
@@ -1289,7 +1315,8 @@ mod tests {
             ..Probe::thesis(true)
         };
         let base = CostModel::uniform();
-        let mut learner = Learner::new(probe, &base, 4, g.len());
+        // Four examples: the fit is the states reached over 4, at most 1.
+        let mut learner = Learner::new(probe, &base, 4, g.len(), 4);
         let (inc, dbl, seq) = (RuleId(1), RuleId(2), RuleId(3));
         let at = |rule, row| (rule, row);
         // (nodes, fit, size, improves?)
@@ -1310,7 +1337,8 @@ mod tests {
             let learned = learner.learn(&nodes, f, size, &g);
             assert_eq!(learned, improves, "partial solution {i}");
             if improves {
-                fits.record(nodes.iter().map(|&(r, d)| (r, d.min(3))), f.fraction());
+                let coverage = f.reached as f64 / 4.0;
+                fits.record(nodes.iter().map(|&(r, d)| (r, d.min(3))), coverage);
                 expected = probe_update(&base, &fits, &g, true, 4);
             }
             assert_eq!(learner.costs, expected, "after {i}");
@@ -1324,6 +1352,11 @@ mod tests {
             fits.at(seq, 3),
             0.0,
             "a non-improving program teaches nothing"
+        );
+        assert_eq!(
+            learner.coverage(fit(9, 0)),
+            1.0,
+            "more states than traces fit fully"
         );
         // The cycle: after an improvement a reset falls due at the third program...
         assert!(learner.tick() && learner.tick() && learner.tick());
