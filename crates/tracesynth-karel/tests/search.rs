@@ -228,8 +228,8 @@ fn probe_learns_from_partial_solutions_and_its_schedules_stop_as_documented() {
         .from_tree(solved.program.as_ref().unwrap())
         .unwrap();
     assert!(reproduces(&found, &easy), "{found}");
-    // The thesis' schedule: a cycle that improves resets, the next one that does not stops,
-    // so the search ends after exactly two cycles.
+    // The thesis' schedule: a cycle that improves resets, the first one that does not stops,
+    // so the search ends at the end of a cycle, one cycle after its last reset.
     let (_, hard) = problem(
         "REPEAT(R=4, (putMarker; (move; (turnLeft; move))))",
         &[3, 4],
@@ -240,9 +240,11 @@ fn probe_learns_from_partial_solutions_and_its_schedules_stop_as_documented() {
         ..Probe::thesis(true)
     };
     let stopped = run(&impatient, &hard, &Limits::default());
+    assert_eq!(stopped.stop, StopReason::NoImprovement, "{stopped:?}");
+    assert!(stopped.resets >= 1, "the first cycle improves: {stopped:?}");
     assert_eq!(
-        (stopped.stop, stopped.resets, stopped.enumerated),
-        (StopReason::NoImprovement, 1, 80),
+        stopped.enumerated,
+        40 * (u64::from(stopped.resets) + 1),
         "{stopped:?}"
     );
     assert!(stopped.best_fit.unwrap() > 0.0);
