@@ -6,7 +6,9 @@
 //! criterion's throughput is candidates/s. `baseline` is uniform costs without Probe;
 //! `probe+traces+depth` adds trace fit for every candidate and Probe's bank resets (kept
 //! searching, so that the whole budget runs); "thesis beam" enumerates with the thesis'
-//! shape beam of width 10 instead of exactly; "equivalence" adds observational equivalence.
+//! shape beam of width 10 instead of exactly, where a candidate is a step as the thesis'
+//! driver counts them (a program printed like an earlier one is counted, not run);
+//! "equivalence" adds observational equivalence.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
