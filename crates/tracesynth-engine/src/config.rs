@@ -16,12 +16,12 @@
 //! assert_eq!(serde_json::from_str::<Config>(&json).unwrap(), c);
 //! ```
 
+use crate::bank::Equivalence;
 use crate::beam::ShapeBeam;
 use crate::cost::{CostError, CostModel, PriorParams, RuleCounts};
-use crate::search::{
-    search_with, Domain, Equivalence, FitSignal, Limits, Options, Probe, Problem, Schedule,
-    SearchResult,
-};
+use crate::domain::{Domain, Problem};
+use crate::probe::{FitSignal, Probe, Schedule};
+use crate::search::{search_with, Limits, Options, SearchResult};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 

@@ -16,7 +16,8 @@
 //! **IO fit** (the original Probe): the fraction of examples whose output the candidate
 //! produces.
 
-use crate::search::{compile, Domain, Example, Problem, ResultHasher};
+use crate::bank::ResultHasher;
+use crate::domain::{compile, Domain, Example, Problem};
 use serde::{Deserialize, Serialize};
 use std::hash::Hasher;
 use tracesynth_grammar::Program;
@@ -163,7 +164,7 @@ pub(crate) fn measure<D: Domain>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::search::MatchMode;
+    use crate::domain::MatchMode;
     use tracesynth_grammar::{Grammar, RuleId};
 
     /// A domain whose programs are lists of numbers to emit: `emit(n)` nodes in sequence.

@@ -21,17 +21,22 @@
 
 #![deny(missing_docs)]
 
+mod bank;
 pub mod beam;
 pub mod bench;
+mod candidates;
 pub mod config;
 pub mod cost;
+pub mod domain;
 pub mod enumerate;
+mod evaluate;
 pub mod fit;
 pub mod probe;
 pub mod search;
 #[cfg(test)]
 mod testing;
 
+pub use bank::Equivalence;
 pub use beam::{ShapeBeam, ShapeEnumerator};
 pub use bench::{
     read_rows, run_bench, solve_in, write_atomically, BenchError, BenchPrior, BenchProblem,
@@ -39,10 +44,10 @@ pub use bench::{
 };
 pub use config::{run_config, Config, ConfigError, PriorUse};
 pub use cost::{CostError, CostModel, Normalisation, PriorParams, RuleCounts};
+pub use domain::{compile, Domain, Example, MatchMode, Problem};
 pub use enumerate::{Admit, AdmitAll, Enumerator};
+pub use evaluate::solves;
 pub use fit::{io_fit, trace_fit, TraceFit};
 pub use probe::{probe_update, RuleFits};
-pub use search::{
-    compile, search, search_with, solves, Domain, Equivalence, Example, FitSignal, Limits,
-    MatchMode, Options, Probe, Problem, Schedule, SearchResult, StopReason,
-};
+pub use probe::{FitSignal, Probe, Schedule};
+pub use search::{search, search_with, Limits, Options, SearchResult, StopReason};
