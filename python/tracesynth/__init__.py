@@ -8,7 +8,9 @@ The Rust core lives in :mod:`tracesynth._core`; this package adds the Pythonic l
 - :class:`Dataset`, :class:`BenchmarkProblem` -- benchmark sets: the thesis' generator and the
   versioned JSON format, the standard set and the thesis' own (``Dataset.thesis()``,
   converted by :mod:`tracesynth.thesis_import` from its Julia file, which
-  :mod:`tracesynth.julia_serialization` reads); :func:`bench` runs configurations over one,
+  :mod:`tracesynth.julia_serialization` reads), and two drawn as PyPI ``karel`` 1.3.0 draws
+  them (``Dataset.named("karel-package-shallow")`` and ``("karel-package-deep")``, made by
+  :mod:`tracesynth.karel_package_set`); :func:`bench` runs configurations over one,
   resumably.
 - :class:`GridDataset`, :class:`GridProblem` -- the same for the robot-and-ball grid domain;
   :func:`bench` takes them too.

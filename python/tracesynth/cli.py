@@ -5,7 +5,8 @@ with no arguments it uses the embedded example below, offline. ``tracesynth kare
 converts between the thesis syntax and the token syntax; ``tracesynth karel world`` prints a
 seeded random world. ``tracesynth dataset generate`` makes a benchmark set with the thesis'
 generator (``--domain robotball-grid`` for the robot-and-ball grid), ``tracesynth dataset
-import-thesis`` converts the thesis' own set from its Julia file, and ``tracesynth dataset
+import-thesis`` converts the thesis' own set from its Julia file, ``tracesynth dataset
+karel-package`` draws problems as PyPI ``karel`` 1.3.0 draws them, and ``tracesynth dataset
 check`` validates one and summarises it. ``tracesynth bench run`` runs configurations over a
 dataset of either domain into a resumable JSONL file. ``tracesynth prior
 prompt | sample | build`` makes HYSYNTH priors from an LLM. ``tracesynth demo`` runs the whole
@@ -33,6 +34,8 @@ DEPTHS = {"karel": [6, 7, 8], GRID: [7, 8, 9]}
 MAX_DEPTH = {"karel": 8, GRID: 9}
 # Karel's action targets when --actions is not given: those of the standard set.
 ACTIONS = [3, 4, 5, 6]
+# The shipped Karel sets, for the help of --dataset and dataset check.
+SHIPPED = ", ".join(f"'{name}'" for name in Dataset.SHIPPED)
 
 DEFAULT_PROGRAM = "WHILE(frontIsClear, (move; IF(markersPresent, pickMarker)))"
 DEFAULT_WORLD = """\
@@ -173,6 +176,21 @@ def _cmd_dataset_import_thesis(args: argparse.Namespace) -> int:
             f"{len(left_out)} of {len(data) + len(left_out)} problems could not be represented "
             "and are left out (the warnings above; the file's source.notes lists them)"
         )
+    return 0
+
+
+def _cmd_dataset_karel_package(args: argparse.Namespace) -> int:
+    from tracesynth import karel_package_set
+
+    try:
+        doc = karel_package_set.generate(
+            args.kind, args.count, args.seed, max_draws=args.max_draws, progress=not args.quiet
+        )
+    except ImportError as e:
+        raise ValueError(str(e)) from e
+    data = Dataset.from_json(json.dumps(doc))
+    data.save(args.out)
+    print(f"wrote {len(data)} {args.kind} problems to {args.out} ({doc['source']['notes'][0]})")
     return 0
 
 
@@ -526,7 +544,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     dataset = commands.add_parser(
         "dataset",
-        help="benchmark datasets: generate, import-thesis, check",
+        help="benchmark datasets: generate, import-thesis, karel-package, check",
         description="Karel benchmark datasets in the versioned JSON format "
         "(envs/karel/dataset.schema.json).",
     )
@@ -612,13 +630,35 @@ def build_parser() -> argparse.ArgumentParser:
     import_thesis.add_argument("jls", type=Path, help="the thesis' .jls file")
     import_thesis.add_argument("--out", type=Path, required=True, help="the dataset to write")
     import_thesis.set_defaults(func=_cmd_dataset_import_thesis)
+    package = dataset_sub.add_parser(
+        "karel-package",
+        help="draw Karel problems the way PyPI karel 1.3.0 draws them",
+        description="Draw programs with PyPI karel 1.3.0's random_code (shallow: "
+        "stmt_max_depth=3; deep: stmt_max_depth=5 and at least 22 tokens; REPEAT counts 1-5) "
+        "and 10 worlds each with its random_world (8x8 with the border, wall ratio 0.1, marker "
+        "ratio 0.15; 5 demonstrations, 5 held out), record the traces with its interpreter "
+        "(call limit 50), keep programs that change at least 3 of the 5 demonstrations and one "
+        "by at least 3 states, and write the dataset atomically (grammar and semantics "
+        "'karel'). Seeded and deterministic: the shipped envs/karel/karel-package-shallow.json "
+        "and karel-package-deep.json are its output with the seeds in their source field. "
+        "Needs karel: pip install --no-deps karel==1.3.0 (tests/ORACLES.md).",
+    )
+    package.add_argument("--kind", choices=("shallow", "deep"), required=True, help="the set")
+    package.add_argument("--count", type=int, default=60, help="problems (default 60)")
+    package.add_argument("--seed", type=int, required=True, help="the numpy RandomState seed")
+    package.add_argument(
+        "--max-draws", type=int, help="most programs drawn (default 20000 per problem)"
+    )
+    package.add_argument("--out", type=Path, required=True, help="the dataset to write")
+    package.add_argument("--quiet", action="store_true", help="no progress line")
+    package.set_defaults(func=_cmd_dataset_karel_package)
     check = dataset_sub.add_parser(
         "check",
         help="validate a dataset and summarise it",
         description="Read a dataset, check every problem (the error names the problem and "
         "field) and print how many problems it has per depth.",
     )
-    check.add_argument("path", help="a dataset file, or a shipped set: 'standard' or 'thesis'")
+    check.add_argument("path", help=f"a dataset file, or a shipped set: {SHIPPED}")
     check.set_defaults(func=_cmd_dataset_check)
 
     bench_cmd = commands.add_parser(
@@ -639,7 +679,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--dataset",
         default="standard",
         help="a dataset file (its domain is read from it), or a shipped set: 'standard' "
-        "(default) or 'thesis' (the thesis' own Karel set)",
+        "(default), 'thesis' (the thesis' own Karel set), 'karel-package-shallow' or "
+        "'karel-package-deep' (drawn as PyPI karel 1.3.0 draws them)",
     )
     run_bench.add_argument(
         "--domain",
@@ -800,7 +841,7 @@ def _prior_commands(commands) -> None:
     sample.add_argument("--quiet", action="store_true", help="no progress line")
     for p in (prompt, sample):
         p.add_argument(
-            "--dataset", default="standard", help="a dataset file, 'standard' or 'thesis'"
+            "--dataset", default="standard", help=f"a dataset file, or a shipped set: {SHIPPED}"
         )
         p.add_argument(
             "--template", default="karel", help="'karel' (default), 'sygus' or a template file"
@@ -819,7 +860,7 @@ def _prior_commands(commands) -> None:
     )
     build.add_argument("samples", type=Path, help="a samples file (JSONL)")
     build.add_argument(
-        "--dataset", default="standard", help="a dataset file, 'standard' or 'thesis'"
+        "--dataset", default="standard", help=f"a dataset file, or a shipped set: {SHIPPED}"
     )
     build.add_argument("--out", type=Path, help="write the counts here (JSON)")
     build.add_argument("--top", type=int, default=3, help="rules shown per depth (3)")

@@ -68,8 +68,22 @@ const STANDARD: &str = include_str!("../../../envs/karel/benchmark.json");
 /// The thesis' own problem set, converted, as shipped in `envs/karel/thesis-benchmark.json`.
 const THESIS: &str = include_str!("../../../envs/karel/thesis-benchmark.json");
 
+/// Problems drawn the way PyPI `karel` 1.3.0 draws them (`random_code(stmt_max_depth=3)`), by
+/// `tracesynth dataset karel-package --kind shallow`, shipped in
+/// `envs/karel/karel-package-shallow.json`.
+const KAREL_PACKAGE_SHALLOW: &str = include_str!("../../../envs/karel/karel-package-shallow.json");
+
+/// The same with `random_code(stmt_max_depth=5)` and at least 22 tokens, shipped in
+/// `envs/karel/karel-package-deep.json`.
+const KAREL_PACKAGE_DEEP: &str = include_str!("../../../envs/karel/karel-package-deep.json");
+
 /// The names of the sets shipped in the library, for [`Dataset::named`].
-pub const SHIPPED: [&str; 2] = ["standard", "thesis"];
+pub const SHIPPED: [&str; 4] = [
+    "standard",
+    "thesis",
+    "karel-package-shallow",
+    "karel-package-deep",
+];
 
 /// A set of Karel synthesis problems.
 #[derive(Clone, Debug, PartialEq)]
@@ -270,11 +284,26 @@ impl Dataset {
         .clone()
     }
 
-    /// A shipped set by name (one of [`SHIPPED`]).
+    /// A shipped set by name (one of [`SHIPPED`]): besides [`Dataset::standard`] and
+    /// [`Dataset::thesis`], `"karel-package-shallow"` and `"karel-package-deep"`, 60 problems
+    /// each drawn the way PyPI `karel` 1.3.0 draws them (`tracesynth dataset karel-package`;
+    /// grammar and semantics `karel`, five demonstrations and five held-out worlds each;
+    /// [`Dataset::source`] records the seed and how they were drawn). Each is read and checked
+    /// once per process; later calls copy it.
     pub fn named(name: &str) -> Result<Dataset, KarelError> {
+        static SHALLOW: std::sync::OnceLock<Dataset> = std::sync::OnceLock::new();
+        static DEEP: std::sync::OnceLock<Dataset> = std::sync::OnceLock::new();
+        let shipped = |set: &std::sync::OnceLock<Dataset>, text: &str| {
+            set.get_or_init(|| {
+                Dataset::from_json(text).expect("the shipped set is valid (a test checks it)")
+            })
+            .clone()
+        };
         match name {
             "standard" => Ok(Dataset::standard()),
             "thesis" => Ok(Dataset::thesis()),
+            "karel-package-shallow" => Ok(shipped(&SHALLOW, KAREL_PACKAGE_SHALLOW)),
+            "karel-package-deep" => Ok(shipped(&DEEP, KAREL_PACKAGE_DEEP)),
             _ => Err(KarelError::invalid(format!(
                 "no shipped dataset {name:?}; known: {}",
                 SHIPPED.join(", ")
@@ -487,7 +516,47 @@ mod tests {
         assert_eq!(Dataset::from_json(&data.to_json()).unwrap(), data);
         assert!(!Dataset::standard().to_json().contains("\"source\""));
         let unknown = Dataset::named("nope").unwrap_err().to_string();
-        assert!(unknown.contains("standard, thesis"), "{unknown}");
+        assert!(
+            unknown.contains("standard, thesis, karel-package-shallow, karel-package-deep"),
+            "{unknown}"
+        );
+    }
+
+    #[test]
+    fn the_karel_package_sets_have_60_problems_of_5_and_5_worlds() {
+        for (name, kind) in [
+            ("karel-package-shallow", "shallow"),
+            ("karel-package-deep", "deep"),
+        ] {
+            let data = Dataset::named(name).unwrap();
+            assert_eq!(data.problems.len(), 60, "{name}");
+            assert_eq!(data.generator, None);
+            let source = data.source.as_ref().expect("the set says how it was drawn");
+            assert_eq!(source.commit, "karel==1.3.0");
+            let command =
+                format!("tracesynth dataset karel-package --kind {kind} --count 60 --seed");
+            assert!(
+                source.converted_by.starts_with(&command),
+                "{}",
+                source.converted_by
+            );
+            for (i, p) in data.problems.iter().enumerate() {
+                assert_eq!(p.id, format!("{kind}-{i:03}"));
+                assert_eq!(
+                    (p.grammar.name(), p.semantics.name.as_str()),
+                    ("karel", "karel")
+                );
+                assert_eq!((p.examples.len(), p.held_out.len()), (5, 5), "{}", p.id);
+                assert_eq!(p.transfer(&p.program), Some(1.0), "{}", p.id);
+                let changed: Vec<usize> = p.examples.iter().map(|e| e.trace.len() - 1).collect();
+                assert!(changed.iter().filter(|&&n| n > 0).count() >= 3, "{}", p.id);
+                assert!(changed.iter().any(|&n| n >= 3), "{}", p.id);
+                for e in &p.examples {
+                    assert_eq!((e.input.rows(), e.input.cols()), (6, 6), "{}", p.id);
+                }
+            }
+            assert_eq!(Dataset::from_json(&data.to_json()).unwrap(), data);
+        }
     }
 
     #[test]

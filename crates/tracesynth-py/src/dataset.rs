@@ -99,7 +99,9 @@ impl PyDataset {
         Ok(PyDataset { inner })
     }
 
-    /// A shipped set by name: one of `Dataset.SHIPPED` (`"standard"`, `"thesis"`).
+    /// A shipped set by name: one of `Dataset.SHIPPED` (`"standard"`, `"thesis"`, and
+    /// `"karel-package-shallow"` and `"karel-package-deep"`: 60 problems each drawn the way PyPI
+    /// `karel` 1.3.0 draws them, by `tracesynth dataset karel-package`).
     #[staticmethod]
     fn named(py: Python<'_>, name: &str) -> PyResult<PyDataset> {
         let inner = py.detach(|| guard(|| Dataset::named(name).map_err(value_error)))?;
