@@ -3,6 +3,7 @@
 
 use crate::domain::{Domain, Problem};
 use crate::enumerate::Admit;
+use crate::signature::{Contexts, Step, TraceSupport};
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use std::hash::{BuildHasherDefault, Hasher};
@@ -34,6 +35,11 @@ pub enum Equivalence {
     Off,
     /// Candidates and subprograms equivalent on the examples are discarded.
     Observational,
+    /// The bank is keyed by trace signatures ([`crate::signature`]): subprograms that do the
+    /// same along the demonstrations from every trace position are kept once. Where
+    /// signatures are not sound it is [`Equivalence::Observational`]
+    /// ([`SearchResult::equivalence`](crate::SearchResult::equivalence) says which ran).
+    Trace,
 }
 
 /// The states a subprogram can start from in a solution: every input and demonstrated state,
@@ -113,11 +119,61 @@ impl ResultHasher {
     }
 }
 
-/// The contexts subprograms are observed from, and the results seen per stream
-/// (`seen[offset][nonterminal]`).
+/// What the bank compares subprograms by, as the search sets it up.
+pub(crate) enum Keeping<'p, S> {
+    /// Nothing: every program is kept.
+    All,
+    /// Results from every context ([`Equivalence::Observational`]).
+    Observed(&'p [&'p S]),
+    /// Trace signatures ([`Equivalence::Trace`]).
+    Traced(&'p Contexts<'p, S>, TraceSupport),
+}
+
+/// Observational equivalence: the contexts subprograms are observed from, and the results
+/// seen per stream (`seen[offset][nonterminal]`).
 struct Observed<'p, S> {
     contexts: &'p [&'p S],
     seen: Vec<Vec<Seen>>,
+}
+
+/// The most children a rule can have for its program to get a trace signature.
+const MAX_ARITY: usize = 4;
+
+/// The most steps the bank holds, about 800 MB: the bound on its signatures' memory.
+pub(crate) const MAX_STEPS: usize = 1 << 26;
+
+/// An item without a signature.
+const UNSIGNED: u32 = u32::MAX;
+
+/// Trace signatures of the bank's programs ([`crate::signature`]).
+struct Traced<'p, S> {
+    contexts: &'p Contexts<'p, S>,
+    track_work: bool,
+    /// Every context in order: where a subprogram's signature is taken.
+    all: Vec<u32>,
+    /// Each example's first context: where a whole program's is taken.
+    starts: Vec<u32>,
+    /// Signatures of subprograms, `contexts.len()` steps each, and of whole programs, one
+    /// step per example each.
+    pool: Vec<Step>,
+    /// `signed[offset][nonterminal][item]`: where the item's signature starts in `pool`.
+    signed: Vec<Vec<Vec<u32>>>,
+    out: Vec<Step>,
+    seen: Vec<Vec<Seen>>,
+}
+
+/// How the bank keeps programs out.
+enum Keep<'p, S> {
+    All,
+    Observed(Observed<'p, S>),
+    Traced(Box<Traced<'p, S>>),
+}
+
+/// One empty set per stream.
+fn sets(max_depth: usize, nonterminals: usize) -> Vec<Vec<Seen>> {
+    (0..max_depth)
+        .map(|_| (0..nonterminals).map(|_| Seen::default()).collect())
+        .collect()
 }
 
 /// The bank's compiled side: every admitted program's part, aligned with the enumerator's
@@ -128,39 +184,47 @@ pub(crate) struct Bank<'p, D: Domain> {
     /// `parts[offset][nonterminal][item]`.
     pub(crate) parts: Vec<Vec<Vec<D::Part>>>,
     children: Vec<D::Part>,
-    /// With observational equivalence: the contexts and each stream's results seen.
-    equivalence: Option<Observed<'p, D::State>>,
+    keep: Keep<'p, D::State>,
     /// `N` when the start symbol's only rule is `Start = N`.
     wrapped: Option<NonterminalId>,
     pub(crate) pruned: u64,
+    /// Whether a signature was refused for want of memory ([`MAX_STEPS`]).
+    pub(crate) full: bool,
 }
 
 impl<'p, D: Domain> Bank<'p, D> {
     pub(crate) fn new(
         domain: &'p D,
-        contexts: &'p [&'p D::State],
-        equivalence: Equivalence,
+        keeping: &Keeping<'p, D::State>,
         max_depth: usize,
     ) -> Bank<'p, D> {
-        let per_offset = |_| vec![Default::default(); domain.grammar().nonterminals().len()];
+        let nonterminals = domain.grammar().nonterminals().len();
+        let streams = |_| vec![Vec::new(); nonterminals];
+        let keep = match *keeping {
+            Keeping::All => Keep::All,
+            Keeping::Observed(contexts) => Keep::Observed(Observed {
+                contexts,
+                seen: sets(max_depth, nonterminals),
+            }),
+            Keeping::Traced(contexts, support) => Keep::Traced(Box::new(Traced {
+                contexts,
+                track_work: support.work_limit.is_some(),
+                all: (0..contexts.len() as u32).collect(),
+                starts: contexts.bounds().iter().map(|b| b.0).collect(),
+                pool: Vec::new(),
+                signed: (0..max_depth).map(streams).collect(),
+                out: Vec::new(),
+                seen: sets(max_depth, nonterminals),
+            })),
+        };
         Bank {
             domain,
             arena: D::Arena::default(),
-            parts: (0..max_depth).map(per_offset).collect(),
+            parts: (0..max_depth)
+                .map(|_| vec![Vec::new(); nonterminals])
+                .collect(),
             children: Vec::new(),
-            equivalence: (equivalence == Equivalence::Observational).then(|| {
-                let sets = (0..max_depth)
-                    .map(|_| {
-                        (0..domain.grammar().nonterminals().len())
-                            .map(|_| Seen::default())
-                            .collect()
-                    })
-                    .collect();
-                Observed {
-                    contexts,
-                    seen: sets,
-                }
-            }),
+            keep,
             wrapped: match domain.grammar().rules_for(domain.grammar().start()) {
                 &[only] => match domain.grammar().rule(only).children[..] {
                     [n] => Some(n),
@@ -169,7 +233,22 @@ impl<'p, D: Domain> Bank<'p, D> {
                 _ => None,
             },
             pruned: 0,
+            full: false,
         }
+    }
+
+    /// The trace signature of whole program `index` from each example's input, when it has one.
+    pub(crate) fn whole_signature(&self, index: usize) -> Option<&[Step]> {
+        let Keep::Traced(t) = &self.keep else {
+            return None;
+        };
+        let at = t.signed[0][self.domain.grammar().start().0 as usize][index];
+        (at != UNSIGNED).then(|| &t.pool[at as usize..at as usize + t.starts.len()])
+    }
+
+    /// Whether `lhs` at `offset` holds whole programs: the start symbol, or what it only wraps.
+    fn whole(&self, lhs: NonterminalId, offset: usize) -> bool {
+        offset == 0 || (offset == 1 && self.wrapped == Some(lhs))
     }
 }
 
@@ -184,21 +263,124 @@ impl<D: Domain> Admit for Bank<'_, D> {
         let Some(part) = self.domain.compose(&mut self.arena, rule, &self.children) else {
             return false;
         };
-        // Whole candidates are compared by their results (offset 0), and so is the child of
-        // a start rule that only wraps one nonterminal: it runs as the whole program.
-        let whole = offset == 0 || (offset == 1 && self.wrapped == Some(lhs));
-        if let Some(observed) = self.equivalence.as_mut().filter(|_| !whole) {
-            let mut hasher = ResultHasher::default();
-            if self
-                .domain
-                .observe(&self.arena, part, observed.contexts, &mut hasher)
-                && !observed.seen[offset][lhs.0 as usize].insert(hasher.finish())
-            {
-                self.pruned += 1;
-                return false;
+        let whole = self.whole(lhs, offset);
+        let kept = match &mut self.keep {
+            Keep::All => true,
+            // Whole candidates are compared by their results, in the search loop.
+            Keep::Observed(_) if whole => true,
+            Keep::Observed(observed) => {
+                let mut hasher = ResultHasher::default();
+                let compared = self
+                    .domain
+                    .observe(&self.arena, part, observed.contexts, &mut hasher);
+                !compared || observed.seen[offset][lhs.0 as usize].insert(hasher.finish())
             }
+            Keep::Traced(traced) => {
+                let wraps = offset == 0 && self.wrapped.is_some();
+                match sign(
+                    self.domain,
+                    &self.arena,
+                    traced,
+                    (lhs, offset, rule),
+                    children,
+                    part,
+                    whole,
+                    wraps,
+                ) {
+                    Signed::Kept => true,
+                    Signed::Equivalent => false,
+                    Signed::Full => {
+                        self.full = true;
+                        return false;
+                    }
+                }
+            }
+        };
+        if !kept {
+            self.pruned += 1;
+            return false;
         }
         self.parts[offset][lhs.0 as usize].push(part);
         true
     }
+}
+
+/// What became of a subprogram offered to a traced bank.
+enum Signed {
+    Kept,
+    Equivalent,
+    Full,
+}
+
+/// Takes the trace signature of a program just made by `rule` over `children` (item indices
+/// of the next offset), from every context, or from the inputs for a whole program; keeps it
+/// unless an earlier program of the same stream has the same signature. A start rule that
+/// only wraps a whole program has its signature, and whole candidates are left to the
+/// search loop to compare.
+#[allow(clippy::too_many_arguments)]
+fn sign<D: Domain>(
+    domain: &D,
+    arena: &D::Arena,
+    t: &mut Traced<'_, D::State>,
+    (lhs, offset, rule): (NonterminalId, usize, RuleId),
+    children: &[u32],
+    part: D::Part,
+    whole: bool,
+    wraps: bool,
+) -> Signed {
+    let rhs = &domain.grammar().rule(rule).children;
+    let examples = t.starts.len();
+    let at = if whole { &t.starts } else { &t.all };
+    t.out.clear();
+    t.out.resize(at.len(), Step::default());
+    let signed = if wraps {
+        // The child is a whole program: its signature from the inputs is this one's.
+        let from = t.signed[1][rhs[0].0 as usize][children[0] as usize];
+        if from != UNSIGNED {
+            t.out
+                .copy_from_slice(&t.pool[from as usize..from as usize + examples]);
+        }
+        from != UNSIGNED
+    } else if rhs.len() <= MAX_ARITY {
+        let mut kids: [Option<&[Step]>; MAX_ARITY] = [None; MAX_ARITY];
+        let (pool, width) = (&t.pool, t.all.len());
+        for (k, (nt, &i)) in rhs.iter().zip(children).enumerate() {
+            let from = t.signed[offset + 1][nt.0 as usize][i as usize] as usize;
+            kids[k] = (from != UNSIGNED as usize).then(|| &pool[from..from + width]);
+        }
+        domain.meaning(
+            arena,
+            rule,
+            part,
+            &kids[..rhs.len()],
+            t.contexts,
+            at,
+            t.track_work,
+            &mut t.out,
+        )
+    } else {
+        false
+    };
+    let stream = &mut t.signed[offset][lhs.0 as usize];
+    if !signed {
+        stream.push(UNSIGNED);
+        return Signed::Kept;
+    }
+    if offset > 0 {
+        let mut hasher = ResultHasher::default();
+        for step in &t.out {
+            for word in step.key() {
+                hasher.mix(u64::from(word));
+            }
+        }
+        if !t.seen[offset][lhs.0 as usize].insert(hasher.finish()) {
+            return Signed::Equivalent;
+        }
+    }
+    if t.pool.len() + t.out.len() > MAX_STEPS {
+        return Signed::Full;
+    }
+    stream.push(t.pool.len() as u32);
+    t.pool.extend_from_slice(&t.out);
+    Signed::Kept
 }

@@ -16,7 +16,7 @@
 
 use crate::config::{run_config, Config};
 use crate::cost::RuleCounts;
-use crate::search::{Limits, SearchResult, StopReason};
+use crate::search::{Limits, SearchResult};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -261,8 +261,8 @@ pub struct BenchRow {
     pub resets: u32,
     /// Wall time of the search.
     pub seconds: f64,
-    /// Why the search stopped.
-    pub stop: StopReason,
+    /// Why the search stopped: [`StopReason::name`] (the limits are in `limits`).
+    pub stop: String,
     /// The program found, in the domain's syntax.
     pub program: Option<String>,
     /// The found program's held-out transfer (`None` unsolved or without held-out worlds).
@@ -456,7 +456,7 @@ fn run_row<P: BenchProblem>(
         pruned: result.pruned,
         resets: result.resets,
         seconds: result.seconds,
-        stop: result.stop,
+        stop: result.stop.name().to_string(),
         transfer: solved.transfer,
         program: solved.program,
         prior: prior.map(|p| p.source()),

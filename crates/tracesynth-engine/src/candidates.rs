@@ -1,11 +1,12 @@
 //! Where candidates come from: the exact cost-ordered bank, or the thesis' shape beam.
 
-use crate::bank::{Bank, ResultHasher};
+use crate::bank::{Bank, Keeping, ResultHasher};
 use crate::beam::ShapeEnumerator;
 use crate::cost::CostModel;
 use crate::domain::Domain;
 use crate::enumerate::Enumerator;
 use crate::search::{Limits, Options};
+use crate::signature::Step;
 use std::hash::Hasher;
 use tracesynth_grammar::{Grammar, NonterminalId, Program, RuleId};
 
@@ -29,7 +30,7 @@ pub(crate) enum Candidates<'p, D: Domain> {
 impl<'p, D: Domain> Candidates<'p, D> {
     pub(crate) fn new(
         domain: &'p D,
-        contexts: &'p [&'p D::State],
+        keeping: &Keeping<'p, D::State>,
         costs: &CostModel,
         limits: &Limits,
         options: &Options,
@@ -38,7 +39,7 @@ impl<'p, D: Domain> Candidates<'p, D> {
         let (grammar, depth, size) = (domain.grammar(), limits.max_depth, limits.max_size);
         match options.beam {
             None => {
-                let admit = Bank::new(domain, contexts, options.equivalence, depth);
+                let admit = Bank::new(domain, keeping, depth);
                 Candidates::Exact {
                     bank: Enumerator::with_admit(grammar, costs, depth, size, admit),
                     index: 0,
@@ -51,6 +52,19 @@ impl<'p, D: Domain> Candidates<'p, D> {
                 children: Vec::new(),
             },
         }
+    }
+
+    /// The current candidate's trace signature from each example's input, in a traced bank.
+    pub(crate) fn whole_signature(&self) -> Option<&[Step]> {
+        match self {
+            Candidates::Exact { bank, index } => bank.admitter().whole_signature(*index),
+            Candidates::Beam { .. } => None,
+        }
+    }
+
+    /// Whether the bank's signatures reached their memory bound.
+    pub(crate) fn full(&self) -> bool {
+        matches!(self, Candidates::Exact { bank, .. } if bank.admitter().full)
     }
 
     /// Whether steps are counted as the thesis' driver counts them (under its beam).

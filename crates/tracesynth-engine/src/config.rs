@@ -45,7 +45,8 @@ pub struct Config {
     pub prior: Option<PriorUse>,
     /// Probe cost updates, or none.
     pub probe: Option<Probe>,
-    /// Observational equivalence (off in every named row, as in the thesis' code).
+    /// Equivalence (off in every row of the thesis, as in its code; trace signatures in the
+    /// `+signatures` rows).
     #[serde(default)]
     pub equivalence: Equivalence,
     /// The thesis' shape beam, or `None` for exact cost-ordered enumeration (see
@@ -106,13 +107,20 @@ impl Config {
         &NAMES
     }
 
-    /// The configuration called `name`: one of [`Config::names`], or a row with Probe followed
+    /// The configuration called `name`: one of [`Config::names`]; a row with Probe followed
     /// by `+keep`, which keeps searching to the budget after a cycle without improvement
-    /// ([`Schedule::KeepSearching`]) instead of stopping.
+    /// ([`Schedule::KeepSearching`]) instead of stopping; either followed by `+signatures`,
+    /// which keys the bank by trace signatures ([`Equivalence::Trace`]); or `signatures`,
+    /// the baseline so keyed.
     pub fn named(name: &str) -> Result<Config, ConfigError> {
-        let (row, keep) = match name.strip_suffix("+keep") {
+        let (rest, signatures) = match name.strip_suffix("+signatures") {
+            _ if name == "signatures" => ("baseline", true),
+            Some(rest) => (rest, true),
+            None => (name, false),
+        };
+        let (row, keep) = match rest.strip_suffix("+keep") {
             Some(row) if row.contains("probe") => (row, true),
-            _ => (name, false),
+            _ => (rest, false),
         };
         if !NAMES.contains(&row) {
             return Err(ConfigError::UnknownName(name.to_string()));
@@ -144,7 +152,11 @@ impl Config {
             name: name.to_string(),
             prior,
             probe,
-            equivalence: Equivalence::Off,
+            equivalence: if signatures {
+                Equivalence::Trace
+            } else {
+                Equivalence::Off
+            },
             beam: None,
         })
     }

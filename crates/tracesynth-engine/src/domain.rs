@@ -1,5 +1,6 @@
 //! What the engine knows of a domain: the [`Domain`] trait, and the problems it is given.
 
+use crate::signature::{Contexts, Step, TraceSupport};
 use serde::{Deserialize, Serialize};
 use std::hash::{Hash, Hasher};
 use tracesynth_grammar::{Grammar, NonterminalId, Program, RuleId};
@@ -86,6 +87,41 @@ pub trait Domain {
         hasher: &mut dyn Hasher,
     ) -> bool {
         let _ = (arena, part, contexts, hasher);
+        false
+    }
+
+    /// For trace signatures ([`crate::Equivalence::Trace`]): whether this domain computes
+    /// [meanings](Domain::meaning) for `problem` in a search of programs of depth at most
+    /// `max_depth`, and whether its run budget can bind there; `None` (the default) when it
+    /// does not, and the search falls back to observational equivalence.
+    fn trace_support(
+        &self,
+        problem: &Problem<Self::State>,
+        max_depth: usize,
+    ) -> Option<TraceSupport> {
+        let _ = (problem, max_depth);
+        None
+    }
+
+    /// For trace signatures: what `part`, just made by `rule` from children whose signatures
+    /// are `children` (`None` for a child without one; each indexed by context), does from
+    /// each context of `at`, written to `out` (as long as `at`); or `false` when parts of this
+    /// kind have no signature (they are never left out, and neither is a parent that needs
+    /// theirs). Work is tracked only when [`Domain::trace_support`] gave a work limit
+    /// (`track_work`). See [`crate::signature`] for how steps compose.
+    #[allow(clippy::too_many_arguments)]
+    fn meaning(
+        &self,
+        arena: &Self::Arena,
+        rule: RuleId,
+        part: Self::Part,
+        children: &[Option<&[Step]>],
+        contexts: &Contexts<'_, Self::State>,
+        at: &[u32],
+        track_work: bool,
+        out: &mut [Step],
+    ) -> bool {
+        let _ = (arena, rule, part, children, contexts, at, track_work, out);
         false
     }
 }

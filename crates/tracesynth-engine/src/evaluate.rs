@@ -1,11 +1,11 @@
 //! The evaluator: runs a candidate on every example once and measures what every purpose
 //! needs (match, fit, the hash of its results).
 
-use crate::bank::{Equivalence, ResultHasher};
+use crate::bank::ResultHasher;
 use crate::domain::{compile, Domain, MatchMode, Problem};
 use crate::fit::{measure, used_states, Measure, TraceFit};
 use crate::probe::FitSignal;
-use crate::search::Options;
+use crate::signature::{Contexts, Step};
 use std::hash::{Hash, Hasher};
 use tracesynth_grammar::Program;
 
@@ -39,8 +39,12 @@ impl Run {
 }
 
 impl<'p, S: PartialEq + Hash> Evaluator<'p, S> {
-    pub(crate) fn new(problem: &'p Problem<S>, options: &Options) -> Evaluator<'p, S> {
-        let fit = options.probe.map(|p| p.fit);
+    /// An evaluator measuring `fit` (Probe's signal, if any), hashing results when `hashes`.
+    pub(crate) fn new(
+        problem: &'p Problem<S>,
+        fit: Option<FitSignal>,
+        hashes: bool,
+    ) -> Evaluator<'p, S> {
         let wanted = problem
             .examples
             .iter()
@@ -53,8 +57,39 @@ impl<'p, S: PartialEq + Hash> Evaluator<'p, S> {
             problem,
             wanted,
             fit,
-            equivalence: options.equivalence == Equivalence::Observational,
+            equivalence: hashes,
         }
+    }
+
+    /// A whole candidate's verdict from its trace signature `steps` (one per example, from its
+    /// input): it solves the problem when from every input it returns at the trace's end
+    /// within the work limit; its fit is the trace prefix it follows (with no extra states:
+    /// it leaves the trace where it first departs); its hash is that of its steps.
+    pub(crate) fn verdict(
+        &self,
+        steps: &[Step],
+        contexts: &Contexts<'_, S>,
+        work_limit: Option<u64>,
+    ) -> Run {
+        let mut run = Run {
+            solved: true,
+            fit: TraceFit::default(),
+            signature: None,
+        };
+        let mut hasher = ResultHasher::default();
+        for (step, &(first, last)) in steps.iter().zip(contexts.bounds()) {
+            let ends = !step.is_failed()
+                && step.position() == last
+                && work_limit.is_none_or(|limit| step.work.fits(limit));
+            run.solved &= ends;
+            run.fit.reached += (step.position() - first) as usize;
+            run.fit.total += (last - first) as usize;
+            for word in step.key() {
+                hasher.mix(u64::from(word));
+            }
+        }
+        run.signature = Some(hasher.finish());
+        run
     }
 
     /// Runs `program` on the examples; without Probe or equivalence, only until one fails.

@@ -33,6 +33,7 @@ mod evaluate;
 pub mod fit;
 pub mod probe;
 pub mod search;
+pub mod signature;
 #[cfg(test)]
 mod testing;
 
@@ -51,3 +52,4 @@ pub use fit::{io_fit, trace_fit, TraceFit};
 pub use probe::{probe_update, RuleFits};
 pub use probe::{FitSignal, Probe, Schedule};
 pub use search::{search, search_with, Limits, Options, SearchResult, StopReason};
+pub use signature::{Contexts, Step, TraceSupport, Work};

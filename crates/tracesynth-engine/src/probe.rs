@@ -291,6 +291,16 @@ impl Learner {
         (fit.reached as f64 / self.examples.max(1) as f64).min(1.0)
     }
 
+    /// Programs per cycle.
+    pub(crate) fn cycle(&self) -> u64 {
+        self.probe.cycle
+    }
+
+    /// The best partial solution's fit so far, in `[0, 1]`.
+    pub(crate) fn best_fit(&self) -> f64 {
+        self.best.map_or(0.0, |b| b.fit.fraction())
+    }
+
     /// Whether the bank resets now: a reset is due and fewer than `max_resets` were made.
     pub(crate) fn reset_now(&mut self) -> bool {
         if !std::mem::take(&mut self.reset_due) || self.resets >= self.probe.max_resets {

@@ -45,16 +45,17 @@
 //! assert_eq!(result.program.unwrap().display(domain.grammar()).to_string(), "seq(inc, dbl)");
 //! ```
 
-use crate::bank::{contexts, Equivalence, Seen};
+use crate::bank::{contexts, Equivalence, Keeping, Seen};
 use crate::beam::{root_depths, ShapeBeam};
 use crate::candidates::{wrapped, Candidates};
 use crate::cost::CostModel;
-use crate::domain::{Domain, Problem};
+use crate::domain::{Domain, MatchMode, Problem};
 use crate::evaluate::{Evaluator, Run};
-use crate::probe::{Learner, Probe};
+use crate::probe::{FitSignal, Learner, Probe};
+use crate::signature::{Contexts, TraceSupport};
 use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
-use tracesynth_grammar::Program;
+use tracesynth_grammar::{NonterminalId, Program, RuleId};
 
 /// How one search runs, besides its costs and limits.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -62,7 +63,7 @@ use tracesynth_grammar::Program;
 pub struct Options {
     /// Probe cost updates, or none.
     pub probe: Option<Probe>,
-    /// Observational equivalence.
+    /// Equivalence: none, observational, or trace signatures.
     #[serde(default)]
     pub equivalence: Equivalence,
     /// The thesis' shape beam, or `None` for exact cost-ordered enumeration.
@@ -99,19 +100,97 @@ impl Default for Limits {
     }
 }
 
-/// Why a search stopped.
+/// Why a search stopped, with the limit that fired.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum StopReason {
     /// A candidate matched every example.
     Solved,
-    /// The budget of candidates was spent.
-    BudgetSpent,
-    /// Every program within the depth and size limits was tried.
-    SpaceExhausted,
-    /// A Probe cycle ended without a better partial solution (the thesis' schedule).
-    NoImprovement,
-    /// The time limit passed.
-    TimeLimit,
+    /// The budget of candidates, this many, was spent.
+    BudgetSpent(u64),
+    /// Every program within the depth and size limits, these, was tried.
+    SpaceExhausted {
+        /// The depth limit.
+        max_depth: usize,
+        /// The size limit.
+        max_size: usize,
+    },
+    /// A Probe cycle of this many programs ended without a better partial solution (the
+    /// thesis' schedule).
+    NoImprovement(u64),
+    /// The time limit, this long, passed.
+    TimeLimit(Duration),
+    /// The bank's trace signatures reached their memory bound, this many steps.
+    MemoryLimit(usize),
+}
+
+impl StopReason {
+    /// The reason's name without its limit: `Solved`, `BudgetSpent`, `SpaceExhausted`,
+    /// `NoImprovement`, `TimeLimit` or `MemoryLimit` (how result files record it).
+    pub fn name(&self) -> &'static str {
+        match self {
+            StopReason::Solved => "Solved",
+            StopReason::BudgetSpent(_) => "BudgetSpent",
+            StopReason::SpaceExhausted { .. } => "SpaceExhausted",
+            StopReason::NoImprovement(_) => "NoImprovement",
+            StopReason::TimeLimit(_) => "TimeLimit",
+            StopReason::MemoryLimit(_) => "MemoryLimit",
+        }
+    }
+}
+
+impl std::fmt::Display for StopReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            StopReason::Solved => write!(f, "solved"),
+            StopReason::BudgetSpent(n) => write!(f, "the budget of {n} programs was spent"),
+            StopReason::SpaceExhausted {
+                max_depth,
+                max_size,
+            } => write!(
+                f,
+                "every program of depth at most {max_depth} and at most {max_size} nodes was tried"
+            ),
+            StopReason::NoImprovement(n) => {
+                write!(f, "a Probe cycle of {n} programs ended without improvement")
+            }
+            StopReason::TimeLimit(t) => {
+                write!(f, "the time limit of {:.3} s passed", t.as_secs_f64())
+            }
+            StopReason::MemoryLimit(n) => {
+                write!(f, "the bank's signatures reached their bound of {n} steps")
+            }
+        }
+    }
+}
+
+/// One cycle of a search: the programs between two bank resets (one cycle without Probe).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Cycle {
+    /// Candidates enumerated in the cycle.
+    pub enumerated: u64,
+    /// Subprograms its bank left out as equivalent.
+    pub pruned: u64,
+    /// Probe's cost updates in the cycle.
+    pub updates: u32,
+    /// The best partial-solution fit at its end, with Probe.
+    pub best_fit: Option<f64>,
+    /// Wall time of the cycle.
+    pub seconds: f64,
+}
+
+/// Seconds spent in each stage of the loop. The stages of every 64th candidate are timed
+/// (timing each would cost more than a candidate), so the counters are estimates: 64 times
+/// the sampled time. Resets are rare and each is timed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct StageTimes {
+    /// Making the next candidate: the bank's enumeration, compilation and signatures.
+    pub enumerate: f64,
+    /// Running it on the examples, or reading its trace signature.
+    pub evaluate: f64,
+    /// Probe's learning from it.
+    pub learn: f64,
+    /// Bank resets.
+    pub reset: f64,
 }
 
 /// What a search found and what it cost.
@@ -133,12 +212,18 @@ pub struct SearchResult {
     /// Candidates counted but not evaluated because they print as an earlier one (the
     /// thesis' beam yields a program once per type that can hold it: `move` as an Action,
     /// a Block and a Start program).
-    #[serde(default)]
     pub duplicates: u64,
     /// Bank resets by Probe.
     pub resets: u32,
     /// The best partial-solution fit seen (in `[0, 1]`; 1 for a solved problem), with Probe.
     pub best_fit: Option<f64>,
+    /// The equivalence in force: the one asked for, or observational equivalence where
+    /// trace signatures are not sound ([`Equivalence::Trace`]).
+    pub equivalence: Equivalence,
+    /// Every cycle, in order.
+    pub cycles: Vec<Cycle>,
+    /// Time per stage of the loop.
+    pub stages: StageTimes,
     /// Wall time of the search.
     pub seconds: f64,
 }
@@ -153,8 +238,13 @@ pub fn search<D: Domain>(
     search_with(domain, problem, costs, limits, &Options::default())
 }
 
-/// [`search`], with Probe updating the costs from partial solutions and observational
-/// equivalence as `options` say.
+/// [`search`], with Probe updating the costs from partial solutions and equivalence as
+/// `options` say.
+///
+/// The loop is a sequence of named stages over one candidate at a time: check the limits,
+/// **enumerate** the next candidate (skipping one printed like an earlier one under the beam),
+/// count it toward Probe's cycle, **evaluate** it, stop if it solves the problem, **learn**
+/// from it, and **reset** the bank when Probe's schedule says so.
 pub fn search_with<D: Domain>(
     domain: &D,
     problem: &Problem<D::State>,
@@ -163,96 +253,314 @@ pub fn search_with<D: Domain>(
     options: &Options,
 ) -> SearchResult {
     let started = Instant::now();
-    let grammar = domain.grammar();
-    let mut learner = options.probe.map(|p| {
-        Learner::new(
-            p,
-            costs,
-            limits.max_depth,
-            grammar.len(),
-            problem.examples.len(),
-        )
-    });
-    let evaluator = Evaluator::new(problem, options);
-    let contexts = contexts(problem);
-    let roots = root_depths(grammar, |nt| domain.runs(nt));
-    let mut candidates = Candidates::new(domain, &contexts, costs, limits, options, &roots);
-    let (mut seen, mut printed) = (Seen::default(), Seen::default());
-    let (mut enumerated, mut equivalent, mut duplicates, mut pruned) = (0, 0, 0, 0);
-    let mut nodes = Vec::new();
-    let (stop, found) = loop {
-        if !candidates.counts_like_the_thesis() && enumerated >= limits.budget {
-            break (StopReason::BudgetSpent, None);
+    let observed = contexts(problem);
+    let traces = traced_contexts(domain, problem, limits, options);
+    let keeping = match (&traces, options.equivalence) {
+        (Some((contexts, support)), _) => Keeping::Traced(contexts, *support),
+        (None, Equivalence::Off) => Keeping::All,
+        (None, _) => Keeping::Observed(&observed),
+    };
+    let mut s = Loop::new(domain, problem, costs, limits, options, &keeping);
+    let stop = loop {
+        if let Some(stop) = s.over_limits(started) {
+            break stop;
         }
-        if limits
-            .time_limit
-            .is_some_and(|t| enumerated % 256 == 0 && started.elapsed() >= t)
-        {
-            break (StopReason::TimeLimit, None);
-        }
-        let Some(cost) = candidates.next() else {
-            break (StopReason::SpaceExhausted, None);
+        let Some(cost) = s.timed(Stage::Enumerate, |s| s.candidates.next()) else {
+            break StopReason::SpaceExhausted {
+                max_depth: limits.max_depth,
+                max_size: limits.max_size,
+            };
         };
-        enumerated += 1;
+        s.enumerated += 1;
         // The thesis' driver counts the program that reaches its budget without evaluating it.
-        if candidates.counts_like_the_thesis() && enumerated >= limits.budget {
-            break (StopReason::BudgetSpent, None);
+        if s.candidates.counts_like_the_thesis() && s.enumerated >= limits.budget {
+            break StopReason::BudgetSpent(limits.budget);
         }
-        if candidates
-            .printed(domain)
-            .is_some_and(|key| !printed.insert(key))
-        {
-            duplicates += 1;
+        if s.printed_before() {
             continue;
         }
-        if learner.as_mut().is_some_and(|l| !l.tick()) {
-            break (StopReason::NoImprovement, None);
+        if let Some(stop) = s.schedule() {
+            break stop;
         }
-        let run = match candidates.compiled(domain) {
-            (arena, Some(part)) => evaluator.evaluate(domain, arena, part),
-            (_, None) => Run::nothing(),
-        };
+        let run = s.timed(Stage::Evaluate, |s| s.evaluate());
         if run.solved {
-            let program = wrapped(grammar, candidates.lhs(grammar), candidates.program());
-            break (StopReason::Solved, Some((program, cost)));
+            s.found = Some((
+                s.candidates.lhs(domain.grammar()),
+                s.candidates.program(),
+                cost,
+            ));
+            break StopReason::Solved;
         }
-        let fresh = run.signature.is_none_or(|h| seen.insert(h));
-        equivalent += u64::from(!fresh);
-        let Some(learner) = learner.as_mut() else {
-            continue;
-        };
-        if fresh {
-            candidates.nodes(&mut nodes);
-            if learner.learn(&nodes, run.fit, candidates.size(), grammar) {
-                candidates.set_costs(&learner.costs);
-            }
-        }
-        if learner.reset_now() {
-            pruned += candidates.pruned();
-            candidates =
-                Candidates::new(domain, &contexts, &learner.costs, limits, options, &roots);
-            seen.clear();
+        s.timed(Stage::Learn, |s| s.learn(&run));
+        if s.learner.as_mut().is_some_and(Learner::reset_now) {
+            s.reset();
         }
     };
-    let solved = found.is_some();
-    let (program, cost) = found.unzip();
-    SearchResult {
-        program,
-        cost,
-        stop,
-        enumerated,
-        equivalent,
-        pruned: pruned + candidates.pruned(),
-        duplicates,
-        resets: learner.as_ref().map_or(0, |l| l.resets),
-        best_fit: learner.as_ref().map(|l| {
-            if solved {
-                1.0
-            } else {
-                l.best.map_or(0.0, |b| b.fit.fraction())
+    s.finish(stop, started)
+}
+
+/// The contexts and the domain's support for trace signatures, when they are asked for and
+/// sound: exact matching of whole traces, a fit that uses every state (or none), exact
+/// enumeration, traces from input to output, and a domain that computes meanings.
+fn traced_contexts<'p, D: Domain>(
+    domain: &D,
+    problem: &'p Problem<D::State>,
+    limits: &Limits,
+    options: &Options,
+) -> Option<(Contexts<'p, D::State>, TraceSupport)> {
+    let whole_fit = options
+        .probe
+        .is_none_or(|p| p.fit == FitSignal::Trace { max_states: None });
+    let sound = options.equivalence == Equivalence::Trace
+        && problem.match_mode == MatchMode::Exact
+        && whole_fit
+        && options.beam.is_none();
+    if !sound {
+        return None;
+    }
+    let contexts = Contexts::new(problem)?;
+    let support = domain.trace_support(problem, limits.max_depth)?;
+    Some((contexts, support))
+}
+
+/// The stages of the loop, for their time counters.
+#[derive(Clone, Copy)]
+enum Stage {
+    Enumerate,
+    Evaluate,
+    Learn,
+}
+
+/// Every 64th candidate has its stages timed.
+const SAMPLE_EVERY: u64 = 64;
+
+/// The state of one search between its stages.
+struct Loop<'p, D: Domain> {
+    domain: &'p D,
+    limits: &'p Limits,
+    options: &'p Options,
+    keeping: &'p Keeping<'p, D::State>,
+    roots: Vec<usize>,
+    candidates: Candidates<'p, D>,
+    evaluator: Evaluator<'p, D::State>,
+    learner: Option<Learner>,
+    /// Results of whole candidates seen, and printed forms under the beam.
+    seen: Seen,
+    printed: Seen,
+    nodes: Vec<(RuleId, usize)>,
+    enumerated: u64,
+    equivalent: u64,
+    duplicates: u64,
+    pruned: u64,
+    cycles: Vec<Cycle>,
+    /// The cycle's start: candidates enumerated, Probe's updates, and when.
+    cycle_start: (u64, u32, Instant),
+    updates: u32,
+    stages: StageTimes,
+    found: Option<(NonterminalId, Program, f64)>,
+}
+
+impl<'p, D: Domain> Loop<'p, D> {
+    fn new(
+        domain: &'p D,
+        problem: &'p Problem<D::State>,
+        costs: &CostModel,
+        limits: &'p Limits,
+        options: &'p Options,
+        keeping: &'p Keeping<'p, D::State>,
+    ) -> Loop<'p, D> {
+        let grammar = domain.grammar();
+        let roots = root_depths(grammar, |nt| domain.runs(nt));
+        let hashes = !matches!(keeping, Keeping::All);
+        Loop {
+            domain,
+            limits,
+            options,
+            keeping,
+            candidates: Candidates::new(domain, keeping, costs, limits, options, &roots),
+            roots,
+            evaluator: Evaluator::new(problem, options.probe.map(|p| p.fit), hashes),
+            learner: options.probe.map(|p| {
+                Learner::new(
+                    p,
+                    costs,
+                    limits.max_depth,
+                    grammar.len(),
+                    problem.examples.len(),
+                )
+            }),
+            seen: Seen::default(),
+            printed: Seen::default(),
+            nodes: Vec::new(),
+            enumerated: 0,
+            equivalent: 0,
+            duplicates: 0,
+            pruned: 0,
+            cycles: Vec::new(),
+            cycle_start: (0, 0, Instant::now()),
+            updates: 0,
+            stages: StageTimes::default(),
+            found: None,
+        }
+    }
+
+    /// Runs `stage`, timing it for a sampled candidate.
+    #[inline]
+    fn timed<T>(&mut self, stage: Stage, f: impl FnOnce(&mut Self) -> T) -> T {
+        if self.enumerated % SAMPLE_EVERY != 0 {
+            return f(self);
+        }
+        let t = Instant::now();
+        let out = f(self);
+        let spent = t.elapsed().as_secs_f64() * SAMPLE_EVERY as f64;
+        match stage {
+            Stage::Enumerate => self.stages.enumerate += spent,
+            Stage::Evaluate => self.stages.evaluate += spent,
+            Stage::Learn => self.stages.learn += spent,
+        }
+        out
+    }
+
+    /// The budget (counted before a candidate, outside the thesis' beam), the time limit, and
+    /// the bank's memory bound.
+    fn over_limits(&self, started: Instant) -> Option<StopReason> {
+        if !self.candidates.counts_like_the_thesis() && self.enumerated >= self.limits.budget {
+            return Some(StopReason::BudgetSpent(self.limits.budget));
+        }
+        if let Some(t) = self.limits.time_limit {
+            if self.enumerated % 256 == 0 && started.elapsed() >= t {
+                return Some(StopReason::TimeLimit(t));
             }
-        }),
-        seconds: started.elapsed().as_secs_f64(),
+        }
+        self.candidates
+            .full()
+            .then_some(StopReason::MemoryLimit(crate::bank::MAX_STEPS))
+    }
+
+    /// Under the beam, whether the candidate prints as an earlier one (it is counted, not run).
+    fn printed_before(&mut self) -> bool {
+        let again = self
+            .candidates
+            .printed(self.domain)
+            .is_some_and(|key| !self.printed.insert(key));
+        self.duplicates += u64::from(again);
+        again
+    }
+
+    /// Counts the candidate toward Probe's cycle; the stop when the thesis' schedule ends.
+    fn schedule(&mut self) -> Option<StopReason> {
+        let probe = self.learner.as_mut()?;
+        (!probe.tick()).then_some(StopReason::NoImprovement(probe.cycle()))
+    }
+
+    /// The candidate's run on the examples, or its verdict from its trace signature (a
+    /// solution so found is run once as the domain runs it, to confirm it).
+    fn evaluate(&mut self) -> Run {
+        let traced = self.candidates.whole_signature().map(|steps| {
+            let Keeping::Traced(contexts, support) = self.keeping else {
+                unreachable!("signatures only in a traced bank")
+            };
+            self.evaluator.verdict(steps, contexts, support.work_limit)
+        });
+        let confirm = traced.as_ref().is_none_or(|run| run.solved);
+        let mut run = traced.unwrap_or_else(Run::nothing);
+        if confirm {
+            let ran = match self.candidates.compiled(self.domain) {
+                (arena, Some(part)) => self.evaluator.evaluate(self.domain, arena, part),
+                (_, None) => Run::nothing(),
+            };
+            debug_assert!(
+                !run.solved || ran.solved,
+                "a trace signature said solved where the run does not"
+            );
+            if !run.solved {
+                run = ran;
+            } else {
+                run.solved = ran.solved;
+            }
+        }
+        run
+    }
+
+    /// Probe learns from a candidate not seen before; the equivalent ones are counted.
+    fn learn(&mut self, run: &Run) {
+        let fresh = run.signature.is_none_or(|h| self.seen.insert(h));
+        self.equivalent += u64::from(!fresh);
+        let Some(learner) = self.learner.as_mut() else {
+            return;
+        };
+        if fresh {
+            self.candidates.nodes(&mut self.nodes);
+            let grammar = self.domain.grammar();
+            if learner.learn(&self.nodes, run.fit, self.candidates.size(), grammar) {
+                self.updates += 1;
+                self.candidates.set_costs(&learner.costs);
+            }
+        }
+    }
+
+    /// A new bank under Probe's costs, closing the cycle.
+    fn reset(&mut self) {
+        let t = Instant::now();
+        self.close_cycle();
+        self.pruned += self.candidates.pruned();
+        let costs = &self.learner.as_ref().expect("resets come from Probe").costs;
+        self.candidates = Candidates::new(
+            self.domain,
+            self.keeping,
+            costs,
+            self.limits,
+            self.options,
+            &self.roots,
+        );
+        self.seen.clear();
+        self.stages.reset += t.elapsed().as_secs_f64();
+    }
+
+    /// Records the cycle that ends now.
+    fn close_cycle(&mut self) {
+        let (enumerated, updates, since) = self.cycle_start;
+        self.cycles.push(Cycle {
+            enumerated: self.enumerated - enumerated,
+            pruned: self.candidates.pruned(),
+            updates: self.updates - updates,
+            best_fit: self.learner.as_ref().map(Learner::best_fit),
+            seconds: since.elapsed().as_secs_f64(),
+        });
+        self.cycle_start = (self.enumerated, self.updates, Instant::now());
+    }
+
+    fn finish(mut self, stop: StopReason, started: Instant) -> SearchResult {
+        self.close_cycle();
+        let grammar = self.domain.grammar();
+        let solved = self.found.is_some();
+        let found = self
+            .found
+            .take()
+            .map(|(lhs, program, cost)| (wrapped(grammar, lhs, program), cost));
+        let (program, cost) = found.unzip();
+        SearchResult {
+            program,
+            cost,
+            stop,
+            enumerated: self.enumerated,
+            equivalent: self.equivalent,
+            pruned: self.pruned + self.candidates.pruned(),
+            duplicates: self.duplicates,
+            resets: self.learner.as_ref().map_or(0, |l| l.resets),
+            best_fit: self
+                .learner
+                .as_ref()
+                .map(|l| if solved { 1.0 } else { l.best_fit() }),
+            equivalence: match self.keeping {
+                Keeping::All => Equivalence::Off,
+                Keeping::Observed(_) => Equivalence::Observational,
+                Keeping::Traced(..) => Equivalence::Trace,
+            },
+            cycles: self.cycles,
+            stages: self.stages,
+            seconds: started.elapsed().as_secs_f64(),
+        }
     }
 }
 
@@ -354,7 +662,13 @@ mod tests {
             ..Options::default()
         };
         let all = search_with(&d, &problem, &CostModel::uniform(), &limits, &options);
-        assert_eq!(all.stop, StopReason::SpaceExhausted);
+        assert_eq!(
+            all.stop,
+            StopReason::SpaceExhausted {
+                max_depth: 4,
+                max_size: 7
+            }
+        );
         // Programs of size 1, 3, 5, 7 are 1, 2, 3, 4 ops; 2 + 4 + 8 + 16 distinct op lists.
         assert_eq!(all.enumerated - all.equivalent, 2 + 4 + 8 + 16);
     }
@@ -432,7 +746,7 @@ mod tests {
             &limits,
             &options,
         );
-        assert_eq!((r.stop, r.enumerated), (StopReason::BudgetSpent, 60));
+        assert_eq!((r.stop, r.enumerated), (StopReason::BudgetSpent(60), 60));
         // inc and dbl come as C programs, then again as S(inc), S(dbl): printed alike.
         assert!(r.duplicates >= 2, "{r:?}");
         assert_eq!(d.1.get(), 60 - 1 - r.duplicates, "runs: {r:?}");

@@ -23,10 +23,7 @@ use tracesynth_engine::{
 pub use tracesynth_engine::{BenchRow, Progress};
 use tracesynth_grammar::{Grammar, Program};
 #[cfg(test)]
-use {
-    std::sync::Mutex,
-    tracesynth_engine::{PriorSource, StopReason},
-};
+use {std::sync::Mutex, tracesynth_engine::PriorSource};
 
 /// Reads the rows of a results file, dropping a torn last line (a run killed mid-write);
 /// every other line must be a row.
@@ -177,7 +174,7 @@ mod tests {
         assert_eq!(last.solved, first.iter().filter(|r| r.solved).count());
         for row in &first {
             assert_eq!(row.solved, row.program.is_some());
-            assert_eq!(row.solved, row.stop == StopReason::Solved);
+            assert_eq!(row.solved, row.stop == "Solved");
             if row.solved {
                 assert!(row.transfer.is_some());
             }

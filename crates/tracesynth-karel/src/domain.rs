@@ -9,7 +9,7 @@ use crate::semantics::Semantics;
 use crate::world::World;
 use std::cell::RefCell;
 use std::hash::Hasher;
-use tracesynth_engine::Domain;
+use tracesynth_engine::{Contexts, Domain, Problem, Step, TraceSupport};
 use tracesynth_grammar::{Grammar, NonterminalId, RuleId};
 
 /// A Karel grammar and the semantics its candidates run under.
@@ -108,6 +108,24 @@ impl Domain for KarelDomain {
             Part::Action(a) => self.run_code(&[Op::Act(a)], input, step),
             _ => self.run_code(program.code(code), input, step),
         }
+    }
+
+    fn trace_support(&self, problem: &Problem<World>, max_depth: usize) -> Option<TraceSupport> {
+        self.support(problem, max_depth)
+    }
+
+    fn meaning(
+        &self,
+        code: &Vec<Op>,
+        rule: RuleId,
+        part: Part,
+        children: &[Option<&[Step]>],
+        contexts: &Contexts<'_, World>,
+        at: &[u32],
+        track_work: bool,
+        out: &mut [Step],
+    ) -> bool {
+        self.meaning_of(code, rule, part, children, contexts, at, track_work, out)
     }
 
     fn observe(

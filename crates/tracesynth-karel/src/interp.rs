@@ -375,48 +375,65 @@ impl<O: Observer, const CALLS: bool> Machine<'_, O, CALLS> {
     #[inline]
     fn act(&mut self, action: Action) -> Step {
         self.actions += 1;
-        let w = &mut *self.world;
-        match action {
-            Action::Move => match w.open_neighbour(w.direction()) {
-                Some(cell) => w.set_hero(cell),
-                None => return self.fail(Crash::MoveIntoWall),
-            },
-            Action::TurnLeft => w.set_direction(w.direction().left()),
-            Action::TurnRight => w.set_direction(w.direction().right()),
-            Action::PickMarker => {
-                let i = w.hero_index();
-                if w.markers()[i] == 0 {
-                    return self.fail(Crash::PickFromEmptyCell);
-                }
-                if self.finite_bag && w.bag() == u32::MAX {
-                    return self.fail(Crash::BagFull);
-                }
-                w.markers_mut()[i] -= 1;
-                if self.finite_bag {
-                    *w.bag_mut() += 1;
-                }
-            }
-            Action::PutMarker => {
-                let i = w.hero_index();
-                let here = w.markers()[i];
-                if self.finite_bag && w.bag() == 0 {
-                    return self.fail(Crash::PutWithEmptyBag);
-                }
-                if here == u8::MAX {
-                    return Err(Stop::Crash(Crash::MarkerOverflow));
-                }
-                if here >= self.marker_cap {
-                    return self.fail(Crash::CellFull);
-                }
-                w.markers_mut()[i] = here + 1;
-                if self.finite_bag {
-                    *w.bag_mut() -= 1;
-                }
-            }
+        match perform(self.world, action, self.finite_bag, self.marker_cap) {
+            Ok(()) => {}
+            Err(Crash::MarkerOverflow) => return Err(Stop::Crash(Crash::MarkerOverflow)),
+            Err(crash) => return self.fail(crash),
         }
         self.observer.changed(self.world);
         self.event()
     }
+}
+
+/// Carries out `action` on `w`, or says why it cannot be carried out (the world is then
+/// unchanged): the rules every run and every trace signature share. A failure is a no-op or a
+/// crash as the semantics says, except [`Crash::MarkerOverflow`], which always crashes.
+#[inline]
+pub(crate) fn perform(
+    w: &mut World,
+    action: Action,
+    finite_bag: bool,
+    marker_cap: u8,
+) -> Result<(), Crash> {
+    match action {
+        Action::Move => match w.open_neighbour(w.direction()) {
+            Some(cell) => w.set_hero(cell),
+            None => return Err(Crash::MoveIntoWall),
+        },
+        Action::TurnLeft => w.set_direction(w.direction().left()),
+        Action::TurnRight => w.set_direction(w.direction().right()),
+        Action::PickMarker => {
+            let i = w.hero_index();
+            if w.markers()[i] == 0 {
+                return Err(Crash::PickFromEmptyCell);
+            }
+            if finite_bag && w.bag() == u32::MAX {
+                return Err(Crash::BagFull);
+            }
+            w.markers_mut()[i] -= 1;
+            if finite_bag {
+                *w.bag_mut() += 1;
+            }
+        }
+        Action::PutMarker => {
+            let i = w.hero_index();
+            let here = w.markers()[i];
+            if finite_bag && w.bag() == 0 {
+                return Err(Crash::PutWithEmptyBag);
+            }
+            if here == u8::MAX {
+                return Err(Crash::MarkerOverflow);
+            }
+            if here >= marker_cap {
+                return Err(Crash::CellFull);
+            }
+            w.markers_mut()[i] = here + 1;
+            if finite_bag {
+                *w.bag_mut() -= 1;
+            }
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

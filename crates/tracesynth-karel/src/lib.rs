@@ -53,6 +53,7 @@ mod prior;
 mod random;
 mod render;
 mod semantics;
+mod signature;
 mod syntax;
 mod task;
 mod world;

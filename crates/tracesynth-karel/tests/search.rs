@@ -122,14 +122,20 @@ fn stop_reasons_say_why_the_search_ended() {
     let result = search(&d, &hard, &CostModel::uniform(), &limits);
     assert_eq!(
         (result.stop, result.enumerated, result.program),
-        (StopReason::BudgetSpent, 50, None)
+        (StopReason::BudgetSpent(50), 50, None)
     );
     let tiny = Limits {
         max_depth: 3,
         ..Limits::default()
     };
     let result = search(&d, &hard, &CostModel::uniform(), &tiny);
-    assert_eq!(result.stop, StopReason::SpaceExhausted);
+    assert_eq!(
+        result.stop,
+        StopReason::SpaceExhausted {
+            max_depth: 3,
+            max_size: 12
+        }
+    );
     assert_eq!(
         result.enumerated, 5,
         "height 3 holds only the five single actions"
@@ -140,7 +146,7 @@ fn stop_reasons_say_why_the_search_ended() {
     };
     assert_eq!(
         search(&d, &hard, &CostModel::uniform(), &timed).stop,
-        StopReason::TimeLimit
+        StopReason::TimeLimit(std::time::Duration::ZERO)
     );
 }
 
@@ -240,7 +246,7 @@ fn probe_learns_from_partial_solutions_and_its_schedules_stop_as_documented() {
         ..Probe::thesis(true)
     };
     let stopped = run(&impatient, &hard, &Limits::default());
-    assert_eq!(stopped.stop, StopReason::NoImprovement, "{stopped:?}");
+    assert_eq!(stopped.stop, StopReason::NoImprovement(40), "{stopped:?}");
     assert!(stopped.resets >= 1, "the first cycle improves: {stopped:?}");
     assert_eq!(
         stopped.enumerated,
@@ -260,7 +266,7 @@ fn probe_learns_from_partial_solutions_and_its_schedules_stop_as_documented() {
     let spent = run(&patient, &hard, &limits);
     assert_eq!(
         (spent.stop, spent.enumerated),
-        (StopReason::BudgetSpent, 300)
+        (StopReason::BudgetSpent(300), 300)
     );
 }
 
@@ -340,7 +346,7 @@ fn the_thesis_beam_solves_small_problems_and_can_run_out_of_shapes() {
         ..ShapeBeam::thesis()
     });
     let narrow = run_config(&d, &hard, &config, None, &Limits::default()).unwrap();
-    assert_eq!(narrow.stop, StopReason::SpaceExhausted, "{narrow:?}");
+    assert_eq!(narrow.stop.name(), "SpaceExhausted", "{narrow:?}");
     assert!(narrow.enumerated < 100_000);
 }
 

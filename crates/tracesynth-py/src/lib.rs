@@ -592,10 +592,11 @@ impl PySynthesisResult {
 fn stop_name(stop: StopReason) -> &'static str {
     match stop {
         StopReason::Solved => "solved",
-        StopReason::BudgetSpent => "budget_spent",
-        StopReason::SpaceExhausted => "space_exhausted",
-        StopReason::NoImprovement => "no_improvement",
-        StopReason::TimeLimit => "time_limit",
+        StopReason::BudgetSpent(_) => "budget_spent",
+        StopReason::SpaceExhausted { .. } => "space_exhausted",
+        StopReason::NoImprovement(_) => "no_improvement",
+        StopReason::TimeLimit(_) => "time_limit",
+        StopReason::MemoryLimit(_) => "memory_limit",
     }
 }
 
@@ -790,6 +791,11 @@ pub(crate) fn result_stats(
         serde_json::to_string(config).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     let stats = pyo3::types::PyDict::new(py);
     stats.set_item("stop", stop_name(result.stop))?;
+    stats.set_item("stop_reason", result.stop.to_string())?;
+    stats.set_item(
+        "equivalence",
+        format!("{:?}", result.equivalence).to_lowercase(),
+    )?;
     stats.set_item("enumerated", result.enumerated)?;
     stats.set_item("equivalent", result.equivalent)?;
     stats.set_item("pruned", result.pruned)?;

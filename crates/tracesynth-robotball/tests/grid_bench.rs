@@ -3,7 +3,6 @@
 use std::path::PathBuf;
 use tracesynth_engine::{
     read_rows, run_bench, BenchPrior, BenchRow, Config, Limits, PriorSource, StandInPrior,
-    StopReason,
 };
 use tracesynth_robotball::{generate_grid, grid_domain, run, GridGenerator, GridProblem};
 
@@ -56,7 +55,7 @@ fn grid_rows_resume_without_duplicates_and_their_programs_solve() {
     for row in &first {
         let problem = data.iter().find(|p| p.id == row.problem).unwrap();
         assert_eq!(row.depth, problem.depth);
-        assert_eq!(row.solved, row.stop == StopReason::Solved);
+        assert_eq!(row.solved, row.stop == "Solved");
         if let Some(text) = &row.program {
             let found = domain.parse_tree(text).unwrap();
             for e in &problem.examples {
