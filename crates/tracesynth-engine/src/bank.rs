@@ -3,10 +3,12 @@
 
 use crate::domain::{Domain, Problem};
 use crate::enumerate::Admit;
+use crate::search::Limits;
 use crate::signature::{Contexts, Step, TraceSupport};
 use serde::{Deserialize, Serialize};
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 use std::hash::{BuildHasherDefault, Hasher};
+use std::time::Instant;
 use tracesynth_grammar::{NonterminalId, RuleId};
 
 /// Observational equivalence: which candidates and subprograms are discarded because they
@@ -159,8 +161,15 @@ struct Traced<'p, S> {
     /// `signed[offset][nonterminal][item]`: where the item's signature starts in `pool`.
     signed: Vec<Vec<Vec<u32>>>,
     out: Vec<Step>,
-    seen: Vec<Vec<Seen>>,
+    /// `kept[offset][nonterminal]`: the kept signatures by the hash of their positions.
+    kept: Vec<Vec<Kept>>,
+    /// The hash of the positions of the signature in `out`.
+    last_key: u64,
+    work_limit: Option<u64>,
 }
+
+/// Kept signatures (their places in the pool) by the hash of their positions.
+type Kept = HashMap<u64, Vec<u32>, BuildHasherDefault<Prehashed>>;
 
 /// How the bank keeps programs out.
 enum Keep<'p, S> {
@@ -188,16 +197,39 @@ pub(crate) struct Bank<'p, D: Domain> {
     /// `N` when the start symbol's only rule is `Start = N`.
     wrapped: Option<NonterminalId>,
     pub(crate) pruned: u64,
-    /// Whether a signature was refused for want of memory ([`MAX_STEPS`]).
-    pub(crate) full: bool,
+    /// Subprograms offered so far, and the most it may be offered.
+    tried: u64,
+    max_tried: u64,
+    /// When the search's time limit passes.
+    deadline: Option<Instant>,
+    /// The limit that stopped the bank, if one did.
+    pub(crate) halt: Option<Halt>,
 }
+
+/// Why a bank stopped enumerating before its space was exhausted.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Halt {
+    /// The search's time limit passed while the bank looked for its next program.
+    Time,
+    /// It was offered [`SUBPROGRAMS_PER_CANDIDATE`] times the budget of subprograms.
+    Tried(u64),
+    /// Its signatures reached [`MAX_STEPS`].
+    Memory,
+}
+
+/// The bound on the subprograms a bank may be offered, per candidate of the budget: it keeps a
+/// search whose streams find no new behaviour (every new subprogram is equivalent to a kept
+/// one) from running without end between two candidates.
+pub(crate) const SUBPROGRAMS_PER_CANDIDATE: u64 = 256;
 
 impl<'p, D: Domain> Bank<'p, D> {
     pub(crate) fn new(
         domain: &'p D,
         keeping: &Keeping<'p, D::State>,
-        max_depth: usize,
+        limits: &Limits,
+        started: Instant,
     ) -> Bank<'p, D> {
+        let max_depth = limits.max_depth;
         let nonterminals = domain.grammar().nonterminals().len();
         let streams = |_| vec![Vec::new(); nonterminals];
         let keep = match *keeping {
@@ -214,7 +246,11 @@ impl<'p, D: Domain> Bank<'p, D> {
                 pool: Vec::new(),
                 signed: (0..max_depth).map(streams).collect(),
                 out: Vec::new(),
-                seen: sets(max_depth, nonterminals),
+                kept: (0..max_depth)
+                    .map(|_| vec![Kept::default(); nonterminals])
+                    .collect(),
+                last_key: 0,
+                work_limit: support.work_limit,
             })),
         };
         Bank {
@@ -233,7 +269,10 @@ impl<'p, D: Domain> Bank<'p, D> {
                 _ => None,
             },
             pruned: 0,
-            full: false,
+            tried: 0,
+            max_tried: limits.budget.saturating_mul(SUBPROGRAMS_PER_CANDIDATE),
+            deadline: limits.time_limit.and_then(|t| started.checked_add(t)),
+            halt: None,
         }
     }
 
@@ -253,7 +292,20 @@ impl<'p, D: Domain> Bank<'p, D> {
 }
 
 impl<D: Domain> Admit for Bank<'_, D> {
+    fn halted(&self) -> bool {
+        self.halt.is_some()
+    }
+
     fn admit(&mut self, lhs: NonterminalId, offset: usize, rule: RuleId, children: &[u32]) -> bool {
+        self.tried += 1;
+        if self.tried > self.max_tried {
+            self.halt = Some(Halt::Tried(self.max_tried));
+            return false;
+        }
+        if self.tried % 1024 == 0 && self.deadline.is_some_and(|d| Instant::now() >= d) {
+            self.halt = Some(Halt::Time);
+            return false;
+        }
         let rhs = &self.domain.grammar().rule(rule).children;
         self.children.clear();
         for (nt, &i) in rhs.iter().zip(children) {
@@ -270,9 +322,9 @@ impl<D: Domain> Admit for Bank<'_, D> {
             Keep::Observed(_) if whole => true,
             Keep::Observed(observed) => {
                 let mut hasher = ResultHasher::default();
-                let compared = self
-                    .domain
-                    .observe(&self.arena, part, observed.contexts, &mut hasher);
+                let compared =
+                    self.domain
+                        .observe(&self.arena, part, observed.contexts, &mut hasher);
                 !compared || observed.seen[offset][lhs.0 as usize].insert(hasher.finish())
             }
             Keep::Traced(traced) => {
@@ -290,7 +342,7 @@ impl<D: Domain> Admit for Bank<'_, D> {
                     Signed::Kept => true,
                     Signed::Equivalent => false,
                     Signed::Full => {
-                        self.full = true;
+                        self.halt = Some(Halt::Memory);
                         return false;
                     }
                 }
@@ -313,10 +365,11 @@ enum Signed {
 }
 
 /// Takes the trace signature of a program just made by `rule` over `children` (item indices
-/// of the next offset), from every context, or from the inputs for a whole program; keeps it
-/// unless an earlier program of the same stream has the same signature. A start rule that
-/// only wraps a whole program has its signature, and whole candidates are left to the
-/// search loop to compare.
+/// of the next offset), from every context, or from the inputs for a whole program; keeps a
+/// subprogram unless an earlier one of the same stream has the same signature. A start rule
+/// that only wraps a whole program has its signature. Whole candidates are all kept and
+/// left to the search loop to compare, so that those equivalent to an earlier one are
+/// counted as candidates (and against the budget), as with observational equivalence.
 #[allow(clippy::too_many_arguments)]
 fn sign<D: Domain>(
     domain: &D,
@@ -361,26 +414,56 @@ fn sign<D: Domain>(
     } else {
         false
     };
-    let stream = &mut t.signed[offset][lhs.0 as usize];
     if !signed {
-        stream.push(UNSIGNED);
+        t.signed[offset][lhs.0 as usize].push(UNSIGNED);
         return Signed::Kept;
     }
-    if offset > 0 {
-        let mut hasher = ResultHasher::default();
-        for step in &t.out {
-            for word in step.key() {
-                hasher.mix(u64::from(word));
+    if t.track_work {
+        // Work that exceeds the limit even from a count of 0 never completes.
+        for step in t.out.iter_mut() {
+            if !step.is_failed() && !t.work_limit.is_none_or(|l| step.work.fits(l)) {
+                *step = Step::failed(step.position());
             }
         }
-        if !t.seen[offset][lhs.0 as usize].insert(hasher.finish()) {
-            return Signed::Equivalent;
-        }
+    }
+    if !whole && t.dominated(offset, lhs) {
+        return Signed::Equivalent;
     }
     if t.pool.len() + t.out.len() > MAX_STEPS {
         return Signed::Full;
     }
-    stream.push(t.pool.len() as u32);
+    let at = t.pool.len() as u32;
+    t.signed[offset][lhs.0 as usize].push(at);
     t.pool.extend_from_slice(&t.out);
+    if !whole {
+        t.kept[offset][lhs.0 as usize]
+            .entry(t.last_key)
+            .or_default()
+            .push(at);
+    }
     Signed::Kept
+}
+
+impl<S> Traced<'_, S> {
+    /// Whether the signature in `out` is another's of stream `(lhs, offset)`: the same
+    /// positions everywhere and, when work is tracked, at least as much work everywhere (a
+    /// kept program that returns at the same places having counted and needed no more can
+    /// stand in for it anywhere the budget allows). Leaves the positions' hash in `last_key`.
+    fn dominated(&mut self, offset: usize, lhs: NonterminalId) -> bool {
+        let mut hasher = ResultHasher::default();
+        for step in &self.out {
+            hasher.mix(u64::from(step.key()[0]));
+        }
+        self.last_key = hasher.finish();
+        let Some(kept) = self.kept[offset][lhs.0 as usize].get(&self.last_key) else {
+            return false;
+        };
+        let width = self.out.len();
+        kept.iter().any(|&at| {
+            let other = &self.pool[at as usize..at as usize + width];
+            other.iter().zip(&self.out).all(|(o, n)| {
+                o.key()[0] == n.key()[0] && o.work.done <= n.work.done && o.work.need <= n.work.need
+            })
+        })
+    }
 }

@@ -1,6 +1,6 @@
 //! Where candidates come from: the exact cost-ordered bank, or the thesis' shape beam.
 
-use crate::bank::{Bank, Keeping, ResultHasher};
+use crate::bank::{Bank, Halt, Keeping, ResultHasher};
 use crate::beam::ShapeEnumerator;
 use crate::cost::CostModel;
 use crate::domain::Domain;
@@ -8,6 +8,7 @@ use crate::enumerate::Enumerator;
 use crate::search::{Limits, Options};
 use crate::signature::Step;
 use std::hash::Hasher;
+use std::time::Instant;
 use tracesynth_grammar::{Grammar, NonterminalId, Program, RuleId};
 
 /// Where candidates come from: the exact cost-ordered bank, or the thesis' shape beam.
@@ -35,11 +36,12 @@ impl<'p, D: Domain> Candidates<'p, D> {
         limits: &Limits,
         options: &Options,
         roots: &[usize],
+        started: Instant,
     ) -> Candidates<'p, D> {
         let (grammar, depth, size) = (domain.grammar(), limits.max_depth, limits.max_size);
         match options.beam {
             None => {
-                let admit = Bank::new(domain, keeping, depth);
+                let admit = Bank::new(domain, keeping, limits, started);
                 Candidates::Exact {
                     bank: Enumerator::with_admit(grammar, costs, depth, size, admit),
                     index: 0,
@@ -62,9 +64,12 @@ impl<'p, D: Domain> Candidates<'p, D> {
         }
     }
 
-    /// Whether the bank's signatures reached their memory bound.
-    pub(crate) fn full(&self) -> bool {
-        matches!(self, Candidates::Exact { bank, .. } if bank.admitter().full)
+    /// The limit that stopped the bank, if one did.
+    pub(crate) fn halt(&self) -> Option<Halt> {
+        match self {
+            Candidates::Exact { bank, .. } => bank.admitter().halt,
+            Candidates::Beam { .. } => None,
+        }
     }
 
     /// Whether steps are counted as the thesis' driver counts them (under its beam).

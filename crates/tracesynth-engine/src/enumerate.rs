@@ -52,6 +52,12 @@ pub trait Admit {
     /// Returning `false` leaves it out: it is then neither a candidate nor a child of later
     /// programs (successor combinations are still offered, so nothing behind it is lost).
     fn admit(&mut self, lhs: NonterminalId, offset: usize, rule: RuleId, children: &[u32]) -> bool;
+
+    /// Whether the admitter has stopped the enumeration (a limit of its own fired): every
+    /// stream then reports that it has no more programs. The default never stops.
+    fn halted(&self) -> bool {
+        false
+    }
 }
 
 /// Admits every program.
@@ -266,6 +272,9 @@ impl<'a, A: Admit> Enumerator<'a, A> {
         }
         let mut children = std::mem::take(&mut self.scratch[offset]);
         let produced = loop {
+            if self.admit.halted() {
+                break false;
+            }
             let Some(best) = self.stream_mut(lhs, offset).frontier.pop() else {
                 break false;
             };

@@ -45,7 +45,7 @@
 //! assert_eq!(result.program.unwrap().display(domain.grammar()).to_string(), "seq(inc, dbl)");
 //! ```
 
-use crate::bank::{contexts, Equivalence, Keeping, Seen};
+use crate::bank::{contexts, Equivalence, Halt, Keeping, Seen, MAX_STEPS};
 use crate::beam::{root_depths, ShapeBeam};
 use crate::candidates::{wrapped, Candidates};
 use crate::cost::CostModel;
@@ -121,11 +121,15 @@ pub enum StopReason {
     TimeLimit(Duration),
     /// The bank's trace signatures reached their memory bound, this many steps.
     MemoryLimit(usize),
+    /// The bank was offered this many subprograms (a bound of 256 per candidate of the
+    /// budget) without making a new candidate.
+    SubprogramLimit(u64),
 }
 
 impl StopReason {
     /// The reason's name without its limit: `Solved`, `BudgetSpent`, `SpaceExhausted`,
-    /// `NoImprovement`, `TimeLimit` or `MemoryLimit` (how result files record it).
+    /// `NoImprovement`, `TimeLimit`, `MemoryLimit` or `SubprogramLimit` (how result files
+    /// record it).
     pub fn name(&self) -> &'static str {
         match self {
             StopReason::Solved => "Solved",
@@ -134,6 +138,7 @@ impl StopReason {
             StopReason::NoImprovement(_) => "NoImprovement",
             StopReason::TimeLimit(_) => "TimeLimit",
             StopReason::MemoryLimit(_) => "MemoryLimit",
+            StopReason::SubprogramLimit(_) => "SubprogramLimit",
         }
     }
 }
@@ -159,6 +164,9 @@ impl std::fmt::Display for StopReason {
             StopReason::MemoryLimit(n) => {
                 write!(f, "the bank's signatures reached their bound of {n} steps")
             }
+            StopReason::SubprogramLimit(n) => {
+                write!(f, "the bank was offered {n} subprograms, its bound")
+            }
         }
     }
 }
@@ -178,9 +186,10 @@ pub struct Cycle {
     pub seconds: f64,
 }
 
-/// Seconds spent in each stage of the loop. The stages of every 64th candidate are timed
-/// (timing each would cost more than a candidate), so the counters are estimates: 64 times
-/// the sampled time. Resets are rare and each is timed.
+/// Seconds spent in each stage of the loop. Resets are rare and each is timed; of the other
+/// stages only every 64th candidate's are (timing each would cost a good part of a
+/// candidate), so their counters are estimates: the sampled times, scaled to add up to the
+/// loop's wall time without resets.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct StageTimes {
     /// Making the next candidate: the bank's enumeration, compilation and signatures.
@@ -191,6 +200,24 @@ pub struct StageTimes {
     pub learn: f64,
     /// Bank resets.
     pub reset: f64,
+}
+
+impl StageTimes {
+    /// The sampled stages scaled to add up to `total` seconds less the resets'.
+    fn scaled_to(self, total: f64) -> StageTimes {
+        let sampled = self.enumerate + self.evaluate + self.learn;
+        let factor = if sampled > 0.0 {
+            (total - self.reset).max(0.0) / sampled
+        } else {
+            0.0
+        };
+        StageTimes {
+            enumerate: self.enumerate * factor,
+            evaluate: self.evaluate * factor,
+            learn: self.learn * factor,
+            reset: self.reset,
+        }
+    }
 }
 
 /// What a search found and what it cost.
@@ -260,16 +287,13 @@ pub fn search_with<D: Domain>(
         (None, Equivalence::Off) => Keeping::All,
         (None, _) => Keeping::Observed(&observed),
     };
-    let mut s = Loop::new(domain, problem, costs, limits, options, &keeping);
+    let mut s = Loop::new(domain, problem, costs, limits, options, &keeping, started);
     let stop = loop {
         if let Some(stop) = s.over_limits(started) {
             break stop;
         }
         let Some(cost) = s.timed(Stage::Enumerate, |s| s.candidates.next()) else {
-            break StopReason::SpaceExhausted {
-                max_depth: limits.max_depth,
-                max_size: limits.max_size,
-            };
+            break s.exhausted();
         };
         s.enumerated += 1;
         // The thesis' driver counts the program that reaches its budget without evaluating it.
@@ -336,6 +360,7 @@ const SAMPLE_EVERY: u64 = 64;
 
 /// The state of one search between its stages.
 struct Loop<'p, D: Domain> {
+    started: Instant,
     domain: &'p D,
     limits: &'p Limits,
     options: &'p Options,
@@ -368,16 +393,18 @@ impl<'p, D: Domain> Loop<'p, D> {
         limits: &'p Limits,
         options: &'p Options,
         keeping: &'p Keeping<'p, D::State>,
+        started: Instant,
     ) -> Loop<'p, D> {
         let grammar = domain.grammar();
         let roots = root_depths(grammar, |nt| domain.runs(nt));
         let hashes = !matches!(keeping, Keeping::All);
         Loop {
+            started,
             domain,
             limits,
             options,
             keeping,
-            candidates: Candidates::new(domain, keeping, costs, limits, options, &roots),
+            candidates: Candidates::new(domain, keeping, costs, limits, options, &roots, started),
             roots,
             evaluator: Evaluator::new(problem, options.probe.map(|p| p.fit), hashes),
             learner: options.probe.map(|p| {
@@ -407,12 +434,13 @@ impl<'p, D: Domain> Loop<'p, D> {
     /// Runs `stage`, timing it for a sampled candidate.
     #[inline]
     fn timed<T>(&mut self, stage: Stage, f: impl FnOnce(&mut Self) -> T) -> T {
-        if self.enumerated % SAMPLE_EVERY != 0 {
+        // Not the first candidate, whose enumeration starts the bank.
+        if self.enumerated % SAMPLE_EVERY != SAMPLE_EVERY / 2 {
             return f(self);
         }
         let t = Instant::now();
         let out = f(self);
-        let spent = t.elapsed().as_secs_f64() * SAMPLE_EVERY as f64;
+        let spent = t.elapsed().as_secs_f64();
         match stage {
             Stage::Enumerate => self.stages.enumerate += spent,
             Stage::Evaluate => self.stages.evaluate += spent,
@@ -421,8 +449,7 @@ impl<'p, D: Domain> Loop<'p, D> {
         out
     }
 
-    /// The budget (counted before a candidate, outside the thesis' beam), the time limit, and
-    /// the bank's memory bound.
+    /// The budget (counted before a candidate, outside the thesis' beam) and the time limit.
     fn over_limits(&self, started: Instant) -> Option<StopReason> {
         if !self.candidates.counts_like_the_thesis() && self.enumerated >= self.limits.budget {
             return Some(StopReason::BudgetSpent(self.limits.budget));
@@ -432,9 +459,20 @@ impl<'p, D: Domain> Loop<'p, D> {
                 return Some(StopReason::TimeLimit(t));
             }
         }
-        self.candidates
-            .full()
-            .then_some(StopReason::MemoryLimit(crate::bank::MAX_STEPS))
+        None
+    }
+
+    /// Why no candidate came: a limit stopped the bank, or the space is exhausted.
+    fn exhausted(&self) -> StopReason {
+        match self.candidates.halt() {
+            Some(Halt::Time) => StopReason::TimeLimit(self.limits.time_limit.unwrap_or_default()),
+            Some(Halt::Tried(n)) => StopReason::SubprogramLimit(n),
+            Some(Halt::Memory) => StopReason::MemoryLimit(MAX_STEPS),
+            None => StopReason::SpaceExhausted {
+                max_depth: self.limits.max_depth,
+                max_size: self.limits.max_size,
+            },
+        }
     }
 
     /// Under the beam, whether the candidate prints as an earlier one (it is counted, not run).
@@ -512,6 +550,7 @@ impl<'p, D: Domain> Loop<'p, D> {
             self.limits,
             self.options,
             &self.roots,
+            self.started,
         );
         self.seen.clear();
         self.stages.reset += t.elapsed().as_secs_f64();
@@ -558,7 +597,7 @@ impl<'p, D: Domain> Loop<'p, D> {
                 Keeping::Traced(..) => Equivalence::Trace,
             },
             cycles: self.cycles,
-            stages: self.stages,
+            stages: self.stages.scaled_to(started.elapsed().as_secs_f64()),
             seconds: started.elapsed().as_secs_f64(),
         }
     }

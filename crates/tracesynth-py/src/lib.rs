@@ -597,6 +597,7 @@ fn stop_name(stop: StopReason) -> &'static str {
         StopReason::NoImprovement(_) => "no_improvement",
         StopReason::TimeLimit(_) => "time_limit",
         StopReason::MemoryLimit(_) => "memory_limit",
+        StopReason::SubprogramLimit(_) => "subprogram_limit",
     }
 }
 
