@@ -47,7 +47,7 @@ fn problem(domain: &KarelDomain, reference: &KarelProgram, seed: u64) -> Option<
         .filter_map(|i| {
             let input = World::random(&params, seed * 16 + i).unwrap().with_bag(3);
             let run = execute(reference, &input, &domain.semantics, true);
-            (run.outcome == Outcome::Finished).then(|| Example {
+            (run.outcome == Outcome::Finished).then_some(Example {
                 input,
                 trace: run.trace,
                 output: run.final_world,
