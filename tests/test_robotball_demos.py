@@ -22,14 +22,21 @@ def scripted():
 
 
 def test_the_shipped_tasks_are_the_ones_we_test():
-    assert TASKS == ["carry-right", "carry-up"]
+    assert TASKS == ["carry-right", "carry-up", "fetch-right", "to-corner"]
+
+
+# The 21-node tasks need depth 9 and 21 nodes, searched with trace signatures.
+SEARCH = {
+    "fetch-right": {"config": "signatures", "max_depth": 9, "max_size": 21},
+    "to-corner": {"config": "signatures", "max_depth": 9, "max_size": 21},
+}
 
 
 @pytest.mark.parametrize("task", TASKS)
 def test_scripted_demos_give_a_program_that_succeeds_on_95_of_100_fresh_episodes(scripted, task):
     demos = scripted[task]
     assert all(d.success for d in demos)
-    program, stats = rb.synthesize_robotball(demos)
+    program, stats = rb.synthesize_robotball(demos, **SEARCH.get(task, {}))
     assert program is not None, stats
     rows = rb.evaluate_robotball_transfer(program, task, 100, seed=5_000, demonstrator="scripted")
     program_row, scripted_row = rows

@@ -39,9 +39,10 @@ class RobotBallGridEnv(gym.Env):
     off the grid, a grab away from the ball or with the ball held, and a drop with nothing
     held do nothing. A held ball travels with the robot. Episodes are a task's instances
     (``envs/robotball/tasks.json``, shared with ``RobotBall-v0``: ``carry-right``, the
-    default, and ``carry-up``), uniformly random ones (``task="random"``: a side drawn from
-    ``sizes``, the robot, the ball and the goal on uniform cells, the goal away from the
-    ball), or one fixed episode given as ``start`` and ``goal``. The world is stepped in Rust.
+    default, ``carry-up``, ``to-corner`` and ``fetch-right``), uniformly random ones
+    (``task="random"``: a side drawn from ``sizes``, the robot, the ball and the goal on
+    uniform cells, the goal away from the ball), or one fixed episode given as ``start`` and
+    ``goal``. The world is stepped in Rust.
 
     ## Action Space
     ``Discrete(6)``, the primitives:

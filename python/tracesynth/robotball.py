@@ -91,8 +91,8 @@ class RobotBallEnv(gym.Env):
     control; walls stop it, and it passes over the ball. Closing the grip within 0.35 m of the
     ball takes it with a joint; opening it drops the ball, which rolls on, damped, and bounces
     off walls. The tasks are the grid env's (``envs/robotball/tasks.json``): ``carry-right``
-    (default) and ``carry-up``. rapier2d physics, stepped in Rust: 0.05 s per step in 2
-    substeps.
+    (default), ``carry-up``, ``to-corner`` and ``fetch-right``. rapier2d physics, stepped in
+    Rust: 0.05 s per step in 2 substeps.
 
     ## Action Space
     ``Box(-1, 1, (3,), float32)``; anything else (NaN, out of range, another shape) raises

@@ -53,6 +53,7 @@ mod generate;
 mod grid_env;
 pub mod physics;
 pub mod render;
+mod signature;
 pub mod task;
 
 pub use dataset::{
@@ -67,7 +68,7 @@ pub use grid_env::{
 pub use task::{Instance, ReadyTask, Task, TaskSet, WorldParams};
 
 use std::fmt::Write;
-use tracesynth_engine::Domain;
+use tracesynth_engine::{Contexts, Domain, Problem, Step, TraceSupport};
 use tracesynth_grammar::{Grammar, NonterminalId, Program, RuleId};
 
 /// A state of the grid world.
@@ -469,6 +470,28 @@ impl Domain for GridDomain {
 
     fn reset(&self, arena: &mut Arena) {
         arena.nodes.clear();
+    }
+
+    fn trace_support(
+        &self,
+        problem: &Problem<GridState>,
+        max_depth: usize,
+    ) -> Option<TraceSupport> {
+        self.support(problem, max_depth)
+    }
+
+    fn meaning(
+        &self,
+        _arena: &Arena,
+        rule: RuleId,
+        _part: u32,
+        children: &[Option<&[Step]>],
+        contexts: &Contexts<'_, GridState>,
+        at: &[u32],
+        track_work: bool,
+        out: &mut [Step],
+    ) -> bool {
+        self.meaning_of(rule, children, contexts, at, track_work, out)
     }
 }
 

@@ -437,7 +437,7 @@ mod tests {
         let tasks = TaskSet::standard();
         assert_eq!(
             tasks.names().collect::<Vec<_>>(),
-            ["carry-right", "carry-up"]
+            ["carry-right", "carry-up", "fetch-right", "to-corner"]
         );
         let up = tasks.get("carry-up").unwrap();
         let mut sizes = std::collections::BTreeSet::new();

@@ -58,12 +58,15 @@ fn scripted_demos_give_programs_that_succeed_on_fresh_continuous_episodes() {
                 }
             })
             .collect();
+        // The 21-node tasks (`to-corner`, `fetch-right`) need depth 9 and 21 nodes; trace
+        // signatures keep that search within the budget.
         let limits = Limits {
             budget: 1_000_000,
-            max_size: 18,
+            max_depth: 9,
+            max_size: 21,
             ..Limits::default()
         };
-        let config = Config::named("probe+traces+depth+keep").unwrap();
+        let config = Config::named("probe+traces+depth+keep+signatures").unwrap();
         let problem = Problem::new(examples, MatchMode::Exact);
         let found = run_config(&domain, &problem, &config, None, &limits)
             .unwrap()

@@ -1,0 +1,646 @@
+//! The grid domain's trace signatures ([`tracesynth_engine::signature`]): what a sequence,
+//! operation, primitive or condition does from every position of the demonstrated traces,
+//! composed from its children's without running the interpreter.
+//!
+//! Only a primitive is applied to a trace state ([`Primitive::apply`], the interpreter's own
+//! rule): one that changes nothing returns where it started, one that changes the state
+//! advances along the trace or fails off it ([`Contexts::advance`]). A sequence follows its
+//! first part's step with its rest's, an `IF` takes its branch's, a `WHILE` iterates its body's
+//! for at most [`WHILE_CAP_PER_SIDE`]` * n` iterations per execution, as the interpreter has
+//! it. Unlike Karel's silent stop, a grid `WHILE` whose condition still holds after its cap
+//! fails the run: so a body that returns where it started (it changed nothing) repeats that
+//! iteration to the cap, where the condition still holds, and the loop fails.
+//!
+//! The run's budget is [`PRIMITIVES_PER_CELL`]` * n * n` primitives (checked before each runs:
+//! a primitive runs iff fewer than the budget have run, [`Work::CHECK_BELOW`], then counts
+//! one). Work is tracked only when a program of the search's depth could reach the budget of
+//! some example's grid ([`GridDomain::work_bound`]). The budget depends on the grid's side,
+//! while the engine compares all work against one limit per problem
+//! ([`TraceSupport::work_limit`]). That is enough: a run never leaves its grid, and each
+//! context's steps only compose with steps of the same trace, so work is counted in units
+//! scaled per side: the limit is a number `M` ([`work_limit`]) and a primitive on a grid of
+//! side `n`, whose budget is `L`, counts `u = ceil(M / L)` units, with `M` chosen so that
+//! `c * u < M` iff `c < L` for every count `c` on every side: every budget check passes or
+//! fails as the interpreter's does, and the work compared at one context is in one unit.
+//! (With one side, `M = L` and `u = 1`.) Only when no such `M` fits the engine's work counts
+//! (sides far larger than the shipped tasks') does the domain give no trace support, and the
+//! search falls back to observational equivalence.
+//! At the default depth of 8 the budget can bind only on grids of side 3 or less; at depth 9
+//! (the shipped 21-node tasks) on sides up to 6, at depth 10 (two nested loops) on any.
+
+use crate::{Condition, GridDomain, GridState, Kind, Primitive};
+use crate::{PRIMITIVES_PER_CELL, WHILE_CAP_PER_SIDE};
+use tracesynth_engine::{Contexts, Problem, Step, TraceSupport, Work};
+use tracesynth_grammar::RuleId;
+
+/// The primitives a run on a grid of side `size` may execute.
+pub(crate) fn budget(size: u8) -> u64 {
+    (PRIMITIVES_PER_CELL as u64) * u64::from(size) * u64::from(size)
+}
+
+/// The common work limit `M` of grids of sides `sizes`, and so the unit a primitive counts on
+/// each ([`unit`]): the least `M` such that on every side `n`, with budget `L` and unit
+/// `u = ceil(M / L)`, `(L - 1) * u < M`, so that `c * u < M` iff `c < L` for every count `c`.
+/// With one side `M = L` and `u = 1`; `M = L * (L - 1)` for the largest budget always works
+/// (every `[M / L, M / (L - 1))` then holds an integer), so `M` is at most that: 65,280 for
+/// sides up to 8. `None` when `M` does not fit the engine's work counts with room for a check
+/// (which saturate at their largest value, so a count past `M` stays past it).
+pub(crate) fn work_limit(sizes: impl Iterator<Item = u8>) -> Option<u64> {
+    let mut budgets: Vec<u64> = sizes.map(budget).collect();
+    budgets.sort_unstable();
+    budgets.dedup();
+    let &most = budgets.last()?;
+    let exact = |m: u64| budgets.iter().all(|&l| (l - 1) * m.div_ceil(l) < m);
+    let surely = most * (most - 1).max(1);
+    let limit = (most..surely.min(most + SEARCHED))
+        .find(|&m| exact(m))
+        .unwrap_or(surely);
+    (limit + 2 <= largest_count()).then_some(limit)
+}
+
+/// Limits tried before the one that always works.
+const SEARCHED: u64 = 1 << 16;
+
+/// The unit a primitive counts on a grid of side `size` under limit `limit` ([`work_limit`]).
+pub(crate) fn unit(limit: u64, size: u8) -> u64 {
+    limit.div_ceil(budget(size))
+}
+
+/// The largest count [`Work`] holds (its counts saturate there), whatever its width.
+fn largest_count() -> u64 {
+    u64::from(Work::count(1).repeated(u64::MAX).done)
+}
+
+/// The iterations a `WHILE` may run on a grid of side `size`.
+pub(crate) fn while_cap(size: u8) -> u64 {
+    (WHILE_CAP_PER_SIDE as u64) * u64::from(size)
+}
+
+impl GridDomain {
+    /// See [`tracesynth_engine::Domain::trace_support`]: every grid problem has signatures
+    /// (every `WHILE` is capped, so every run ends); the work is tracked, against the limit of
+    /// [`work_limit`], when a program of depth at most `max_depth` could reach the budget of
+    /// some example's grid; `None` when that limit does not fit 32-bit counts.
+    pub(crate) fn support(
+        &self,
+        problem: &Problem<GridState>,
+        max_depth: usize,
+    ) -> Option<TraceSupport> {
+        let sizes = problem.examples.iter().map(|e| e.input.size);
+        let binds = sizes
+            .clone()
+            .any(|n| self.work_bound(max_depth, while_cap(n)) > budget(n));
+        if !binds {
+            return Some(TraceSupport { work_limit: None });
+        }
+        Some(TraceSupport {
+            work_limit: Some(work_limit(sizes)?),
+        })
+    }
+
+    /// An upper bound on the primitives any program of depth at most `max_depth` executes in
+    /// one run, with each `WHILE` running at most `cap` iterations. A run of `k` primitives
+    /// passes every budget check iff `k <= budget`, so the budget can bind iff this exceeds it.
+    pub(crate) fn work_bound(&self, max_depth: usize, cap: u64) -> u64 {
+        let g = &self.grammar;
+        // `most[nt]`: the bound for programs of `nt` of the depth reached so far (None: none).
+        let mut most: Vec<Option<u64>> = vec![None; g.nonterminals().len()];
+        for _ in 0..max_depth {
+            let below = most.clone();
+            for (i, rule) in g.rules().iter().enumerate() {
+                let kids: Option<Vec<u64>> =
+                    rule.children.iter().map(|c| below[c.0 as usize]).collect();
+                let Some(k) = kids else { continue };
+                let kid = |j: usize| k.get(j).copied().unwrap_or(0);
+                let work = match self.kind(RuleId(i as u16)) {
+                    Kind::Prim(_) => 1,
+                    Kind::Pass => kid(0),
+                    Kind::Seq => kid(0).saturating_add(kid(1)),
+                    Kind::If => kid(1).max(kid(2)),
+                    Kind::While => cap.saturating_mul(kid(1)),
+                    Kind::Cond(_) => 0,
+                };
+                let slot = &mut most[rule.lhs.0 as usize];
+                *slot = Some(slot.map_or(work, |w| w.max(work)));
+            }
+        }
+        most[g.start().0 as usize].unwrap_or(0)
+    }
+
+    /// See [`tracesynth_engine::Domain::meaning`].
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn meaning_of(
+        &self,
+        rule: RuleId,
+        children: &[Option<&[Step]>],
+        contexts: &Contexts<'_, GridState>,
+        at: &[u32],
+        track_work: bool,
+        out: &mut [Step],
+    ) -> bool {
+        let kid = |i: usize| children.get(i).copied().flatten();
+        let mut each = |f: &mut dyn FnMut(u32) -> Step| {
+            for (o, &p) in out.iter_mut().zip(at) {
+                *o = f(p);
+            }
+        };
+        match self.kind(rule) {
+            Kind::Pass => {
+                let Some(child) = kid(0) else { return false };
+                each(&mut |p| child[p as usize]);
+            }
+            Kind::Prim(prim) => {
+                // The limit of `support`, from the same examples' sides.
+                let inputs = contexts.bounds().iter().map(|b| contexts.state(b.0).size);
+                let limit = if track_work { work_limit(inputs) } else { None };
+                each(&mut |p| {
+                    let step = act(prim, p, contexts);
+                    match limit {
+                        Some(m) => {
+                            let u = unit(m, contexts.state(p).size);
+                            let u = u.try_into().expect("a unit is at most the limit");
+                            step.spend(Work::CHECK_BELOW.then(Work::count(u)))
+                        }
+                        None => step,
+                    }
+                });
+            }
+            Kind::Cond(c) => each(&mut |p| test(c, contexts.state(p))),
+            Kind::Seq => {
+                let (Some(first), Some(rest)) = (kid(0), kid(1)) else {
+                    return false;
+                };
+                each(&mut |p| {
+                    let s = first[p as usize];
+                    if s.is_failed() {
+                        s
+                    } else {
+                        s.then(rest[s.position() as usize])
+                    }
+                });
+            }
+            Kind::If => {
+                let (Some(cond), Some(then), Some(other)) = (kid(0), kid(1), kid(2)) else {
+                    return false;
+                };
+                each(&mut |p| {
+                    let branch = if cond[p as usize].holds() {
+                        then
+                    } else {
+                        other
+                    };
+                    branch[p as usize]
+                });
+            }
+            Kind::While => {
+                let (Some(cond), Some(body)) = (kid(0), kid(1)) else {
+                    return false;
+                };
+                each(&mut |p| iterate(p, cond, body, while_cap(contexts.state(p).size)));
+            }
+        }
+        true
+    }
+}
+
+/// What primitive `prim` does from context `p` (without its work).
+fn act(prim: Primitive, p: u32, contexts: &Contexts<'_, GridState>) -> Step {
+    let state = contexts.state(p);
+    let next = prim.apply(*state);
+    if next == *state {
+        Step::at(p)
+    } else {
+        contexts.advance(p, &next)
+    }
+}
+
+/// A condition's step in `state`.
+fn test(c: Condition, state: &GridState) -> Step {
+    Step::test(c.holds(state))
+}
+
+/// A `WHILE` loop's step from context `p`: while the condition holds and fewer than `cap`
+/// iterations ran, its body; after `cap` iterations the run fails if the condition still
+/// holds. A body that returns where it started repeats the same iteration to the cap, with the
+/// condition still holding there, so the loop fails.
+fn iterate(p: u32, cond: &[Step], body: &[Step], cap: u64) -> Step {
+    let mut s = Step::at(p);
+    let mut iterations = 0u64;
+    loop {
+        let here = s.position();
+        let holds = cond[here as usize].holds();
+        if !holds {
+            return s;
+        }
+        if iterations >= cap {
+            return Step::failed(here);
+        }
+        let b = body[here as usize];
+        s = s.then(b);
+        iterations += 1;
+        if s.is_failed() {
+            return s;
+        }
+        if b.position() == here {
+            return Step::failed(here);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{execute, Arena, Run};
+    use proptest::prelude::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+    use tracesynth_engine::{Domain, Example, MatchMode};
+    use tracesynth_grammar::Program;
+
+    fn random_state(rng: &mut ChaCha8Rng, size: u8) -> GridState {
+        let cell = |rng: &mut ChaCha8Rng| (rng.random_range(0..size), rng.random_range(0..size));
+        let robot = cell(rng);
+        let holds = rng.random_bool(0.2);
+        let ball = if holds || rng.random_bool(0.3) {
+            robot
+        } else {
+            cell(rng)
+        };
+        GridState {
+            robot,
+            ball,
+            holds,
+            size,
+        }
+    }
+
+    /// A problem of the traces of random reference programs on random states, and the
+    /// references.
+    fn problem(rng: &mut ChaCha8Rng, sizes: (u8, u8)) -> (Problem<GridState>, Vec<Program>) {
+        let d = GridDomain::new();
+        let mut examples = Vec::new();
+        let mut references = Vec::new();
+        for _ in 0..rng.random_range(1..4) {
+            let p = d.grammar().random_program(rng, 9).unwrap();
+            let size = rng.random_range(sizes.0..=sizes.1);
+            let start = random_state(rng, size);
+            let trace = execute(&d, &p, &start).trace;
+            examples.push(Example {
+                input: start,
+                output: *trace.last().unwrap(),
+                trace,
+            });
+            references.push(p);
+        }
+        (Problem::new(examples, MatchMode::Exact), references)
+    }
+
+    /// A tree compiled bottom-up with each node's signature from every context, computed by
+    /// [`Domain::meaning`] from its children's, as the bank does.
+    struct Signed {
+        part: u32,
+        signature: Vec<Step>,
+        subtrees: Vec<(u32, Vec<Step>, Program)>,
+    }
+
+    fn sign(
+        d: &GridDomain,
+        arena: &mut Arena,
+        tree: &Program,
+        contexts: &Contexts<'_, GridState>,
+        track: bool,
+    ) -> Signed {
+        let mut subtrees = Vec::new();
+        let mut parts = Vec::new();
+        let mut sigs = Vec::new();
+        for c in &tree.children {
+            let s = sign(d, arena, c, contexts, track);
+            parts.push(s.part);
+            sigs.push(s.signature);
+            subtrees.extend(s.subtrees);
+        }
+        let part = d.compose(arena, tree.rule, &parts).unwrap();
+        let all: Vec<u32> = (0..contexts.len() as u32).collect();
+        let kids: Vec<Option<&[Step]>> = sigs.iter().map(|s| Some(&s[..])).collect();
+        let mut out = vec![Step::default(); all.len()];
+        assert!(d.meaning(arena, tree.rule, part, &kids, contexts, &all, track, &mut out));
+        subtrees.push((part, out.clone(), tree.clone()));
+        Signed {
+            part,
+            signature: out,
+            subtrees,
+        }
+    }
+
+    /// The reference: runs `part` with the interpreter from context `p`'s state with `budget`
+    /// primitives, following the trace while each change is its next state. Whether it
+    /// returned on the trace, where, and the primitives it ran.
+    fn reference(
+        d: &GridDomain,
+        arena: &Arena,
+        part: u32,
+        contexts: &Contexts<'_, GridState>,
+        p: u32,
+        budget: usize,
+    ) -> (bool, u32, u64) {
+        let last = contexts
+            .bounds()
+            .iter()
+            .find(|b| (b.0..=b.1).contains(&p))
+            .unwrap()
+            .1;
+        let mut at = p;
+        let mut on = true;
+        let mut follow = |s: &GridState| {
+            if on && at < last && contexts.state(at + 1) == s {
+                at += 1;
+            } else {
+                on = false;
+            }
+        };
+        let mut run = Run {
+            state: *contexts.state(p),
+            budget,
+            step: &mut follow,
+        };
+        let finished = d.exec(arena, part, &mut run);
+        let used = (budget - run.budget) as u64;
+        (finished && on, at, used)
+    }
+
+    /// What [`check`] saw: steps that returned on the trace after a change, and tracked steps
+    /// on the trace that the budget makes fail.
+    #[derive(Default)]
+    struct Seen {
+        moved: usize,
+        over_budget: usize,
+        /// Steps that counted work in units of a mixed-side limit.
+        scaled: usize,
+    }
+
+    fn check(
+        problem: &Problem<GridState>,
+        trees: &[Program],
+        seen: &mut Seen,
+    ) -> Result<(), TestCaseError> {
+        let d = GridDomain::new();
+        let contexts = Contexts::new(problem).unwrap();
+        for tree in trees {
+            for track in [false, true] {
+                let mut arena = Arena::default();
+                let signed = sign(&d, &mut arena, tree, &contexts, track);
+                for (part, sig, sub) in &signed.subtrees {
+                    if matches!(d.kind(sub.rule), Kind::Cond(_)) {
+                        for (p, s) in sig.iter().enumerate() {
+                            let c = match d.kind(sub.rule) {
+                                Kind::Cond(c) => c,
+                                _ => unreachable!(),
+                            };
+                            prop_assert_eq!(s.holds(), c.holds(contexts.state(p as u32)));
+                        }
+                        continue;
+                    }
+                    for (p, &s) in sig.iter().enumerate() {
+                        let p = p as u32;
+                        let text = d.print(sub);
+                        if !track {
+                            prop_assert_eq!(s.work, Work::NONE);
+                            let (ok, at, _) =
+                                reference(&d, &arena, *part, &contexts, p, usize::MAX);
+                            prop_assert_eq!(!s.is_failed(), ok, "{} from {}", text, p);
+                            if ok {
+                                prop_assert_eq!(s.position(), at, "{} from {}", text, p);
+                            }
+                            continue;
+                        }
+                        // Work is counted in units of the common limit `m`.
+                        let sizes = problem.examples.iter().map(|e| e.input.size);
+                        let m = work_limit(sizes).unwrap();
+                        let n = budget(contexts.state(p).size);
+                        let unit = unit(m, contexts.state(p).size);
+                        // As the bank has it: a step whose work exceeds the limit fails.
+                        let fits = !s.is_failed() && s.work.fits(m);
+                        let (ok, at, used) = reference(&d, &arena, *part, &contexts, p, n as usize);
+                        prop_assert_eq!(fits, ok, "{} from {}: {:?}", text, p, s);
+                        seen.moved += usize::from(ok && at != p);
+                        seen.over_budget += usize::from(!s.is_failed() && !fits);
+                        seen.scaled += usize::from(unit > 1 && s.work.done > 0);
+                        if !s.is_failed() {
+                            // Without a budget the run returns where the step says.
+                            let (free, end, spent) =
+                                reference(&d, &arena, *part, &contexts, p, usize::MAX);
+                            prop_assert!(free, "{} from {}", text, p);
+                            prop_assert_eq!(s.position(), end, "{} from {}", text, p);
+                            prop_assert_eq!(spent * unit, u64::from(s.work.done));
+                            if ok {
+                                prop_assert_eq!((at, used), (end, spent));
+                            }
+                            // The work says exactly which budgets the run fits in: a budget
+                            // of `b` primitives is `b * unit` units.
+                            let w = s.work;
+                            let least = u64::from(w.need.saturating_sub(1)).div_ceil(unit);
+                            for b in [least.saturating_sub(1), least, least + 1, 0] {
+                                let (ok, at, used) =
+                                    reference(&d, &arena, *part, &contexts, p, b as usize);
+                                prop_assert_eq!(
+                                    ok,
+                                    w.fits(b * unit),
+                                    "{} from {} with {}",
+                                    text,
+                                    p,
+                                    b
+                                );
+                                if ok {
+                                    prop_assert_eq!((at, used), (end, spent));
+                                }
+                            }
+                        } else {
+                            let (ok, _, _) = reference(&d, &arena, *part, &contexts, p, usize::MAX);
+                            prop_assert!(!ok, "{} from {} fails with any budget", text, p);
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+
+        /// Composed signatures of random programs and their subprograms say what the
+        /// interpreter does along the traces of random reference programs from every context:
+        /// where it returns or that it fails, and with work tracked, exactly which budgets it
+        /// fits and how many primitives it runs.
+        #[test]
+        fn signatures_compose_as_the_interpreter_runs(seed in any::<u64>()) {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let small = rng.random_bool(0.5);
+            let (problem, references) = problem(&mut rng, if small { (2, 3) } else { (3, 6) });
+            let d = GridDomain::new();
+            let mut trees = references;
+            for _ in 0..4 {
+                trees.push(d.grammar().random_program(&mut rng, 8).unwrap());
+            }
+            check(&problem, &trees, &mut Seen::default())?;
+        }
+    }
+
+    /// The property is not vacuous: on small grids many subprograms follow the traces, and
+    /// some are kept from them by the budget alone.
+    #[test]
+    fn the_differential_check_sees_moves_and_budgets() {
+        let d = GridDomain::new();
+        let mut seen = Seen::default();
+        for seed in 0..150 {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let (mut problem, mut trees) = problem(&mut rng, (2, 3));
+            // A run that follows its trace but spends its budget of 36 (about 48 moves).
+            let pace = "WHILE(notAtRight, (WHILE(notAtBottom, moveDown); WHILE(notAtTop, moveUp)))";
+            let pace = d.parse_tree(pace).unwrap();
+            let start = random_state(&mut rng, 3);
+            let run = execute(&d, &pace, &start);
+            problem.examples.push(Example {
+                input: start,
+                output: *run.trace.last().unwrap(),
+                trace: run.trace,
+            });
+            trees.push(pace);
+            // On a 2x2 grid (budget 16): 15 or 16 no-ops, then the one move of the trace.
+            let corner = GridState {
+                robot: (0, 0),
+                ball: (1, 1),
+                holds: false,
+                size: 2,
+            };
+            let right = Primitive::MoveRight.apply(corner);
+            problem.examples.push(Example {
+                input: corner,
+                output: right,
+                trace: vec![corner, right],
+            });
+            for n in [15, 16] {
+                let text = format!("({}moveRight)", "moveUp; ".repeat(n));
+                trees.push(d.parse_tree(&text).unwrap());
+            }
+            check(&problem, &trees, &mut seen).unwrap();
+        }
+        assert!(seen.moved > 100, "{}", seen.moved);
+        assert!(seen.over_budget > 0);
+        assert!(seen.scaled > 0);
+    }
+
+    #[test]
+    fn a_stalled_while_fails_and_a_capped_one_ends_where_its_condition_fails() {
+        let d = GridDomain::new();
+        let start = GridState {
+            robot: (0, 1),
+            ball: (2, 2),
+            holds: false,
+            size: 4,
+        };
+        let walk = d.parse_tree("WHILE(notAtRight, moveRight)").unwrap();
+        let trace = execute(&d, &walk, &start).trace;
+        let problem = Problem::new(
+            vec![Example {
+                input: start,
+                output: *trace.last().unwrap(),
+                trace,
+            }],
+            MatchMode::Exact,
+        );
+        let contexts = Contexts::new(&problem).unwrap();
+        let sig = |text: &str, track: bool| {
+            let tree = d.parse_tree(text).unwrap();
+            sign(&d, &mut Arena::default(), &tree, &contexts, track).signature
+        };
+        assert_eq!(sig("WHILE(notAtRight, moveRight)", false)[0], Step::at(3));
+        assert_eq!(
+            sig("WHILE(notAtRight, moveRight)", true)[0].work,
+            Work { done: 3, need: 4 }
+        );
+        assert!(sig("WHILE(notAtRight, grab)", false)[0].is_failed());
+        assert_eq!(sig("WHILE(atRight, grab)", false)[0], Step::at(0));
+        assert_eq!(sig("WHILE(atRight, grab)", false)[3], Step::failed(3));
+        assert!(sig("moveDown", false)[0].is_failed(), "off the trace");
+        assert_eq!(sig("moveLeft", false)[0], Step::at(0), "a no-op stays");
+        assert_eq!(
+            sig("moveRight", false)[3],
+            Step::at(3),
+            "at the wall: a no-op"
+        );
+        assert!(
+            sig("moveDown", false)[3].is_failed(),
+            "past the trace's end"
+        );
+    }
+
+    #[test]
+    fn work_is_tracked_only_when_the_budget_can_bind_against_one_common_limit() {
+        let d = GridDomain::new();
+        let example = |size: u8| {
+            let s = GridState {
+                robot: (0, 0),
+                ball: (0, 0),
+                holds: false,
+                size,
+            };
+            Example {
+                input: s,
+                trace: vec![s],
+                output: s,
+            }
+        };
+        let one = Problem::new(vec![example(4), example(4)], MatchMode::Exact);
+        let mixed = Problem::new(vec![example(4), example(5)], MatchMode::Exact);
+        // Depth 8 holds no nested loop: at most a few primitives per iteration.
+        assert!(d.work_bound(8, while_cap(4)) <= budget(4));
+        assert_eq!(
+            d.trace_support(&one, 8),
+            Some(TraceSupport { work_limit: None })
+        );
+        assert_eq!(
+            d.trace_support(&mixed, 8),
+            Some(TraceSupport { work_limit: None })
+        );
+        // Depth 10 nests two loops: (4n)^2 primitives exceed 4n^2.
+        assert!(d.work_bound(10, while_cap(4)) > budget(4));
+        assert_eq!(
+            d.trace_support(&one, 10),
+            Some(TraceSupport {
+                work_limit: Some(64)
+            })
+        );
+        // Sides 4 and 5: budgets 64 and 100, one limit.
+        let limit = d.trace_support(&mixed, 10).unwrap().work_limit.unwrap();
+        assert_eq!(Some(limit), work_limit([4, 5].into_iter()));
+        assert_eq!(
+            work_limit([7, 7].into_iter()),
+            Some(budget(7)),
+            "one side: its budget"
+        );
+    }
+
+    /// A common limit makes every side's budget checks exact, for every set of sides up to 8
+    /// (the shipped tasks'), where it stays within 16-bit counts, and any it returns beyond.
+    #[test]
+    fn one_limit_checks_every_sides_budget_exactly() {
+        let mut sets: Vec<Vec<u8>> = (1u16..1 << 8)
+            .map(|mask| (1..=8).filter(|n| mask & (1 << (n - 1)) != 0).collect())
+            .collect();
+        sets.extend([vec![30, 31, 60, 64], vec![200, 255], (2..=255).collect()]);
+        for sizes in sets {
+            let Some(m) = work_limit(sizes.iter().copied()) else {
+                assert!(sizes.iter().any(|&n| n > 8), "{sizes:?}");
+                continue;
+            };
+            if sizes.iter().all(|&n| n <= 8) {
+                assert!(m <= 65_280, "{sizes:?}: {m}");
+            }
+            for &n in &sizes {
+                let (l, u) = (budget(n), unit(m, n));
+                assert!((l - 1) * u < m && l * u >= m, "{sizes:?}: side {n} of {m}");
+            }
+        }
+    }
+}
