@@ -160,11 +160,8 @@ struct Traced<'p, S> {
     pool: Vec<Step>,
     /// `signed[offset][nonterminal][item]`: where the item's signature starts in `pool`.
     signed: Vec<Vec<Vec<u32>>>,
-    out: Vec<Step>,
     /// `kept[offset][nonterminal]`: the kept signatures by the hash of their positions.
     kept: Vec<Vec<Kept>>,
-    /// The hash of the positions of the signature in `out`.
-    last_key: u64,
     work_limit: Option<u64>,
 }
 
@@ -245,11 +242,9 @@ impl<'p, D: Domain> Bank<'p, D> {
                 starts: contexts.bounds().iter().map(|b| b.0).collect(),
                 pool: Vec::new(),
                 signed: (0..max_depth).map(streams).collect(),
-                out: Vec::new(),
                 kept: (0..max_depth)
                     .map(|_| vec![Kept::default(); nonterminals])
                     .collect(),
-                last_key: 0,
                 work_limit: support.work_limit,
             })),
         };
@@ -382,88 +377,84 @@ fn sign<D: Domain>(
     wraps: bool,
 ) -> Signed {
     let rhs = &domain.grammar().rule(rule).children;
-    let examples = t.starts.len();
     let at = if whole { &t.starts } else { &t.all };
-    t.out.clear();
-    t.out.resize(at.len(), Step::default());
+    // The signature is written in place at the pool's end, and dropped again if not kept.
+    let base = t.pool.len();
+    if base + at.len() > MAX_STEPS {
+        return Signed::Full;
+    }
+    t.pool.resize(base + at.len(), Step::default());
+    let (pool, out) = t.pool.split_at_mut(base);
     let signed = if wraps {
         // The child is a whole program: its signature from the inputs is this one's.
-        let from = t.signed[1][rhs[0].0 as usize][children[0] as usize];
-        if from != UNSIGNED {
-            t.out
-                .copy_from_slice(&t.pool[from as usize..from as usize + examples]);
+        let from = t.signed[1][rhs[0].0 as usize][children[0] as usize] as usize;
+        if from != UNSIGNED as usize {
+            out.copy_from_slice(&pool[from..from + out.len()]);
         }
-        from != UNSIGNED
+        from != UNSIGNED as usize
     } else if rhs.len() <= MAX_ARITY {
         let mut kids: [Option<&[Step]>; MAX_ARITY] = [None; MAX_ARITY];
-        let (pool, width) = (&t.pool, t.all.len());
+        let width = t.all.len();
         for (k, (nt, &i)) in rhs.iter().zip(children).enumerate() {
             let from = t.signed[offset + 1][nt.0 as usize][i as usize] as usize;
             kids[k] = (from != UNSIGNED as usize).then(|| &pool[from..from + width]);
         }
-        domain.meaning(
-            arena,
-            rule,
-            part,
-            &kids[..rhs.len()],
-            t.contexts,
-            at,
-            t.track_work,
-            &mut t.out,
-        )
+        let kids = &kids[..rhs.len()];
+        domain.meaning(arena, rule, part, kids, t.contexts, at, t.track_work, out)
     } else {
         false
     };
     if !signed {
+        t.pool.truncate(base);
         t.signed[offset][lhs.0 as usize].push(UNSIGNED);
         return Signed::Kept;
     }
-    if t.track_work {
+    if let Some(limit) = t.work_limit {
         // Work that exceeds the limit even from a count of 0 never completes.
-        for step in t.out.iter_mut() {
-            if !step.is_failed() && !t.work_limit.is_none_or(|l| step.work.fits(l)) {
+        for step in out.iter_mut() {
+            if !step.is_failed() && !step.work.fits(limit) {
                 *step = Step::failed(step.position());
             }
         }
     }
-    if !whole && t.dominated(offset, lhs) {
-        return Signed::Equivalent;
-    }
-    if t.pool.len() + t.out.len() > MAX_STEPS {
-        return Signed::Full;
-    }
-    let at = t.pool.len() as u32;
-    t.signed[offset][lhs.0 as usize].push(at);
-    t.pool.extend_from_slice(&t.out);
     if !whole {
-        t.kept[offset][lhs.0 as usize]
-            .entry(t.last_key)
-            .or_default()
-            .push(at);
+        let stream = &mut t.kept[offset][lhs.0 as usize];
+        if dominated(pool, out, stream, t.work_limit.is_some()) {
+            t.pool.truncate(base);
+            return Signed::Equivalent;
+        }
     }
+    t.signed[offset][lhs.0 as usize].push(base as u32);
     Signed::Kept
 }
 
-impl<S> Traced<'_, S> {
-    /// Whether the signature in `out` is another's of stream `(lhs, offset)`: the same
-    /// positions everywhere and, when work is tracked, at least as much work everywhere (a
-    /// kept program that returns at the same places having counted and needed no more can
-    /// stand in for it anywhere the budget allows). Leaves the positions' hash in `last_key`.
-    fn dominated(&mut self, offset: usize, lhs: NonterminalId) -> bool {
-        let mut hasher = ResultHasher::default();
-        for step in &self.out {
-            hasher.mix(u64::from(step.key()[0]));
-        }
-        self.last_key = hasher.finish();
-        let Some(kept) = self.kept[offset][lhs.0 as usize].get(&self.last_key) else {
-            return false;
-        };
-        let width = self.out.len();
-        kept.iter().any(|&at| {
-            let other = &self.pool[at as usize..at as usize + width];
-            other.iter().zip(&self.out).all(|(o, n)| {
-                o.key()[0] == n.key()[0] && o.work.done <= n.work.done && o.work.need <= n.work.need
-            })
-        })
+/// Whether signature `new` is another's of the stream whose kept signatures are `kept` (by
+/// the hash of their positions, places in `pool`): the same positions everywhere and, when
+/// work is tracked, at least as much work everywhere (a kept program that returns at the same
+/// places having counted and needed no more can stand in for it anywhere the budget
+/// allows). If not, it is recorded as kept, at the end of `pool`.
+fn dominated(pool: &[Step], new: &[Step], kept: &mut Kept, track_work: bool) -> bool {
+    let mut hasher = ResultHasher::default();
+    // Two positions a word: the hash is a chain of multiplications, half as long so.
+    for pair in new.chunks(2) {
+        let second = pair.get(1).map_or(u32::MAX, |s| s.key());
+        hasher.mix(u64::from(pair[0].key()) << 32 | u64::from(second));
     }
+    let key = hasher.finish();
+    if !track_work {
+        // Without work, equal positions are the whole signature: the hash decides, as for
+        // observational equivalence.
+        return kept.insert(key, Vec::new()).is_some();
+    }
+    let bucket = kept.entry(key).or_default();
+    let stands_in = bucket.iter().any(|&at| {
+        let other = &pool[at as usize..at as usize + new.len()];
+        other.iter().zip(new).all(|(o, n)| {
+            o.key() == n.key() && o.work.done <= n.work.done && o.work.need <= n.work.need
+        })
+    });
+    if !stands_in {
+        bucket.push(pool.len() as u32);
+    }
+    stands_in
 }

@@ -101,10 +101,20 @@ const NAMES: [&str; 13] = [
     "hysynth+traces+probe+depth+smoothing",
 ];
 
+/// The rows keyed by trace signatures that stand beside the thesis' (prior-free).
+const SIGNATURE_ROWS: [&str; 2] = ["signatures", "probe+traces+depth+signatures"];
+
 impl Config {
     /// The names of the thesis' rows, in the order of its tables.
     pub fn names() -> &'static [&'static str] {
         &NAMES
+    }
+
+    /// The rows keyed by trace signatures shown beside the thesis' ([`Equivalence::Trace`]):
+    /// `signatures` (the baseline so keyed) and `probe+traces+depth+signatures`. Any row of
+    /// [`Config::names`] takes the `+signatures` suffix.
+    pub fn signature_rows() -> &'static [&'static str] {
+        &SIGNATURE_ROWS
     }
 
     /// The configuration called `name`: one of [`Config::names`]; a row with Probe followed

@@ -140,6 +140,10 @@ pub struct Enumerator<'a, A: Admit = AdmitAll> {
     costs: CostModel,
     max_depth: usize,
     max_size: usize,
+    /// The dearest finite rule cost at any depth: a program of cost `c` has at least
+    /// `c / dearest` nodes, so a stream whose cheapest waiting combination costs more than
+    /// `max_size` times it holds no program within the size limit.
+    dearest: f64,
     /// `streams[offset][nonterminal]`.
     streams: Vec<Vec<Stream>>,
     next_root: usize,
@@ -178,8 +182,13 @@ impl<'a, A: Admit> Enumerator<'a, A> {
                     .collect()
             })
             .collect();
+        let dearest = (0..grammar.len())
+            .flat_map(|r| (0..max_depth).map(move |d| costs.cost(RuleId(r as u16), d)))
+            .filter(|c| c.is_finite())
+            .fold(0.0, f64::max);
         Enumerator {
             grammar,
+            dearest,
             costs: costs.clone(),
             max_depth,
             max_size,
@@ -278,6 +287,11 @@ impl<'a, A: Admit> Enumerator<'a, A> {
             let Some(best) = self.stream_mut(lhs, offset).frontier.pop() else {
                 break false;
             };
+            // Costs only grow from here, so every program left is too large.
+            if best.cost > (self.max_size as f64 + 0.5) * self.dearest {
+                self.stream_mut(lhs, offset).frontier.clear();
+                break false;
+            }
             let arity = self.grammar.rule(best.rule).children.len();
             let at = best.at;
             children.clear();

@@ -84,9 +84,8 @@ impl<'p, S: PartialEq + Hash> Evaluator<'p, S> {
             run.solved &= ends;
             run.fit.reached += (step.position() - first) as usize;
             run.fit.total += (last - first) as usize;
-            for word in step.key() {
-                hasher.mix(u64::from(word));
-            }
+            let work = u64::from(step.work.done) << 16 | u64::from(step.work.need);
+            hasher.mix(u64::from(step.key()) << 32 | work);
         }
         run.signature = Some(hasher.finish());
         run

@@ -8,7 +8,9 @@
 //! searching, so that the whole budget runs); "thesis beam" enumerates with the thesis'
 //! shape beam of width 10 instead of exactly, where a candidate is a step as the thesis'
 //! driver counts them (a program printed like an earlier one is counted, not run);
-//! "equivalence" adds observational equivalence.
+//! "equivalence" adds observational equivalence, and "trace signatures" keys the bank by trace
+//! signatures instead (a candidate equivalent to an earlier one is counted, as with
+//! observational equivalence).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
@@ -56,6 +58,7 @@ fn candidates(c: &mut Criterion) {
     let beam = |name: &str| Config::thesis(name).expect("a named configuration");
     let mut observed = Config::named("baseline").expect("a named configuration");
     observed.equivalence = Equivalence::Observational;
+    let named = |name: &str| Config::named(name).expect("a named configuration");
     let configs = [
         (
             "baseline",
@@ -63,6 +66,11 @@ fn candidates(c: &mut Criterion) {
         ),
         ("baseline, thesis beam", beam("baseline")),
         ("baseline, equivalence", observed),
+        ("baseline, trace signatures", named("signatures")),
+        (
+            "probe+traces+depth, trace signatures",
+            named("probe+traces+depth+signatures"),
+        ),
         (
             "probe+traces+depth",
             Config::named("probe+traces+depth").expect("named"),

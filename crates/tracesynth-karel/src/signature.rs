@@ -42,7 +42,7 @@ impl Counts {
     }
 
     /// `n` nested statement calls return.
-    fn call_end(self, n: u32) -> Work {
+    fn call_end(self, n: u16) -> Work {
         if self.calls {
             Work::count(n)
         } else {
@@ -151,35 +151,30 @@ impl KarelDomain {
                     .is_some_and(|b| b.counting == Counting::Events),
         };
         let kid = |i: usize| children.get(i).copied().flatten();
-        let each = |out: &mut [Step], f: &mut dyn FnMut(u32) -> Step| {
-            for (o, &p) in out.iter_mut().zip(at) {
-                *o = f(p);
-            }
-        };
         match self.grammar.kind(rule) {
             Kind::Pass | Kind::Statement => {
                 let Some(child) = kid(0) else { return false };
-                each(out, &mut |p| child[p as usize]);
+                each(out, at, |p| child[p as usize]);
             }
             Kind::Action(a) => SCRATCH.with(|scratch| {
                 let mut scratch = scratch.borrow_mut();
                 let world = scratch.get_or_insert_with(|| contexts.state(0).clone());
-                each(out, &mut |p| self.act(a, p, contexts, counts, world));
+                each(out, at, |p| self.act(a, p, contexts, counts, world));
             }),
             Kind::Test(_) | Kind::Not => {
                 let Part::Cond(c) = part else { return false };
-                each(out, &mut |p| Step::test(c.holds(contexts.state(p))));
+                each(out, at, |p| Step::test(c.holds(contexts.state(p))));
             }
             Kind::Count(_) => return false,
             Kind::Empty => {
                 let call = counts.call_start().then(counts.call_end(1));
-                each(out, &mut |p| Step::at(p).spend(call));
+                each(out, at, |p| Step::at(p).spend(call));
             }
             Kind::Seq => {
                 let (Some(first), Some(rest)) = (kid(0), kid(1)) else {
                     return false;
                 };
-                each(out, &mut |p| {
+                each(out, at, |p| {
                     let s = Step::at(p)
                         .spend(counts.call_start())
                         .then(first[p as usize]);
@@ -198,7 +193,7 @@ impl KarelDomain {
                 if self.grammar.kind(rule) == Kind::IfElse && other.is_none() {
                     return false;
                 }
-                each(out, &mut |p| {
+                each(out, at, |p| {
                     let s = Step::at(p).spend(counts.call_start().then(counts.event()));
                     let branch = match (cond[p as usize].holds(), other) {
                         (true, _) => then[p as usize],
@@ -212,7 +207,7 @@ impl KarelDomain {
                 let (Some(cond), Some(body)) = (kid(0), kid(1)) else {
                     return false;
                 };
-                each(out, &mut |p| {
+                each(out, at, |p| {
                     let world = contexts.state(p);
                     let cap = self.semantics.while_iterations(world.rows(), world.cols());
                     let s = Step::at(p).spend(counts.call_start());
@@ -228,7 +223,7 @@ impl KarelDomain {
                 let Some(&Op::Repeat { times, .. }) = part.code(code).first() else {
                     return false;
                 };
-                each(out, &mut |p| {
+                each(out, at, |p| {
                     let mut s = Step::at(p).spend(counts.call_start());
                     for _ in 0..times {
                         s = s.spend(counts.event());
@@ -264,6 +259,14 @@ impl KarelDomain {
             Err(_) => (Step::at(p), Work::NONE),
         };
         step.spend(counts.call_start().then(work).then(counts.call_end(1)))
+    }
+}
+
+/// Writes `f`'s step for each context of `at` into `out`.
+#[inline(always)]
+fn each(out: &mut [Step], at: &[u32], mut f: impl FnMut(u32) -> Step) {
+    for (o, &p) in out.iter_mut().zip(at) {
+        *o = f(p);
     }
 }
 
