@@ -43,7 +43,8 @@ def test_default_configuration_and_config_objects_round_trip():
     examples = demonstrations("(putMarker; (move; putMarker))", range(3))
     problem = tracesynth.Problem(examples)
     default = tracesynth.synthesize(problem)
-    assert default.stats["config"]["name"] == "probe+traces+depth+keep"
+    assert default.stats["config"]["name"] == "signatures"
+    assert default.stats["equivalence"] == "trace"
     again = tracesynth.synthesize(problem, config=default.stats["config"])
     assert str(again.program) == str(default.program)
     assert again.stats["enumerated"] == default.stats["enumerated"], "deterministic"

@@ -205,7 +205,8 @@ def _cmd_dataset_check(args: argparse.Namespace) -> int:
     return 0
 
 
-PRIOR_FREE = [name for name in configs() if not name.startswith("hysynth")]
+# The thesis' rows without a prior (the rows keyed by trace signatures are named one by one).
+PRIOR_FREE = [n for n in configs() if not n.startswith("hysynth") and "signatures" not in n]
 
 
 def _config_names(names: list[str], prior: str | Path | None) -> list[str]:
@@ -241,6 +242,7 @@ def _cmd_bench_run(args: argparse.Namespace) -> int:
             budget=args.budget,
             max_depth=args.max_depth or MAX_DEPTH[domain],
             max_size=_max_size(args.max_size, domain, 1),
+            time_limit=args.time_limit,
             beam=args.beam,
             tie_seed=tie_seed,
             cycle=args.cycle,
@@ -262,7 +264,7 @@ def _cmd_bench_report(args: argparse.Namespace) -> int:
     from tracesynth.report import update_readme, write_report
 
     if args.readme:
-        print(f"wrote {update_readme(args.results, args.readme)}")
+        print(f"wrote {update_readme(args.results, args.readme, args.section)}")
         return 0
     for path in write_report(args.results, args.out):
         print(f"wrote {path}")
@@ -700,6 +702,9 @@ def build_parser() -> argparse.ArgumentParser:
     run_bench.add_argument(
         "--max-size", type=int, help="max nodes (default karel 12, robotball-grid 18)"
     )
+    run_bench.add_argument(
+        "--time-limit", type=float, metavar="SECONDS", help="wall-clock limit per search"
+    )
     run_bench.add_argument("--beam", type=int, help="the thesis' shape beam of this width")
     run_bench.add_argument(
         "--tie-seeds",
@@ -751,6 +756,13 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="FILE",
         help="instead, put the side-by-side tables into FILE between its bench-report markers",
     )
+    report.add_argument(
+        "--section",
+        default="bench",
+        help="with --readme: which markers to fill, 'bench' (the thesis' tables, default) or "
+        "another name (a search table of the results: solved, steps, seconds, transfer and "
+        "ratios to the exact and beam baselines)",
+    )
     report.set_defaults(func=_cmd_bench_report)
     _prior_commands(commands)
     demo = commands.add_parser(
@@ -777,7 +789,7 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument(
         "--timesteps", type=int, help="agent training steps (30000 on Karel, 100000 on RobotBall)"
     )
-    demo.add_argument("--config", help="synthesis configuration (default probe+traces+depth+keep)")
+    demo.add_argument("--config", help="synthesis configuration (default signatures)")
     demo.add_argument("--budget", type=int, default=1_000_000, help="programs (1000000)")
     demo.add_argument(
         "--max-depth",

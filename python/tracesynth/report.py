@@ -173,8 +173,13 @@ def _setting_parts(row: dict) -> list[str]:
         parts.append(f"states {fit['Trace']['max_states']}")
     if config.get("equivalence") == "Observational":
         parts.append("equivalence")
+    if config.get("equivalence") == "Trace" and "signatures" not in config["name"]:
+        parts.append("signatures")
     limits = row["limits"]
     parts.append(f"budget {limits['budget']}")
+    if limits.get("time_limit"):
+        t = limits["time_limit"]
+        parts.append(f"{t['secs'] + t['nanos'] / 1e9:g} s")
     if limits["max_size"] != 12:
         parts.append(f"size {limits['max_size']}")
     if limits["max_depth"] != 8:
@@ -515,23 +520,96 @@ README_BEGIN = "<!-- bench report: begin (tracesynth bench report RESULTS --read
 README_END = "<!-- bench report: end -->"
 
 
-def readme_section(rows: list[dict]) -> str:
-    """What ``--readme`` puts between the README's markers: the side-by-side tables."""
-    return side_by_side(rows)
+def markers(section: str = "bench") -> tuple[str, str]:
+    """The README's markers around a section the report fills: ``bench`` (the thesis'
+    tables) or any other name (a search table, :func:`search_table`)."""
+    if section == "bench":
+        return README_BEGIN, README_END
+    command = f"tracesynth bench report RESULTS --readme README.md --section {section}"
+    return f"<!-- {section} report: begin ({command}) -->", f"<!-- {section} report: end -->"
 
 
-def update_readme(results: str | Path, readme: str | Path) -> Path:
-    """Replaces the text between the README's bench-report markers by
+def readme_section(rows: list[dict], section: str = "bench") -> str:
+    """What ``--readme`` puts between the README's markers of ``section``: the side-by-side
+    tables, or a search table."""
+    return side_by_side(rows) if section == "bench" else search_table(rows)
+
+
+def update_readme(results: str | Path, readme: str | Path, section: str = "bench") -> Path:
+    """Replaces the text between the README's markers of ``section`` by
     :func:`readme_section` of the results."""
     path = Path(readme)
     text = path.read_text()
-    if README_BEGIN not in text or README_END not in text:
-        raise ValueError(f"{path}: no '{README_BEGIN}' ... '{README_END}' section to replace")
-    head, rest = text.split(README_BEGIN, 1)
-    _, tail = rest.split(README_END, 1)
-    section = readme_section(read_rows(results))
-    _write_atomically(path, f"{head}{README_BEGIN}\n\n{section}\n{README_END}{tail}")
+    begin, end = markers(section)
+    if begin not in text or end not in text:
+        raise ValueError(f"{path}: no '{begin}' ... '{end}' section to replace")
+    head, rest = text.split(begin, 1)
+    _, tail = rest.split(end, 1)
+    body = readme_section(read_rows(results), section)
+    _write_atomically(path, f"{head}{begin}\n\n{body}\n{end}{tail}")
     return path
+
+
+def search_table(rows: list[dict]) -> str:
+    """One results file's runs side by side: problems solved (and per depth), mean steps,
+    mean and slowest seconds per problem, held-out transfer, and mean steps and mean seconds
+    as ratios of the exact and the beam baseline's in the same file (same problems, limits and
+    machine)."""
+    runs = summarise(rows)
+    seconds: dict[str, list[float]] = defaultdict(list)
+    for row in rows:
+        seconds[run_label(row)].append(row["seconds"])
+    labels = sorted(runs)
+
+    def baseline(beam: bool) -> str | None:
+        return next(
+            (
+                lb
+                for lb in labels
+                if runs[lb]["name"] == "baseline"
+                and runs[lb]["setting"].startswith("beam") == beam
+                and runs[lb]["prior"] is None
+            ),
+            None,
+        )
+
+    bases = [
+        (b, "exact" if b == baseline(False) else "beam") for b in (baseline(False), baseline(True))
+    ]
+    head = "| Method | Solved | Mean steps | Mean s | Slowest s | Transfer |"
+    rule = "|---|---:|---:|---:|---:|---:|"
+    for base, kind in bases:
+        if base is not None:
+            head += f" Steps / {kind} | Time / {kind} |"
+            rule += "---:|---:|"
+    depths = sorted({d for lb in labels for d in runs[lb]["by_depth"]})
+    head += " " + " | ".join(f"d{d}" for d in depths) + " |"
+    rule += "---:|" * len(depths)
+    lines = [head, rule]
+    mean_s = {lb: _mean(seconds[lb]) for lb in labels}
+    for lb in labels:
+        s = runs[lb]
+        transfer = "-" if s["transfer"] is None else f"{s['transfer']:.2f}"
+        cells = [
+            f"{_solved(s['solved'], s['solved_range'])} / {s['problems']}",
+            f"{s['mean_steps']:,.0f}",
+            f"{mean_s[lb]:.4f}",
+            f"{max(seconds[lb]):.3f}",
+            transfer,
+        ]
+        for base, _ in bases:
+            if base is not None:
+                cells.append(_ratio(s["mean_steps"], runs[base]["mean_steps"]))
+                cells.append(_ratio(mean_s[lb], mean_s[base]))
+        for d in depths:
+            by = s["by_depth"].get(d)
+            cells.append("-" if by is None else _solved(by["solved"], by.get("solved_range")))
+        lines.append(f"| {lb} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def _ratio(value: float, base: float) -> str:
+    return "-" if base == 0 else f"{value / base:.3g}"
 
 
 def _write_atomically(path: Path, text: str) -> None:

@@ -324,7 +324,8 @@ pub(crate) fn problem_of(value: &Bound<'_, PyAny>) -> PyResult<PyProblem> {
 
 /// Runs configurations over a dataset in parallel, appending one JSON row per (problem,
 /// configuration) to `out` and resuming from what `out` holds. `configs` are configuration
-/// names or dicts. Each row's limits are `budget`, `max_depth` and `max_size`; `beam` (a
+/// names or dicts. Each row's limits are `budget`, `max_depth`, `max_size` and `time_limit`
+/// (seconds per search, or none); `beam` (a
 /// width), `cycle` (Probe's cycle length), `max_states` (RQ3's cap on intermediate states)
 /// and `equivalence` override the configurations. The HYSYNTH rows need a prior: either
 /// `prior_samples`, a samples file of LLM answers (JSONL of `problem` and `completions`, as
@@ -334,7 +335,7 @@ pub(crate) fn problem_of(value: &Bound<'_, PyAny>) -> PyResult<PyProblem> {
 /// on stderr shows the rows done and solved so far. Returns every row of `out` as a dict. The
 /// GIL is released.
 #[pyfunction(name = "bench")]
-#[pyo3(signature = (dataset, configs, out, *, budget=100_000, max_depth=8, max_size=12, beam=None, tie_seed=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, progress=true))]
+#[pyo3(signature = (dataset, configs, out, *, budget=100_000, max_depth=8, max_size=12, time_limit=None, beam=None, tie_seed=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, progress=true))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
 pub(crate) fn py_bench(
     py: Python<'_>,
@@ -344,11 +345,12 @@ pub(crate) fn py_bench(
     budget: u64,
     max_depth: usize,
     max_size: usize,
+    time_limit: Option<f64>,
     beam: Option<usize>,
     tie_seed: Option<u64>,
     cycle: Option<u64>,
     max_states: Option<usize>,
-    equivalence: Option<bool>,
+    equivalence: Option<&Bound<'_, PyAny>>,
     prior: Option<&str>,
     prior_samples: Option<PathBuf>,
     stand_in_samples: usize,
@@ -385,7 +387,7 @@ pub(crate) fn py_bench(
     let overrides = crate::Overrides {
         beam,
         tie_seed,
-        equivalence,
+        equivalence: crate::equivalence(equivalence)?,
         cycle,
         max_states,
     };
@@ -393,7 +395,7 @@ pub(crate) fn py_bench(
         .iter()
         .map(|c| overrides.apply(crate::config(Some(c))?))
         .collect::<PyResult<Vec<_>>>()?;
-    let limits = crate::limits(budget, max_depth, max_size, None)?;
+    let limits = crate::limits(budget, max_depth, max_size, time_limit)?;
     let show = progress_line(progress);
     let rows = py.detach(|| {
         guard(|| {

@@ -232,7 +232,7 @@ impl PyGridProblem {
 /// `prior="stand-in"`; LLM samples are Karel-only. Returns every row of `out` as a dict. The
 /// GIL is released.
 #[pyfunction(name = "grid_bench")]
-#[pyo3(signature = (dataset, configs, out, *, budget=100_000, max_depth=9, max_size=18, beam=None, tie_seed=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, progress=true))]
+#[pyo3(signature = (dataset, configs, out, *, budget=100_000, max_depth=9, max_size=18, time_limit=None, beam=None, tie_seed=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, progress=true))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
 pub(crate) fn py_grid_bench(
     py: Python<'_>,
@@ -242,11 +242,12 @@ pub(crate) fn py_grid_bench(
     budget: u64,
     max_depth: usize,
     max_size: usize,
+    time_limit: Option<f64>,
     beam: Option<usize>,
     tie_seed: Option<u64>,
     cycle: Option<u64>,
     max_states: Option<usize>,
-    equivalence: Option<bool>,
+    equivalence: Option<&Bound<'_, PyAny>>,
     prior: Option<&str>,
     prior_samples: Option<PathBuf>,
     stand_in_samples: usize,
@@ -280,7 +281,7 @@ pub(crate) fn py_grid_bench(
     let overrides = crate::Overrides {
         beam,
         tie_seed,
-        equivalence,
+        equivalence: crate::equivalence(equivalence)?,
         cycle,
         max_states,
     };
@@ -288,7 +289,7 @@ pub(crate) fn py_grid_bench(
         .iter()
         .map(|c| overrides.apply(crate::config(Some(c))?))
         .collect::<PyResult<Vec<_>>>()?;
-    let limits = crate::limits(budget, max_depth, max_size, None)?;
+    let limits = crate::limits(budget, max_depth, max_size, time_limit)?;
     let show = progress_line(progress);
     let prior = prior.as_ref().map(|p| p as &dyn BenchPrior<GridProblem>);
     let rows = py.detach(|| {

@@ -606,14 +606,15 @@ fn stop_name(stop: StopReason) -> &'static str {
 const MAX_DEPTH: usize = 64;
 
 /// The configuration `synthesize` runs when given none: the one that solved the most of the
-/// shipped benchmark (see the README).
-const DEFAULT_CONFIG: &str = "probe+traces+depth+keep";
+/// thesis' problems, the standard set and the karel-package sets, in the fewest programs
+/// (the README's search results).
+const DEFAULT_CONFIG: &str = "signatures";
 
 /// What `synthesize` and `bench` let a caller change in a configuration.
 pub(crate) struct Overrides {
     pub(crate) beam: Option<usize>,
     pub(crate) tie_seed: Option<u64>,
-    pub(crate) equivalence: Option<bool>,
+    pub(crate) equivalence: Option<Equivalence>,
     pub(crate) cycle: Option<u64>,
     pub(crate) max_states: Option<usize>,
 }
@@ -635,12 +636,8 @@ impl Overrides {
             })?;
             beam.tie_seed = seed;
         }
-        if let Some(on) = self.equivalence {
-            config.equivalence = if on {
-                Equivalence::Observational
-            } else {
-                Equivalence::Off
-            };
+        if let Some(equivalence) = self.equivalence {
+            config.equivalence = equivalence;
         }
         if let Some(cycle) = self.cycle {
             let probe = config.probe.as_mut().ok_or_else(|| {
@@ -663,6 +660,29 @@ impl Overrides {
             }
         }
         Ok(config)
+    }
+}
+
+/// An `equivalence` argument: `True` (observational), `False` (off), or one of `"off"`,
+/// `"observational"` and `"trace"` (trace signatures).
+pub(crate) fn equivalence(value: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Equivalence>> {
+    let Some(value) = value.filter(|v| !v.is_none()) else {
+        return Ok(None);
+    };
+    if let Ok(on) = value.extract::<bool>() {
+        return Ok(Some(if on {
+            Equivalence::Observational
+        } else {
+            Equivalence::Off
+        }));
+    }
+    match value.extract::<String>().ok().as_deref() {
+        Some("off") => Ok(Some(Equivalence::Off)),
+        Some("observational") => Ok(Some(Equivalence::Observational)),
+        Some("trace") => Ok(Some(Equivalence::Trace)),
+        _ => Err(PyValueError::new_err(format!(
+            "equivalence must be True, False, \"off\", \"observational\" or \"trace\", got {value}"
+        ))),
     }
 }
 
@@ -711,13 +731,14 @@ pub(crate) fn config(value: Option<&Bound<'_, PyAny>>) -> PyResult<Config> {
 /// Searches for a program that reproduces the problem's demonstrations.
 ///
 /// `problem` is a `Problem` or a `BenchmarkProblem` (matched exactly). `config` is a configuration name (see `configs()`), a configuration dict (the `config` of
-/// a result's stats), or `None` for `"probe+traces+depth+keep"`. `beam` (a width) switches to the
-/// thesis' shape beam, `tie_seed` orders its ties (see `ShapeBeam`), and `equivalence` turns observational equivalence on or off, over
+/// a result's stats), or `None` for `"signatures"`. `max_size` defaults to 40 nodes, room for
+/// the signature search (the thesis' beam kept shapes of 12). `beam` (a width) switches to the
+/// thesis' shape beam, `tie_seed` orders its ties (see `ShapeBeam`), and `equivalence` (`True`, `False`, `"off"`, `"observational"` or `"trace"`) sets equivalence, over
 /// what the configuration says. The HYSYNTH configurations take their costs from `prior`:
 /// `PriorCounts`, or a list of LLM answers (read and counted in the problem's grammar). The
 /// GIL is released while it runs.
 #[pyfunction(name = "synthesize")]
-#[pyo3(signature = (problem, config=None, budget=100_000, max_depth=8, max_size=12, time_limit=None, beam=None, tie_seed=None, equivalence=None, prior=None))]
+#[pyo3(signature = (problem, config=None, budget=100_000, max_depth=8, max_size=40, time_limit=None, beam=None, tie_seed=None, equivalence=None, prior=None))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
 fn py_synthesize(
     py: Python<'_>,
@@ -729,7 +750,7 @@ fn py_synthesize(
     time_limit: Option<f64>,
     beam: Option<usize>,
     tie_seed: Option<u64>,
-    equivalence: Option<bool>,
+    equivalence: Option<&Bound<'_, PyAny>>,
     prior: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PySynthesisResult> {
     let problem = &dataset::problem_of(problem)?;
@@ -739,7 +760,7 @@ fn py_synthesize(
     let overrides = Overrides {
         beam,
         tie_seed,
-        equivalence,
+        equivalence: self::equivalence(equivalence)?,
         cycle: None,
         max_states: None,
     };
@@ -808,10 +829,11 @@ pub(crate) fn result_stats(
     Ok(stats.into_any().unbind())
 }
 
-/// The names of the configurations `synthesize` accepts.
+/// The names of the configurations `synthesize` accepts: the thesis' rows, then those keyed
+/// by trace signatures (any row also takes `+keep` and `+signatures`).
 #[pyfunction(name = "configs")]
 fn py_configs() -> Vec<&'static str> {
-    Config::names().to_vec()
+    [Config::names(), Config::signature_rows()].concat()
 }
 
 #[pymodule]

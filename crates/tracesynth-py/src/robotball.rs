@@ -115,7 +115,7 @@ pub(crate) fn py_grid_synthesize(
     max_depth: usize,
     max_size: usize,
     time_limit: Option<f64>,
-    equivalence: Option<bool>,
+    equivalence: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<(Option<String>, Py<PyAny>)> {
     let mode = crate::match_mode(r#match)?;
     let examples = traces
@@ -141,7 +141,7 @@ pub(crate) fn py_grid_synthesize(
     let overrides = Overrides {
         beam: None,
         tie_seed: None,
-        equivalence,
+        equivalence: crate::equivalence(equivalence)?,
         cycle: None,
         max_states: None,
     };
