@@ -104,10 +104,13 @@ def test_the_observation_and_info_follow_the_grid_instance(task):
         assert tuple(int(v) for v in obs[[4, 5]]) == start["ball"]
         assert obs[8] == 0 and obs[11] == start["size"]
         np.testing.assert_allclose(obs[[9, 10]], np.array(goal) + 0.5)
-        if task == "carry-right":
-            assert goal == (start["size"] - 1, start["robot"][1])
-        else:
-            assert goal == (start["robot"][0], 0)
+        (x, y), last = start["robot"], start["size"] - 1
+        assert goal == {
+            "carry-right": (last, y),
+            "carry-up": (x, 0),
+            "fetch-right": (last, y),
+            "to-corner": (last, last),
+        }[task]
     high = env.observation_space.high
     assert (
         high[0] == 7.0 and high[2] == 8.0 and high[11] == 7 and env.observation_space.low[11] == 4
