@@ -205,8 +205,10 @@ def _cmd_dataset_check(args: argparse.Namespace) -> int:
     return 0
 
 
-# The thesis' rows without a prior (the rows keyed by trace signatures are named one by one).
-PRIOR_FREE = [n for n in configs() if not n.startswith("hysynth") and "signatures" not in n]
+# The thesis' rows, and those without a prior ('all' and 'prior-free'; the rows keyed by trace
+# signatures are named one by one).
+THESIS_ROWS = [n for n in configs() if "signatures" not in n]
+PRIOR_FREE = [n for n in THESIS_ROWS if not n.startswith("hysynth")]
 
 
 def _config_names(names: list[str], prior: str | Path | None) -> list[str]:
@@ -220,7 +222,7 @@ def _config_names(names: list[str], prior: str | Path | None) -> list[str]:
                 "(LLM answers) or --prior stand-in, or use 'prior-free'"
             )
         elif name == "all":
-            out.extend(configs())
+            out.extend(THESIS_ROWS)
         else:
             out.append(name)
     return out
@@ -693,7 +695,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--configs",
         nargs="+",
         default=["prior-free"],
-        help="configuration names, 'prior-free' for the rows without a prior, or 'all'",
+        help="configuration names, 'prior-free' for the thesis' rows without a prior, or 'all' "
+        "for all 13 of the thesis' rows",
     )
     run_bench.add_argument("--budget", type=int, default=100_000, help="programs (100000)")
     run_bench.add_argument(
