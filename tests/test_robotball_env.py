@@ -105,12 +105,15 @@ def test_the_observation_and_info_follow_the_grid_instance(task):
         assert obs[8] == 0 and obs[11] == start["size"]
         np.testing.assert_allclose(obs[[9, 10]], np.array(goal) + 0.5)
         (x, y), last = start["robot"], start["size"] - 1
-        assert goal == {
-            "carry-right": (last, y),
-            "carry-up": (x, 0),
-            "fetch-right": (last, y),
-            "to-corner": (last, last),
-        }[task]
+        assert (
+            goal
+            == {
+                "carry-right": (last, y),
+                "carry-up": (x, 0),
+                "fetch-right": (last, y),
+                "to-corner": (last, last),
+            }[task]
+        )
     high = env.observation_space.high
     assert (
         high[0] == 7.0 and high[2] == 8.0 and high[11] == 7 and env.observation_space.low[11] == 4

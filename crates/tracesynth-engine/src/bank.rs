@@ -165,8 +165,12 @@ struct Traced<'p, S> {
     work_limit: Option<u64>,
 }
 
-/// Kept signatures (their places in the pool) by the hash of their positions.
-type Kept = HashMap<u64, Vec<u32>, BuildHasherDefault<Prehashed>>;
+/// Kept signatures by the hash of their positions: the hashes alone when work is not
+/// tracked, else with their places in the pool, to compare work.
+enum Kept {
+    Hashes(Seen),
+    Places(HashMap<u64, Vec<u32>, BuildHasherDefault<Prehashed>>),
+}
 
 /// How the bank keeps programs out.
 enum Keep<'p, S> {
@@ -243,7 +247,14 @@ impl<'p, D: Domain> Bank<'p, D> {
                 pool: Vec::new(),
                 signed: (0..max_depth).map(streams).collect(),
                 kept: (0..max_depth)
-                    .map(|_| vec![Kept::default(); nonterminals])
+                    .map(|_| {
+                        (0..nonterminals)
+                            .map(|_| match support.work_limit {
+                                None => Kept::Hashes(Seen::default()),
+                                Some(_) => Kept::Places(HashMap::default()),
+                            })
+                            .collect()
+                    })
                     .collect(),
                 work_limit: support.work_limit,
             })),
@@ -419,7 +430,7 @@ fn sign<D: Domain>(
     }
     if !whole {
         let stream = &mut t.kept[offset][lhs.0 as usize];
-        if dominated(pool, out, stream, t.work_limit.is_some()) {
+        if dominated(pool, out, stream) {
             t.pool.truncate(base);
             return Signed::Equivalent;
         }
@@ -433,7 +444,7 @@ fn sign<D: Domain>(
 /// work is tracked, at least as much work everywhere (a kept program that returns at the same
 /// places having counted and needed no more can stand in for it anywhere the budget
 /// allows). If not, it is recorded as kept, at the end of `pool`.
-fn dominated(pool: &[Step], new: &[Step], kept: &mut Kept, track_work: bool) -> bool {
+fn dominated(pool: &[Step], new: &[Step], kept: &mut Kept) -> bool {
     let mut hasher = ResultHasher::default();
     // Two positions a word: the hash is a chain of multiplications, half as long so.
     for pair in new.chunks(2) {
@@ -441,12 +452,13 @@ fn dominated(pool: &[Step], new: &[Step], kept: &mut Kept, track_work: bool) -> 
         hasher.mix(u64::from(pair[0].key()) << 32 | u64::from(second));
     }
     let key = hasher.finish();
-    if !track_work {
+    let places = match kept {
         // Without work, equal positions are the whole signature: the hash decides, as for
         // observational equivalence.
-        return kept.insert(key, Vec::new()).is_some();
-    }
-    let bucket = kept.entry(key).or_default();
+        Kept::Hashes(seen) => return !seen.insert(key),
+        Kept::Places(places) => places,
+    };
+    let bucket = places.entry(key).or_default();
     let stands_in = bucket.iter().any(|&at| {
         let other = &pool[at as usize..at as usize + new.len()];
         other.iter().zip(new).all(|(o, n)| {

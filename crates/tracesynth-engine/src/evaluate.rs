@@ -84,8 +84,8 @@ impl<'p, S: PartialEq + Hash> Evaluator<'p, S> {
             run.solved &= ends;
             run.fit.reached += (step.position() - first) as usize;
             run.fit.total += (last - first) as usize;
-            let work = u64::from(step.work.done) << 16 | u64::from(step.work.need);
-            hasher.mix(u64::from(step.key()) << 32 | work);
+            hasher.mix(u64::from(step.key()) << 32 | u64::from(step.work.done));
+            hasher.mix(u64::from(step.work.need));
         }
         run.signature = Some(hasher.finish());
         run

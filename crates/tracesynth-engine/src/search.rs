@@ -52,7 +52,7 @@ use crate::cost::CostModel;
 use crate::domain::{Domain, MatchMode, Problem};
 use crate::evaluate::{Evaluator, Run};
 use crate::probe::{FitSignal, Learner, Probe};
-use crate::signature::{Contexts, TraceSupport, Work};
+use crate::signature::{Contexts, TraceSupport};
 use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
 use tracesynth_grammar::{NonterminalId, Program, RuleId};
@@ -344,9 +344,6 @@ fn traced_contexts<'p, D: Domain>(
     }
     let contexts = Contexts::new(problem)?;
     let support = domain.trace_support(problem, limits.max_depth)?;
-    if support.work_limit.is_some_and(|l| l > Work::MAX_LIMIT) {
-        return None;
-    }
     Some((contexts, support))
 }
 

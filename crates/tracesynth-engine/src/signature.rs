@@ -47,17 +47,12 @@ const FAILED: u32 = 1 << 31;
 /// at which a check occurs, plus 1 for a check that requires the count to stay below the
 /// limit; 0 when nothing is checked). A run from count `s` stays within limit `max` iff
 /// `need == 0 || s + need - 1 <= max`. Saturating, so that a saturated work never fits.
-///
-/// Counts are 16 bits, so that a step is 8 bytes: signatures are read and written for every
-/// subprogram, and half their memory is time. A search whose budget is [`Work::MAX_LIMIT`]
-/// or more does not track work (it falls back to observational equivalence when the budget
-/// can bind).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub struct Work {
     /// Units counted.
-    pub done: u16,
+    pub done: u32,
     /// The headroom needed, as above.
-    pub need: u16,
+    pub need: u32,
 }
 
 impl Work {
@@ -70,11 +65,8 @@ impl Work {
     /// A check that the count is below the limit here.
     pub const CHECK_BELOW: Work = Work { done: 0, need: 2 };
 
-    /// The largest budget whose work is tracked.
-    pub const MAX_LIMIT: u64 = u16::MAX as u64 - 2;
-
     /// `n` units counted.
-    pub const fn count(n: u16) -> Work {
+    pub const fn count(n: u32) -> Work {
         Work { done: n, need: 0 }
     }
 
@@ -93,7 +85,7 @@ impl Work {
 
     /// This work `times` times in a row.
     pub fn repeated(self, times: u64) -> Work {
-        let times = u16::try_from(times).unwrap_or(u16::MAX);
+        let times = u32::try_from(times).unwrap_or(u32::MAX);
         if times == 0 {
             return Work::NONE;
         }
@@ -110,7 +102,7 @@ impl Work {
 
     /// Whether a run with this work, started at count 0, stays within `limit`.
     pub fn fits(self, limit: u64) -> bool {
-        self.need == 0 || (self.need != u16::MAX && u64::from(self.need - 1) <= limit)
+        self.need == 0 || (self.need != u32::MAX && u64::from(self.need - 1) <= limit)
     }
 }
 
@@ -202,8 +194,7 @@ impl Step {
 pub struct TraceSupport {
     /// The run budget, when it can bind within the search's depth: steps then carry their
     /// work, which is compared, and a whole program must fit it. `None` when no program
-    /// within the depth can reach it (or there is none). A budget above [`Work::MAX_LIMIT`]
-    /// that can bind makes the search fall back to observational equivalence.
+    /// within the depth can reach it (or there is none).
     pub work_limit: Option<u64>,
 }
 
@@ -296,7 +287,7 @@ mod tests {
     /// check passes; `Count` adds, `Check` needs `count <= max`, `Below` needs `count < max`.
     #[derive(Clone, Copy, Debug)]
     enum Unit {
-        Count(u16),
+        Count(u32),
         Check,
         Below,
     }
@@ -326,7 +317,7 @@ mod tests {
 
     fn unit() -> impl Strategy<Value = Unit> {
         prop_oneof![
-            (0u16..4).prop_map(Unit::Count),
+            (0u32..4).prop_map(Unit::Count),
             Just(Unit::Check),
             Just(Unit::Below)
         ]
@@ -346,14 +337,14 @@ mod tests {
             let split = split.min(units.len());
             let w = work(&units[..split]).then(work(&units[split..]));
             let (ok, end) = run(&units, start, max);
-            let shifted = Work::count(u16::try_from(start).unwrap()).then(w);
+            let shifted = Work::count(u32::try_from(start).unwrap()).then(w);
             prop_assert_eq!(shifted.fits(max), ok);
             if ok {
                 prop_assert_eq!(u64::from(shifted.done), end);
             }
             let repeated: Vec<Unit> = (0..times).flat_map(|_| units.iter().copied()).collect();
             let (ok, _) = run(&repeated, start, max);
-            prop_assert_eq!(Work::count(start as u16).then(work(&units).repeated(times)).fits(max), ok);
+            prop_assert_eq!(Work::count(start as u32).then(work(&units).repeated(times)).fits(max), ok);
         }
     }
 

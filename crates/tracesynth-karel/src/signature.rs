@@ -42,7 +42,7 @@ impl Counts {
     }
 
     /// `n` nested statement calls return.
-    fn call_end(self, n: u16) -> Work {
+    fn call_end(self, n: u32) -> Work {
         if self.calls {
             Work::count(n)
         } else {

@@ -622,7 +622,7 @@ mod tests {
     }
 
     /// A common limit makes every side's budget checks exact, for every set of sides up to 8
-    /// (the shipped tasks'), where it stays within 16-bit counts, and any it returns beyond.
+    /// (the shipped tasks') and for any set it returns one for beyond.
     #[test]
     fn one_limit_checks_every_sides_budget_exactly() {
         let mut sets: Vec<Vec<u8>> = (1u16..1 << 8)
