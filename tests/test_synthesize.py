@@ -122,3 +122,22 @@ def test_bad_input_raises_value_error(make):
     examples = demonstrations("(move; putMarker)", [1])
     with pytest.raises(ValueError):
         make(examples)
+
+
+def test_equivalence_modes_fallbacks_and_the_stop_reason_in_words():
+    examples = demonstrations("(putMarker; (move; putMarker))", range(3))
+    problem = tracesynth.Problem(examples)
+    modes = [("trace", "trace"), ("observational", "observational"), ("off", "off")]
+    for value, ran in modes + [(True, "observational"), (False, "off")]:
+        result = tracesynth.synthesize(problem, config="baseline", equivalence=value)
+        assert result.solved and result.stats["equivalence"] == ran, (value, result)
+    # Signatures need whole traces matched exactly; with outputs only the search says it fell
+    # back.
+    outputs = tracesynth.Problem(examples, match="output")
+    assert tracesynth.synthesize(outputs).stats["equivalence"] == "observational"
+    with pytest.raises(ValueError, match="equivalence must be"):
+        tracesynth.synthesize(problem, equivalence="fast")
+    spent = tracesynth.synthesize(problem, config="baseline", budget=2)
+    assert spent.stats["stop"] == "budget_spent"
+    assert spent.stats["stop_reason"] == "the budget of 2 programs was spent"
+    assert "signatures" in tracesynth.configs()

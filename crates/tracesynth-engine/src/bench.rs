@@ -261,7 +261,7 @@ pub struct BenchRow {
     pub resets: u32,
     /// Wall time of the search.
     pub seconds: f64,
-    /// Why the search stopped: [`StopReason::name`] (the limits are in `limits`).
+    /// Why the search stopped: [`StopReason::name`](crate::StopReason::name) (the limits are in `limits`).
     pub stop: String,
     /// The program found, in the domain's syntax.
     pub program: Option<String>,

@@ -124,7 +124,7 @@ pub enum FitSignal {
 /// What Probe does when a cycle ends without a better partial solution.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Schedule {
-    /// Stop with [`StopReason::NoImprovement`] (the thesis' schedule).
+    /// Stop with [`StopReason::NoImprovement`](crate::StopReason::NoImprovement) (the thesis' schedule).
     StopWithoutImprovement,
     /// Keep enumerating under the current costs until the budget is spent.
     KeepSearching,

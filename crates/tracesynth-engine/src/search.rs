@@ -3,7 +3,7 @@
 //!
 //! The engine knows domains only through [`Domain`]: a grammar and a way to run a program tree
 //! from a state while reporting the states it passes through. A [`Problem`] is a list of
-//! [`Example`]s (input, demonstrated trace, output) and a [`MatchMode`].
+//! [`Example`](crate::Example)s (input, demonstrated trace, output) and a [`MatchMode`].
 //!
 //! ```
 //! use tracesynth_engine::{search, CostModel, Domain, Example, Limits, MatchMode, Problem, StopReason};
