@@ -254,6 +254,20 @@ fn probe_learns_from_partial_solutions_and_its_schedules_stop_as_documented() {
         "{stopped:?}"
     );
     assert!(stopped.best_fit.unwrap() > 0.0);
+    // One record per cycle, in order: 40 programs each, the last one's best fit the result's.
+    assert_eq!(stopped.cycles.len(), stopped.resets as usize + 1);
+    assert!(
+        stopped.cycles.iter().all(|c| c.enumerated == 40),
+        "{stopped:?}"
+    );
+    assert!(stopped.cycles[0].updates >= 1 && stopped.cycles.last().unwrap().updates == 0);
+    assert_eq!(stopped.cycles.last().unwrap().best_fit, stopped.best_fit);
+    let stages = stopped.stages;
+    let looped = stages.enumerate + stages.evaluate + stages.learn + stages.reset;
+    assert!(
+        looped > 0.0 && looped <= stopped.seconds * 1.001,
+        "{stages:?}"
+    );
     // Keep searching instead: the budget ends the search.
     let patient = Probe {
         schedule: Schedule::KeepSearching,

@@ -302,3 +302,28 @@ fn signatures_fall_back_where_they_are_not_sound() {
         Equivalence::Observational
     );
 }
+
+/// The time limit stops a signature search with the limit as its reason, in words too.
+#[test]
+fn the_time_limit_stops_a_signature_search_with_its_reason() {
+    let domain = &domains()[0];
+    let reference = tracesynth_karel::parse(
+        "REPEAT(R=4, (putMarker; (move; (turnLeft; (move; pickMarker)))))",
+        &domain.grammar,
+    )
+    .unwrap();
+    let problem = problem(domain, &reference, 5).unwrap();
+    let limits = Limits {
+        budget: 10_000_000,
+        max_depth: 12,
+        max_size: 60,
+        time_limit: Some(std::time::Duration::ZERO),
+    };
+    let signatures = Config::named("signatures").unwrap();
+    let r = run_config(domain, &problem, &signatures, None, &limits).unwrap();
+    assert_eq!(
+        r.stop,
+        tracesynth_engine::StopReason::TimeLimit(std::time::Duration::ZERO)
+    );
+    assert_eq!(r.stop.to_string(), "the time limit of 0.000 s passed");
+}
