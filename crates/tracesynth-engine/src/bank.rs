@@ -439,19 +439,39 @@ fn sign<D: Domain>(
     Signed::Kept
 }
 
+/// The hash of a signature's positions. A hash is a chain of multiplications, so it takes two
+/// positions a word and four independent chains (one per word of every four), combined at
+/// the end: a quarter as long a chain as one position a word.
+fn positions_hash(steps: &[Step]) -> u64 {
+    let word = |pair: &[Step]| {
+        let second = pair.get(1).map_or(u32::MAX, |s| s.key());
+        u64::from(pair[0].key()) << 32 | u64::from(second)
+    };
+    let mut lanes: [ResultHasher; 4] = Default::default();
+    let mut quads = steps.chunks_exact(8);
+    for quad in &mut quads {
+        for (lane, pair) in lanes.iter_mut().zip(quad.chunks_exact(2)) {
+            lane.mix(word(pair));
+        }
+    }
+    for pair in quads.remainder().chunks(2) {
+        lanes[0].mix(word(pair));
+    }
+    let mut hasher = ResultHasher::default();
+    for lane in &lanes {
+        hasher.mix(lane.finish());
+    }
+    hasher.mix(steps.len() as u64);
+    hasher.finish()
+}
+
 /// Whether signature `new` is another's of the stream whose kept signatures are `kept` (by
 /// the hash of their positions, places in `pool`): the same positions everywhere and, when
 /// work is tracked, at least as much work everywhere (a kept program that returns at the same
 /// places having counted and needed no more can stand in for it anywhere the budget
 /// allows). If not, it is recorded as kept, at the end of `pool`.
 fn dominated(pool: &[Step], new: &[Step], kept: &mut Kept) -> bool {
-    let mut hasher = ResultHasher::default();
-    // Two positions a word: the hash is a chain of multiplications, half as long so.
-    for pair in new.chunks(2) {
-        let second = pair.get(1).map_or(u32::MAX, |s| s.key());
-        hasher.mix(u64::from(pair[0].key()) << 32 | u64::from(second));
-    }
-    let key = hasher.finish();
+    let key = positions_hash(new);
     let places = match kept {
         // Without work, equal positions are the whole signature: the hash decides, as for
         // observational equivalence.
