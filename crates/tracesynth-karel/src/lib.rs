@@ -81,7 +81,7 @@ pub use prior::{LlmSamples, Prior, PriorSource, StandInPrior};
 pub use random::{random_program, MAX_RANDOM_DEPTH};
 pub use render::{render_rgb, render_rgb_into, render_rgb_padded, CELL_PIXELS};
 pub use semantics::{BagRule, Budget, Counting, FailureRule, Semantics, WhileCap};
-pub use syntax::{parse, MAX_NESTING};
+pub use syntax::{parse, MAX_NESTING, MAX_STATEMENTS};
 pub use task::{Instance, Layout, ReadyTask, Reward, Task, TaskSet, TASKS_FORMAT, TASKS_VERSION};
 pub use world::{Direction, RandomWorld, World, MAX_SIDE};
 

@@ -42,6 +42,7 @@ pub fn parse(text: &str, grammar: &KarelGrammar) -> Result<KarelProgram, KarelEr
         grammar,
         end: end_position(text),
         depth: 0,
+        statements: 0,
     };
     let program = if token_syntax {
         p.token_program()?
@@ -108,6 +109,20 @@ fn lex(text: &str) -> Result<Vec<Token<'_>>, KarelError> {
     Ok(tokens)
 }
 
+/// A token as an error quotes it: whole, or its first 40 characters and how long it is, so
+/// that a message stays short whatever the input.
+fn excerpt(token: &str) -> String {
+    const SHOWN: usize = 40;
+    match token.char_indices().nth(SHOWN) {
+        None => format!("{token:?}"),
+        Some((end, _)) => format!(
+            "{:?}... ({} characters)",
+            &token[..end],
+            token.chars().count()
+        ),
+    }
+}
+
 fn end_position(text: &str) -> Position {
     let line = text.lines().count().max(1);
     let column = text.lines().last().map_or(0, |l| l.chars().count()) + 1;
@@ -121,11 +136,19 @@ struct Parser<'a, 'g> {
     end: Position,
     /// Current nesting of blocks, parentheses and `NOT`s, bounded by [`MAX_NESTING`].
     depth: usize,
+    /// Statements read so far, bounded by [`MAX_STATEMENTS`].
+    statements: usize,
 }
 
 /// The deepest nesting of blocks, parentheses and `NOT`s a program text may have; deeper
 /// text is a parse error rather than a risk to the stack.
 pub const MAX_NESTING: usize = 200;
+
+/// The most statements a program text may have. A sequence is a chain of nested rules in the
+/// grammar tree (`(A; (B; ...))`), which every tree walk follows one level at a time, so a
+/// longer program is a parse error rather than a risk to the stack (a walk overflowed a 2 MB
+/// thread from about 10,000 statements in release builds, far fewer in debug builds).
+pub const MAX_STATEMENTS: usize = 1_024;
 
 type Parsed<T> = Result<T, KarelError>;
 
@@ -141,7 +164,7 @@ impl<'a> Parser<'a, '_> {
     fn error<T>(&self, expected: &str) -> Parsed<T> {
         let found = self
             .peek()
-            .map_or("end of input".to_string(), |t| format!("{:?}", t.text));
+            .map_or("end of input".to_string(), |t| excerpt(t.text));
         Err(KarelError::parse(self.position(), expected, found))
     }
 
@@ -262,8 +285,18 @@ impl<'a> Parser<'a, '_> {
         Ok(block)
     }
 
+    /// Counts a statement about to be read, failing past [`MAX_STATEMENTS`].
+    fn count_statement(&mut self) -> Parsed<()> {
+        self.statements += 1;
+        if self.statements > MAX_STATEMENTS {
+            return self.error(&format!("at most {MAX_STATEMENTS} statements in a program"));
+        }
+        Ok(())
+    }
+
     fn thesis_stmt(&mut self) -> Parsed<Stmt> {
         const EXPECTED: &str = "an action, IF, IFELSE, WHILE, REPEAT or '('";
+        self.count_statement()?;
         let Some(word) = self.peek().map(|t| t.text) else {
             return self.error(EXPECTED);
         };
@@ -388,6 +421,7 @@ impl<'a> Parser<'a, '_> {
         let Some(word) = self.peek().map(|t| t.text) else {
             return self.error(&format!("a statement or '{close}'"));
         };
+        self.count_statement()?;
         if let Some(a) = Action::from_name(word) {
             self.bump();
             return Ok(Stmt::Action(a));
@@ -620,6 +654,30 @@ mod tests {
         assert_eq!(p.to_string(), "IF(NOT(NOT(markersPresent)), move)");
         assert_eq!(parse(&p.to_tokens(), &g("thesis")).unwrap(), p);
         assert!(parse("IF(NOT(NOT(markersPresent)), move)", &g("karel")).is_err());
+    }
+
+    #[test]
+    fn long_programs_and_long_tokens_are_short_errors() {
+        let thesis = g("thesis");
+        let flat = |n: usize| format!("({})", vec!["move"; n].join("; "));
+        assert!(parse(&flat(MAX_STATEMENTS), &thesis).is_ok());
+        let err = parse(&flat(50_000), &thesis).unwrap_err().to_string();
+        assert!(err.contains("at most 1024 statements"), "{err}");
+        let column = 1 + 6 * MAX_STATEMENTS + 1;
+        assert!(
+            err.starts_with(&format!("line 1, column {column}:")),
+            "{err}"
+        );
+        let tokens = format!("DEF run m( {} m)", vec!["move"; 5_000].join(" "));
+        let err = parse(&tokens, &g("karel")).unwrap_err().to_string();
+        assert!(err.contains("at most 1024 statements"), "{err}");
+        let err = parse(&"move".repeat(2_500_000), &thesis)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.len() < 200 && err.contains("(10000000 characters)"),
+            "{err}"
+        );
     }
 
     #[test]

@@ -1,0 +1,43 @@
+"""Issue 15's reproducers that are fixed, each run where a crash cannot take the test run down
+(a subprocess), with the error it must give instead."""
+
+import subprocess
+import sys
+
+import pytest
+from tracesynth import karel
+
+
+def run_isolated(code: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=300, check=False
+    )
+
+
+def test_a_long_flat_sequence_is_a_parse_error_not_a_stack_overflow():
+    code = (
+        "from tracesynth import karel\n"
+        "for text in ['(' + '; '.join(['move'] * 50000) + ')',\n"
+        "             'DEF run m( ' + ' '.join(['move'] * 50000) + ' m)']:\n"
+        "    try:\n"
+        "        karel.parse(text, grammar='karel' if text.startswith('DEF') else 'thesis')\n"
+        "    except ValueError as e:\n"
+        "        print(str(e)[:200])\n"
+    )
+    done = run_isolated(code)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.count("at most 1024 statements in a program") == 2, done.stdout
+
+
+def test_the_longest_program_allowed_parses_and_runs():
+    program = karel.parse("(" + "; ".join(["turnLeft"] * 1024) + ")")
+    world = karel.World(3, 3)
+    run = karel.run(program, world)
+    assert len(run.trace) == 1025 and run.final.direction == world.direction
+
+
+def test_a_parse_error_quotes_a_bounded_excerpt_of_a_huge_token():
+    with pytest.raises(ValueError) as error:
+        karel.parse("move" * 2_500_000)
+    message = str(error.value)
+    assert len(message) < 300 and "(10000000 characters)" in message, message[:300]
