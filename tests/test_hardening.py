@@ -41,3 +41,42 @@ def test_a_parse_error_quotes_a_bounded_excerpt_of_a_huge_token():
         karel.parse("move" * 2_500_000)
     message = str(error.value)
     assert len(message) < 300 and "(10000000 characters)" in message, message[:300]
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["karel", "world", "--rows", "-1"],
+        ["bench", "run", "--budget", "-1", "--out", "never.jsonl"],
+        ["bench", "run", "--max-size", str(2**64), "--out", "never.jsonl"],
+    ],
+)
+def test_bad_numbers_on_the_command_line_are_usage_errors(argv, capsys):
+    from tracesynth.cli import main
+
+    with pytest.raises(SystemExit) as done:
+        main(argv)
+    assert done.value.code == 2
+    err = capsys.readouterr().err
+    assert "is not between 0 and 2^63 - 1" in err and "Traceback" not in err
+
+
+def test_a_samples_file_given_as_results_is_a_one_line_error(tmp_path, capsys):
+    from tracesynth.cli import main
+
+    samples = tmp_path / "samples.jsonl"
+    samples.write_text('{"problem": "d6-000", "completions": ["move"]}\n')
+    assert main(["bench", "report", str(samples), "--out", str(tmp_path / "report")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "not a result row of tracesynth bench run" in err, err
+
+
+def test_unknown_problem_ids_are_one_line_errors(tmp_path, capsys):
+    from tracesynth.cli import main
+
+    sample = ["prior", "sample", "--problems", "nope", "--out", str(tmp_path / "s.jsonl")]
+    sample += ["--model", "m", "--base-url", "http://127.0.0.1:9", "--quiet"]
+    for argv, wrong in [(["prior", "prompt", "d6-999"], "d6-999"), (sample, "nope")]:
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and f"no problem {wrong!r} in the dataset" in err, err

@@ -312,14 +312,37 @@ def _bench_dataset(name: str, domain: str | None):
     return "karel", Dataset.named(name)
 
 
+def natural(text: str) -> int:
+    """An argparse type: a whole number from 0 to 2^63 - 1 (every count, size, limit and seed
+    here), so that a bad one is a usage error rather than an overflow deep inside."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if not 0 <= value < 2**63:
+        raise argparse.ArgumentTypeError(f"{value} is not between 0 and 2^63 - 1")
+    return value
+
+
+def _problem(data: Dataset, problem_id: str):
+    """A dataset's problem by id, or a ValueError naming the ids it has."""
+    try:
+        return data[problem_id]
+    except KeyError:
+        first = data[0].id if len(data) else None
+        raise ValueError(
+            f"no problem {problem_id!r} in the dataset ({len(data)} problems, the first {first!r})"
+        ) from None
+
+
 def _problems(data: Dataset, ids: list[str] | None) -> list:
-    return [data[i] for i in ids] if ids else [data[i] for i in range(len(data))]
+    return [_problem(data, i) for i in ids] if ids else [data[i] for i in range(len(data))]
 
 
 def _cmd_prior_prompt(args: argparse.Namespace) -> int:
     from tracesynth import prior
 
-    problem = _dataset(args.dataset)[args.problem]
+    problem = _problem(_dataset(args.dataset), args.problem)
     print(prior.karel_prompt(problem, args.template, args.max_states))
     return 0
 
@@ -481,18 +504,20 @@ def _cmd_demo_robotball(args: argparse.Namespace) -> int:
 
 
 def _random_world_flags(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--rows", type=int, default=6, help="interior rows (default 6: 8x8 with border)")
-    p.add_argument("--cols", type=int, default=6, help="interior columns (default 6)")
+    p.add_argument(
+        "--rows", type=natural, default=6, help="interior rows (default 6: 8x8 with border)"
+    )
+    p.add_argument("--cols", type=natural, default=6, help="interior columns (default 6)")
     p.add_argument("--wall-prob", type=float, default=0.1, help="wall probability (default 0.1)")
     p.add_argument(
         "--markers",
-        type=int,
+        type=natural,
         nargs=2,
         default=(1, 5),
         metavar=("MIN", "MAX"),
         help="marker count range (default 1 5)",
     )
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--seed", type=natural, default=0, help="random seed (default 0)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -570,17 +595,19 @@ def build_parser() -> argparse.ArgumentParser:
     )
     generate.add_argument(
         "--depths",
-        type=int,
+        type=natural,
         nargs="+",
         help="target depths, a leaf at depth 1 as the thesis counts (karel 6 7 8, grid 7 8 9)",
     )
-    generate.add_argument("--per-depth", type=int, default=50, help="problems per depth (50)")
-    generate.add_argument("--worlds", type=int, default=5, help="worlds per problem (default 5)")
-    generate.add_argument("--held-out", type=int, default=5, help="held-out worlds (default 5)")
-    generate.add_argument("--bag", type=int, default=0, help="markers in the bag (default 0)")
+    generate.add_argument("--per-depth", type=natural, default=50, help="problems per depth (50)")
+    generate.add_argument(
+        "--worlds", type=natural, default=5, help="worlds per problem (default 5)"
+    )
+    generate.add_argument("--held-out", type=natural, default=5, help="held-out worlds (default 5)")
+    generate.add_argument("--bag", type=natural, default=0, help="markers in the bag (default 0)")
     generate.add_argument(
         "--actions",
-        type=int,
+        type=natural,
         nargs="+",
         default=ACTIONS,
         help="action targets; each depth's problems are shared among them, each with at least "
@@ -596,25 +623,28 @@ def build_parser() -> argparse.ArgumentParser:
         "but the pick-then-drop, when --max-attempts give too few",
     )
     generate.add_argument(
-        "--max-size", type=int, help="most program nodes (karel 12, robotball-grid 18)"
+        "--max-size", type=natural, help="most program nodes (karel 12, robotball-grid 18)"
     )
     generate.add_argument(
         "--sizes",
-        type=int,
+        type=natural,
         nargs=2,
         default=(4, 8),
         metavar=("MIN", "MAX"),
         help="robotball-grid: grid sides (default 4 8)",
     )
     generate.add_argument(
-        "--max-actions", type=int, default=20, help="robotball-grid: most changes per world (20)"
+        "--max-actions",
+        type=natural,
+        default=20,
+        help="robotball-grid: most changes per world (20)",
     )
     generate.add_argument(
         "--no-carry", action="store_true", help="robotball-grid: drop the carry filter"
     )
     generate.add_argument(
         "--max-attempts",
-        type=int,
+        type=natural,
         default=2_000_000,
         help="attempts per depth and action target (2000000)",
     )
@@ -648,10 +678,10 @@ def build_parser() -> argparse.ArgumentParser:
         "Needs karel: pip install --no-deps karel==1.3.0 (tests/ORACLES.md).",
     )
     package.add_argument("--kind", choices=("shallow", "deep"), required=True, help="the set")
-    package.add_argument("--count", type=int, default=60, help="problems (default 60)")
-    package.add_argument("--seed", type=int, required=True, help="the numpy RandomState seed")
+    package.add_argument("--count", type=natural, default=60, help="problems (default 60)")
+    package.add_argument("--seed", type=natural, required=True, help="the numpy RandomState seed")
     package.add_argument(
-        "--max-draws", type=int, help="most programs drawn (default 20000 per problem)"
+        "--max-draws", type=natural, help="most programs drawn (default 20000 per problem)"
     )
     package.add_argument("--out", type=Path, required=True, help="the dataset to write")
     package.add_argument("--quiet", action="store_true", help="no progress line")
@@ -698,28 +728,30 @@ def build_parser() -> argparse.ArgumentParser:
         help="configuration names, 'prior-free' for the thesis' rows without a prior, or 'all' "
         "for all 13 of the thesis' rows",
     )
-    run_bench.add_argument("--budget", type=int, default=100_000, help="programs (100000)")
+    run_bench.add_argument("--budget", type=natural, default=100_000, help="programs (100000)")
     run_bench.add_argument(
-        "--max-depth", type=int, help="max depth, a leaf at 1 (default karel 8, robotball-grid 9)"
+        "--max-depth",
+        type=natural,
+        help="max depth, a leaf at 1 (default karel 8, robotball-grid 9)",
     )
     run_bench.add_argument(
-        "--max-size", type=int, help="max nodes (default karel 12, robotball-grid 18)"
+        "--max-size", type=natural, help="max nodes (default karel 12, robotball-grid 18)"
     )
     run_bench.add_argument(
         "--time-limit", type=float, metavar="SECONDS", help="wall-clock limit per search"
     )
-    run_bench.add_argument("--beam", type=int, help="the thesis' shape beam of this width")
+    run_bench.add_argument("--beam", type=natural, help="the thesis' shape beam of this width")
     run_bench.add_argument(
         "--tie-seeds",
-        type=int,
+        type=natural,
         nargs="+",
         metavar="SEED",
         help="with --beam: run once per seed of the order among shapes of equal bound "
         "(the thesis' order is arbitrary; default: seed 0)",
     )
-    run_bench.add_argument("--cycle", type=int, help="Probe's cycle length (thesis: 20000)")
+    run_bench.add_argument("--cycle", type=natural, help="Probe's cycle length (thesis: 20000)")
     run_bench.add_argument(
-        "--max-states", type=int, help="use the first N intermediate states of each trace (RQ3)"
+        "--max-states", type=natural, help="use the first N intermediate states of each trace (RQ3)"
     )
     run_bench.add_argument(
         "--equivalence", action="store_true", help="turn observational equivalence on"
@@ -737,12 +769,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="offline instead: the stand-in prior (random edits of the reference; not an LLM)",
     )
     run_bench.add_argument(
-        "--stand-in-samples", type=int, default=20, help="stand-in samples per problem (20)"
+        "--stand-in-samples", type=natural, default=20, help="stand-in samples per problem (20)"
     )
     run_bench.add_argument(
         "--stand-in-rate", type=float, default=0.2, help="stand-in edit rate per node (0.2)"
     )
-    run_bench.add_argument("--seed", type=int, default=0, help="the stand-in prior's seed (0)")
+    run_bench.add_argument("--seed", type=natural, default=0, help="the stand-in prior's seed (0)")
     run_bench.add_argument("--quiet", action="store_true", help="no progress line")
     run_bench.set_defaults(func=_cmd_bench_run)
     report = bench_sub.add_parser(
@@ -785,29 +817,31 @@ def build_parser() -> argparse.ArgumentParser:
     )
     demo.add_argument("--policy", choices=("expert", "scripted", "ppo", "sac"), default="expert")
     demo.add_argument(
-        "--demos", type=int, help="demos to collect (5; 20 from a RobotBall-v0 agent)"
+        "--demos", type=natural, help="demos to collect (5; 20 from a RobotBall-v0 agent)"
     )
-    demo.add_argument("--episodes", type=int, default=100, help="fresh worlds to test on (100)")
-    demo.add_argument("--seed", type=int, default=0, help="seed of demos, PPO, test worlds (0)")
+    demo.add_argument("--episodes", type=natural, default=100, help="fresh worlds to test on (100)")
+    demo.add_argument("--seed", type=natural, default=0, help="seed of demos, PPO, test worlds (0)")
     demo.add_argument(
-        "--timesteps", type=int, help="agent training steps (30000 on Karel, 100000 on RobotBall)"
+        "--timesteps",
+        type=natural,
+        help="agent training steps (30000 on Karel, 100000 on RobotBall)",
     )
     demo.add_argument("--config", help="synthesis configuration (default signatures)")
-    demo.add_argument("--budget", type=int, default=1_000_000, help="programs (1000000)")
+    demo.add_argument("--budget", type=natural, default=1_000_000, help="programs (1000000)")
     demo.add_argument(
         "--max-depth",
-        type=int,
+        type=natural,
         help="max program depth, a leaf at 1 (Karel: 8, or the task's reference program's "
         "depth where deeper; the grid: 9)",
     )
     demo.add_argument(
-        "--max-size", type=int, help="max program nodes (14 on Karel, 18 on the grid)"
+        "--max-size", type=natural, help="max program nodes (14 on Karel, 18 on the grid)"
     )
     demo.add_argument(
         "--eval-layout",
         help="JSON updates to the layout for testing, e.g. '{\"length\": [20, 40]}'",
     )
-    demo.add_argument("--eval-max-steps", type=int, help="step limit for testing")
+    demo.add_argument("--eval-max-steps", type=natural, help="step limit for testing")
     demo.set_defaults(func=_cmd_demo)
     return parser
 
@@ -841,12 +875,12 @@ def _prior_commands(commands) -> None:
         help="the API root (default OpenAI; e.g. https://api.deepseek.com, "
         "http://localhost:8000/v1 for vLLM, http://localhost:11434/v1 for Ollama)",
     )
-    sample.add_argument("-n", type=int, default=20, help="answers per problem (20)")
+    sample.add_argument("-n", type=natural, default=20, help="answers per problem (20)")
     sample.add_argument("--temperature", type=float, default=1.0, help="temperature (1.0)")
-    sample.add_argument("--max-tokens", type=int, default=1024, help="per answer (1024)")
+    sample.add_argument("--max-tokens", type=natural, default=1024, help="per answer (1024)")
     sample.add_argument("--timeout", type=float, default=60.0, help="seconds per request (60)")
-    sample.add_argument("--retries", type=int, default=5, help="retries per request (5)")
-    sample.add_argument("--concurrency", type=int, default=4, help="requests in flight (4)")
+    sample.add_argument("--retries", type=natural, default=5, help="retries per request (5)")
+    sample.add_argument("--concurrency", type=natural, default=4, help="requests in flight (4)")
     sample.add_argument(
         "--api-key-env",
         default="OPENAI_API_KEY",
@@ -862,7 +896,7 @@ def _prior_commands(commands) -> None:
             "--template", default="karel", help="'karel' (default), 'sygus' or a template file"
         )
         p.add_argument(
-            "--max-states", type=int, help="show at most N intermediate states per example"
+            "--max-states", type=natural, help="show at most N intermediate states per example"
         )
     prompt.set_defaults(func=_cmd_prior_prompt)
     sample.set_defaults(func=_cmd_prior_sample)
@@ -878,7 +912,7 @@ def _prior_commands(commands) -> None:
         "--dataset", default="standard", help=f"a dataset file, or a shipped set: {SHIPPED}"
     )
     build.add_argument("--out", type=Path, help="write the counts here (JSON)")
-    build.add_argument("--top", type=int, default=3, help="rules shown per depth (3)")
+    build.add_argument("--top", type=natural, default=3, help="rules shown per depth (3)")
     build.set_defaults(func=_cmd_prior_build)
 
 

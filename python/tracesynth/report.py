@@ -128,10 +128,17 @@ def read_rows(path: str | Path) -> list[dict]:
     rows = []
     for i, line in enumerate(lines):
         try:
-            rows.append(json.loads(line))
+            row = json.loads(line)
         except json.JSONDecodeError:
             if i + 1 < len(lines):
                 raise ValueError(f"{path}, line {i + 1}: not a result row") from None
+            continue
+        if not isinstance(row, dict) or not {"problem", "config", "limits"} <= row.keys():
+            raise ValueError(
+                f"{path}, line {i + 1}: not a result row of tracesynth bench run "
+                "(it has no problem, config and limits)"
+            )
+        rows.append(row)
     return rows
 
 
