@@ -1,8 +1,10 @@
 """Issue 15's reproducers that are fixed, each run where a crash cannot take the test run down
 (a subprocess), with the error it must give instead."""
 
+import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from tracesynth import karel
@@ -80,3 +82,20 @@ def test_unknown_problem_ids_are_one_line_errors(tmp_path, capsys):
         assert main(argv) == 2
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and f"no problem {wrong!r} in the dataset" in err, err
+
+
+def test_a_lone_surrogate_in_an_answer_leaves_the_samples_file_readable(tmp_path, monkeypatch):
+    sys.path.insert(0, str(Path(__file__).parent))
+    from chat_server import ChatServer
+    from tracesynth.cli import main
+
+    monkeypatch.setenv("TRACESYNTH_TEST_KEY", "sk-test")
+    samples = tmp_path / "samples.jsonl"
+    with ChatServer(answer=lambda prompt, i: "\ud800 (move; putMarker)") as server:
+        argv = ["prior", "sample", "--problems", "d6-000", "--out", str(samples), "-n", "2"]
+        argv += ["--model", "m", "--base-url", server.url, "--quiet"]
+        argv += ["--api-key-env", "TRACESYNTH_TEST_KEY"]
+        assert main(argv) == 0
+    (row,) = [json.loads(line) for line in samples.read_text().splitlines()]
+    assert row["completions"] == ["\ufffd\ufffd\ufffd (move; putMarker)"] * 2
+    assert main(["prior", "build", str(samples), "--out", str(tmp_path / "prior.json")]) == 0

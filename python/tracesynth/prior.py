@@ -144,6 +144,13 @@ def cache_key(prompt: str, config: LLMConfig) -> str:
     return _sha256(json.dumps(key, sort_keys=True))
 
 
+def valid_unicode(text: str) -> str:
+    """``text`` with every lone surrogate (which a JSON answer can carry as ``\\ud800``, but no
+    reader of our files accepts) replaced by U+FFFD, so that a samples file we write can be
+    read back."""
+    return text.encode("utf-8", "surrogatepass").decode("utf-8", "replace")
+
+
 def _sha256(text: str) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
@@ -310,7 +317,7 @@ def sample(
                     "params": config.params(),
                     "prompt_sha256": _sha256(prompt),
                     "key": key,
-                    "completions": answers,
+                    "completions": [valid_unicode(a) for a in answers],
                 }
                 with lock:
                     file.write(json.dumps(line) + "\n")
