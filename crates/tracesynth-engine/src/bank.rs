@@ -150,7 +150,6 @@ const UNSIGNED: u32 = u32::MAX;
 /// Trace signatures of the bank's programs ([`crate::signature`]).
 struct Traced<'p, S> {
     contexts: &'p Contexts<'p, S>,
-    track_work: bool,
     /// Every context in order: where a subprogram's signature is taken.
     all: Vec<u32>,
     /// Each example's first context: where a whole program's is taken.
@@ -241,7 +240,6 @@ impl<'p, D: Domain> Bank<'p, D> {
             }),
             Keeping::Traced(contexts, support) => Keep::Traced(Box::new(Traced {
                 contexts,
-                track_work: support.work_limit.is_some(),
                 all: (0..contexts.len() as u32).collect(),
                 starts: contexts.bounds().iter().map(|b| b.0).collect(),
                 pool: Vec::new(),
@@ -411,7 +409,8 @@ fn sign<D: Domain>(
             kids[k] = (from != UNSIGNED as usize).then(|| &pool[from..from + width]);
         }
         let kids = &kids[..rhs.len()];
-        domain.meaning(arena, rule, part, kids, t.contexts, at, t.track_work, out)
+        let track_work = t.work_limit.is_some();
+        domain.meaning(arena, rule, part, kids, t.contexts, at, track_work, out)
     } else {
         false
     };

@@ -52,4 +52,4 @@ pub use fit::{io_fit, trace_fit, TraceFit};
 pub use probe::{probe_update, RuleFits};
 pub use probe::{FitSignal, Probe, Schedule};
 pub use search::{search, search_with, Limits, Options, SearchResult, StopReason};
-pub use signature::{Contexts, Step, TraceSupport, Work};
+pub use signature::{fill, work_bound, Contexts, Step, TraceSupport, Work};

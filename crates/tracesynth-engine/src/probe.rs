@@ -417,13 +417,7 @@ mod tests {
 
     #[test]
     fn probe_learns_only_from_improving_partial_solutions_at_once() {
-        let mut b = Grammar::builder("wrapped", "S");
-        let (s, c) = (b.nonterminal("S"), b.nonterminal("C"));
-        b.rule("S", s, &[c]);
-        b.rule("inc", c, &[]);
-        b.rule("dbl", c, &[]);
-        b.rule("seq", c, &[c, c]);
-        let g = b.build().unwrap();
+        let g = crate::testing::wrapped_grammar();
         let probe = Probe {
             cycle: 3,
             ..Probe::thesis(true)

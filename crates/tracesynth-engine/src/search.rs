@@ -749,13 +749,8 @@ mod tests {
     }
 
     fn wrapped() -> Wrapped {
-        let mut b = Grammar::builder("wrapped", "S");
-        let (s, c) = (b.nonterminal("S"), b.nonterminal("C"));
-        b.rule("S", s, &[c]);
-        b.rule("inc", c, &[]);
-        b.rule("dbl", c, &[]);
-        b.rule("seq", c, &[c, c]);
-        Wrapped(Counter(b.build().unwrap()), std::cell::Cell::new(0))
+        let grammar = crate::testing::wrapped_grammar();
+        Wrapped(Counter(grammar), std::cell::Cell::new(0))
     }
 
     fn unreachable_problem() -> Problem<i64> {

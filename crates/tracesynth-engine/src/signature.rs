@@ -38,6 +38,7 @@
 //! are compared by 64-bit hashes.
 
 use crate::domain::Problem;
+use tracesynth_grammar::{Grammar, RuleId};
 
 /// The flag of a failed [`Step`]'s position.
 const FAILED: u32 = 1 << 31;
@@ -275,6 +276,50 @@ impl<'p, S> Contexts<'p, S> {
     pub fn bounds(&self) -> &[(u32, u32)] {
         &self.bounds
     }
+}
+
+/// Writes `f`'s step for each context of `at` into `out`: how a domain's
+/// [`meaning`](crate::Domain::meaning) fills its answer, one context at a time.
+#[inline(always)]
+pub fn fill(out: &mut [Step], at: &[u32], mut f: impl FnMut(u32) -> Step) {
+    for (o, &p) in out.iter_mut().zip(at) {
+        *o = f(p);
+    }
+}
+
+/// An upper bound on the work of any program of `grammar` of depth at most `max_depth`, from
+/// `work(rule, children)`, a bound on a program made by `rule` from children whose bounds are
+/// `children` (saturating): the largest such bound over the rules of the start symbol, by
+/// depth, bottom-up. A domain compares it with its budget to tell whether work must be tracked
+/// ([`TraceSupport::work_limit`]).
+pub fn work_bound(
+    grammar: &Grammar,
+    max_depth: usize,
+    work: impl Fn(RuleId, &[u64]) -> u64,
+) -> u64 {
+    // `most[nt]`: the bound for programs of `nt` of the depth reached so far (None: none).
+    let mut most: Vec<Option<u64>> = vec![None; grammar.nonterminals().len()];
+    let mut kids = Vec::new();
+    for _ in 0..max_depth {
+        let below = most.clone();
+        for (i, rule) in grammar.rules().iter().enumerate() {
+            kids.clear();
+            let bounded = rule.children.iter().all(|c| match below[c.0 as usize] {
+                Some(b) => {
+                    kids.push(b);
+                    true
+                }
+                None => false,
+            });
+            if !bounded {
+                continue;
+            }
+            let w = work(RuleId(i as u16), &kids);
+            let slot = &mut most[rule.lhs.0 as usize];
+            *slot = Some(slot.map_or(w, |m| m.max(w)));
+        }
+    }
+    most[grammar.start().0 as usize].unwrap_or(0)
 }
 
 #[cfg(test)]

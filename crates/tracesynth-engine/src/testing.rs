@@ -4,6 +4,17 @@ use crate::cost::CostModel;
 use proptest::prelude::*;
 use tracesynth_grammar::{Grammar, NonterminalId, Program};
 
+/// `S = C`, `C = inc | dbl | seq(C, C)`: a start rule that only wraps one nonterminal.
+pub(crate) fn wrapped_grammar() -> Grammar {
+    let mut b = Grammar::builder("wrapped", "S");
+    let (s, c) = (b.nonterminal("S"), b.nonterminal("C"));
+    b.rule("S", s, &[c]);
+    b.rule("inc", c, &[]);
+    b.rule("dbl", c, &[]);
+    b.rule("seq", c, &[c, c]);
+    b.build().unwrap()
+}
+
 /// Every program of depth at most `h` rooted at `lhs`, by brute force.
 pub(crate) fn all(g: &Grammar, lhs: NonterminalId, h: usize) -> Vec<Program> {
     if h == 0 {

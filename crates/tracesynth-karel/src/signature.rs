@@ -21,7 +21,7 @@ use crate::semantics::{BagRule, Counting, FailureRule};
 use crate::world::World;
 use crate::KarelDomain;
 use std::cell::RefCell;
-use tracesynth_engine::{Contexts, Problem, Step, TraceSupport, Work};
+use tracesynth_engine::{fill, work_bound, Contexts, Problem, Step, TraceSupport, Work};
 use tracesynth_grammar::RuleId;
 
 /// The work the interpreter counts, per construct, when it is tracked.
@@ -93,36 +93,23 @@ impl KarelDomain {
     /// An upper bound on the calls or events of any program of depth at most `max_depth`, with
     /// WHILE loops capped at `cap` iterations (`None`: uncapped, so unbounded).
     fn work_bound(&self, max_depth: usize, cap: Option<u64>) -> u64 {
-        let g = self.grammar.grammar();
-        let nts = g.nonterminals().len();
         let hi = u64::from(self.grammar.repeat_range().1);
-        // `most[nt]`: the bound for programs of `nt` of the depth reached so far (None: none).
-        let mut most: Vec<Option<u64>> = vec![None; nts];
-        for _ in 0..max_depth {
-            let below = most.clone();
-            for (i, rule) in g.rules().iter().enumerate() {
-                let kids: Option<Vec<u64>> =
-                    rule.children.iter().map(|c| below[c.0 as usize]).collect();
-                let Some(k) = kids else { continue };
-                let kid = |j: usize| k.get(j).copied().unwrap_or(0);
-                let body = |j: usize, times: Option<u64>| {
-                    times.map_or(u64::MAX, |t| t.saturating_mul(kid(j).saturating_add(1)))
-                };
-                let work = match self.grammar.kind(RuleId(i as u16)) {
-                    Kind::Action(_) | Kind::Empty => 1,
-                    Kind::Pass | Kind::Statement => kid(0),
-                    Kind::Seq => kid(0).saturating_add(kid(1)).saturating_add(2),
-                    Kind::If => kid(1).saturating_add(3),
-                    Kind::IfElse => kid(1).max(kid(2)).saturating_add(3),
-                    Kind::While => body(1, cap).saturating_add(3),
-                    Kind::Repeat => body(1, Some(hi)).saturating_add(3),
-                    Kind::Count(_) | Kind::Test(_) | Kind::Not => 0,
-                };
-                let slot = &mut most[rule.lhs.0 as usize];
-                *slot = Some(slot.map_or(work, |w| w.max(work)));
+        work_bound(self.grammar.grammar(), max_depth, |rule, kids| {
+            let kid = |j: usize| kids.get(j).copied().unwrap_or(0);
+            let body = |j: usize, times: Option<u64>| {
+                times.map_or(u64::MAX, |t| t.saturating_mul(kid(j).saturating_add(1)))
+            };
+            match self.grammar.kind(rule) {
+                Kind::Action(_) | Kind::Empty => 1,
+                Kind::Pass | Kind::Statement => kid(0),
+                Kind::Seq => kid(0).saturating_add(kid(1)).saturating_add(2),
+                Kind::If => kid(1).saturating_add(3),
+                Kind::IfElse => kid(1).max(kid(2)).saturating_add(3),
+                Kind::While => body(1, cap).saturating_add(3),
+                Kind::Repeat => body(1, Some(hi)).saturating_add(3),
+                Kind::Count(_) | Kind::Test(_) | Kind::Not => 0,
             }
-        }
-        most[g.start().0 as usize].unwrap_or(0)
+        })
     }
 
     /// See [`tracesynth_engine::Domain::meaning`].
@@ -154,27 +141,27 @@ impl KarelDomain {
         match self.grammar.kind(rule) {
             Kind::Pass | Kind::Statement => {
                 let Some(child) = kid(0) else { return false };
-                each(out, at, |p| child[p as usize]);
+                fill(out, at, |p| child[p as usize]);
             }
             Kind::Action(a) => SCRATCH.with(|scratch| {
                 let mut scratch = scratch.borrow_mut();
                 let world = scratch.get_or_insert_with(|| contexts.state(0).clone());
-                each(out, at, |p| self.act(a, p, contexts, counts, world));
+                fill(out, at, |p| self.act(a, p, contexts, counts, world));
             }),
             Kind::Test(_) | Kind::Not => {
                 let Part::Cond(c) = part else { return false };
-                each(out, at, |p| Step::test(c.holds(contexts.state(p))));
+                fill(out, at, |p| Step::test(c.holds(contexts.state(p))));
             }
             Kind::Count(_) => return false,
             Kind::Empty => {
                 let call = counts.call_start().then(counts.call_end(1));
-                each(out, at, |p| Step::at(p).spend(call));
+                fill(out, at, |p| Step::at(p).spend(call));
             }
             Kind::Seq => {
                 let (Some(first), Some(rest)) = (kid(0), kid(1)) else {
                     return false;
                 };
-                each(out, at, |p| {
+                fill(out, at, |p| {
                     let s = Step::at(p)
                         .spend(counts.call_start())
                         .then(first[p as usize]);
@@ -193,7 +180,7 @@ impl KarelDomain {
                 if self.grammar.kind(rule) == Kind::IfElse && other.is_none() {
                     return false;
                 }
-                each(out, at, |p| {
+                fill(out, at, |p| {
                     let s = Step::at(p).spend(counts.call_start().then(counts.event()));
                     let branch = match (cond[p as usize].holds(), other) {
                         (true, _) => then[p as usize],
@@ -207,7 +194,7 @@ impl KarelDomain {
                 let (Some(cond), Some(body)) = (kid(0), kid(1)) else {
                     return false;
                 };
-                each(out, at, |p| {
+                fill(out, at, |p| {
                     let world = contexts.state(p);
                     let cap = self.semantics.while_iterations(world.rows(), world.cols());
                     let s = Step::at(p).spend(counts.call_start());
@@ -223,7 +210,7 @@ impl KarelDomain {
                 let Some(&Op::Repeat { times, .. }) = part.code(code).first() else {
                     return false;
                 };
-                each(out, at, |p| {
+                fill(out, at, |p| {
                     let mut s = Step::at(p).spend(counts.call_start());
                     for _ in 0..times {
                         s = s.spend(counts.event());
@@ -259,14 +246,6 @@ impl KarelDomain {
             Err(_) => (Step::at(p), Work::NONE),
         };
         step.spend(counts.call_start().then(work).then(counts.call_end(1)))
-    }
-}
-
-/// Writes `f`'s step for each context of `at` into `out`.
-#[inline(always)]
-fn each(out: &mut [Step], at: &[u32], mut f: impl FnMut(u32) -> Step) {
-    for (o, &p) in out.iter_mut().zip(at) {
-        *o = f(p);
     }
 }
 

@@ -30,7 +30,7 @@
 
 use crate::{Condition, GridDomain, GridState, Kind, Primitive};
 use crate::{PRIMITIVES_PER_CELL, WHILE_CAP_PER_SIDE};
-use tracesynth_engine::{Contexts, Problem, Step, TraceSupport, Work};
+use tracesynth_engine::{fill, work_bound, Contexts, Problem, Step, TraceSupport, Work};
 use tracesynth_grammar::RuleId;
 
 /// The primitives a run on a grid of side `size` may execute.
@@ -102,29 +102,17 @@ impl GridDomain {
     /// one run, with each `WHILE` running at most `cap` iterations. A run of `k` primitives
     /// passes every budget check iff `k <= budget`, so the budget can bind iff this exceeds it.
     pub(crate) fn work_bound(&self, max_depth: usize, cap: u64) -> u64 {
-        let g = &self.grammar;
-        // `most[nt]`: the bound for programs of `nt` of the depth reached so far (None: none).
-        let mut most: Vec<Option<u64>> = vec![None; g.nonterminals().len()];
-        for _ in 0..max_depth {
-            let below = most.clone();
-            for (i, rule) in g.rules().iter().enumerate() {
-                let kids: Option<Vec<u64>> =
-                    rule.children.iter().map(|c| below[c.0 as usize]).collect();
-                let Some(k) = kids else { continue };
-                let kid = |j: usize| k.get(j).copied().unwrap_or(0);
-                let work = match self.kind(RuleId(i as u16)) {
-                    Kind::Prim(_) => 1,
-                    Kind::Pass => kid(0),
-                    Kind::Seq => kid(0).saturating_add(kid(1)),
-                    Kind::If => kid(1).max(kid(2)),
-                    Kind::While => cap.saturating_mul(kid(1)),
-                    Kind::Cond(_) => 0,
-                };
-                let slot = &mut most[rule.lhs.0 as usize];
-                *slot = Some(slot.map_or(work, |w| w.max(work)));
+        work_bound(&self.grammar, max_depth, |rule, kids| {
+            let kid = |j: usize| kids.get(j).copied().unwrap_or(0);
+            match self.kind(rule) {
+                Kind::Prim(_) => 1,
+                Kind::Pass => kid(0),
+                Kind::Seq => kid(0).saturating_add(kid(1)),
+                Kind::If => kid(1).max(kid(2)),
+                Kind::While => cap.saturating_mul(kid(1)),
+                Kind::Cond(_) => 0,
             }
-        }
-        most[g.start().0 as usize].unwrap_or(0)
+        })
     }
 
     /// See [`tracesynth_engine::Domain::meaning`].
@@ -139,21 +127,16 @@ impl GridDomain {
         out: &mut [Step],
     ) -> bool {
         let kid = |i: usize| children.get(i).copied().flatten();
-        let mut each = |f: &mut dyn FnMut(u32) -> Step| {
-            for (o, &p) in out.iter_mut().zip(at) {
-                *o = f(p);
-            }
-        };
         match self.kind(rule) {
             Kind::Pass => {
                 let Some(child) = kid(0) else { return false };
-                each(&mut |p| child[p as usize]);
+                fill(out, at, |p| child[p as usize]);
             }
             Kind::Prim(prim) => {
                 // The limit of `support`, from the same examples' sides.
                 let inputs = contexts.bounds().iter().map(|b| contexts.state(b.0).size);
                 let limit = if track_work { work_limit(inputs) } else { None };
-                each(&mut |p| {
+                fill(out, at, |p| {
                     let step = act(prim, p, contexts);
                     match limit {
                         Some(m) => {
@@ -165,12 +148,12 @@ impl GridDomain {
                     }
                 });
             }
-            Kind::Cond(c) => each(&mut |p| test(c, contexts.state(p))),
+            Kind::Cond(c) => fill(out, at, |p| test(c, contexts.state(p))),
             Kind::Seq => {
                 let (Some(first), Some(rest)) = (kid(0), kid(1)) else {
                     return false;
                 };
-                each(&mut |p| {
+                fill(out, at, |p| {
                     let s = first[p as usize];
                     if s.is_failed() {
                         s
@@ -183,7 +166,7 @@ impl GridDomain {
                 let (Some(cond), Some(then), Some(other)) = (kid(0), kid(1), kid(2)) else {
                     return false;
                 };
-                each(&mut |p| {
+                fill(out, at, |p| {
                     let branch = if cond[p as usize].holds() {
                         then
                     } else {
@@ -196,7 +179,9 @@ impl GridDomain {
                 let (Some(cond), Some(body)) = (kid(0), kid(1)) else {
                     return false;
                 };
-                each(&mut |p| iterate(p, cond, body, while_cap(contexts.state(p).size)));
+                fill(out, at, |p| {
+                    iterate(p, cond, body, while_cap(contexts.state(p).size))
+                });
             }
         }
         true
