@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import socket
+import struct
 import threading
 import time
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
@@ -19,6 +20,10 @@ class ChatServer:
     - ``("malformed",)``: status 200 with a body that is not JSON
     - ``("slow", seconds)``: waits, then answers as ``ok``
     - ``("drop",)``: closes the connection without a response
+    - ``("reset",)``: resets the connection (TCP RST) without a response
+    - ``("echo", code)``: with an error code, an error body that quotes the request's
+      Authorization header and its key, as careless servers do; with 200, answers that do
+      (each ends with ``(answer i)``)
 
     ``requests`` records each request: time, headers, JSON body; ``max_in_flight`` the most
     requests served at once.
@@ -83,6 +88,16 @@ class ChatServer:
             handler.close_connection = True
             handler.connection.shutdown(socket.SHUT_RDWR)
             return
+        if kind == "reset":
+            handler.close_connection = True
+            handler.connection.setsockopt(
+                socket.SOL_SOCKET, socket.SO_LINGER, struct.pack("ii", 1, 0)
+            )
+            handler.connection.close()
+            return
+        if kind == "echo":
+            self._echo(handler, body, behaviour[1])
+            return
         if kind == "status":
             _, code, headers = behaviour
             payload = {"error": {"message": f"scripted {code}", "type": "test", "code": code}}
@@ -97,13 +112,27 @@ class ChatServer:
         if kind == "ok" and len(behaviour) > 1:
             n = min(n, behaviour[1])
         prompt = body["messages"][-1]["content"]
+        self._answer(handler, body, [self.answer(prompt, i) for i in range(n)])
+
+    def _echo(self, handler, body: dict, code: int) -> None:
+        authorization = handler.headers.get("Authorization", "")
+        key = authorization.removeprefix("Bearer ")
+        said = f"Incorrect API key provided: {key}. You sent Authorization: {authorization}"
+        if code == 200:
+            self._answer(handler, body, [f"{said} (answer {i})" for i in range(body.get("n", 1))])
+            return
+        payload = {"error": {"message": said, "type": "test", "code": code}}
+        self._send(handler, code, json.dumps(payload).encode(), {})
+
+    def _answer(self, handler, body: dict, contents: list[str]) -> None:
+        n = len(contents)
         choices = [
             {
                 "index": i,
-                "message": {"role": "assistant", "content": self.answer(prompt, i)},
+                "message": {"role": "assistant", "content": content},
                 "finish_reason": "stop",
             }
-            for i in range(n)
+            for i, content in enumerate(contents)
         ]
         payload = {
             "id": "chatcmpl-test",

@@ -4,7 +4,9 @@ chat-completions server over real sockets, the samples cache, parsing and counti
 from __future__ import annotations
 
 import json
+import logging
 import time
+import traceback
 
 import pytest
 import tracesynth
@@ -363,3 +365,103 @@ def test_without_the_openai_package_the_error_says_what_to_install(monkeypatch):
     cfg = prior.LLMConfig(model="m", base_url="http://127.0.0.1:9/v1")
     with pytest.raises(prior.LLMError, match=r"pip install 'tracesynth\[llm\]'"):
         prior.complete("p", cfg)
+
+
+# The key stays out of everything we relay (issue 15, defect 7)
+
+
+def _secret_free(text: str) -> None:
+    assert SECRET not in text
+    assert prior.REDACTED in text, "the redaction says where the key was"
+
+
+def test_redaction_replaces_the_key_and_every_bearer_credential():
+    text = f"key {SECRET}; Authorization: Bearer other-token-42, authorization: bearer x"
+    assert prior.redact(text, SECRET) == (
+        "key [redacted]; Authorization: Bearer [redacted], authorization: Bearer [redacted]"
+    )
+    assert prior.redact("no key here", SECRET) == "no key here"
+    assert prior.redact("EMPTY", None) == "EMPTY"
+
+
+@pytest.mark.parametrize(
+    "script",
+    [[("echo", 401)], [("echo", 500)] * 3, [("slow", 2.0), ("echo", 403)]],
+    ids=["401", "500 after retries", "timeout then 403"],
+)
+def test_an_error_body_that_echoes_the_key_is_relayed_redacted(script, caplog):
+    caplog.set_level(logging.DEBUG)
+    with ChatServer() as server:
+        server.script = list(script)
+        with pytest.raises(prior.LLMError) as error:
+            prior.complete("p", config(server, timeout=0.5))
+        assert len(server.requests) == len(script), "the script ran to its error"
+    assert f"answered {script[-1][1]}" in str(error.value)
+    _secret_free(str(error.value))
+    _secret_free(repr(error.value))
+    _secret_free("".join(traceback.format_exception(error.value)))
+    assert "HTTP Request: POST" in caplog.text, "the client's log was captured"
+    assert SECRET not in caplog.text
+
+
+def test_answers_that_echo_the_key_are_written_redacted(small, tmp_path):
+    out = tmp_path / "s.jsonl"
+    with ChatServer() as server:
+        server.default = ("echo", 200)
+        answers = prior.complete("p", config(server, n=2))
+        prior.sample([small[0]], out, config(server, n=2), progress=False)
+    assert answers == [
+        f"Incorrect API key provided: {prior.REDACTED}. You sent Authorization: Bearer "
+        f"{prior.REDACTED} (answer {i})"
+        for i in range(2)
+    ]
+    _secret_free(out.read_text())
+
+
+def test_the_command_line_prints_an_echoed_key_redacted(small, tmp_path, capfd):
+    out = tmp_path / "s.jsonl"
+    small.save(tmp_path / "set.json")
+    with ChatServer() as server:
+        server.default = ("echo", 401)
+        argv = ["prior", "sample", "--out", str(out), "--model", "m", "--base-url", server.url]
+        argv += ["--api-key-env", "TRACESYNTH_TEST_KEY", "--retries", "0", "-n", "2"]
+        assert main([*argv, "--dataset", str(tmp_path / "set.json")]) == 2
+    captured = capfd.readouterr()
+    assert "answered 401 (is TRACESYNTH_TEST_KEY set?)" in captured.err
+    _secret_free(captured.err)
+    assert SECRET not in captured.out + out.read_text()
+
+
+# prior build is linear in the answers (issue 15, defect 5)
+
+
+class _CountedRows:
+    """Counts that count how often their rows are read: each read converts every row from
+    Rust."""
+
+    def __init__(self, counts):
+        self._counts = counts
+        self.reads = 0
+
+    @property
+    def rows(self):
+        self.reads += 1
+        return self._counts.rows
+
+    def __getattr__(self, name):
+        return getattr(self._counts, name)
+
+
+def test_the_summary_reads_each_problems_rows_once():
+    longest = "(" + "; ".join(["move"] * 1024) + ")"
+    counts = {
+        "flat": _CountedRows(tracesynth.count_answers(["move"])),
+        "deep": _CountedRows(tracesynth.count_answers([longest])),
+    }
+    text = prior.summary(counts, top=2)
+    assert [c.reads for c in counts.values()] == [1, 1], "not once per depth"
+    # "move" is Start, Block=Action, move; the sequence nests Block=(Action; Block) 1,024
+    # deep, its 1,024th statement a Block=Action at depth 1025 and its move at depth 1026.
+    assert "depth 2: Block=Action 0.50, Block=(Action; Block) 0.50" in text
+    assert "depth 3: move 0.67, Block=(Action; Block) 0.33" in text
+    assert text.endswith("depth 1025: Block=Action 0.50, move 0.50\ndepth 1026: move 1.00")

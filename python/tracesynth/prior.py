@@ -18,7 +18,9 @@ The pipeline is three steps, each usable on its own:
    ``synthesize(problem, config="hysynth+depth", prior=counts)`` runs one problem.
 
 The API key is read only from the environment variable ``LLMConfig.api_key_env`` (default
-``OPENAI_API_KEY``); it is never printed, logged or written.
+``OPENAI_API_KEY``); it is never printed, logged or written: every message relayed from an
+endpoint (error bodies, exception texts) and every answer written has the key, and any
+``Bearer`` credential, replaced by :data:`REDACTED` (see :func:`redact`).
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 import sys
 import threading
 import time
@@ -44,8 +47,24 @@ TEMPLATES = ("karel", "sygus")
 _PLACEHOLDERS = ("{GRAMMAR_BLOCK}", "{EXAMPLES_BLOCK}")
 
 
+REDACTED = "[redacted]"
+"""What :func:`redact` puts in place of an API key or a ``Bearer`` credential."""
+
+# A credential as an Authorization header carries it: "Bearer" and the token after it.
+_BEARER = re.compile(r"(?i)\bbearer\s+[^\s\"',;]+")
+
+
 class LLMError(RuntimeError):
     """An LLM endpoint failed (after retries), or a samples file cannot be used."""
+
+
+def redact(text: str, key: str | None) -> str:
+    """``text`` with every occurrence of the API key ``key`` and every ``Bearer <token>``
+    (an Authorization header's value) replaced by :data:`REDACTED`: what a server may echo
+    into an error body or an answer, before we print, raise or write it."""
+    if key:
+        text = text.replace(key, REDACTED)
+    return _BEARER.sub(f"Bearer {REDACTED}", text)
 
 
 def load_template(template: str | os.PathLike = "karel") -> str:
@@ -179,10 +198,12 @@ def _client(config: LLMConfig):
 
 def complete(prompt: str, config: LLMConfig, client=None) -> list[str]:
     """``config.n`` answers to one prompt, as text. Raises :class:`LLMError` with the cause
-    once the retries are spent."""
+    once the retries are spent. The client's API key is redacted (:func:`redact`) from the
+    answers and from every error message."""
     client = client or _client(config)
     import openai  # present: _client checked
 
+    key = getattr(client, "api_key", None)
     answers: list[str] = []
     malformed = 0
     while len(answers) < config.n:
@@ -195,29 +216,38 @@ def complete(prompt: str, config: LLMConfig, client=None) -> list[str]:
                 max_tokens=config.max_tokens,
             )
             got = [c.message.content for c in response.choices if c.message.content is not None]
-        except openai.APIStatusError as e:
-            hint = f" (is {config.api_key_env} set?)" if e.status_code in (401, 403) else ""
-            raise LLMError(f"{config.base_url} answered {e.status_code}{hint}: {e.message}") from e
-        except openai.APITimeoutError as e:
-            raise LLMError(
-                f"{config.base_url} sent no answer within {config.timeout} s "
-                f"({config.retries} retries)"
-            ) from e
-        except openai.APIConnectionError as e:
-            raise LLMError(f"cannot reach {config.base_url} ({config.retries} retries): {e}") from e
         except (ValueError, TypeError, AttributeError, openai.APIResponseValidationError) as e:
             got, error = [], e
+        except openai.APIError as e:
+            # Not chained: the cause's text is the server's, key included.
+            raise LLMError(redact(_failure(e, config), key)) from None
         else:
             error = None
         if not got:
             malformed += 1
             if malformed > config.retries:
                 why = f": {error}" if error else " (no choices)"
-                raise LLMError(f"{config.base_url} sent malformed responses{why}")
+                raise LLMError(redact(f"{config.base_url} sent malformed responses{why}", key))
             time.sleep(min(0.5 * 2 ** (malformed - 1), 8.0))
             continue
-        answers.extend(got)
+        answers.extend(redact(a, key) for a in got)
     return answers[: config.n]
+
+
+def _failure(error, config: LLMConfig) -> str:
+    """Why a request failed, once the client's retries are spent, as the server said it."""
+    import openai
+
+    if isinstance(error, openai.APIStatusError):
+        hint = f" (is {config.api_key_env} set?)" if error.status_code in (401, 403) else ""
+        return f"{config.base_url} answered {error.status_code}{hint}: {error.message}"
+    if isinstance(error, openai.APITimeoutError):
+        return (
+            f"{config.base_url} sent no answer within {config.timeout} s ({config.retries} retries)"
+        )
+    if isinstance(error, openai.APIConnectionError):
+        return f"cannot reach {config.base_url} ({config.retries} retries): {error}"
+    return f"{config.base_url} failed: {error}"
 
 
 @dataclass
@@ -363,14 +393,8 @@ def summary(counts: dict[str, PriorCounts], top: int = 3) -> str:
     per_problem = [f"{pid} {c.parsed}/{c.answers}" for pid, c in counts.items()]
     lines.append("parsed per problem:")
     lines += ["  " + ", ".join(per_problem[i : i + 6]) for i in range(0, len(per_problem), 6)]
-    first = next(iter(counts.values()))
-    names = first.rules
-    depths = max(len(c.rows) for c in counts.values())
-    for d in range(depths):
-        total = [0.0] * len(names)
-        for c in counts.values():
-            if d < len(c.rows):
-                total = [t + x for t, x in zip(total, c.rows[d], strict=True)]
+    names = next(iter(counts.values())).rules
+    for d, total in enumerate(_uses_per_depth(counts, len(names))):
         uses = sum(total)
         if uses == 0:
             continue
@@ -378,6 +402,19 @@ def summary(counts: dict[str, PriorCounts], top: int = 3) -> str:
         favoured = ", ".join(f"{names[r]} {total[r] / uses:.2f}" for r in best if total[r] > 0)
         lines.append(f"depth {d + 1}: {favoured}")
     return "\n".join(lines)
+
+
+def _uses_per_depth(counts: dict[str, PriorCounts], rules: int) -> list[list[float]]:
+    """Per depth row, each rule's uses summed over all problems. Each problem's rows are read
+    once: ``PriorCounts.rows`` converts all of them from Rust, so reading it per depth made
+    this quadratic in the depth of the answers."""
+    totals: list[list[float]] = []
+    for c in counts.values():
+        rows = c.rows
+        totals += [[0.0] * rules for _ in range(len(rows) - len(totals))]
+        for total, row in zip(totals, rows, strict=False):
+            total[:] = [t + x for t, x in zip(total, row, strict=True)]
+    return totals
 
 
 def save(counts: dict[str, PriorCounts], path: str | os.PathLike, samples: str = "") -> None:
