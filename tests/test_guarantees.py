@@ -257,7 +257,8 @@ _GIL = """
 import sys, threading, time
 import tracesynth
 
-problem = tracesynth.Dataset.generate(depths=[7], per_depth=1, seed=9)[0]
+# A search of about 140,000 candidates: long enough for the counter to tick many times.
+problem = tracesynth.Dataset.standard()["d8-010"]
 ticks = 0
 stop = False
 
@@ -280,7 +281,7 @@ def ticks_during(work):
 
 busy = ticks_during(lambda: sum(range(3_000_000)))
 search = ticks_during(
-    lambda: tracesynth.synthesize(problem, config="baseline", budget=300_000)
+    lambda: tracesynth.synthesize(problem, config="baseline", budget=1_000_000)
 )
 stop = True
 counter.join()
