@@ -64,6 +64,8 @@ pub enum ConfigError {
     MissingPrior(String),
     /// The prior's counts do not fit the grammar or its parameters are invalid.
     Prior(CostError),
+    /// A setting is out of its range ([`Config::check`]).
+    Invalid(String),
 }
 
 impl fmt::Display for ConfigError {
@@ -79,6 +81,7 @@ impl fmt::Display for ConfigError {
                 "configuration {n:?} needs prior rule counts (LLM samples)"
             ),
             ConfigError::Prior(e) => write!(f, "invalid prior: {e}"),
+            ConfigError::Invalid(why) => write!(f, "invalid configuration: {why}"),
         }
     }
 }
@@ -180,6 +183,34 @@ impl Config {
         })
     }
 
+    /// Checks the settings a configuration written by hand may get wrong: the beam keeps at
+    /// least one shape per step (`width`), of at least one node per level
+    /// (`nodes_per_depth`) and one level (`max_shape_depth`); a Probe cycle has at least one
+    /// candidate. [`run_config`] checks them, and so should whoever reads a configuration.
+    pub fn check(&self) -> Result<(), ConfigError> {
+        let at_least_one = |what: &str, value: u64| {
+            if value == 0 {
+                Err(ConfigError::Invalid(format!(
+                    "{what} must be at least 1, got 0"
+                )))
+            } else {
+                Ok(())
+            }
+        };
+        if let Some(beam) = &self.beam {
+            at_least_one("beam width", beam.width as u64)?;
+            at_least_one(
+                "beam nodes_per_depth",
+                beam.nodes_per_depth.unwrap_or(1) as u64,
+            )?;
+            at_least_one("beam max_shape_depth", beam.max_shape_depth as u64)?;
+        }
+        if let Some(probe) = &self.probe {
+            at_least_one("Probe cycle", probe.cycle)?;
+        }
+        Ok(())
+    }
+
     /// The initial cost model for a grammar of `rules` rules searched to depth `max_depth`.
     pub fn costs(
         &self,
@@ -214,6 +245,7 @@ pub fn run_config<D: Domain>(
     prior: Option<&RuleCounts>,
     limits: &Limits,
 ) -> Result<SearchResult, ConfigError> {
+    config.check()?;
     let costs = config.costs(domain.grammar().len(), prior, limits.max_depth)?;
     let options = Options {
         probe: config.probe,
@@ -257,6 +289,22 @@ mod tests {
         for name in Config::names() {
             assert_eq!(&c(name).name, name);
         }
+    }
+
+    #[test]
+    fn check_refuses_an_empty_beam_or_cycle() {
+        for name in Config::names() {
+            assert_eq!(Config::thesis(name).unwrap().check(), Ok(()));
+        }
+        let mut beam = Config::thesis("baseline").unwrap();
+        beam.beam.as_mut().unwrap().width = 0;
+        assert_eq!(
+            beam.check().unwrap_err().to_string(),
+            "invalid configuration: beam width must be at least 1, got 0"
+        );
+        let mut probe = Config::named("probe").unwrap();
+        probe.probe.as_mut().unwrap().cycle = 0;
+        assert!(matches!(probe.check(), Err(ConfigError::Invalid(_))));
     }
 
     #[test]

@@ -111,6 +111,21 @@ impl Default for Generator {
 /// Attempts run together before accepting in order.
 const BATCH: u64 = 1024;
 
+/// The largest `max_size` the generator takes (64 nodes): counting the programs up to it stays
+/// quick (the count tables grow with depth times size squared), and no program deeper than
+/// its size exists, so depths are at most 64 too, the deepest `synthesize` searches.
+pub const MAX_GENERATED_SIZE: usize = 64;
+
+/// The most problems per depth the generator takes (10,000).
+pub const MAX_PER_DEPTH: usize = 10_000;
+
+/// The most shown worlds, and the most held-out worlds, per problem (100).
+pub const MAX_WORLDS: usize = 100;
+
+/// The most markers a random world of the generator scatters (255): they may all stack on
+/// one cell, which holds at most 255.
+pub const MAX_MARKERS: u32 = 255;
+
 /// What every attempt shares: the parameters, the grammar, the semantics and the counts.
 struct Context<'a> {
     params: &'a Generator,
@@ -123,12 +138,7 @@ struct Context<'a> {
 pub fn generate(params: &Generator) -> Result<Dataset, KarelError> {
     let grammar = KarelGrammar::by_name(&params.grammar)?;
     let semantics = Semantics::by_name(&params.semantics)?;
-    if params.worlds == 0 {
-        return Err(KarelError::invalid("a problem needs at least one world"));
-    }
-    if params.actions.is_empty() {
-        return Err(KarelError::invalid("give at least one action target"));
-    }
+    check(params)?;
     let max_depth = params.depths.iter().copied().max().unwrap_or(0);
     let counts = ProgramCounts::new(grammar.grammar(), max_depth, params.max_size);
     let ctx = Context {
@@ -139,11 +149,18 @@ pub fn generate(params: &Generator) -> Result<Dataset, KarelError> {
     };
     let mut problems = Vec::new();
     for &depth in &params.depths {
-        if ctx.counts.exact(grammar.grammar().start(), depth) == 0.0 {
+        let programs = ctx.counts.exact(grammar.grammar().start(), depth);
+        if programs < params.per_depth as f64 {
+            let some = if programs == 0.0 {
+                "no program".to_string()
+            } else {
+                format!("only {programs} programs")
+            };
             return Err(KarelError::invalid(format!(
-                "the {} grammar has no program of depth {depth} with at most {} nodes",
+                "the {} grammar has {some} of depth {depth} with at most {} nodes, fewer than per_depth ({})",
                 grammar.name(),
-                params.max_size
+                params.max_size,
+                params.per_depth
             )));
         }
         let found = at_depth(&ctx, depth)?;
@@ -167,6 +184,48 @@ pub fn generate(params: &Generator) -> Result<Dataset, KarelError> {
         source: None,
         problems,
     })
+}
+
+/// Checks every parameter against its range before any attempt, so that a bad one is named
+/// at once rather than after `max_attempts` attempts that cannot succeed.
+fn check(params: &Generator) -> Result<(), KarelError> {
+    let range = |name: &str, value: usize, lo: usize, hi: usize| {
+        if (lo..=hi).contains(&value) {
+            Ok(())
+        } else {
+            Err(KarelError::invalid(format!(
+                "{name} must be from {lo} to {hi}, got {value}"
+            )))
+        }
+    };
+    range("max_size", params.max_size, 1, MAX_GENERATED_SIZE)?;
+    if params.depths.is_empty() {
+        return Err(KarelError::invalid("give at least one depth"));
+    }
+    for (i, &depth) in params.depths.iter().enumerate() {
+        // A program has at least as many nodes as levels.
+        range(&format!("depths[{i}]"), depth, 1, params.max_size)?;
+        if params.depths[..i].contains(&depth) {
+            return Err(KarelError::invalid(format!("depth {depth} is given twice")));
+        }
+    }
+    range("per_depth", params.per_depth, 1, MAX_PER_DEPTH)?;
+    range("worlds", params.worlds, 1, MAX_WORLDS)?;
+    range("held_out", params.held_out, 0, MAX_WORLDS)?;
+    if params.actions.is_empty() {
+        return Err(KarelError::invalid("give at least one action target"));
+    }
+    if params.max_attempts == 0 {
+        return Err(KarelError::invalid("max_attempts must be at least 1"));
+    }
+    let (lo, hi) = params.world.markers;
+    if lo > hi || hi > MAX_MARKERS {
+        return Err(KarelError::invalid(format!(
+            "markers must be a range (min, max) with min <= max <= {MAX_MARKERS}, got ({lo}, {hi})"
+        )));
+    }
+    // The rest of the world's parameters (size, wall probability) as `World::random` checks them.
+    World::random(&params.world, params.seed).map(|_| ())
 }
 
 /// How many of a depth's `per_depth` problems each action target gets: as even as possible,
@@ -505,5 +564,52 @@ mod tests {
             e.contains("only 0 of 2 problems of depth 6 (action target 5) in 20000 attempts"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn bad_parameters_are_named_before_any_attempt() {
+        let error = |change: fn(&mut Generator)| {
+            let mut params = Generator {
+                max_attempts: 1,
+                ..Generator::default()
+            };
+            change(&mut params);
+            generate(&params).unwrap_err().to_string()
+        };
+        assert_eq!(
+            error(|p| p.world.markers = (5, 1)),
+            "markers must be a range (min, max) with min <= max <= 255, got (5, 1)"
+        );
+        assert_eq!(
+            error(|p| p.world.markers = (0, 256)),
+            "markers must be a range (min, max) with min <= max <= 255, got (0, 256)"
+        );
+        assert_eq!(
+            error(|p| p.depths = vec![13]),
+            "depths[0] must be from 1 to 12, got 13"
+        );
+        assert_eq!(error(|p| p.depths = vec![6, 6]), "depth 6 is given twice");
+        assert_eq!(error(|p| p.depths = vec![]), "give at least one depth");
+        assert_eq!(
+            error(|p| p.per_depth = 0),
+            "per_depth must be from 1 to 10000, got 0"
+        );
+        assert_eq!(
+            error(|p| p.worlds = 101),
+            "worlds must be from 1 to 100, got 101"
+        );
+        assert_eq!(
+            error(|p| p.max_size = 65),
+            "max_size must be from 1 to 64, got 65"
+        );
+        assert_eq!(
+            error(|p| p.max_attempts = 0),
+            "max_attempts must be at least 1"
+        );
+        assert!(error(|p| p.world.rows = 0).contains("interior size"));
+        assert!(error(|p| p.world.wall_prob = f64::NAN).contains("wall_prob"));
+        // Depth 3 has fewer than 50 programs of at most 12 nodes.
+        let few = error(|p| p.depths = vec![3]);
+        assert!(few.contains("fewer than per_depth (50)"), "{few}");
     }
 }

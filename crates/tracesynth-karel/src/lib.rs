@@ -71,7 +71,9 @@ pub use dataset::{
 pub use domain::KarelDomain;
 pub use env::{action, KarelEnv, KarelVecEnv, Step};
 pub use error::{KarelError, ParseError, Position};
-pub use generate::{generate, pick_then_drop, Generator};
+pub use generate::{
+    generate, pick_then_drop, Generator, MAX_GENERATED_SIZE, MAX_MARKERS, MAX_PER_DEPTH, MAX_WORLDS,
+};
 pub use grammar::{GrammarStyle, KarelGrammar};
 pub use interp::{
     execute, execute_code, run_in_place, Crash, Execution, NoTrace, Observer, Outcome, RunStats,

@@ -1,9 +1,10 @@
 //! Benchmark datasets from Python: `Dataset` (generate, load, save) and `BenchmarkProblem`.
 
-use crate::{guard, value_error, PyProblem, PyProgram, PyWorld};
+use crate::args::{ints, Int, PathArg, Text};
+use crate::{guard, reduce_to, value_error, PyProblem, PyProgram, PyWorld};
 use pyo3::exceptions::{PyIndexError, PyKeyError, PyValueError};
 use pyo3::prelude::*;
-use std::path::PathBuf;
+use pyo3::types::PyTuple;
 use tracesynth_engine::{MatchMode, Progress};
 use tracesynth_karel::{
     BenchmarkProblem, Dataset, Generator, LlmSamples, Prior, RandomWorld, StandInPrior,
@@ -11,14 +12,15 @@ use tracesynth_karel::{
 
 /// A set of Karel benchmark problems in the versioned JSON format
 /// (`envs/karel/dataset.schema.json`).
-#[pyclass(module = "tracesynth._core", name = "Dataset", frozen)]
+#[pyclass(module = "tracesynth._core", name = "Dataset", frozen, eq)]
+#[derive(PartialEq)]
 pub(crate) struct PyDataset {
     pub(crate) inner: Dataset,
 }
 
 /// One benchmark problem: demonstrations of a reference program, and held-out worlds.
-#[pyclass(module = "tracesynth._core", name = "BenchmarkProblem", frozen)]
-#[derive(Clone)]
+#[pyclass(module = "tracesynth._core", name = "BenchmarkProblem", frozen, eq)]
+#[derive(Clone, PartialEq)]
 pub(crate) struct PyBenchmarkProblem {
     pub(crate) inner: BenchmarkProblem,
 }
@@ -34,48 +36,49 @@ impl PyDataset {
     /// of action targets), the defaults make the standard set. Parallel, GIL released,
     /// deterministic for `seed` whatever the thread count.
     #[staticmethod]
-    #[pyo3(signature = (*, depths=vec![6, 7, 8], per_depth=50, worlds=5, held_out=5, rows=6, cols=6, wall_prob=0.1, markers=(1, 5), bag=0, actions=vec![3, 4, 5, 6], pick_then_drop=true, fill_without_pick_then_drop=true, max_size=12, seed=0, max_attempts=2_000_000, grammar="thesis", semantics="thesis"))]
+    #[pyo3(signature = (*, depths=ints(&[6, 7, 8]), per_depth=Int::Value(50), worlds=Int::Value(5), held_out=Int::Value(5), rows=Int::Value(6), cols=Int::Value(6), wall_prob=0.1, markers=(Int::Value(1), Int::Value(5)), bag=Int::Value(0), actions=ints(&[3, 4, 5, 6]), pick_then_drop=true, fill_without_pick_then_drop=true, max_size=Int::Value(12), seed=Int::Value(0), max_attempts=Int::Value(2_000_000), grammar=Text::from("thesis"), semantics=Text::from("thesis")))]
     #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
     fn generate(
         py: Python<'_>,
-        depths: Vec<usize>,
-        per_depth: usize,
-        worlds: usize,
-        held_out: usize,
-        rows: usize,
-        cols: usize,
+        depths: Vec<Int>,
+        per_depth: Int,
+        worlds: Int,
+        held_out: Int,
+        rows: Int,
+        cols: Int,
         wall_prob: f64,
-        markers: (u32, u32),
-        bag: u32,
-        actions: Vec<usize>,
+        markers: (Int, Int),
+        bag: Int,
+        actions: Vec<Int>,
         pick_then_drop: bool,
         fill_without_pick_then_drop: bool,
-        max_size: usize,
-        seed: u64,
-        max_attempts: u64,
-        grammar: &str,
-        semantics: &str,
+        max_size: Int,
+        seed: Int,
+        max_attempts: Int,
+        grammar: Text,
+        semantics: Text,
     ) -> PyResult<PyDataset> {
+        let (rows, cols) = crate::side_lengths(rows, cols)?;
         let params = Generator {
-            grammar: grammar.into(),
-            semantics: semantics.into(),
-            depths,
-            per_depth,
-            worlds,
-            held_out,
+            grammar: grammar.get("grammar")?.into(),
+            semantics: semantics.get("semantics")?.into(),
+            depths: Int::get_all(&depths, "depths", 0..=usize::MAX)?,
+            per_depth: per_depth.get("per_depth")?,
+            worlds: worlds.get("worlds")?,
+            held_out: held_out.get("held_out")?,
             world: RandomWorld {
                 rows,
                 cols,
                 wall_prob,
-                markers,
+                markers: crate::marker_range(markers)?,
             },
-            bag,
-            actions,
+            bag: bag.get("bag")?,
+            actions: Int::get_all(&actions, "actions", 0..=usize::MAX)?,
             pick_then_drop,
             fill_without_pick_then_drop,
-            max_size,
-            seed,
-            max_attempts,
+            max_size: max_size.get("max_size")?,
+            seed: seed.get("seed")?,
+            max_attempts: max_attempts.get("max_attempts")?,
         };
         let inner =
             py.detach(|| guard(|| tracesynth_karel::generate(&params).map_err(value_error)))?;
@@ -103,7 +106,8 @@ impl PyDataset {
     /// `"karel-package-shallow"` and `"karel-package-deep"`: 60 problems each drawn the way PyPI
     /// `karel` 1.3.0 draws them, by `tracesynth dataset karel-package`).
     #[staticmethod]
-    fn named(py: Python<'_>, name: &str) -> PyResult<PyDataset> {
+    fn named(py: Python<'_>, name: Text) -> PyResult<PyDataset> {
+        let name = name.get("name")?;
         let inner = py.detach(|| guard(|| Dataset::named(name).map_err(value_error)))?;
         Ok(PyDataset { inner })
     }
@@ -124,14 +128,16 @@ impl PyDataset {
 
     /// Reads and validates a dataset file; `ValueError` names the problem and field at fault.
     #[staticmethod]
-    fn load(py: Python<'_>, path: PathBuf) -> PyResult<PyDataset> {
-        let inner = py.detach(|| guard(|| Dataset::load(&path).map_err(value_error)))?;
+    fn load(py: Python<'_>, path: PathArg) -> PyResult<PyDataset> {
+        let path = path.get("path")?;
+        let inner = py.detach(|| guard(|| Dataset::load(path).map_err(value_error)))?;
         Ok(PyDataset { inner })
     }
 
     /// Reads and validates a dataset from its JSON text.
     #[staticmethod]
-    fn from_json(py: Python<'_>, text: &str) -> PyResult<PyDataset> {
+    fn from_json(py: Python<'_>, text: Text) -> PyResult<PyDataset> {
+        let text = text.get("text")?;
         let inner = py.detach(|| guard(|| Dataset::from_json(text).map_err(value_error)))?;
         Ok(PyDataset { inner })
     }
@@ -142,8 +148,9 @@ impl PyDataset {
     }
 
     /// Writes the dataset atomically (a temporary file, then a rename).
-    fn save(&self, path: PathBuf) -> PyResult<()> {
-        guard(|| self.inner.save(&path).map_err(value_error))
+    fn save(&self, path: PathArg) -> PyResult<()> {
+        let path = path.get("path")?;
+        guard(|| self.inner.save(path).map_err(value_error))
     }
 
     /// The generator parameters that made the set (a dict), or `None`.
@@ -183,16 +190,24 @@ impl PyDataset {
                 .then(|| &self.inner.problems[at as usize])
                 .ok_or_else(|| PyIndexError::new_err(format!("problem {i} of {n}")))?
         } else {
-            let id: String = key.extract()?;
+            let id = key.extract::<Text>()?;
+            let id = id.get("key")?;
             self.inner
                 .problems
                 .iter()
                 .find(|p| p.id == id)
-                .ok_or_else(|| PyKeyError::new_err(id))?
+                .ok_or_else(|| PyKeyError::new_err(id.to_string()))?
         };
         Ok(PyBenchmarkProblem {
             inner: found.clone(),
         })
+    }
+
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        reduce_to::<PyDataset>(py, "from_json", (self.inner.to_json(),))
     }
 
     fn __repr__(&self) -> String {
@@ -263,11 +278,11 @@ impl PyBenchmarkProblem {
     }
 
     /// The synthesis problem of its demonstrations; `match` as for `Problem`.
-    #[pyo3(signature = (r#match="exact"))]
-    fn problem(&self, r#match: &str) -> PyResult<PyProblem> {
+    #[pyo3(signature = (r#match=Text::from("exact")))]
+    fn problem(&self, r#match: Text) -> PyResult<PyProblem> {
         Ok(PyProblem {
             domain: self.inner.domain(),
-            problem: self.inner.problem(crate::match_mode(r#match)?),
+            problem: self.inner.problem(crate::match_mode(&r#match)?),
         })
     }
 
@@ -275,6 +290,32 @@ impl PyBenchmarkProblem {
     /// (`None` without held-out worlds).
     fn transfer(&self, py: Python<'_>, program: &PyProgram) -> PyResult<Option<f64>> {
         py.detach(|| guard(|| Ok(self.inner.transfer(&program.inner))))
+    }
+
+    /// Rebuilds a problem from the JSON of the one-problem dataset `__reduce__` wrote (for
+    /// pickle).
+    #[staticmethod]
+    #[pyo3(name = "_from_json")]
+    fn from_json(text: Text) -> PyResult<PyBenchmarkProblem> {
+        let mut set = Dataset::from_json(text.get("text")?).map_err(value_error)?;
+        match set.problems.pop() {
+            Some(inner) if set.problems.is_empty() => Ok(PyBenchmarkProblem { inner }),
+            _ => Err(PyValueError::new_err(
+                "a pickled problem is a one-problem dataset",
+            )),
+        }
+    }
+
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let set = Dataset {
+            generator: None,
+            source: None,
+            problems: vec![self.inner.clone()],
+        };
+        reduce_to::<PyBenchmarkProblem>(py, "_from_json", (set.to_json(),))
     }
 
     fn __repr__(&self) -> String {
@@ -335,38 +376,44 @@ pub(crate) fn problem_of(value: &Bound<'_, PyAny>) -> PyResult<PyProblem> {
 /// on stderr shows the rows done and solved so far. Returns every row of `out` as a dict. The
 /// GIL is released.
 #[pyfunction(name = "bench")]
-#[pyo3(signature = (dataset, configs, out, *, budget=100_000, max_depth=8, max_size=12, time_limit=None, beam=None, tie_seed=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, progress=true))]
+#[pyo3(signature = (dataset, configs, out, *, budget=Int::Value(100_000), max_depth=Int::Value(8), max_size=Int::Value(12), time_limit=None, beam=None, tie_seed=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=Int::Value(20), stand_in_rate=0.2, seed=Int::Value(0), progress=true))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
 pub(crate) fn py_bench(
     py: Python<'_>,
     dataset: &PyDataset,
     configs: Vec<Bound<'_, PyAny>>,
-    out: PathBuf,
-    budget: u64,
-    max_depth: usize,
-    max_size: usize,
+    out: PathArg,
+    budget: Int,
+    max_depth: Int,
+    max_size: Int,
     time_limit: Option<f64>,
-    beam: Option<usize>,
-    tie_seed: Option<u64>,
-    cycle: Option<u64>,
-    max_states: Option<usize>,
+    beam: Option<Int>,
+    tie_seed: Option<Int>,
+    cycle: Option<Int>,
+    max_states: Option<Int>,
     equivalence: Option<&Bound<'_, PyAny>>,
-    prior: Option<&str>,
-    prior_samples: Option<PathBuf>,
-    stand_in_samples: usize,
+    prior: Option<Text>,
+    prior_samples: Option<PathArg>,
+    stand_in_samples: Int,
     stand_in_rate: f64,
-    seed: u64,
+    seed: Int,
     progress: bool,
 ) -> PyResult<Py<PyAny>> {
-    let prior = match (prior, prior_samples) {
+    let out = out.get("out")?;
+    let prior_samples = prior_samples
+        .as_ref()
+        .map(|p| p.get("prior_samples"))
+        .transpose()?;
+    let stand_in = StandInPrior {
+        samples: stand_in_samples.get("stand_in_samples")?,
+        rate: stand_in_rate,
+        seed: seed.get("seed")?,
+    };
+    let prior = match (Text::get_opt(&prior, "prior")?, prior_samples) {
         (None, None) => None,
-        (None, Some(path)) => Some(Prior::Llm(LlmSamples::load(&path).map_err(value_error)?)),
+        (None, Some(path)) => Some(Prior::Llm(LlmSamples::load(path).map_err(value_error)?)),
         (Some("stand-in"), None) if (0.0..=1.0).contains(&stand_in_rate) => {
-            Some(Prior::StandIn(StandInPrior {
-                samples: stand_in_samples,
-                rate: stand_in_rate,
-                seed,
-            }))
+            Some(Prior::StandIn(stand_in))
         }
         (Some("stand-in"), None) => {
             return Err(PyValueError::new_err(format!(
@@ -384,13 +431,7 @@ pub(crate) fn py_bench(
         )))
         }
     };
-    let overrides = crate::Overrides {
-        beam,
-        tie_seed,
-        equivalence: crate::equivalence(equivalence)?,
-        cycle,
-        max_states,
-    };
+    let overrides = crate::Overrides::of(beam, tie_seed, cycle, max_states, equivalence)?;
     let configs = configs
         .iter()
         .map(|c| overrides.apply(crate::config(Some(c))?))
@@ -404,7 +445,7 @@ pub(crate) fn py_bench(
                 &configs,
                 &limits,
                 prior.as_ref(),
-                &out,
+                out,
                 &show,
             )
             .map_err(value_error)

@@ -1,12 +1,12 @@
 //! Grid benchmark datasets from Python: `GridDataset` (generate, load, save), `GridProblem`,
 //! and `grid_bench`, the engine's resumable runner over them.
 
+use crate::args::{ints, Int, PathArg, Text};
 use crate::dataset::progress_line;
-use crate::guard;
+use crate::{guard, reduce_to};
 use pyo3::exceptions::{PyIndexError, PyKeyError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
-use std::path::PathBuf;
+use pyo3::types::{PyDict, PyTuple};
 use tracesynth_engine::{BenchPrior, StandInPrior};
 use tracesynth_robotball::{
     generate_grid, grid_domain, GridDataset, GridGenerator, GridProblem, GridState, RobotBallError,
@@ -28,14 +28,16 @@ pub(crate) fn state_dict<'py>(py: Python<'py>, s: &GridState) -> PyResult<Bound<
 
 /// A set of robot-and-ball grid benchmark problems in the versioned JSON format
 /// (`envs/robotball/grid-dataset.schema.json`).
-#[pyclass(module = "tracesynth._core", name = "GridDataset", frozen)]
+#[pyclass(module = "tracesynth._core", name = "GridDataset", frozen, eq)]
+#[derive(PartialEq)]
 pub(crate) struct PyGridDataset {
     inner: GridDataset,
 }
 
 /// One grid problem: demonstrations of a reference program, and held-out worlds. States are
 /// dicts (`robot`, `ball`, `holds`, `size`).
-#[pyclass(module = "tracesynth._core", name = "GridProblem", frozen)]
+#[pyclass(module = "tracesynth._core", name = "GridProblem", frozen, eq)]
+#[derive(PartialEq)]
 pub(crate) struct PyGridProblem {
     inner: GridProblem,
 }
@@ -46,32 +48,35 @@ impl PyGridDataset {
     /// shipped standard set. Parallel, GIL released, deterministic for `seed` whatever the
     /// thread count.
     #[staticmethod]
-    #[pyo3(signature = (*, depths=vec![7, 8, 9], per_depth=50, worlds=5, held_out=5, sizes=(4, 8), max_actions=20, carry=true, max_size=18, seed=0, max_attempts=2_000_000))]
+    #[pyo3(signature = (*, depths=ints(&[7, 8, 9]), per_depth=Int::Value(50), worlds=Int::Value(5), held_out=Int::Value(5), sizes=(Int::Value(4), Int::Value(8)), max_actions=Int::Value(20), carry=true, max_size=Int::Value(18), seed=Int::Value(0), max_attempts=Int::Value(2_000_000)))]
     #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
     fn generate(
         py: Python<'_>,
-        depths: Vec<usize>,
-        per_depth: usize,
-        worlds: usize,
-        held_out: usize,
-        sizes: (u8, u8),
-        max_actions: usize,
+        depths: Vec<Int>,
+        per_depth: Int,
+        worlds: Int,
+        held_out: Int,
+        sizes: (Int, Int),
+        max_actions: Int,
         carry: bool,
-        max_size: usize,
-        seed: u64,
-        max_attempts: u64,
+        max_size: Int,
+        seed: Int,
+        max_attempts: Int,
     ) -> PyResult<PyGridDataset> {
         let params = GridGenerator {
-            depths,
-            per_depth,
-            worlds,
-            held_out,
-            sizes,
-            max_actions,
+            depths: Int::get_all(&depths, "depths", 0..=usize::MAX)?,
+            per_depth: per_depth.get("per_depth")?,
+            worlds: worlds.get("worlds")?,
+            held_out: held_out.get("held_out")?,
+            sizes: (
+                sizes.0.get("sizes' minimum")?,
+                sizes.1.get("sizes' maximum")?,
+            ),
+            max_actions: max_actions.get("max_actions")?,
             carry,
-            max_size,
-            seed,
-            max_attempts,
+            max_size: max_size.get("max_size")?,
+            seed: seed.get("seed")?,
+            max_attempts: max_attempts.get("max_attempts")?,
         };
         let inner = py.detach(|| guard(|| generate_grid(&params).map_err(grid_error)))?;
         Ok(PyGridDataset { inner })
@@ -87,14 +92,16 @@ impl PyGridDataset {
 
     /// Reads and validates a dataset file; `ValueError` names the problem and field at fault.
     #[staticmethod]
-    fn load(py: Python<'_>, path: PathBuf) -> PyResult<PyGridDataset> {
-        let inner = py.detach(|| guard(|| GridDataset::load(&path).map_err(grid_error)))?;
+    fn load(py: Python<'_>, path: PathArg) -> PyResult<PyGridDataset> {
+        let path = path.get("path")?;
+        let inner = py.detach(|| guard(|| GridDataset::load(path).map_err(grid_error)))?;
         Ok(PyGridDataset { inner })
     }
 
     /// Reads and validates a dataset from its JSON text.
     #[staticmethod]
-    fn from_json(py: Python<'_>, text: &str) -> PyResult<PyGridDataset> {
+    fn from_json(py: Python<'_>, text: Text) -> PyResult<PyGridDataset> {
+        let text = text.get("text")?;
         let inner = py.detach(|| guard(|| GridDataset::from_json(text).map_err(grid_error)))?;
         Ok(PyGridDataset { inner })
     }
@@ -105,8 +112,9 @@ impl PyGridDataset {
     }
 
     /// Writes the dataset atomically (a temporary file, then a rename).
-    fn save(&self, path: PathBuf) -> PyResult<()> {
-        guard(|| self.inner.save(&path).map_err(grid_error))
+    fn save(&self, path: PathArg) -> PyResult<()> {
+        let path = path.get("path")?;
+        guard(|| self.inner.save(path).map_err(grid_error))
     }
 
     /// The generator parameters that made the set (a dict), or `None`.
@@ -138,15 +146,23 @@ impl PyGridDataset {
                 .then(|| &problems[at as usize])
                 .ok_or_else(|| PyIndexError::new_err(format!("problem {i} of {n}")))?
         } else {
-            let id: String = key.extract()?;
+            let id = key.extract::<Text>()?;
+            let id = id.get("key")?;
             problems
                 .iter()
                 .find(|p| p.id == id)
-                .ok_or_else(|| PyKeyError::new_err(id))?
+                .ok_or_else(|| PyKeyError::new_err(id.to_string()))?
         };
         Ok(PyGridProblem {
             inner: found.clone(),
         })
+    }
+
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        reduce_to::<PyGridDataset>(py, "from_json", (self.inner.to_json(),))
     }
 
     fn __repr__(&self) -> String {
@@ -208,11 +224,36 @@ impl PyGridProblem {
 
     /// The fraction of held-out worlds on which `program` (grid DSL text) ends in the
     /// reference output (`None` without held-out worlds); `ValueError` if it does not parse.
-    fn transfer(&self, py: Python<'_>, program: &str) -> PyResult<Option<f64>> {
+    fn transfer(&self, py: Python<'_>, program: Text) -> PyResult<Option<f64>> {
         let tree = grid_domain()
-            .parse_tree(program)
+            .parse_tree(program.get("program")?)
             .map_err(PyValueError::new_err)?;
         py.detach(|| guard(|| Ok(self.inner.transfer(&tree))))
+    }
+
+    /// Rebuilds a problem from the JSON of the one-problem dataset `__reduce__` wrote (for
+    /// pickle).
+    #[staticmethod]
+    #[pyo3(name = "_from_json")]
+    fn from_json(text: Text) -> PyResult<PyGridProblem> {
+        let mut set = GridDataset::from_json(text.get("text")?).map_err(grid_error)?;
+        match set.problems.pop() {
+            Some(inner) if set.problems.is_empty() => Ok(PyGridProblem { inner }),
+            _ => Err(PyValueError::new_err(
+                "a pickled problem is a one-problem dataset",
+            )),
+        }
+    }
+
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let set = GridDataset {
+            generator: None,
+            problems: vec![self.inner.clone()],
+        };
+        reduce_to::<PyGridProblem>(py, "_from_json", (set.to_json(),))
     }
 
     fn __repr__(&self) -> String {
@@ -232,27 +273,27 @@ impl PyGridProblem {
 /// `prior="stand-in"`; LLM samples are Karel-only. Returns every row of `out` as a dict. The
 /// GIL is released.
 #[pyfunction(name = "grid_bench")]
-#[pyo3(signature = (dataset, configs, out, *, budget=100_000, max_depth=9, max_size=18, time_limit=None, beam=None, tie_seed=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, progress=true))]
+#[pyo3(signature = (dataset, configs, out, *, budget=Int::Value(100_000), max_depth=Int::Value(9), max_size=Int::Value(18), time_limit=None, beam=None, tie_seed=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=Int::Value(20), stand_in_rate=0.2, seed=Int::Value(0), progress=true))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
 pub(crate) fn py_grid_bench(
     py: Python<'_>,
     dataset: &PyGridDataset,
     configs: Vec<Bound<'_, PyAny>>,
-    out: PathBuf,
-    budget: u64,
-    max_depth: usize,
-    max_size: usize,
+    out: PathArg,
+    budget: Int,
+    max_depth: Int,
+    max_size: Int,
     time_limit: Option<f64>,
-    beam: Option<usize>,
-    tie_seed: Option<u64>,
-    cycle: Option<u64>,
-    max_states: Option<usize>,
+    beam: Option<Int>,
+    tie_seed: Option<Int>,
+    cycle: Option<Int>,
+    max_states: Option<Int>,
     equivalence: Option<&Bound<'_, PyAny>>,
-    prior: Option<&str>,
-    prior_samples: Option<PathBuf>,
-    stand_in_samples: usize,
+    prior: Option<Text>,
+    prior_samples: Option<PathArg>,
+    stand_in_samples: Int,
     stand_in_rate: f64,
-    seed: u64,
+    seed: Int,
     progress: bool,
 ) -> PyResult<Py<PyAny>> {
     if prior_samples.is_some() {
@@ -260,13 +301,15 @@ pub(crate) fn py_grid_bench(
             "LLM samples are Karel-only: the grid domain's HYSYNTH rows take prior=\"stand-in\"",
         ));
     }
-    let prior = match prior {
+    let out = out.get("out")?;
+    let stand_in = StandInPrior {
+        samples: stand_in_samples.get("stand_in_samples")?,
+        rate: stand_in_rate,
+        seed: seed.get("seed")?,
+    };
+    let prior = match Text::get_opt(&prior, "prior")? {
         None => None,
-        Some("stand-in") if (0.0..=1.0).contains(&stand_in_rate) => Some(StandInPrior {
-            samples: stand_in_samples,
-            rate: stand_in_rate,
-            seed,
-        }),
+        Some("stand-in") if (0.0..=1.0).contains(&stand_in_rate) => Some(stand_in),
         Some("stand-in") => {
             return Err(PyValueError::new_err(format!(
                 "stand_in_rate must be in [0, 1], got {stand_in_rate}"
@@ -278,13 +321,7 @@ pub(crate) fn py_grid_bench(
             )))
         }
     };
-    let overrides = crate::Overrides {
-        beam,
-        tie_seed,
-        equivalence: crate::equivalence(equivalence)?,
-        cycle,
-        max_states,
-    };
+    let overrides = crate::Overrides::of(beam, tie_seed, cycle, max_states, equivalence)?;
     let configs = configs
         .iter()
         .map(|c| overrides.apply(crate::config(Some(c))?))
@@ -299,7 +336,7 @@ pub(crate) fn py_grid_bench(
                 &configs,
                 &limits,
                 prior,
-                &out,
+                out,
                 &show,
             )
             .map_err(|e| PyValueError::new_err(e.to_string()))

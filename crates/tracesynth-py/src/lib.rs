@@ -2,8 +2,10 @@
 //!
 //! This is the only crate that knows about Python. Every entry point runs under `guard`,
 //! so a Rust panic (a bug) arrives as a `RuntimeError` naming it rather than unwinding into
-//! the interpreter; bad input arrives as `ValueError` with the Rust error's message.
+//! the interpreter; bad input arrives as `ValueError` with the Rust error's message. Integer,
+//! text and path parameters go through `args`, so that a bad value's error names its argument.
 
+use args::{Int, Text};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray2};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -11,6 +13,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
+mod args;
 mod dataset;
 mod env;
 mod grid_dataset;
@@ -24,7 +27,7 @@ use tracesynth_engine::{
 };
 use tracesynth_karel::{
     execute_code, parse, random_program, Direction, Execution, KarelDomain, KarelError,
-    KarelGrammar, KarelProgram, Op, RandomWorld, Semantics, World,
+    KarelGrammar, KarelProgram, Op, RandomWorld, Semantics, World, MAX_SIDE,
 };
 
 /// Runs `f`, turning a panic into `RuntimeError` so that no panic reaches Python.
@@ -39,6 +42,27 @@ fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
             "internal error in tracesynth (please report it): {what}"
         )))
     })
+}
+
+/// What `__reduce__` returns so that pickle rebuilds an object of class `T` by calling
+/// `T.<method>(*args)`: the extension's classes pickle through their JSON or text forms.
+pub(crate) fn reduce_to<'py, T: pyo3::PyTypeInfo>(
+    py: Python<'py>,
+    method: &str,
+    args: impl IntoPyObject<'py, Target = PyTuple, Output = Bound<'py, PyTuple>>,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+    let args = args.into_pyobject(py).map_err(Into::into)?;
+    Ok((py.get_type::<T>().getattr(method)?, args))
+}
+
+/// A value's JSON, for pickling.
+pub(crate) fn to_json(value: &impl serde::Serialize) -> PyResult<String> {
+    serde_json::to_string(value).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
+/// A value from the JSON `to_json` wrote, for unpickling.
+pub(crate) fn from_json<T: serde::de::DeserializeOwned>(text: &str, what: &str) -> PyResult<T> {
+    serde_json::from_str(text).map_err(|e| PyValueError::new_err(format!("invalid {what}: {e}")))
 }
 
 fn value_error(e: KarelError) -> PyErr {
@@ -88,6 +112,22 @@ fn grid(
     Ok(flat)
 }
 
+/// A world's `rows` and `cols` arguments, each from 1 to `MAX_SIDE`.
+pub(crate) fn side_lengths(rows: Int, cols: Int) -> PyResult<(usize, usize)> {
+    Ok((
+        rows.within("rows", 1..=MAX_SIDE)?,
+        cols.within("cols", 1..=MAX_SIDE)?,
+    ))
+}
+
+/// A `markers=(min, max)` argument: how many markers a random world scatters.
+pub(crate) fn marker_range(markers: (Int, Int)) -> PyResult<(u32, u32)> {
+    Ok((
+        markers.0.get("markers' minimum")?,
+        markers.1.get("markers' maximum")?,
+    ))
+}
+
 /// A Karel world: interior walls, markers per cell, the hero and its marker bag.
 ///
 /// `rows` and `cols` count interior cells; the border walls are always there and are not in
@@ -101,16 +141,22 @@ pub(crate) struct PyWorld {
 #[pymethods]
 impl PyWorld {
     #[new]
-    #[pyo3(signature = (rows, cols, *, walls=None, markers=None, hero=(0, 0), direction="E", bag=0))]
+    #[pyo3(signature = (rows, cols, *, walls=None, markers=None, hero=(Int::Value(0), Int::Value(0)), direction=Text::from("E"), bag=Int::Value(0)))]
     fn new(
-        rows: usize,
-        cols: usize,
+        rows: Int,
+        cols: Int,
         walls: Option<&Bound<'_, PyAny>>,
         markers: Option<&Bound<'_, PyAny>>,
-        hero: (usize, usize),
-        direction: &str,
-        bag: u32,
+        hero: (Int, Int),
+        direction: Text,
+        bag: Int,
     ) -> PyResult<PyWorld> {
+        let (rows, cols) = side_lengths(rows, cols)?;
+        let hero = (
+            hero.0.within("hero's row", 0..=rows - 1)?,
+            hero.1.within("hero's column", 0..=cols - 1)?,
+        );
+        let (direction, bag) = (direction.get("direction")?, bag.get("bag")?);
         guard(|| {
             let empty = World::new(rows, cols).map_err(value_error)?;
             let walls = match walls {
@@ -137,7 +183,8 @@ impl PyWorld {
     /// Reads the ASCII format (`#` wall, `.` empty, `o` one marker, `2`-`9`, `*` ten or more,
     /// `^ > v <` the hero, then optional `bag:` and `markers:` lines).
     #[staticmethod]
-    fn from_ascii(text: &str) -> PyResult<PyWorld> {
+    fn from_ascii(text: Text) -> PyResult<PyWorld> {
+        let text = text.get("text")?;
         guard(|| {
             World::from_ascii(text)
                 .map(|inner| PyWorld { inner })
@@ -147,14 +194,17 @@ impl PyWorld {
 
     /// A seeded random world (interior size `rows x cols`); hero and markers never on walls.
     #[staticmethod]
-    #[pyo3(signature = (rows=6, cols=6, wall_prob=0.1, markers=(1, 5), seed=0))]
+    #[pyo3(signature = (rows=Int::Value(6), cols=Int::Value(6), wall_prob=0.1, markers=(Int::Value(1), Int::Value(5)), seed=Int::Value(0)))]
     fn random(
-        rows: usize,
-        cols: usize,
+        rows: Int,
+        cols: Int,
         wall_prob: f64,
-        markers: (u32, u32),
-        seed: u64,
+        markers: (Int, Int),
+        seed: Int,
     ) -> PyResult<PyWorld> {
+        let (rows, cols) = side_lengths(rows, cols)?;
+        let markers = marker_range(markers)?;
+        let seed = seed.get("seed")?;
         guard(|| {
             let params = RandomWorld {
                 rows,
@@ -170,7 +220,8 @@ impl PyWorld {
 
     /// Reads the JSON form written by `to_json`.
     #[staticmethod]
-    fn from_json(text: &str) -> PyResult<PyWorld> {
+    fn from_json(text: Text) -> PyResult<PyWorld> {
+        let text = text.get("text")?;
         guard(|| {
             serde_json::from_str(text)
                 .map(|inner| PyWorld { inner })
@@ -192,23 +243,24 @@ impl PyWorld {
 
     /// The observation tensor, `uint8` of shape `(C, rows + 2, cols + 2)`: channels 0-15 in the
     /// LEAPS layout, plus channel 16 (the bag) when `semantics` has a finite bag.
-    #[pyo3(signature = (semantics="thesis"))]
+    #[pyo3(signature = (semantics=Text::from("thesis")))]
     fn observation<'py>(
         &self,
         py: Python<'py>,
-        semantics: &str,
+        semantics: Text,
     ) -> PyResult<Bound<'py, PyArray3<u8>>> {
-        let bag = self::semantics(semantics)?.bag == tracesynth_karel::BagRule::Finite;
+        let bag =
+            self::semantics(semantics.get("semantics")?)?.bag == tracesynth_karel::BagRule::Finite;
         let shape = self.inner.observation_shape(bag);
         let flat = guard(|| Ok(self.inner.observation(bag)))?;
         flat.into_pyarray(py).reshape([shape.0, shape.1, shape.2])
     }
 
     /// The same world with `bag` markers in the hero's bag.
-    fn with_bag(&self, bag: u32) -> PyWorld {
-        PyWorld {
-            inner: self.inner.clone().with_bag(bag),
-        }
+    fn with_bag(&self, bag: Int) -> PyResult<PyWorld> {
+        Ok(PyWorld {
+            inner: self.inner.clone().with_bag(bag.get("bag")?),
+        })
     }
 
     /// Interior rows.
@@ -271,8 +323,7 @@ impl PyWorld {
         &self,
         py: Python<'py>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
-        let ctor = py.get_type::<PyWorld>().getattr("from_json")?;
-        Ok((ctor, PyTuple::new(py, [self.to_json()?])?))
+        reduce_to::<PyWorld>(py, "from_json", (self.to_json()?,))
     }
 }
 
@@ -353,13 +404,29 @@ impl PyProgram {
 }
 
 /// The result of `run`: the final world, the trace, the outcome and the counts.
-#[pyclass(module = "tracesynth._core", name = "Execution", frozen)]
+#[pyclass(module = "tracesynth._core", name = "Execution", frozen, eq)]
+#[derive(PartialEq)]
 struct PyExecution {
     inner: Execution,
 }
 
 #[pymethods]
 impl PyExecution {
+    /// Rebuilds an execution from the JSON `__reduce__` wrote (for pickle).
+    #[staticmethod]
+    #[pyo3(name = "_from_json")]
+    fn from_json(text: Text) -> PyResult<PyExecution> {
+        let inner = self::from_json(text.get("text")?, "execution JSON")?;
+        Ok(PyExecution { inner })
+    }
+
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        reduce_to::<PyExecution>(py, "_from_json", (to_json(&self.inner)?,))
+    }
+
     /// The world when the run ended.
     #[getter]
     fn r#final(&self) -> PyWorld {
@@ -418,8 +485,9 @@ impl PyExecution {
 /// Parses a program in the thesis syntax or the token syntax (detected by a leading `DEF`)
 /// and checks it against `grammar` (`"thesis"`, `"karel"`/`"standard"`, `"karel-for-synthesis"`).
 #[pyfunction(name = "parse")]
-#[pyo3(signature = (text, grammar="thesis"))]
-fn py_parse(text: &str, grammar: &str) -> PyResult<PyProgram> {
+#[pyo3(signature = (text, grammar=Text::from("thesis")))]
+fn py_parse(text: Text, grammar: Text) -> PyResult<PyProgram> {
+    let (text, grammar) = (text.get("text")?, grammar.get("grammar")?);
     guard(|| {
         let g = self::grammar(grammar)?;
         let inner = parse(text, &g).map_err(value_error)?;
@@ -429,15 +497,15 @@ fn py_parse(text: &str, grammar: &str) -> PyResult<PyProgram> {
 
 /// Runs `program` on `world` under a semantics preset; the input world is not changed.
 #[pyfunction(name = "run")]
-#[pyo3(signature = (program, world, semantics="thesis", trace=true))]
+#[pyo3(signature = (program, world, semantics=Text::from("thesis"), trace=true))]
 fn py_run(
     py: Python<'_>,
     program: &PyProgram,
     world: &PyWorld,
-    semantics: &str,
+    semantics: Text,
     trace: bool,
 ) -> PyResult<PyExecution> {
-    let sem = self::semantics(semantics)?;
+    let sem = self::semantics(semantics.get("semantics")?)?;
     let (code, w) = (&program.code, &world.inner);
     py.detach(|| guard(|| Ok(execute_code(code, w, &sem, trace))))
         .map(|inner| PyExecution { inner })
@@ -446,8 +514,10 @@ fn py_run(
 /// A seeded random program of the grammar of depth at most `max_depth` (a leaf has depth 1;
 /// see `tracesynth_grammar`'s docs).
 #[pyfunction(name = "random_program")]
-#[pyo3(signature = (grammar="thesis", max_depth=8, seed=0))]
-fn py_random_program(grammar: &str, max_depth: usize, seed: u64) -> PyResult<PyProgram> {
+#[pyo3(signature = (grammar=Text::from("thesis"), max_depth=Int::Value(8), seed=Int::Value(0)))]
+fn py_random_program(grammar: Text, max_depth: Int, seed: Int) -> PyResult<PyProgram> {
+    let grammar = grammar.get("grammar")?;
+    let (max_depth, seed) = (max_depth.get("max_depth")?, seed.get("seed")?);
     guard(|| {
         let g = self::grammar(grammar)?;
         let inner = random_program(&g, max_depth, seed).map_err(value_error)?;
@@ -462,8 +532,9 @@ pub(crate) struct PyProblem {
     pub(crate) problem: Problem<World>,
 }
 
-pub(crate) fn match_mode(name: &str) -> PyResult<MatchMode> {
-    match name {
+/// A `match` argument: `"exact"` or `"output"`.
+pub(crate) fn match_mode(name: &Text) -> PyResult<MatchMode> {
+    match name.get("match")? {
         "exact" => Ok(MatchMode::Exact),
         "output" => Ok(MatchMode::Output),
         _ => Err(PyValueError::new_err(format!(
@@ -484,17 +555,18 @@ impl PyProblem {
     /// from the input to the output (the thesis' trace). `match` is `"exact"` (output and
     /// whole trace) or `"output"` (output only; the trace guides Probe).
     #[new]
-    #[pyo3(signature = (examples, grammar="thesis", semantics="thesis", r#match="exact"))]
+    #[pyo3(signature = (examples, grammar=Text::from("thesis"), semantics=Text::from("thesis"), r#match=Text::from("exact")))]
     fn new(
         examples: Vec<PyExample<'_>>,
-        grammar: &str,
-        semantics: &str,
-        r#match: &str,
+        grammar: Text,
+        semantics: Text,
+        r#match: Text,
     ) -> PyResult<PyProblem> {
         let domain = KarelDomain {
-            grammar: self::grammar(grammar)?,
-            semantics: self::semantics(semantics)?,
+            grammar: self::grammar(grammar.get("grammar")?)?,
+            semantics: self::semantics(semantics.get("semantics")?)?,
         };
+        let mode = match_mode(&r#match)?;
         if examples.is_empty() {
             return Err(PyValueError::new_err(
                 "a problem needs at least one example",
@@ -516,7 +588,7 @@ impl PyProblem {
             .collect::<PyResult<Vec<_>>>()?;
         Ok(PyProblem {
             domain,
-            problem: Problem::new(examples, match_mode(r#match)?),
+            problem: Problem::new(examples, mode),
         })
     }
 
@@ -524,6 +596,38 @@ impl PyProblem {
     #[getter]
     fn grammar(&self) -> String {
         self.domain.grammar.name().to_string()
+    }
+
+    /// Rebuilds a problem from the parts `__reduce__` wrote (for pickle): the grammar's name,
+    /// the semantics' JSON and the problem's JSON.
+    #[staticmethod]
+    #[pyo3(name = "_from_json")]
+    fn from_json(grammar: Text, semantics: Text, problem: Text) -> PyResult<PyProblem> {
+        Ok(PyProblem {
+            domain: KarelDomain {
+                grammar: self::grammar(grammar.get("grammar")?)?,
+                semantics: self::from_json(semantics.get("semantics")?, "semantics JSON")?,
+            },
+            problem: self::from_json(problem.get("problem")?, "problem JSON")?,
+        })
+    }
+
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let parts = (
+            self.grammar(),
+            to_json(&self.domain.semantics)?,
+            to_json(&self.problem)?,
+        );
+        reduce_to::<PyProblem>(py, "_from_json", parts)
+    }
+
+    fn __eq__(&self, other: &PyProblem) -> bool {
+        self.domain.grammar.name() == other.domain.grammar.name()
+            && self.domain.semantics == other.domain.semantics
+            && self.problem == other.problem
     }
 
     /// The semantics candidates run under.
@@ -576,6 +680,28 @@ impl PySynthesisResult {
         self.stats.clone_ref(py)
     }
 
+    /// Rebuilds a result from its program and stats (for pickle).
+    #[staticmethod]
+    #[pyo3(name = "_from_parts")]
+    fn from_parts(program: Option<&PyProgram>, stats: Py<PyAny>) -> PySynthesisResult {
+        PySynthesisResult {
+            program: program.cloned(),
+            stats,
+        }
+    }
+
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let parts = (self.program.clone(), self.stats.clone_ref(py));
+        reduce_to::<PySynthesisResult>(py, "_from_parts", parts)
+    }
+
+    fn __eq__(&self, py: Python<'_>, other: &PySynthesisResult) -> PyResult<bool> {
+        Ok(self.program == other.program && self.stats.bind(py).eq(other.stats.bind(py))?)
+    }
+
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         let program = match &self.program {
             Some(p) => format!("{:?}", p.inner.to_string()),
@@ -620,11 +746,27 @@ pub(crate) struct Overrides {
 }
 
 impl Overrides {
+    /// The keyword arguments `beam`, `tie_seed`, `cycle`, `max_states` and `equivalence`.
+    pub(crate) fn of(
+        beam: Option<Int>,
+        tie_seed: Option<Int>,
+        cycle: Option<Int>,
+        max_states: Option<Int>,
+        equivalence: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Overrides> {
+        Ok(Overrides {
+            beam: Int::get_opt(beam, "beam")?,
+            tie_seed: Int::get_opt(tie_seed, "tie_seed")?,
+            equivalence: self::equivalence(equivalence)?,
+            cycle: Int::get_opt(cycle, "cycle")?,
+            max_states: Int::get_opt(max_states, "max_states")?,
+        })
+    }
+
+    /// `config` with the overrides, checked (`Config::check`): the one place where a
+    /// configuration from a name, a dict or keyword arguments is validated.
     pub(crate) fn apply(&self, mut config: Config) -> PyResult<Config> {
         if let Some(width) = self.beam {
-            if width == 0 {
-                return Err(PyValueError::new_err("beam must be a width of at least 1"));
-            }
             config.beam = Some(ShapeBeam {
                 width,
                 ..ShapeBeam::thesis()
@@ -643,9 +785,6 @@ impl Overrides {
             let probe = config.probe.as_mut().ok_or_else(|| {
                 PyValueError::new_err(format!("cycle needs Probe, and {} has none", config.name))
             })?;
-            if cycle == 0 {
-                return Err(PyValueError::new_err("cycle must be at least 1"));
-            }
             probe.cycle = cycle;
         }
         if let Some(k) = self.max_states {
@@ -659,6 +798,9 @@ impl Overrides {
                 }
             }
         }
+        config
+            .check()
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
         Ok(config)
     }
 }
@@ -686,18 +828,17 @@ pub(crate) fn equivalence(value: Option<&Bound<'_, PyAny>>) -> PyResult<Option<E
     }
 }
 
-/// The limits of a search from the Python arguments (`max_depth` counts as `Limits::max_depth`).
+/// The limits of a search from the Python arguments (`max_depth` counts as `Limits::max_depth`):
+/// a budget of at least one program, a depth from 1 to `MAX_DEPTH`, at least one node.
 pub(crate) fn limits(
-    budget: u64,
-    max_depth: usize,
-    max_size: usize,
+    budget: Int,
+    max_depth: Int,
+    max_size: Int,
     time_limit: Option<f64>,
 ) -> PyResult<Limits> {
-    if !(1..=MAX_DEPTH).contains(&max_depth) {
-        return Err(PyValueError::new_err(format!(
-            "max_depth must be between 1 and {MAX_DEPTH}, got {max_depth}"
-        )));
-    }
+    let budget = budget.within("budget", 1..=u64::MAX)?;
+    let max_depth = max_depth.within("max_depth", 1..=MAX_DEPTH)?;
+    let max_size = max_size.within("max_size", 1..=usize::MAX)?;
     let time_limit = time_limit
         .map(|s| {
             std::time::Duration::try_from_secs_f64(s)
@@ -712,12 +853,15 @@ pub(crate) fn limits(
     })
 }
 
+/// A `config` argument: a configuration's name, a dict (a result's `stats["config"]`), or
+/// `None` for `DEFAULT_CONFIG`; checked when `Overrides::apply` is applied to it.
 pub(crate) fn config(value: Option<&Bound<'_, PyAny>>) -> PyResult<Config> {
+    let named = |name: &str| Config::named(name).map_err(|e| PyValueError::new_err(e.to_string()));
     let Some(value) = value else {
-        return Config::named(DEFAULT_CONFIG).map_err(|e| PyValueError::new_err(e.to_string()));
+        return named(DEFAULT_CONFIG);
     };
-    if let Ok(name) = value.extract::<String>() {
-        return Config::named(&name).map_err(|e| PyValueError::new_err(e.to_string()));
+    if let Ok(name) = value.extract::<Text>() {
+        return named(name.get("config")?);
     }
     let text: String = value
         .py()
@@ -738,18 +882,18 @@ pub(crate) fn config(value: Option<&Bound<'_, PyAny>>) -> PyResult<Config> {
 /// `PriorCounts`, or a list of LLM answers (read and counted in the problem's grammar). The
 /// GIL is released while it runs.
 #[pyfunction(name = "synthesize")]
-#[pyo3(signature = (problem, config=None, budget=100_000, max_depth=8, max_size=40, time_limit=None, beam=None, tie_seed=None, equivalence=None, prior=None))]
+#[pyo3(signature = (problem, config=None, budget=Int::Value(100_000), max_depth=Int::Value(8), max_size=Int::Value(40), time_limit=None, beam=None, tie_seed=None, equivalence=None, prior=None))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
 fn py_synthesize(
     py: Python<'_>,
     problem: &Bound<'_, PyAny>,
     config: Option<&Bound<'_, PyAny>>,
-    budget: u64,
-    max_depth: usize,
-    max_size: usize,
+    budget: Int,
+    max_depth: Int,
+    max_size: Int,
     time_limit: Option<f64>,
-    beam: Option<usize>,
-    tie_seed: Option<u64>,
+    beam: Option<Int>,
+    tie_seed: Option<Int>,
     equivalence: Option<&Bound<'_, PyAny>>,
     prior: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PySynthesisResult> {
@@ -757,13 +901,7 @@ fn py_synthesize(
     let counts = prior
         .map(|p| prior::counts_of(p, &problem.domain.grammar))
         .transpose()?;
-    let overrides = Overrides {
-        beam,
-        tie_seed,
-        equivalence: self::equivalence(equivalence)?,
-        cycle: None,
-        max_states: None,
-    };
+    let overrides = Overrides::of(beam, tie_seed, None, None, equivalence)?;
     let config = overrides.apply(self::config(config)?)?;
     if counts.is_some() && config.prior.is_none() {
         return Err(PyValueError::new_err(format!(

@@ -1,9 +1,10 @@
 //! HYSYNTH priors from Python: reading LLM answers, counting their rules per depth.
 
-use crate::{grammar, guard, value_error, PyProgram};
+use crate::args::{PathArg, Text};
+use crate::{grammar, guard, reduce_to, value_error, PyProgram};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use std::path::PathBuf;
+use pyo3::types::PyTuple;
 use tracesynth_engine::RuleCounts;
 use tracesynth_karel::{
     count_answers, read_answer, AnswerCounts, KarelGrammar, LlmSamples, Reading,
@@ -12,8 +13,8 @@ use tracesynth_karel::{
 /// Rule counts per node depth for the HYSYNTH rows, from LLM answers (`count_answers`) or
 /// given directly: `rows[d][r]` is how often rule `r` (named by `rules[r]`) was used at nodes
 /// of depth `d + 1` (the root has depth 1, as `tracesynth_grammar`'s docs count it).
-#[pyclass(module = "tracesynth._core", name = "PriorCounts", frozen)]
-#[derive(Clone)]
+#[pyclass(module = "tracesynth._core", name = "PriorCounts", frozen, eq)]
+#[derive(Clone, PartialEq)]
 pub(crate) struct PyPriorCounts {
     pub(crate) grammar: String,
     pub(crate) counts: RuleCounts,
@@ -37,8 +38,9 @@ impl PyPriorCounts {
     /// Counts given as rows (row `d` for node depth `d + 1`, the root's first; one entry per
     /// rule of `grammar`).
     #[new]
-    #[pyo3(signature = (rows, grammar="thesis"))]
-    fn new(rows: Vec<Vec<f64>>, grammar: &str) -> PyResult<PyPriorCounts> {
+    #[pyo3(signature = (rows, grammar=Text::from("thesis")))]
+    fn new(rows: Vec<Vec<f64>>, grammar: Text) -> PyResult<PyPriorCounts> {
+        let grammar = grammar.get("grammar")?;
         let rules = self::grammar(grammar)?.grammar().len();
         if let Some((d, row)) = rows.iter().enumerate().find(|(_, r)| r.len() != rules) {
             return Err(PyValueError::new_err(format!(
@@ -101,6 +103,30 @@ impl PyPriorCounts {
         }
     }
 
+    /// Rebuilds counts from the parts `__reduce__` wrote (for pickle).
+    #[staticmethod]
+    #[pyo3(name = "_from_parts")]
+    fn from_parts(
+        rows: Vec<Vec<f64>>,
+        grammar: Text,
+        answers: usize,
+        parsed: usize,
+    ) -> PyResult<PyPriorCounts> {
+        Ok(PyPriorCounts {
+            answers,
+            parsed,
+            ..PyPriorCounts::new(rows, grammar)?
+        })
+    }
+
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let parts = (self.rows(), self.grammar.clone(), self.answers, self.parsed);
+        reduce_to::<PyPriorCounts>(py, "_from_parts", parts)
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "PriorCounts(grammar={:?}, depths={}, answers={}, parsed={})",
@@ -115,9 +141,10 @@ impl PyPriorCounts {
 /// The program in an LLM answer (fenced or not, with prose around it, names in the wrong
 /// case...), or `None` when it holds none of the grammar.
 #[pyfunction(name = "read_answer")]
-#[pyo3(signature = (text, grammar="thesis"))]
-pub(crate) fn py_read_answer(text: &str, grammar: &str) -> PyResult<Option<PyProgram>> {
-    let g = self::grammar(grammar)?;
+#[pyo3(signature = (text, grammar=Text::from("thesis")))]
+pub(crate) fn py_read_answer(text: Text, grammar: Text) -> PyResult<Option<PyProgram>> {
+    let text = text.get("text")?;
+    let g = self::grammar(grammar.get("grammar")?)?;
     guard(|| {
         Ok(match read_answer(text, &g) {
             Reading::Program(p) => Some(PyProgram::new(p, g.name().to_string())),
@@ -129,11 +156,12 @@ pub(crate) fn py_read_answer(text: &str, grammar: &str) -> PyResult<Option<PyPro
 /// Counts the rules of LLM answers per depth: a program's nodes at their depths, and for an
 /// answer without one, the rules its words name, spread over depths 1 to 8.
 #[pyfunction(name = "count_answers")]
-#[pyo3(signature = (answers, grammar="thesis"))]
-pub(crate) fn py_count_answers(answers: Vec<String>, grammar: &str) -> PyResult<PyPriorCounts> {
-    let g = self::grammar(grammar)?;
+#[pyo3(signature = (answers, grammar=Text::from("thesis")))]
+pub(crate) fn py_count_answers(answers: Vec<Text>, grammar: Text) -> PyResult<PyPriorCounts> {
+    let answers = Text::get_all(&answers, "answers")?;
+    let g = self::grammar(grammar.get("grammar")?)?;
     guard(|| {
-        let counts = count_answers(answers.iter().map(String::as_str), &g);
+        let counts = count_answers(answers, &g);
         Ok(PyPriorCounts::of(g.name(), counts))
     })
 }
@@ -145,11 +173,12 @@ pub(crate) fn py_count_answers(answers: Vec<String>, grammar: &str) -> PyResult<
 pub(crate) fn py_prior_counts(
     py: Python<'_>,
     dataset: &crate::dataset::PyDataset,
-    samples: PathBuf,
+    samples: PathArg,
 ) -> PyResult<Vec<(String, PyPriorCounts)>> {
+    let samples = samples.get("samples")?;
     py.detach(|| {
         guard(|| {
-            let samples = LlmSamples::load(&samples).map_err(value_error)?;
+            let samples = LlmSamples::load(samples).map_err(value_error)?;
             dataset
                 .inner
                 .problems
@@ -166,8 +195,8 @@ pub(crate) fn py_prior_counts(
 
 /// The grammar as the CFG block of the thesis' prompt (Appendix A.1).
 #[pyfunction(name = "grammar_cfg")]
-pub(crate) fn py_grammar_cfg(grammar: &str) -> PyResult<String> {
-    Ok(self::grammar(grammar)?.cfg())
+pub(crate) fn py_grammar_cfg(grammar: Text) -> PyResult<String> {
+    Ok(self::grammar(grammar.get("grammar")?)?.cfg())
 }
 
 /// The counts a `synthesize(prior=...)` argument stands for: `PriorCounts` over the problem's
@@ -184,10 +213,11 @@ pub(crate) fn counts_of(value: &Bound<'_, PyAny>, grammar: &KarelGrammar) -> PyR
         }
         return Ok(c.counts.clone());
     }
-    let answers: Vec<String> = value.extract().map_err(|_| {
+    let answers: Vec<Text> = value.extract().map_err(|_| {
         pyo3::exceptions::PyTypeError::new_err(
             "prior must be PriorCounts or a list of answers (str)",
         )
     })?;
-    Ok(count_answers(answers.iter().map(String::as_str), grammar).counts)
+    let answers = Text::get_all(&answers, "prior")?;
+    Ok(count_answers(answers, grammar).counts)
 }

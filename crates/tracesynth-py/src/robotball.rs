@@ -2,6 +2,7 @@
 //! abstraction of trajectories into grid traces, synthesis over grid traces, and the driver
 //! that runs a grid program as a policy in the continuous world.
 
+use crate::args::{Int, Text};
 use crate::grid_dataset::state_dict;
 use crate::robotball_grid::state_of;
 use crate::{config, guard, limits, result_stats, Overrides};
@@ -104,20 +105,20 @@ fn checked(state: GridState) -> PyResult<GridState> {
 /// other arguments are `synthesize`'s; the GIL is released while it runs. Returns the program
 /// text, or `None`, and the search's stats.
 #[pyfunction(name = "grid_synthesize")]
-#[pyo3(signature = (traces, r#match="exact", config=None, budget=1_000_000, max_depth=9, max_size=18, time_limit=None, equivalence=None))]
+#[pyo3(signature = (traces, r#match=Text::from("exact"), config=None, budget=Int::Value(1_000_000), max_depth=Int::Value(9), max_size=Int::Value(18), time_limit=None, equivalence=None))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
 pub(crate) fn py_grid_synthesize(
     py: Python<'_>,
     traces: Vec<Vec<Bound<'_, PyDict>>>,
-    r#match: &str,
+    r#match: Text,
     config: Option<&Bound<'_, PyAny>>,
-    budget: u64,
-    max_depth: usize,
-    max_size: usize,
+    budget: Int,
+    max_depth: Int,
+    max_size: Int,
     time_limit: Option<f64>,
     equivalence: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<(Option<String>, Py<PyAny>)> {
-    let mode = crate::match_mode(r#match)?;
+    let mode = crate::match_mode(&r#match)?;
     let examples = traces
         .iter()
         .map(|t| {
@@ -138,13 +139,7 @@ pub(crate) fn py_grid_synthesize(
     if examples.is_empty() {
         return Err(PyValueError::new_err("synthesis needs at least one trace"));
     }
-    let overrides = Overrides {
-        beam: None,
-        tie_seed: None,
-        equivalence: crate::equivalence(equivalence)?,
-        cycle: None,
-        max_states: None,
-    };
+    let overrides = Overrides::of(None, None, None, None, equivalence)?;
     let config = overrides.apply(self::config(config)?)?;
     if config.prior.is_some() {
         return Err(PyValueError::new_err(format!(
@@ -167,11 +162,11 @@ pub(crate) fn py_grid_synthesize(
 #[pyfunction(name = "grid_execute")]
 pub(crate) fn py_grid_execute<'py>(
     py: Python<'py>,
-    program: &str,
+    program: Text,
     state: &Bound<'py, PyDict>,
 ) -> PyResult<(Bound<'py, PyList>, bool)> {
     let domain = GridDomain::new();
-    let program = parse(&domain, program)?;
+    let program = parse(&domain, program.get("program")?)?;
     let run = tracesynth_robotball::execute(&domain, &program, &checked(state_of(state)?)?);
     let states = run
         .trace
@@ -196,9 +191,9 @@ pub(crate) struct PyDriver {
 #[pymethods]
 impl PyDriver {
     #[new]
-    fn new(program: &str) -> PyResult<PyDriver> {
+    fn new(program: Text) -> PyResult<PyDriver> {
         let domain = GridDomain::new();
-        let program = parse(&domain, program)?;
+        let program = parse(&domain, program.get("program")?)?;
         Ok(PyDriver {
             text: domain.print(&program),
             domain,

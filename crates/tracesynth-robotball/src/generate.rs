@@ -88,6 +88,16 @@ impl Default for GridGenerator {
 /// Attempts run together before accepting in order.
 const BATCH: u64 = 1024;
 
+/// The largest `max_size` the grid generator takes (64 nodes): counting the programs up to it
+/// stays quick, and no program deeper than its size exists, so depths are at most 64 too.
+pub const MAX_GRID_GENERATED_SIZE: usize = 64;
+
+/// The most problems per depth the grid generator takes (10,000).
+pub const MAX_GRID_PER_DEPTH: usize = 10_000;
+
+/// The most shown worlds, and the most held-out worlds, per grid problem (100).
+pub const MAX_GRID_WORLDS: usize = 100;
+
 /// Generates the dataset `params` describe.
 pub fn generate_grid(params: &GridGenerator) -> Result<GridDataset, RobotBallError> {
     check(params)?;
@@ -96,10 +106,16 @@ pub fn generate_grid(params: &GridGenerator) -> Result<GridDataset, RobotBallErr
     let counts = ProgramCounts::new(grammar, max_depth, params.max_size);
     let mut problems = Vec::new();
     for &depth in &params.depths {
-        if counts.exact(grammar.start(), depth) == 0.0 {
+        let programs = counts.exact(grammar.start(), depth);
+        if programs < params.per_depth as f64 {
+            let some = if programs == 0.0 {
+                "no program".to_string()
+            } else {
+                format!("only {programs} programs")
+            };
             return Err(RobotBallError::invalid(format!(
-                "the grid grammar has no program of depth {depth} with at most {} nodes",
-                params.max_size
+                "the grid grammar has {some} of depth {depth} with at most {} nodes, fewer than per_depth ({})",
+                params.max_size, params.per_depth
             )));
         }
         let found = accept_in_order(params, depth, |k| attempt(params, &counts, depth, k))?;
@@ -117,17 +133,43 @@ pub fn generate_grid(params: &GridGenerator) -> Result<GridDataset, RobotBallErr
     })
 }
 
+/// Checks every parameter against its range before any attempt, so that a bad one is named
+/// at once rather than after `max_attempts` attempts that cannot succeed.
 fn check(params: &GridGenerator) -> Result<(), RobotBallError> {
+    let range = |name: &str, value: usize, lo: usize, hi: usize| {
+        if (lo..=hi).contains(&value) {
+            Ok(())
+        } else {
+            Err(RobotBallError::invalid(format!(
+                "{name} must be from {lo} to {hi}, got {value}"
+            )))
+        }
+    };
     let (lo, hi) = params.sizes;
     if lo == 0 || lo > hi {
         return Err(RobotBallError::invalid(format!(
             "sizes must satisfy 1 <= min <= max, got ({lo}, {hi})"
         )));
     }
-    if params.worlds == 0 {
-        return Err(RobotBallError::invalid(
-            "a problem needs at least one world",
-        ));
+    range("max_size", params.max_size, 1, MAX_GRID_GENERATED_SIZE)?;
+    if params.depths.is_empty() {
+        return Err(RobotBallError::invalid("give at least one depth"));
+    }
+    for (i, &depth) in params.depths.iter().enumerate() {
+        // A program has at least as many nodes as levels.
+        range(&format!("depths[{i}]"), depth, 1, params.max_size)?;
+        if params.depths[..i].contains(&depth) {
+            return Err(RobotBallError::invalid(format!(
+                "depth {depth} is given twice"
+            )));
+        }
+    }
+    range("per_depth", params.per_depth, 1, MAX_GRID_PER_DEPTH)?;
+    range("worlds", params.worlds, 1, MAX_GRID_WORLDS)?;
+    range("held_out", params.held_out, 0, MAX_GRID_WORLDS)?;
+    range("max_actions", params.max_actions, 1, usize::MAX)?;
+    if params.max_attempts == 0 {
+        return Err(RobotBallError::invalid("max_attempts must be at least 1"));
     }
     Ok(())
 }
@@ -365,12 +407,42 @@ mod tests {
             depths: vec![2],
             ..base.clone()
         })
-        .contains("no program of depth 2"));
-        assert!(e(GridGenerator {
-            worlds: 0,
-            ..base.clone()
-        })
-        .contains("at least one world"));
+        .contains("has no program of depth 2 with at most 18 nodes, fewer than per_depth (1)"));
+        assert_eq!(
+            e(GridGenerator {
+                worlds: 0,
+                ..base.clone()
+            }),
+            "worlds must be from 1 to 100, got 0"
+        );
+        assert_eq!(
+            e(GridGenerator {
+                depths: vec![19],
+                ..base.clone()
+            }),
+            "depths[0] must be from 1 to 18, got 19"
+        );
+        assert_eq!(
+            e(GridGenerator {
+                depths: vec![7, 7],
+                ..base.clone()
+            }),
+            "depth 7 is given twice"
+        );
+        assert_eq!(
+            e(GridGenerator {
+                max_size: 1000,
+                ..base.clone()
+            }),
+            "max_size must be from 1 to 64, got 1000"
+        );
+        assert_eq!(
+            e(GridGenerator {
+                per_depth: 0,
+                ..base.clone()
+            }),
+            "per_depth must be from 1 to 10000, got 0"
+        );
         assert!(e(GridGenerator {
             max_attempts: 10,
             ..base

@@ -60,7 +60,10 @@ pub use dataset::{
     grid_domain, GridDataset, GridHeldOut, GridProblem, GRID_DATASET_VERSION, GRID_DOMAIN,
 };
 pub use error::RobotBallError;
-pub use generate::{carries, generate_grid, GridGenerator};
+pub use generate::{
+    carries, generate_grid, GridGenerator, MAX_GRID_GENERATED_SIZE, MAX_GRID_PER_DEPTH,
+    MAX_GRID_WORLDS,
+};
 pub use grid_env::{
     program_actions, render_ascii, render_rgb, Episode, GridEnv, GridReward, GridStep, Sampler,
     GRID_CELL_PIXELS, OBSERVATION_LEN as GRID_OBSERVATION_LEN,
