@@ -326,3 +326,28 @@ def test_a_process_pool_takes_and_returns_the_value_classes(problem):
     assert all(type(r) is tracesynth.SynthesisResult for r in results)
     assert [r.program for r in results] == [solve(p).program for p in problems]
     assert echoed == originals
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda gym: gym.make("KarelDemo-v0", task="corridor" + SURROGATE),
+        lambda gym: gym.make("KarelDemo-v0", task={"name": SURROGATE}),
+        lambda gym: gym.make("RobotBall-v0", task=SURROGATE),
+    ],
+)
+def test_lone_surrogates_in_task_names_are_value_errors(make):
+    import gymnasium
+
+    with pytest.raises(ValueError) as error:
+        make(gymnasium)
+    assert type(error.value) is ValueError, error.value
+    assert "name is not valid UTF-8 text: it has a lone surrogate at index" in str(error.value)
+
+
+def test_a_lone_surrogate_in_a_grid_program_is_a_value_error():
+    from tracesynth import grid
+
+    state = {"robot": (0, 0), "ball": (1, 1), "holds": False, "size": 4}
+    with pytest.raises(ValueError, match="^program is not valid UTF-8 text"):
+        grid.program_actions(SURROGATE, state)

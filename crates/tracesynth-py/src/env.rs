@@ -1,6 +1,7 @@
 //! The Karel environment's Rust core from Python; the Gymnasium classes in
 //! `tracesynth.envs` wrap these.
 
+use crate::args::Text;
 use crate::{guard, value_error, PyWorld};
 use numpy::{
     IntoPyArray, PyArray1, PyArray3, PyArray4, PyArrayMethods, PyReadonlyArray1,
@@ -29,8 +30,9 @@ fn named(name: &str) -> PyResult<ReadyTask> {
 
 /// The task `name` as JSON (the format of a task in `envs/karel/tasks.json`).
 #[pyfunction(name = "task_json")]
-pub(crate) fn py_task_json(name: &str) -> PyResult<String> {
-    serde_json::to_string(&named(name)?.task).map_err(|e| PyValueError::new_err(e.to_string()))
+pub(crate) fn py_task_json(name: Text) -> PyResult<String> {
+    serde_json::to_string(&named(name.get("name")?)?.task)
+        .map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
 /// The shipped tasks' names and the default one.
@@ -40,7 +42,8 @@ pub(crate) fn py_task_names() -> (Vec<String>, String) {
     (set.names().map(String::from).collect(), set.default.clone())
 }
 
-fn ready(name: &str, json: &str) -> PyResult<Arc<ReadyTask>> {
+fn ready(name: &Text, json: &Text) -> PyResult<Arc<ReadyTask>> {
+    let (name, json) = (name.get("name")?, json.get("task_json")?);
     let task: Task = serde_json::from_str(json)
         .map_err(|e| PyValueError::new_err(format!("task {name:?}: {e}")))?;
     Ok(Arc::new(task.ready(name).map_err(value_error)?))
@@ -56,8 +59,8 @@ pub(crate) struct PyEnvCore {
 impl PyEnvCore {
     #[new]
     #[pyo3(signature = (name, task_json, canvas=None))]
-    fn new(name: &str, task_json: &str, canvas: Option<(usize, usize)>) -> PyResult<PyEnvCore> {
-        let task = ready(name, task_json)?;
+    fn new(name: Text, task_json: Text, canvas: Option<(usize, usize)>) -> PyResult<PyEnvCore> {
+        let task = ready(&name, &task_json)?;
         Ok(PyEnvCore {
             inner: KarelEnv::new(task, canvas).map_err(value_error)?,
         })
@@ -163,12 +166,12 @@ impl PyVecEnvCore {
     #[pyo3(signature = (name, task_json, n, canvas=None))]
     fn new(
         py: Python<'_>,
-        name: &str,
-        task_json: &str,
+        name: Text,
+        task_json: Text,
         n: usize,
         canvas: Option<(usize, usize)>,
     ) -> PyResult<PyVecEnvCore> {
-        let inner = KarelVecEnv::new(ready(name, task_json)?, n, canvas).map_err(value_error)?;
+        let inner = KarelVecEnv::new(ready(&name, &task_json)?, n, canvas).map_err(value_error)?;
         let (c, h, w) = inner.envs()[0].observation_shape();
         Ok(PyVecEnvCore {
             obs: vec![0u8; n * c * h * w]
@@ -299,9 +302,9 @@ pub(crate) struct PyPolicyCore {
 #[pymethods]
 impl PyPolicyCore {
     #[new]
-    #[pyo3(signature = (program, semantics="thesis"))]
-    fn new(program: &crate::PyProgram, semantics: &str) -> PyResult<PyPolicyCore> {
-        let semantics = crate::semantics(semantics)?;
+    #[pyo3(signature = (program, semantics=Text::from("thesis")))]
+    fn new(program: &crate::PyProgram, semantics: Text) -> PyResult<PyPolicyCore> {
+        let semantics = crate::semantics(semantics.get("semantics")?)?;
         let code = program.inner.compile();
         ProgramCursor::new(code.clone(), &semantics).map_err(value_error)?;
         if code.is_empty() {

@@ -1,6 +1,7 @@
 //! The continuous robot-and-ball env's Rust core from Python (`RobotBall-v0`); the Gymnasium
 //! classes in `tracesynth.robotball` wrap these.
 
+use crate::args::Text;
 use crate::grid_dataset::{grid_error, state_dict};
 use crate::guard;
 use numpy::{
@@ -17,7 +18,8 @@ use tracesynth_robotball::{Instance, ReadyTask, Task, TaskSet};
 
 /// A task from its name and its JSON (the format of a task in `envs/robotball/tasks.json`),
 /// checked as the task file's are.
-fn ready(name: &str, json: &str) -> PyResult<ReadyTask> {
+fn ready(name: &Text, json: &Text) -> PyResult<ReadyTask> {
+    let (name, json) = (name.get("name")?, json.get("task_json")?);
     let task: Task = serde_json::from_str(json)
         .map_err(|e| PyValueError::new_err(format!("task {name:?}: {e}")))?;
     task.ready(name).map_err(grid_error)
@@ -64,9 +66,9 @@ pub(crate) struct PyContinuousEnvCore {
 #[pymethods]
 impl PyContinuousEnvCore {
     #[new]
-    fn new(name: &str, task_json: &str) -> PyResult<PyContinuousEnvCore> {
+    fn new(name: Text, task_json: Text) -> PyResult<PyContinuousEnvCore> {
         guard(|| {
-            let task = ready(name, task_json)?;
+            let task = ready(&name, &task_json)?;
             Ok(PyContinuousEnvCore {
                 inner: ContinuousEnv::new(task, TaskSet::standard().world),
             })
@@ -75,9 +77,9 @@ impl PyContinuousEnvCore {
 
     /// The shipped task `name` as JSON (the format of a task in `envs/robotball/tasks.json`).
     #[staticmethod]
-    fn task_json(name: &str) -> PyResult<String> {
+    fn task_json(name: Text) -> PyResult<String> {
         let set = TaskSet::standard();
-        let task = set.get(name).map_err(grid_error)?;
+        let task = set.get(name.get("name")?).map_err(grid_error)?;
         serde_json::to_string(&task.task).map_err(|e| PyValueError::new_err(e.to_string()))
     }
 
@@ -210,11 +212,11 @@ impl PyContinuousVecEnvCore {
     #[new]
     fn new(
         py: Python<'_>,
-        name: &str,
-        task_json: &str,
+        name: Text,
+        task_json: Text,
         n: usize,
     ) -> PyResult<PyContinuousVecEnvCore> {
-        let task = ready(name, task_json)?;
+        let task = ready(&name, &task_json)?;
         let inner = guard(|| {
             ContinuousVecEnv::new(&task, TaskSet::standard().world, n).map_err(grid_error)
         })?;

@@ -1,6 +1,7 @@
 //! The robot-and-ball grid env's Rust core from Python; `tracesynth.grid.RobotBallGridEnv`
 //! wraps it.
 
+use crate::args::Text;
 use crate::grid_dataset::{grid_error, state_dict};
 use crate::guard;
 use numpy::{IntoPyArray, PyArray1, PyArray3, PyArrayMethods};
@@ -198,11 +199,11 @@ impl PyGridEnvCore {
 /// policy. `ValueError` when the program does not parse or the state is outside its grid.
 #[pyfunction(name = "grid_program_actions")]
 pub(crate) fn py_grid_program_actions(
-    program: &str,
+    program: Text,
     state: &Bound<'_, PyDict>,
 ) -> PyResult<Vec<usize>> {
     let tree = grid_domain()
-        .parse_tree(program)
+        .parse_tree(program.get("program")?)
         .map_err(PyValueError::new_err)?;
     let start = state_of(state)?;
     Episode {
