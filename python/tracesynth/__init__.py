@@ -97,7 +97,11 @@ _gym.register(
     entry_point="tracesynth.envs:KarelDemoEnv",
     vector_entry_point="tracesynth.envs:KarelDemoVecEnv",
 )
-_gym.register(id="RobotBallGrid-v0", entry_point="tracesynth.grid:RobotBallGridEnv")
+_gym.register(
+    id="RobotBallGrid-v0",
+    entry_point="tracesynth.grid:RobotBallGridEnv",
+    vector_entry_point="tracesynth.grid:RobotBallGridVecEnv",
+)
 _gym.register(
     id="RobotBall-v0",
     entry_point="tracesynth.robotball:RobotBallEnv",

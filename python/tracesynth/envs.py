@@ -8,11 +8,12 @@ works without the import.
 from __future__ import annotations
 
 import json
+import operator
 import os
 
 import gymnasium as gym
 import numpy as np
-from gymnasium import spaces
+from gymnasium import logger, spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
@@ -20,6 +21,105 @@ from tracesynth import _core
 
 ACTIONS = ("move", "turnLeft", "turnRight", "pickMarker", "putMarker")
 """The action indices' primitives."""
+
+MAX_ENVS: int = _core.KarelVecEnvCore.MAX_ENVS
+"""Most envs in a :class:`KarelDemoVecEnv`, 65,536 (and their observations together at most
+``MAX_OBSERVATION_BYTES``, 1 GiB); more is a ``ValueError``, not an allocation that can abort
+the process."""
+
+MAX_OBSERVATION_BYTES: int = _core.KarelVecEnvCore.MAX_OBSERVATION_BYTES
+"""Most bytes of a :class:`KarelDemoVecEnv`'s observations together, 1 GiB."""
+
+MAX_CELL_PIXELS: int = _core.KarelEnvCore.MAX_CELL_PIXELS
+"""Largest ``cell`` (pixels per cell) of ``core.render_rgb(cell)``, 256; frames are also at most
+``_core.KarelEnvCore.MAX_FRAME_BYTES``, 256 MiB."""
+
+MAX_SIDE: int = _core.KarelEnvCore.MAX_SIDE
+"""Largest side of a ``canvas``, 255 (a world's largest side)."""
+
+_QUOTED_CHARS = 40
+"""At most this many characters of a bad value's ``repr`` are quoted in an error."""
+
+
+def quoted(value) -> str:
+    """``repr(value)``, cut to at most 40 characters, for an error message."""
+    text = repr(value)
+    return text if len(text) <= _QUOTED_CHARS else text[:_QUOTED_CHARS] + "..."
+
+
+def whole_number(value, name: str, low: int, high: int) -> int:
+    """``value`` as an int if it is a whole number (an int or a NumPy integer) in
+    ``low..=high``; otherwise a ``ValueError`` naming ``name`` and the range."""
+    try:
+        number = operator.index(value)
+    except TypeError:
+        number = None
+    if number is None or not low <= number <= high:
+        raise ValueError(f"{name} must be a whole number in {low}..={high}; got {quoted(value)}")
+    return number
+
+
+def discrete_action(action, n: int) -> int:
+    """``action`` as an index if it is in ``Discrete(n)``: an int, a NumPy integer or a 0-d
+    integer array in ``0..n``. Anything else (a float, a string, another shape, out of range)
+    is a ``ValueError``, before the env steps."""
+    try:
+        index = operator.index(action)
+    except TypeError:
+        index = -1
+    if not 0 <= index < n:
+        raise ValueError(f"action {quoted(action)} is not in 0..{n} (an integer of Discrete({n}))")
+    return index
+
+
+def discrete_actions(actions, num_envs: int, n: int) -> np.ndarray:
+    """A vector env's ``actions`` as an int64 array if they are an integer array of shape
+    ``(num_envs,)`` (the core checks the range ``0..n``); otherwise a ``ValueError``."""
+    array = np.asarray(actions)
+    if array.shape != (num_envs,) or array.dtype.kind not in "iu":
+        raise ValueError(
+            f"actions must be {num_envs} integers in 0..{n}, an integer array of shape "
+            f"({num_envs},); got a {array.dtype} array of shape {array.shape}"
+        )
+    return np.ascontiguousarray(array, dtype=np.int64)
+
+
+def task_json(name: str, spec: dict) -> str:
+    """A task definition as JSON for the core; a ``ValueError`` when a number in it is NaN or
+    infinite (rewards and limits must be finite)."""
+    try:
+        return json.dumps(spec, allow_nan=False)
+    except ValueError:
+        raise ValueError(f"task {name!r}: every number must be finite (no NaN or inf)") from None
+
+
+class EndedEpisode:
+    """An episode's last step, kept so that a ``step()`` after it without ``reset()`` does
+    what Gymnasium's own envs do (CartPole): warn once, change nothing, pay 0, and report the
+    episode's end again."""
+
+    __slots__ = ("last", "warned")
+
+    def __init__(self, obs, terminated: bool, truncated: bool, info: dict) -> None:
+        self.last = (obs, terminated, truncated, info)
+        self.warned = False
+
+    def step(self):
+        """The step after the end: ``(obs, 0.0, terminated, truncated, info)`` of the last one."""
+        if not self.warned:
+            logger.warn(
+                "You are calling 'step()' even though this environment has already returned "
+                "terminated = True or truncated = True. You should always call 'reset()' once "
+                "you receive it; this step changes nothing and pays 0."
+            )
+            self.warned = True
+        obs, terminated, truncated, info = self.last
+        return obs, 0.0, terminated, truncated, info
+
+
+def ended(obs, terminated: bool, truncated: bool, info: dict) -> EndedEpisode | None:
+    """The :class:`EndedEpisode` of a step that ended its episode, else ``None``."""
+    return EndedEpisode(obs, terminated, truncated, info) if terminated or truncated else None
 
 
 def tasks() -> list[str]:
@@ -44,10 +144,25 @@ def task_spec(task: str | dict | None = None, *, layout=None, max_steps=None) ->
     else:
         name, spec = task, json.loads(_core.task_json(task))
     if layout:
-        spec["layout"] = {**spec["layout"], **layout}
+        if not isinstance(layout, dict) or not isinstance(spec.get("layout", {}), dict):
+            raise ValueError(
+                f"task {name!r}: layout and the task's layout must be dicts of layout parameters"
+            )
+        spec["layout"] = {**spec.get("layout", {}), **layout}
     if max_steps is not None:
-        spec["max_steps"] = int(max_steps)
+        spec["max_steps"] = whole_number(max_steps, "max_steps", 1, 2**32 - 1)
     return name, spec
+
+
+def _canvas(canvas):
+    """``canvas`` checked: ``None`` or ``(rows, cols)``, whole numbers in ``1..=MAX_SIDE``."""
+    if canvas is None:
+        return None
+    try:
+        rows, cols = canvas
+    except (TypeError, ValueError):
+        raise ValueError(f"canvas must be (rows, cols); got {quoted(canvas)}") from None
+    return tuple(whole_number(side, "canvas", 1, MAX_SIDE) for side in (rows, cols))
 
 
 # "human" (a matplotlib window) is offered only where a display exists.
@@ -109,7 +224,9 @@ class KarelDemoEnv(gym.Env):
 
     ## Episode End
     Terminated when the world equals the goal (Karel's cell and direction, every cell's
-    markers, the bag). Truncated after the task's ``max_steps``.
+    markers, the bag). Truncated after the task's ``max_steps``. A ``step()`` after the end
+    without ``reset()`` does what Gymnasium's own envs do: it warns (once), changes nothing,
+    pays 0 and reports the end again.
 
     ## Info
     ``info["world"]``: the symbolic state, a ``tracesynth.karel.World``; ``info["steps"]``;
@@ -127,9 +244,18 @@ class KarelDemoEnv(gym.Env):
     The env's ``task`` is the task's name and ``task_definition`` its definition (a dict in the
     format of ``envs/karel/tasks.json``, overrides applied).
 
+    ## Errors and bounds
+    Every bad value is a ``ValueError`` that names it, raised before anything runs: an action
+    that is not in ``Discrete(5)`` (a float such as ``1.7``, a string such as ``"3"``, ``2**64``,
+    ``inf``, an array); ``canvas`` sides outside ``1..=MAX_SIDE`` (255); ``max_steps`` outside
+    ``1..=2**32 - 1``; a task definition that is not one (a missing field, a ``layout`` that
+    is not a dict) or holds a NaN or infinite number; ``core.render_rgb(cell)`` with ``cell``
+    above ``MAX_CELL_PIXELS`` (256) or a frame above 256 MiB.
+
     ## Vectorized environment
     ``gym.make_vec("KarelDemo-v0", num_envs=N, vectorization_mode="vector_entry_point")``
-    gives :class:`KarelDemoVecEnv`, which steps all N worlds in Rust in one call.
+    gives :class:`KarelDemoVecEnv`, which steps all N worlds in Rust in one call; ``N`` is at
+    most ``MAX_ENVS`` (65,536) and the N observations at most 1 GiB together.
 
     ## Version History
     - v0: initial version.
@@ -146,23 +272,29 @@ class KarelDemoEnv(gym.Env):
             raise ValueError("render_mode='human' needs a display; use 'rgb_array' or 'ansi'")
         self.task, spec = task_spec(task, layout=layout, max_steps=max_steps)
         self.task_definition = spec
-        self.core = _core.KarelEnvCore(self.task, json.dumps(spec), canvas)
+        self.core = _core.KarelEnvCore(self.task, task_json(self.task, spec), _canvas(canvas))
         self.observation_space = _observation_space(self.core.observation_shape)
         self.action_space = spaces.Discrete(5)
         self.render_mode = render_mode
         self._figure = None
+        self._ended = None
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
         obs = self.core.reset(int(self.np_random.integers(2**63)))
         info = {"world": self.core.world(), "goal": self.core.goal(), "steps": 0}
+        self._ended = None
         if self.render_mode == "human":
             self.render()
         return obs, info
 
     def step(self, action):
-        obs, reward, terminated, truncated = self.core.step(int(action))
+        action = discrete_action(action, 5)
+        if self._ended is not None:
+            return self._ended.step()
+        obs, reward, terminated, truncated = self.core.step(action)
         info = {"world": self.core.world(), "steps": self.core.steps}
+        self._ended = ended(obs, terminated, truncated, info)
         if self.render_mode == "human":
             self.render()
         return obs, reward, terminated, truncated, info
@@ -235,7 +367,9 @@ class KarelDemoVecEnv(RustVectorEnv):
     buffers, updated in place by the next step (faster): copy what you keep, and do not write
     to them, since a step rewrites only the cells it changes. Arguments as
     :class:`KarelDemoEnv`; ``max_episode_steps`` (what ``gym.make_vec`` passes) sets the step
-    limit."""
+    limit. ``num_envs`` is a whole number in ``1..=MAX_ENVS`` (65,536) whose observations take
+    at most ``MAX_OBSERVATION_BYTES`` (1 GiB); actions are an integer array of shape
+    ``(num_envs,)`` in ``0..5`` (floats, other shapes: ``ValueError``, nothing stepped)."""
 
     def __init__(
         self,
@@ -251,12 +385,14 @@ class KarelDemoVecEnv(RustVectorEnv):
         if render_mode is not None:
             raise ValueError("the vector env does not render; render a single KarelDemo-v0")
         self.task, spec = task_spec(task, layout=layout, max_steps=max_episode_steps or max_steps)
-        core = _core.KarelVecEnvCore(self.task, json.dumps(spec), num_envs, canvas)
+        num_envs = whole_number(num_envs, "num_envs", 1, MAX_ENVS)
+        spec = task_json(self.task, spec)
+        core = _core.KarelVecEnvCore(self.task, spec, num_envs, _canvas(canvas))
         shape = core.buffers()[0].shape[1:]
         self._attach(core, num_envs, _observation_space(shape), spaces.Discrete(5), copy)
 
     def _core_actions(self, actions):
-        return np.asarray(actions, dtype=np.int64).reshape(-1)
+        return discrete_actions(actions, self.num_envs, 5)
 
 
 def sb3_vec_env(num_envs: int = 8, task=None, **kwargs):

@@ -8,17 +8,26 @@ performs from a state, so a synthesized program runs back in the env as a policy
 
 from __future__ import annotations
 
-import json
-
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
 from tracesynth import _core
+from tracesynth.envs import (
+    RustVectorEnv,
+    discrete_action,
+    discrete_actions,
+    ended,
+    task_json,
+    whole_number,
+)
 from tracesynth.robotball import task_spec
 
 ACTIONS = ("moveRight", "moveDown", "moveLeft", "moveUp", "drop", "grab")
 """The action indices' primitives (the grid DSL's, in its grammar's order)."""
+
+MAX_ENVS: int = _core.RobotBallGridVecEnvCore.MAX_ENVS
+"""Most envs in a :class:`RobotBallGridVecEnv`, 65,536; more is a ``ValueError``."""
 
 
 def program_actions(program: str, state: dict) -> list[int]:
@@ -26,6 +35,27 @@ def program_actions(program: str, state: dict) -> list[int]:
     ``robot``, ``ball``, ``size`` and optionally ``holds``), leaving out those that change
     nothing: the program as a policy, one primitive per step."""
     return _core.grid_program_actions(program, state)
+
+
+def _episodes(sizes, start, goal, task):
+    """The task's name and definition (``None`` for random or fixed episodes) and the core's
+    arguments that say which episodes it plays."""
+    fixed = start is not None or goal is not None
+    if fixed and task is not None:
+        raise ValueError("give a task or a fixed start and goal, not both")
+    if sizes is not None and task != "random":
+        raise ValueError("sizes applies to task='random'; a task sets its own sides")
+    if fixed or task == "random":
+        return None, None, {"start": start, "goal": goal, "sizes": sizes, "task": None}
+    name, definition = task_spec(task)
+    named = (name, task_json(name, definition))
+    return name, definition, {"start": None, "goal": None, "sizes": None, "task": named}
+
+
+def _observation_space(m: int) -> spaces.Box:
+    """The observation's box when ``m`` is the largest side."""
+    high = np.array([m - 1, m - 1, m - 1, m - 1, 1, m, m - 1, m - 1], dtype=np.int64)
+    return spaces.Box(low=0, high=high, shape=(8,), dtype=np.int64)
 
 
 class RobotBallGridEnv(gym.Env):
@@ -81,7 +111,9 @@ class RobotBallGridEnv(gym.Env):
 
     ## Episode End
     Terminated when the ball lies, not held, on the goal cell. Truncated after ``max_steps``
-    steps (default: the task's ``max_steps.grid``, 40; 100 for random or fixed episodes).
+    steps (default: the task's ``max_steps.grid``, 40; 100 for random or fixed episodes). A
+    ``step()`` after the end without ``reset()`` does what Gymnasium's own envs do: it warns
+    (once), changes nothing, pays 0 and reports the end again.
 
     ## Info
     ``info["state"]``: the state as a dict (``robot``, ``ball``, ``holds``, ``size``);
@@ -101,6 +133,18 @@ class RobotBallGridEnv(gym.Env):
     ``o`` the ball, ``R`` the robot, ``r`` the robot on the lying ball, ``H`` the robot holding
     the ball. ``"rgb_array"`` draws 16 pixels per cell on a canvas of the largest side (cells
     beyond the grid dark): the goal green, the robot a blue square, the ball a red disc.
+
+    ## Errors and bounds
+    Every bad value is a ``ValueError`` that names it, raised before anything runs: an action
+    that is not in ``Discrete(6)`` (a float, a string, ``2**64``, an array); a cell, side or
+    ``sizes`` outside ``0..=255``; ``max_steps`` outside ``1..=2**32 - 1``; a
+    ``goal_reward``, ``step_reward`` or ``shaping`` that is NaN or infinite; a task definition
+    that is not one.
+
+    ## Vectorized environment
+    ``gym.make_vec("RobotBallGrid-v0", num_envs=N, vectorization_mode="vector_entry_point")``
+    gives :class:`RobotBallGridVecEnv`, which steps all N envs in Rust in one call (``N`` in
+    ``1..=MAX_ENVS``, 65,536), with next-step autoreset.
 
     ## Version History
     - v0: initial version; episodes from the shared tasks by default (``task="random"`` is
@@ -123,41 +167,33 @@ class RobotBallGridEnv(gym.Env):
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}")
-        fixed = start is not None or goal is not None
-        if fixed and task is not None:
-            raise ValueError("give a task or a fixed start and goal, not both")
-        if sizes is not None and task != "random":
-            raise ValueError("sizes applies to task='random'; a task sets its own sides")
-        self.task = self.task_definition = None
-        if not fixed and task != "random":
-            self.task, self.task_definition = task_spec(task)
+        self.task, self.task_definition, episodes = _episodes(sizes, start, goal, task)
         self.core = _core.RobotBallGridCore(
-            start,
-            None if goal is None else tuple(goal),
-            tuple(sizes or (4, 8)),
-            None if max_steps is None else int(max_steps),
-            float(goal_reward),
-            float(step_reward),
-            float(shaping),
-            None if self.task is None else (self.task, json.dumps(self.task_definition)),
+            **episodes,
+            max_steps=max_steps,
+            goal_reward=goal_reward,
+            step_reward=step_reward,
+            shaping=shaping,
         )
-        m = self.core.max_side
-        high = np.array([m - 1, m - 1, m - 1, m - 1, 1, m, m - 1, m - 1], dtype=np.int64)
-        self.observation_space = spaces.Box(low=0, high=high, shape=(8,), dtype=np.int64)
+        self.observation_space = _observation_space(self.core.max_side)
         self.action_space = spaces.Discrete(len(ACTIONS))
         self.render_mode = render_mode
+        self._ended = None
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
         obs = self.core.reset(int(self.np_random.integers(2**63)))
         info = {"state": self.core.state(), "goal": self.core.goal(), "steps": 0}
+        self._ended = None
         return obs, info
 
     def step(self, action):
-        if not self.action_space.contains(action):
-            raise ValueError(f"action {action!r} is not in 0..{len(ACTIONS)}")
-        obs, reward, terminated, truncated = self.core.step(int(action))
+        action = discrete_action(action, len(ACTIONS))
+        if self._ended is not None:
+            return self._ended.step()
+        obs, reward, terminated, truncated = self.core.step(action)
         info = {"state": self.core.state(), "steps": self.core.steps}
+        self._ended = ended(obs, terminated, truncated, info)
         return obs, reward, terminated, truncated, info
 
     def render(self):
@@ -166,3 +202,50 @@ class RobotBallGridEnv(gym.Env):
         if self.render_mode == "rgb_array":
             return self.core.render_rgb()
         return None
+
+
+class RobotBallGridVecEnv(RustVectorEnv):
+    """``num_envs`` RobotBallGrid envs stepped together in Rust (one call per batch step).
+    Next-step autoreset, as :class:`tracesynth.envs.KarelDemoVecEnv`: an env whose episode
+    ended on one step is reset by the next, which ignores its action and returns the new
+    episode's first observation with reward 0. Actions are an integer array of shape
+    ``(num_envs,)`` in ``0..6``, checked before any env steps (``ValueError``);
+    ``core.episode_seed(i)`` is the seed of env ``i``'s episode (a single
+    ``RobotBallGridCore`` reset with it plays the same episode) and ``core.state(i)`` its state.
+    ``num_envs`` is a whole number in ``1..=MAX_ENVS`` (65,536). With ``copy=False`` the
+    returned arrays are the core's own buffers, rewritten by the next step: copy what you keep.
+    Arguments as :class:`RobotBallGridEnv`; ``max_episode_steps`` (what ``gym.make_vec``
+    passes) sets the step limit."""
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        sizes=None,
+        start=None,
+        goal=None,
+        max_steps=None,
+        goal_reward=1.0,
+        step_reward=-0.01,
+        shaping=0.1,
+        task=None,
+        max_episode_steps=None,
+        copy: bool = True,
+        render_mode=None,
+    ) -> None:
+        if render_mode is not None:
+            raise ValueError("the vector env does not render; render a single RobotBallGrid-v0")
+        num_envs = whole_number(num_envs, "num_envs", 1, MAX_ENVS)
+        self.task, self.task_definition, episodes = _episodes(sizes, start, goal, task)
+        core = _core.RobotBallGridVecEnvCore(
+            num_envs,
+            **episodes,
+            max_steps=max_episode_steps or max_steps,
+            goal_reward=goal_reward,
+            step_reward=step_reward,
+            shaping=shaping,
+        )
+        space = _observation_space(core.max_side)
+        self._attach(core, num_envs, space, spaces.Discrete(len(ACTIONS)), copy)
+
+    def _core_actions(self, actions):
+        return discrete_actions(actions, self.num_envs, len(ACTIONS))

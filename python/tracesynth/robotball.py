@@ -16,9 +16,17 @@ import numpy as np
 from gymnasium import spaces
 
 from tracesynth import _core
-from tracesynth.envs import RustVectorEnv
+from tracesynth.envs import RustVectorEnv, ended, quoted, task_json, whole_number
 
 _Core = _core.RobotBallEnvCore
+
+MAX_ENVS: int = _core.RobotBallVecEnvCore.MAX_ENVS
+"""Most envs in a :class:`RobotBallVecEnv`, 16,384 (an env's physics world takes about 32 KB);
+more is a ``ValueError``, not an allocation that can abort the process."""
+
+MAX_CELL_PIXELS: int = _Core.MAX_CELL_PIXELS
+"""Largest ``cell`` (pixels per cell) of ``core.render_rgb(cell)``, 256; frames are also at most
+``_core.RobotBallEnvCore.MAX_FRAME_BYTES``, 256 MiB."""
 
 
 class GridStart(NamedTuple):
@@ -68,8 +76,16 @@ def task_spec(task: str | dict | None = None, *, max_steps=None):
         name, spec = task.get("name", "custom"), {k: v for k, v in task.items() if k != "name"}
     else:
         name, spec = task, json.loads(_Core.task_json(task))
+    limits = spec.get("max_steps")
+    if not isinstance(limits, dict):
+        raise ValueError(
+            f"task {name!r}: max_steps is the step limits of both envs, "
+            f'{{"grid": n, "continuous": n}} (RobotBallGrid-v0 and RobotBall-v0 count steps '
+            f"of different lengths); got {quoted(limits)}"
+        )
     if max_steps is not None:
-        spec["max_steps"] = {**spec["max_steps"], "continuous": int(max_steps)}
+        limit = whole_number(max_steps, "max_steps", 1, 2**32 - 1)
+        spec["max_steps"] = {**limits, "continuous": limit}
     return name, spec
 
 
@@ -125,7 +141,9 @@ class RobotBallEnv(gym.Env):
 
     ## Episode End
     Terminated (success) when the ball lies, not held, inside the goal cell slower than
-    0.05 m/s. Truncated after the task's ``max_steps.continuous`` steps (300).
+    0.05 m/s. Truncated after the task's ``max_steps.continuous`` steps (300). A ``step()``
+    after the end without ``reset()`` does what Gymnasium's own envs do: it warns (once),
+    changes nothing, pays 0 and reports the end again.
 
     ## Info
     ``info["success"]`` (the same as terminated) and ``info["instance"]``: the episode's grid
@@ -139,8 +157,16 @@ class RobotBallEnv(gym.Env):
     | ``max_steps`` | the task's | the step limit |
     | ``render_mode`` | ``None`` | ``"rgb_array"``: 32 pixels per cell on the largest arena |
 
+    ## Errors and bounds
+    Every bad value is a ``ValueError`` that names it: an action outside the action space;
+    ``max_steps`` outside ``1..=2**32 - 1``; a task definition that is not one (a missing
+    field, ``max_steps`` not a dict ``{"grid": n, "continuous": n}``) or holds a NaN or
+    infinite number; ``core.render_rgb(cell)`` with ``cell`` above ``MAX_CELL_PIXELS`` (256)
+    or a frame above 256 MiB.
+
     ``gym.make_vec("RobotBall-v0", num_envs=N, vectorization_mode="vector_entry_point")`` gives
-    :class:`RobotBallVecEnv`; :func:`robotball_sb3_vec_env` an SB3 ``VecEnv``.
+    :class:`RobotBallVecEnv` (``N`` in ``1..=MAX_ENVS``, 16,384); :func:`robotball_sb3_vec_env`
+    an SB3 ``VecEnv``.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
@@ -149,27 +175,28 @@ class RobotBallEnv(gym.Env):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}")
         self.task, self.task_definition = task_spec(task, max_steps=max_steps)
-        self.core = _Core(self.task, json.dumps(self.task_definition))
+        self.core = _Core(self.task, task_json(self.task, self.task_definition))
         self.observation_space = _observation_space(self.core.observation_bounds)
         self.action_space = _action_space()
         self.render_mode = render_mode
         self._instance = _instance(self.core.instance())
+        self._ended = None
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
         obs = self.core.reset(int(self.np_random.integers(2**63)))
         self._instance = _instance(self.core.instance())
+        self._ended = None
         return obs, {"success": False, "instance": self._instance}
 
     def step(self, action):
+        if self._ended is not None:
+            _Core.check_action(action)
+            return self._ended.step()
         obs, reward, terminated, truncated = self.core.step(action)
-        return (
-            obs,
-            reward,
-            terminated,
-            truncated,
-            {"success": terminated, "instance": self._instance},
-        )
+        info = {"success": terminated, "instance": self._instance}
+        self._ended = ended(obs, terminated, truncated, info)
+        return obs, reward, terminated, truncated, info
 
     def render(self):
         if self.render_mode == "rgb_array":
@@ -201,12 +228,20 @@ class RobotBallVecEnv(RustVectorEnv):
             raise ValueError("the vector env does not render; render a single RobotBall-v0")
         limit = max_episode_steps or max_steps
         self.task, self.task_definition = task_spec(task, max_steps=limit)
-        core = _core.RobotBallVecEnvCore(self.task, json.dumps(self.task_definition), num_envs)
+        num_envs = whole_number(num_envs, "num_envs", 1, MAX_ENVS)
+        spec = task_json(self.task, self.task_definition)
+        core = _core.RobotBallVecEnvCore(self.task, spec, num_envs)
         bounds = core.observation_bounds
         self._attach(core, num_envs, _observation_space(bounds), _action_space(), copy)
 
     def _core_actions(self, actions):
-        return np.asarray(actions, dtype=np.float32)
+        array = np.asarray(actions)
+        if array.dtype.kind not in "iuf":
+            raise ValueError(
+                f"actions must be a ({self.num_envs}, 3) array of numbers in [-1, 1]; "
+                f"got a {array.dtype} array"
+            )
+        return array.astype(np.float32, copy=False)
 
 
 def robotball_sb3_vec_env(num_envs: int = 8, task=None, **kwargs):

@@ -26,7 +26,7 @@ use crate::code::Op;
 use crate::interp::{run_in_place, NoTrace, Outcome};
 use crate::semantics::BagRule;
 use crate::task::ReadyTask;
-use crate::world::World;
+use crate::world::{World, MAX_SIDE};
 use crate::KarelError;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -62,13 +62,20 @@ pub struct KarelEnv {
 
 impl KarelEnv {
     /// An env of `task` whose observations show `canvas` interior cells (`(rows, cols)`; the
-    /// task's largest world when `None`). Errors when the task draws larger worlds.
+    /// task's largest world when `None`). Errors when the task draws larger worlds or a side
+    /// of the canvas is above [`MAX_SIDE`].
     pub fn new(
         task: Arc<ReadyTask>,
         canvas: Option<(usize, usize)>,
     ) -> Result<KarelEnv, KarelError> {
         let largest = task.max_size();
         let canvas = canvas.unwrap_or(largest);
+        if canvas.0 > MAX_SIDE || canvas.1 > MAX_SIDE {
+            return Err(KarelError::invalid(format!(
+                "canvas is {}x{}; its sides must be at most {MAX_SIDE} (MAX_SIDE)",
+                canvas.0, canvas.1
+            )));
+        }
         if canvas.0 < largest.0 || canvas.1 < largest.1 {
             return Err(KarelError::invalid(format!(
                 "task {:?} draws worlds up to {}x{}, larger than the {}x{} canvas",
@@ -243,6 +250,15 @@ type Lane<'a> = (
 /// Batches above this size step in parallel; smaller ones are cheaper stepped in a loop.
 const PARALLEL_FROM: usize = 1024;
 
+/// Most envs in a [`KarelVecEnv`], 65,536: a larger batch is an error, not an allocation that
+/// can abort the process.
+pub const MAX_ENVS: usize = 1 << 16;
+
+/// Most bytes of a [`KarelVecEnv`]'s observations together, 1 GiB (65,536 envs on a 16 x 16
+/// canvas take 361 MB). An env's world and goal take less than its observation, so this
+/// bounds the batch's memory too.
+pub const MAX_VEC_OBSERVATION_BYTES: usize = 1 << 30;
+
 /// `n` Karel envs stepped together, with Gymnasium's next-step autoreset: an env whose
 /// episode ended on one step is reset by the next, which ignores its action and reports the
 /// new episode's first observation with reward 0.
@@ -254,16 +270,27 @@ pub struct KarelVecEnv {
 }
 
 impl KarelVecEnv {
-    /// `n` envs of `task` on one canvas (see [`KarelEnv::new`]).
+    /// `n` envs of `task` on one canvas (see [`KarelEnv::new`]). Errors when `n` is not in
+    /// `1..=`[`MAX_ENVS`] or their observations take more than [`MAX_VEC_OBSERVATION_BYTES`].
     pub fn new(
         task: Arc<ReadyTask>,
         n: usize,
         canvas: Option<(usize, usize)>,
     ) -> Result<KarelVecEnv, KarelError> {
-        if n == 0 {
-            return Err(KarelError::invalid("a vector env needs at least one env"));
+        if !(1..=MAX_ENVS).contains(&n) {
+            return Err(KarelError::invalid(format!(
+                "num_envs is {n}; it must be in 1..={MAX_ENVS} (MAX_ENVS)"
+            )));
         }
         let env = KarelEnv::new(task, canvas)?;
+        let (c, h, w) = env.observation_shape();
+        if n * c * h * w > MAX_VEC_OBSERVATION_BYTES {
+            return Err(KarelError::invalid(format!(
+                "num_envs is {n}: {n} observations of {c}x{h}x{w} bytes are more than \
+                 {MAX_VEC_OBSERVATION_BYTES} bytes (MAX_VEC_OBSERVATION_BYTES); use fewer \
+                 envs or a smaller canvas"
+            )));
+        }
         Ok(KarelVecEnv {
             envs: vec![env; n],
             rng: ChaCha8Rng::seed_from_u64(0),
@@ -454,6 +481,30 @@ mod tests {
     fn obs_size(env: &KarelEnv) -> usize {
         let (c, h, w) = env.observation_shape();
         c * h * w
+    }
+
+    #[test]
+    fn batches_and_canvases_are_bounded() {
+        let t = task("corridor");
+        for n in [0, MAX_ENVS + 1] {
+            let e = KarelVecEnv::new(t.clone(), n, None)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("it must be in 1..=65536 (MAX_ENVS)"), "{e}");
+        }
+        let largest = Some((MAX_SIDE, MAX_SIDE));
+        let e = KarelVecEnv::new(t.clone(), MAX_ENVS, largest)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("MAX_VEC_OBSERVATION_BYTES"), "{e}");
+        let e = KarelEnv::new(t.clone(), Some((3, MAX_SIDE + 1)))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("its sides must be at most 255 (MAX_SIDE)"),
+            "{e}"
+        );
+        assert!(KarelEnv::new(t, largest).is_ok());
     }
 
     #[test]

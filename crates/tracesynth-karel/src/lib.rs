@@ -69,7 +69,7 @@ pub use dataset::{
     SHIPPED,
 };
 pub use domain::KarelDomain;
-pub use env::{action, KarelEnv, KarelVecEnv, Step};
+pub use env::{action, KarelEnv, KarelVecEnv, Step, MAX_ENVS, MAX_VEC_OBSERVATION_BYTES};
 pub use error::{KarelError, ParseError, Position};
 pub use generate::{generate, pick_then_drop, Generator};
 pub use grammar::{GrammarStyle, KarelGrammar};
@@ -79,7 +79,9 @@ pub use interp::{
 pub use obs::channels;
 pub use prior::{LlmSamples, Prior, PriorSource, StandInPrior};
 pub use random::{random_program, MAX_RANDOM_DEPTH};
-pub use render::{render_rgb, render_rgb_into, render_rgb_padded, CELL_PIXELS};
+pub use render::{
+    render_rgb, render_rgb_into, render_rgb_padded, CELL_PIXELS, MAX_CELL_PIXELS, MAX_FRAME_BYTES,
+};
 pub use semantics::{BagRule, Budget, Counting, FailureRule, Semantics, WhileCap};
 pub use syntax::{parse, MAX_NESTING, MAX_STATEMENTS};
 pub use task::{Instance, Layout, ReadyTask, Reward, Task, TaskSet, TASKS_FORMAT, TASKS_VERSION};

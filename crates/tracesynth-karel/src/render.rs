@@ -29,6 +29,14 @@ pub const CELL_PIXELS: usize = 32;
 /// Smallest cell size drawn: smaller requests are drawn at this size.
 const MIN_CELL: usize = 8;
 
+/// Largest cell size [`render_rgb_padded`] draws, 256 pixels: a larger `cell` is an error.
+pub const MAX_CELL_PIXELS: usize = 256;
+
+/// Largest frame [`render_rgb_padded`] allocates, 256 MiB (the largest canvas, 255 x 255, at
+/// the default 32 pixels per cell is 203 MB): a larger frame is an error, not an allocation
+/// that can abort the process.
+pub const MAX_FRAME_BYTES: usize = 1 << 28;
+
 type Rgb = [u8; 3];
 
 const FLOOR: Rgb = [240, 240, 240];
@@ -93,7 +101,7 @@ pub fn render_rgb_into(world: &World, cell: usize, out: &mut [u8]) -> bool {
 /// canvas cells right of or below it are walls. The result has height `(rows + 2) * cell`
 /// and width `(cols + 2) * cell`, with `cell` clamped to at least 8 as in [`render_rgb`]; a
 /// canvas of the world's own size gives exactly [`render_rgb`]'s image. Also `Err` when the
-/// image size overflows `usize`.
+/// frame would have more than [`MAX_FRAME_BYTES`] or `cell` is above [`MAX_CELL_PIXELS`].
 pub fn render_rgb_padded(
     world: &World,
     cell: usize,
@@ -108,11 +116,19 @@ pub fn render_rgb_padded(
             world.cols()
         )));
     }
-    let (height, width, len) = image_size(rows, cols, cell).ok_or_else(|| {
-        KarelError::invalid(format!(
-            "a {rows} x {cols} canvas of {cell}-pixel cells is too large"
-        ))
-    })?;
+    if cell > MAX_CELL_PIXELS {
+        return Err(KarelError::invalid(format!(
+            "cell is {cell} pixels; it must be at most {MAX_CELL_PIXELS} (MAX_CELL_PIXELS)"
+        )));
+    }
+    let (height, width, len) = image_size(rows, cols, cell)
+        .filter(|&(_, _, len)| len <= MAX_FRAME_BYTES)
+        .ok_or_else(|| {
+            KarelError::invalid(format!(
+                "a {rows} x {cols} canvas of {cell}-pixel cells is a frame of more than \
+                 {MAX_FRAME_BYTES} bytes (MAX_FRAME_BYTES); use a smaller cell"
+            ))
+        })?;
     let mut out = vec![0; len];
     draw(world, cell, rows, cols, &mut out);
     Ok((out, height, width))
@@ -468,6 +484,19 @@ mod tests {
         assert!(render_rgb_padded(&world, 16, 3, 3).is_err());
         assert!(render_rgb_padded(&world, 16, 3, 4).is_ok());
         assert!(render_rgb_padded(&world, usize::MAX, 3, 4).is_err());
+        assert!(render_rgb_padded(&world, MAX_CELL_PIXELS, 3, 4).is_ok());
+        let e = render_rgb_padded(&world, MAX_CELL_PIXELS + 1, 3, 4).unwrap_err();
+        assert!(
+            e.to_string().contains("at most 256 (MAX_CELL_PIXELS)"),
+            "{e}"
+        );
+        let e = render_rgb_padded(&world, MAX_CELL_PIXELS, 255, 255).unwrap_err();
+        assert!(e.to_string().contains("MAX_FRAME_BYTES"), "{e}");
+        let (h, w, len) = image_size(255, 255, CELL_PIXELS).unwrap();
+        assert!(
+            len <= MAX_FRAME_BYTES,
+            "the default cell fits the largest canvas: {h}x{w}"
+        );
     }
 
     #[test]

@@ -126,7 +126,21 @@ impl PyEnvCore {
         self.inner.steps()
     }
 
-    /// The world drawn as RGB, `(height, width, 3)` uint8, on the env's canvas.
+    /// Largest `cell` of `render_rgb`, in pixels.
+    #[classattr]
+    const MAX_CELL_PIXELS: usize = tracesynth_karel::MAX_CELL_PIXELS;
+
+    /// Largest frame of `render_rgb`, in bytes.
+    #[classattr]
+    const MAX_FRAME_BYTES: usize = tracesynth_karel::MAX_FRAME_BYTES;
+
+    /// Largest side of a canvas.
+    #[classattr]
+    const MAX_SIDE: usize = tracesynth_karel::MAX_SIDE;
+
+    /// The world drawn as RGB, `(height, width, 3)` uint8, on the env's canvas, `cell` pixels
+    /// per cell (drawn as at least 8; at most `MAX_CELL_PIXELS`, 256, and a frame of at most
+    /// `MAX_FRAME_BYTES`, 256 MiB: a `ValueError` otherwise).
     #[pyo3(signature = (cell=tracesynth_karel::CELL_PIXELS))]
     fn render_rgb<'py>(&self, py: Python<'py>, cell: usize) -> PyResult<Bound<'py, PyArray3<u8>>> {
         let (_, h, w) = self.inner.observation_shape();
@@ -159,6 +173,14 @@ pub(crate) struct PyVecEnvCore {
 
 #[pymethods]
 impl PyVecEnvCore {
+    /// Most envs in one vector env.
+    #[classattr]
+    const MAX_ENVS: usize = tracesynth_karel::MAX_ENVS;
+
+    /// Most bytes of a vector env's observations together.
+    #[classattr]
+    const MAX_OBSERVATION_BYTES: usize = tracesynth_karel::MAX_VEC_OBSERVATION_BYTES;
+
     #[new]
     #[pyo3(signature = (name, task_json, n, canvas=None))]
     fn new(

@@ -853,6 +853,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<grid_dataset::PyGridProblem>()?;
     m.add_function(wrap_pyfunction!(grid_dataset::py_grid_bench, m)?)?;
     m.add_class::<robotball_grid::PyGridEnvCore>()?;
+    m.add_class::<robotball_grid::PyGridVecEnvCore>()?;
     m.add_class::<robotball_env::PyContinuousEnvCore>()?;
     m.add_class::<robotball_env::PyContinuousVecEnvCore>()?;
     m.add_function(wrap_pyfunction!(

@@ -10,9 +10,11 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use tracesynth_robotball::continuous::{
-    check_action, observation_bounds, ContinuousEnv, ContinuousVecEnv, OBSERVATION_LEN,
+    check_action, observation_bounds, ContinuousEnv, ContinuousVecEnv, MAX_ENVS, OBSERVATION_LEN,
 };
-use tracesynth_robotball::render::{frame_size, render_rgb_into, CELL_PIXELS};
+use tracesynth_robotball::render::{
+    frame_size, render_rgb_into, CELL_PIXELS, MAX_CELL_PIXELS, MAX_FRAME_BYTES,
+};
 use tracesynth_robotball::{Instance, ReadyTask, Task, TaskSet};
 
 /// A task from its name and its JSON (the format of a task in `envs/robotball/tasks.json`),
@@ -63,6 +65,14 @@ pub(crate) struct PyContinuousEnvCore {
 
 #[pymethods]
 impl PyContinuousEnvCore {
+    /// Largest `cell` of `render_rgb`, in pixels.
+    #[classattr]
+    const MAX_CELL_PIXELS: usize = MAX_CELL_PIXELS;
+
+    /// Largest frame of `render_rgb`, in bytes.
+    #[classattr]
+    const MAX_FRAME_BYTES: usize = MAX_FRAME_BYTES;
+
     #[new]
     fn new(name: &str, task_json: &str) -> PyResult<PyContinuousEnvCore> {
         guard(|| {
@@ -71,6 +81,13 @@ impl PyContinuousEnvCore {
                 inner: ContinuousEnv::new(task, TaskSet::standard().world),
             })
         })
+    }
+
+    /// Checks `action` as `step` does (a `ValueError` unless it is `[vx, vy, grip]`, each in
+    /// `[-1, 1]`), stepping nothing.
+    #[staticmethod]
+    fn check_action(action: &Bound<'_, PyAny>) -> PyResult<()> {
+        self::action(action).map(|_| ())
     }
 
     /// The shipped task `name` as JSON (the format of a task in `envs/robotball/tasks.json`).
@@ -161,12 +178,12 @@ impl PyContinuousEnvCore {
     }
 
     /// The world drawn as RGB, `(height, width, 3)` uint8, on a canvas of the task's largest
-    /// arena, `cell` pixels per cell (at least 8).
+    /// arena, `cell` pixels per cell (drawn as at least 8; at most `MAX_CELL_PIXELS`, 256, and
+    /// a frame of at most `MAX_FRAME_BYTES`, 256 MiB: a `ValueError` otherwise).
     #[pyo3(signature = (cell=CELL_PIXELS))]
     fn render_rgb<'py>(&self, py: Python<'py>, cell: usize) -> PyResult<Bound<'py, PyArray3<u8>>> {
         let canvas = self.inner.task().task.size.1;
-        let (h, w) = frame_size(canvas, cell)
-            .ok_or_else(|| PyValueError::new_err(format!("{cell}-pixel cells are too large")))?;
+        let (h, w) = frame_size(canvas, cell).map_err(grid_error)?;
         let frame = PyArray3::<u8>::zeros(py, [h, w, 3], false);
         {
             let mut pixels = frame.readwrite();
@@ -207,6 +224,10 @@ fn contiguous(e: numpy::AsSliceError) -> PyErr {
 
 #[pymethods]
 impl PyContinuousVecEnvCore {
+    /// Most envs in one vector env.
+    #[classattr]
+    const MAX_ENVS: usize = MAX_ENVS;
+
     #[new]
     fn new(
         py: Python<'_>,

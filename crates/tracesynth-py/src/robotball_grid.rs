@@ -3,23 +3,47 @@
 
 use crate::grid_dataset::{grid_error, state_dict};
 use crate::guard;
-use numpy::{IntoPyArray, PyArray1, PyArray3, PyArrayMethods};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use tracesynth_robotball::{
     grid_domain, program_actions, render_ascii, render_rgb, Episode, GridEnv, GridReward,
-    GridState, Primitive, Task,
+    GridState, GridVecEnv, Primitive, Task, GRID_OBSERVATION_LEN, MAX_GRID_ENVS,
 };
 
 /// The step limit of random and fixed episodes when none is given.
 const DEFAULT_MAX_STEPS: u32 = 100;
 
-/// A cell from any sequence of two integers.
+/// The sides of random episodes when none are given.
+const DEFAULT_SIZES: (u8, u8) = (4, 8);
+
+/// At most this many characters of a bad value's `repr` are quoted in an error.
+const QUOTED_CHARS: usize = 40;
+
+/// A `ValueError`: `what` must be `allowed`, quoting at most [`QUOTED_CHARS`] of `value`.
+fn refused(value: &Bound<'_, PyAny>, what: &str, allowed: &str) -> PyErr {
+    let repr = value.repr().map_or_else(|_| "?".into(), |r| r.to_string());
+    let quoted: String = repr.chars().take(QUOTED_CHARS).collect();
+    let more = if quoted.len() < repr.len() { "..." } else { "" };
+    PyValueError::new_err(format!("{what} must be {allowed}; got {quoted}{more}"))
+}
+
+/// A grid coordinate or side: a whole number in `0..=255`.
+fn coordinate(value: &Bound<'_, PyAny>, what: &str) -> PyResult<u8> {
+    value
+        .extract()
+        .map_err(|_| refused(value, what, "a whole number in 0..=255"))
+}
+
+/// A cell from any sequence of two whole numbers in `0..=255`.
 fn cell(value: &Bound<'_, PyAny>, what: &str) -> PyResult<(u8, u8)> {
-    match value.extract::<Vec<u8>>()?[..] {
+    let pair: Vec<u8> = value
+        .extract()
+        .map_err(|_| refused(value, what, "a cell (x, y) of whole numbers in 0..=255"))?;
+    match pair[..] {
         [x, y] => Ok((x, y)),
-        _ => Err(PyValueError::new_err(format!("{what} is a cell (x, y)"))),
+        _ => Err(refused(value, what, "a cell (x, y)")),
     }
 }
 
@@ -30,61 +54,74 @@ pub(crate) fn state_of(d: &Bound<'_, PyDict>) -> PyResult<GridState> {
             .ok_or_else(|| PyValueError::new_err(format!("a state needs {key:?}")))
     };
     let holds = match d.get_item("holds")? {
-        Some(h) => h.extract()?,
+        Some(h) => h
+            .extract()
+            .map_err(|_| refused(&h, "holds", "True or False"))?,
         None => false,
     };
     Ok(GridState {
         robot: cell(&get("robot")?, "robot")?,
         ball: cell(&get("ball")?, "ball")?,
         holds,
-        size: get("size")?.extract()?,
+        size: coordinate(&get("size")?, "size")?,
     })
 }
 
 fn primitive(action: i64) -> PyResult<Primitive> {
-    usize::try_from(action)
-        .ok()
-        .and_then(|a| Primitive::ALL.get(a).copied())
+    tracesynth_robotball::primitive(action)
         .ok_or_else(|| PyValueError::new_err(format!("action {action} is not in 0..6")))
 }
 
-/// One grid env: `RobotBallGridCore(start=None, goal=None, sizes=(4, 8), max_steps=None,
-/// goal_reward=1.0, step_reward=-0.01, shaping=0.1, task=None)`. With `task`, a `(name,
-/// task JSON)` pair in the format of `envs/robotball/tasks.json`, episodes are the task's
-/// instances and the step limit is the task's grid limit unless `max_steps` is given (which
-/// may be shorter than the task's program needs); with
-/// `start` (a state dict) and `goal` (a cell) every episode is that one; with neither,
-/// episodes are random (a side in `sizes`, the robot, the ball and the goal on uniform cells,
-/// the goal away from the ball).
-#[pyclass(module = "tracesynth._core", name = "RobotBallGridCore")]
-pub(crate) struct PyGridEnvCore {
-    inner: GridEnv,
+/// The step limit: `None`, or a whole number in `1..=2**32 - 1`.
+fn step_limit(value: Option<&Bound<'_, PyAny>>) -> PyResult<Option<u32>> {
+    let Some(value) = value else { return Ok(None) };
+    match value.extract::<u32>() {
+        Ok(m) if m >= 1 => Ok(Some(m)),
+        _ => Err(refused(
+            value,
+            "max_steps",
+            "a whole number in 1..=4294967295",
+        )),
+    }
 }
 
-#[pymethods]
-impl PyGridEnvCore {
-    #[new]
-    #[pyo3(signature = (start=None, goal=None, sizes=(4, 8), max_steps=None, goal_reward=1.0, step_reward=-0.01, shaping=0.1, task=None))]
-    #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
-    fn new(
-        start: Option<&Bound<'_, PyDict>>,
-        goal: Option<(u8, u8)>,
-        sizes: (u8, u8),
-        max_steps: Option<u32>,
-        goal_reward: f64,
-        step_reward: f64,
-        shaping: f64,
-        task: Option<(String, String)>,
-    ) -> PyResult<PyGridEnvCore> {
-        if max_steps == Some(0) {
-            return Err(PyValueError::new_err("max_steps must be at least 1"));
+/// The reward's parts, each a finite number (a NaN or infinite reward would spoil every
+/// return it enters).
+fn reward(goal: f64, step: f64, shaping: f64) -> PyResult<GridReward> {
+    for (what, value) in [
+        ("goal_reward", goal),
+        ("step_reward", step),
+        ("shaping", shaping),
+    ] {
+        if !value.is_finite() {
+            return Err(PyValueError::new_err(format!(
+                "{what} must be a finite number; got {value}"
+            )));
         }
-        let reward = GridReward {
-            goal: goal_reward,
-            step: step_reward,
-            shaping,
-        };
-        let inner = match (start, goal, task) {
+    }
+    Ok(GridReward {
+        goal,
+        step,
+        shaping,
+    })
+}
+
+/// A grid env's configuration, the keyword arguments of `RobotBallGridCore` (and of the
+/// vector core): `task`, `start` and `goal`, or neither for random episodes of `sizes`.
+struct Config<'a, 'py> {
+    start: Option<&'a Bound<'py, PyDict>>,
+    goal: Option<&'a Bound<'py, PyAny>>,
+    sizes: &'a Bound<'py, PyAny>,
+    max_steps: Option<&'a Bound<'py, PyAny>>,
+    reward: GridReward,
+    task: Option<(String, String)>,
+}
+
+impl Config<'_, '_> {
+    /// The env the configuration describes; `ValueError` for every bad value.
+    fn env(self) -> PyResult<GridEnv> {
+        let max_steps = step_limit(self.max_steps)?;
+        Ok(match (self.start, self.goal, self.task) {
             (None, None, Some((name, json))) => {
                 let task: Task = serde_json::from_str(&json)
                     .map_err(|e| PyValueError::new_err(format!("task {name:?}: {e}")))?;
@@ -92,7 +129,7 @@ impl PyGridEnvCore {
                 if let Some(m) = max_steps {
                     ready.task.max_steps.grid = m;
                 }
-                GridEnv::task(&ready, reward)
+                GridEnv::task(&ready, self.reward)
             }
             (Some(_), _, Some(_)) | (_, Some(_), Some(_)) => {
                 return Err(PyValueError::new_err(
@@ -102,22 +139,67 @@ impl PyGridEnvCore {
             (Some(start), Some(goal), None) => {
                 let episode = Episode {
                     start: state_of(start)?,
-                    goal,
+                    goal: cell(goal, "goal")?,
                 };
                 episode.check().map_err(grid_error)?;
-                GridEnv::fixed(episode, max_steps.unwrap_or(DEFAULT_MAX_STEPS), reward)
+                let limit = max_steps.unwrap_or(DEFAULT_MAX_STEPS);
+                GridEnv::fixed(episode, limit, self.reward)
             }
             (None, None, None) => {
-                GridEnv::random(sizes, max_steps.unwrap_or(DEFAULT_MAX_STEPS), reward)
-                    .map_err(grid_error)?
+                let sizes = cell(self.sizes, "sizes")?;
+                let limit = max_steps.unwrap_or(DEFAULT_MAX_STEPS);
+                GridEnv::random(sizes, limit, self.reward).map_err(grid_error)?
             }
             _ => {
                 return Err(PyValueError::new_err(
                     "give both start and goal, or neither for random episodes",
                 ))
             }
+        })
+    }
+}
+
+/// One grid env: `RobotBallGridCore(start=None, goal=None, sizes=(4, 8), max_steps=None,
+/// goal_reward=1.0, step_reward=-0.01, shaping=0.1, task=None)`. With `task`, a `(name,
+/// task JSON)` pair in the format of `envs/robotball/tasks.json`, episodes are the task's
+/// instances and the step limit is the task's grid limit unless `max_steps` is given (which
+/// may be shorter than the task's program needs); with
+/// `start` (a state dict) and `goal` (a cell) every episode is that one; with neither,
+/// episodes are random (a side in `sizes`, the robot, the ball and the goal on uniform cells,
+/// the goal away from the ball). A bad value is a `ValueError` naming its argument.
+#[pyclass(module = "tracesynth._core", name = "RobotBallGridCore")]
+pub(crate) struct PyGridEnvCore {
+    inner: GridEnv,
+}
+
+#[pymethods]
+impl PyGridEnvCore {
+    #[new]
+    #[pyo3(signature = (start=None, goal=None, sizes=None, max_steps=None, goal_reward=1.0, step_reward=-0.01, shaping=0.1, task=None))]
+    #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
+    fn new<'py>(
+        py: Python<'py>,
+        start: Option<&Bound<'py, PyDict>>,
+        goal: Option<&Bound<'py, PyAny>>,
+        sizes: Option<&Bound<'py, PyAny>>,
+        max_steps: Option<&Bound<'py, PyAny>>,
+        goal_reward: f64,
+        step_reward: f64,
+        shaping: f64,
+        task: Option<(String, String)>,
+    ) -> PyResult<PyGridEnvCore> {
+        let default_sizes = DEFAULT_SIZES.into_pyobject(py)?.into_any();
+        let config = Config {
+            start,
+            goal,
+            sizes: sizes.unwrap_or(&default_sizes),
+            max_steps,
+            reward: reward(goal_reward, step_reward, shaping)?,
+            task,
         };
-        Ok(PyGridEnvCore { inner })
+        Ok(PyGridEnvCore {
+            inner: config.env()?,
+        })
     }
 
     /// The largest grid side an episode can have.
@@ -190,6 +272,144 @@ impl PyGridEnvCore {
             ))
         })?;
         pixels.into_pyarray(py).reshape([h, w, 3])
+    }
+}
+
+/// A vector env's buffers: observations, rewards, terminated and truncated flags.
+type Buffers<'py> = (
+    Bound<'py, PyArray2<i64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<bool>>,
+    Bound<'py, PyArray1<bool>>,
+);
+
+fn contiguous(e: numpy::AsSliceError) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// `n` grid envs stepped together in Rust: `RobotBallGridVecEnvCore(n, ...)`, the other
+/// arguments those of `RobotBallGridCore`. `reset` and `step` write into arrays the core owns
+/// (`obs` `(n, 8)` int64, `rewards`, `terminated`, `truncated`), overwritten by the next call.
+#[pyclass(module = "tracesynth._core", name = "RobotBallGridVecEnvCore")]
+pub(crate) struct PyGridVecEnvCore {
+    inner: GridVecEnv,
+    obs: Py<PyArray2<i64>>,
+    rewards: Py<PyArray1<f64>>,
+    terminated: Py<PyArray1<bool>>,
+    truncated: Py<PyArray1<bool>>,
+}
+
+#[pymethods]
+impl PyGridVecEnvCore {
+    /// Most envs in one vector env.
+    #[classattr]
+    const MAX_ENVS: usize = MAX_GRID_ENVS;
+
+    #[new]
+    #[pyo3(signature = (n, start=None, goal=None, sizes=None, max_steps=None, goal_reward=1.0, step_reward=-0.01, shaping=0.1, task=None))]
+    #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
+    fn new<'py>(
+        py: Python<'py>,
+        n: usize,
+        start: Option<&Bound<'py, PyDict>>,
+        goal: Option<&Bound<'py, PyAny>>,
+        sizes: Option<&Bound<'py, PyAny>>,
+        max_steps: Option<&Bound<'py, PyAny>>,
+        goal_reward: f64,
+        step_reward: f64,
+        shaping: f64,
+        task: Option<(String, String)>,
+    ) -> PyResult<PyGridVecEnvCore> {
+        let one = PyGridEnvCore::new(
+            py,
+            start,
+            goal,
+            sizes,
+            max_steps,
+            goal_reward,
+            step_reward,
+            shaping,
+            task,
+        )?;
+        let inner = GridVecEnv::new(one.inner, n).map_err(grid_error)?;
+        Ok(PyGridVecEnvCore {
+            obs: PyArray2::zeros(py, [n, GRID_OBSERVATION_LEN], false).unbind(),
+            rewards: PyArray1::zeros(py, n, false).unbind(),
+            terminated: PyArray1::zeros(py, n, false).unbind(),
+            truncated: PyArray1::zeros(py, n, false).unbind(),
+            inner,
+        })
+    }
+
+    /// The largest grid side an episode can have.
+    #[getter]
+    fn max_side(&self) -> u8 {
+        self.inner.envs()[0].max_side()
+    }
+
+    /// The buffers: `(obs, rewards, terminated, truncated)`.
+    fn buffers<'py>(&self, py: Python<'py>) -> Buffers<'py> {
+        (
+            self.obs.bind(py).clone(),
+            self.rewards.bind(py).clone(),
+            self.terminated.bind(py).clone(),
+            self.truncated.bind(py).clone(),
+        )
+    }
+
+    /// New episodes everywhere, their seeds drawn from `seed`; writes `obs`.
+    fn reset(&mut self, py: Python<'_>, seed: u64) -> PyResult<()> {
+        let mut obs = self.obs.bind(py).readwrite();
+        let obs = obs.as_slice_mut().map_err(contiguous)?;
+        guard(|| {
+            self.inner.reset(seed, obs);
+            Ok(())
+        })
+    }
+
+    /// Steps every env with its action (a 1-D int64 array of `0..6`, checked before any env
+    /// steps), next-step autoreset; writes the buffers.
+    fn step(&mut self, py: Python<'_>, actions: PyReadonlyArray1<'_, i64>) -> PyResult<()> {
+        let actions = actions.as_slice().map_err(contiguous)?;
+        let (mut obs, mut rewards) = (
+            self.obs.bind(py).readwrite(),
+            self.rewards.bind(py).readwrite(),
+        );
+        let (mut te, mut tr) = (
+            self.terminated.bind(py).readwrite(),
+            self.truncated.bind(py).readwrite(),
+        );
+        let (obs, rewards) = (
+            obs.as_slice_mut().map_err(contiguous)?,
+            rewards.as_slice_mut().map_err(contiguous)?,
+        );
+        let (te, tr) = (
+            te.as_slice_mut().map_err(contiguous)?,
+            tr.as_slice_mut().map_err(contiguous)?,
+        );
+        guard(|| {
+            self.inner
+                .step(actions, obs, rewards, te, tr)
+                .map_err(grid_error)
+        })
+    }
+
+    /// The seed of env `i`'s episode: a `RobotBallGridCore` reset with it plays the same
+    /// episode.
+    fn episode_seed(&self, i: usize) -> PyResult<u64> {
+        self.inner
+            .episode_seed(i)
+            .ok_or_else(|| PyValueError::new_err(format!("no env {i}")))
+    }
+
+    /// The state of env `i`, as a dict.
+    fn state<'py>(&self, py: Python<'py>, i: usize) -> PyResult<Bound<'py, PyDict>> {
+        let env = self
+            .inner
+            .envs()
+            .get(i)
+            .ok_or_else(|| PyValueError::new_err(format!("no env {i}")))?;
+        state_dict(py, env.state())
     }
 }
 

@@ -254,6 +254,11 @@ pub fn sample_of(obs: &[f32]) -> Sample {
 /// Batches at least this large step in parallel.
 const PARALLEL_FROM: usize = 64;
 
+/// Most envs in a [`ContinuousVecEnv`], 16,384: an env's physics world takes about 32 KB, so
+/// the largest batch about 540 MB; a larger batch is an error, not an allocation that can
+/// abort the process.
+pub const MAX_ENVS: usize = 1 << 14;
+
 /// `n` envs stepped together, with Gymnasium's next-step autoreset: an env whose episode
 /// ended on one step is reset by the next, which ignores its action and reports the new
 /// episode's first observation with reward 0.
@@ -268,12 +273,12 @@ pub struct ContinuousVecEnv {
 }
 
 impl ContinuousVecEnv {
-    /// `n` envs of `task`.
+    /// `n` envs of `task`. Errors when `n` is not in `1..=`[`MAX_ENVS`].
     pub fn new(task: &ReadyTask, params: WorldParams, n: usize) -> Result<Self, RobotBallError> {
-        if n == 0 {
-            return Err(RobotBallError::invalid(
-                "a vector env needs at least one env",
-            ));
+        if !(1..=MAX_ENVS).contains(&n) {
+            return Err(RobotBallError::invalid(format!(
+                "num_envs is {n}; it must be in 1..={MAX_ENVS} (MAX_ENVS)"
+            )));
         }
         Ok(ContinuousVecEnv {
             envs: (0..n)

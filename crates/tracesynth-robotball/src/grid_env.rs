@@ -22,6 +22,8 @@
 //! ```
 
 use crate::{run, GridDomain, GridState, Primitive, ReadyTask, RobotBallError};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use std::sync::Arc;
 use tracesynth_grammar::Program;
 
@@ -279,6 +281,125 @@ fn primitive_between(a: &GridState, b: &GridState) -> Option<Primitive> {
     Primitive::ALL.into_iter().find(|p| p.apply(*a) == *b)
 }
 
+/// Most envs in a [`GridVecEnv`], 65,536 (an env takes about 100 bytes): a larger batch is
+/// an error, not an allocation that can abort the process.
+pub const MAX_GRID_ENVS: usize = 1 << 16;
+
+/// `n` grid envs stepped together, with Gymnasium's next-step autoreset (as the Karel and
+/// continuous vector envs): an env whose episode ended on one step is reset by the next,
+/// which ignores its action and reports the new episode's first observation with reward 0.
+/// Env `i`'s episodes are those of the seeds [`GridVecEnv::episode_seed`] reports, drawn
+/// from the reset's seed.
+#[derive(Clone)]
+pub struct GridVecEnv {
+    envs: Vec<GridEnv>,
+    rng: ChaCha8Rng,
+    seeds: Vec<u64>,
+    ended: Vec<bool>,
+}
+
+impl GridVecEnv {
+    /// `n` copies of `env`. Errors when `n` is not in `1..=`[`MAX_GRID_ENVS`].
+    pub fn new(env: GridEnv, n: usize) -> Result<GridVecEnv, RobotBallError> {
+        if !(1..=MAX_GRID_ENVS).contains(&n) {
+            return Err(RobotBallError::invalid(format!(
+                "num_envs is {n}; it must be in 1..={MAX_GRID_ENVS} (MAX_GRID_ENVS)"
+            )));
+        }
+        Ok(GridVecEnv {
+            envs: vec![env; n],
+            rng: ChaCha8Rng::seed_from_u64(0),
+            seeds: vec![0; n],
+            ended: vec![false; n],
+        })
+    }
+
+    /// The envs.
+    pub fn envs(&self) -> &[GridEnv] {
+        &self.envs
+    }
+
+    /// The seed of env `i`'s episode: a [`GridEnv`] reset with it plays the same episode.
+    pub fn episode_seed(&self, i: usize) -> Option<u64> {
+        self.seeds.get(i).copied()
+    }
+
+    /// Starts new episodes everywhere, their seeds drawn from `seed`; writes all observations
+    /// (`OBSERVATION_LEN` per env).
+    pub fn reset(&mut self, seed: u64, obs: &mut [i64]) {
+        self.rng = ChaCha8Rng::seed_from_u64(seed);
+        for i in 0..self.envs.len() {
+            self.restart(i);
+        }
+        self.write_observations(obs);
+        self.ended.fill(false);
+    }
+
+    fn restart(&mut self, i: usize) {
+        self.seeds[i] = self.rng.random();
+        self.envs[i].reset(self.seeds[i]);
+    }
+
+    fn write_observations(&self, obs: &mut [i64]) {
+        for (env, out) in self.envs.iter().zip(obs.chunks_exact_mut(OBSERVATION_LEN)) {
+            for (o, v) in out.iter_mut().zip(env.observation()) {
+                *o = i64::from(v);
+            }
+        }
+    }
+
+    /// Steps every env with its action (an index into [`Primitive::ALL`]), writing
+    /// observations, rewards and end flags. Errors, stepping nothing, when an action is not
+    /// in `0..6` or a buffer has the wrong size.
+    pub fn step(
+        &mut self,
+        actions: &[i64],
+        obs: &mut [i64],
+        rewards: &mut [f64],
+        terminated: &mut [bool],
+        truncated: &mut [bool],
+    ) -> Result<(), RobotBallError> {
+        let n = self.envs.len();
+        if actions.len() != n
+            || obs.len() != OBSERVATION_LEN * n
+            || [rewards.len(), terminated.len(), truncated.len()] != [n; 3]
+        {
+            return Err(RobotBallError::invalid(format!(
+                "a step of {n} envs needs {n} actions and buffers for {n}"
+            )));
+        }
+        if let Some(bad) = actions.iter().find(|&&a| primitive(a).is_none()) {
+            return Err(RobotBallError::invalid(format!(
+                "action {bad} is not in 0..{}",
+                Primitive::ALL.len()
+            )));
+        }
+        for i in 0..n {
+            let s = if self.ended[i] {
+                self.restart(i);
+                GridStep {
+                    reward: 0.0,
+                    terminated: false,
+                    truncated: false,
+                }
+            } else {
+                self.envs[i].step(primitive(actions[i]).expect("checked above"))
+            };
+            (rewards[i], terminated[i], truncated[i]) = (s.reward, s.terminated, s.truncated);
+            self.ended[i] = s.terminated || s.truncated;
+        }
+        self.write_observations(obs);
+        Ok(())
+    }
+}
+
+/// The primitive of an action index, `None` outside `0..6`.
+pub fn primitive(action: i64) -> Option<Primitive> {
+    usize::try_from(action)
+        .ok()
+        .and_then(|a| Primitive::ALL.get(a).copied())
+}
+
 /// The primitives `program` performs from `start` that change the state, in order: the
 /// program as an open-loop policy, one action per step.
 pub fn program_actions(
@@ -488,5 +609,42 @@ mod tests {
         assert_eq!(at(1, 1), [220, 40, 40], "the ball");
         assert_eq!(at(3, 0), [40, 40, 40], "beyond the 3x3 grid");
         assert_ne!(at(2, 2), at(2, 0), "the goal stands out");
+    }
+
+    #[test]
+    fn a_vector_env_is_bounded_refuses_bad_actions_and_autoresets_next_step() {
+        let env = GridEnv::fixed(episode(), 2, GridReward::default());
+        for n in [0, MAX_GRID_ENVS + 1] {
+            let e = GridVecEnv::new(env.clone(), n).err().unwrap().to_string();
+            assert!(e.contains("(MAX_GRID_ENVS)"), "{e}");
+        }
+        let mut venv = GridVecEnv::new(env.clone(), 2).unwrap();
+        let mut obs = [0; 2 * OBSERVATION_LEN];
+        venv.reset(4, &mut obs);
+        let (mut r, mut te, mut tr) = ([0.0; 2], [false; 2], [false; 2]);
+        for bad in [[0, 6], [-1, 0]] {
+            let e = venv.step(&bad, &mut obs, &mut r, &mut te, &mut tr);
+            assert!(e.unwrap_err().to_string().contains("is not in 0..6"));
+        }
+        assert_eq!(venv.envs()[0].steps(), 0, "a refused step steps nothing");
+        let mut single = env;
+        single.reset(venv.episode_seed(0).unwrap());
+        for _ in 0..2 {
+            venv.step(&[0, 3], &mut obs, &mut r, &mut te, &mut tr)
+                .unwrap();
+            let s = single.step(Primitive::MoveRight);
+            assert_eq!((r[0], te[0], tr[0]), (s.reward, s.terminated, s.truncated));
+        }
+        assert_eq!(tr, [true, true], "the limit of 2 steps");
+        venv.step(&[0, 3], &mut obs, &mut r, &mut te, &mut tr)
+            .unwrap();
+        assert_eq!(
+            (r, te, tr),
+            ([0.0; 2], [false; 2], [false; 2]),
+            "the reset step"
+        );
+        assert_eq!(venv.envs()[1].steps(), 0);
+        let start = episode().start.robot;
+        assert_eq!((obs[0], obs[1]), (i64::from(start.0), i64::from(start.1)));
     }
 }

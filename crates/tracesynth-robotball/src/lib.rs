@@ -62,8 +62,8 @@ pub use dataset::{
 pub use error::RobotBallError;
 pub use generate::{carries, generate_grid, GridGenerator};
 pub use grid_env::{
-    program_actions, render_ascii, render_rgb, Episode, GridEnv, GridReward, GridStep, Sampler,
-    GRID_CELL_PIXELS, OBSERVATION_LEN as GRID_OBSERVATION_LEN,
+    primitive, program_actions, render_ascii, render_rgb, Episode, GridEnv, GridReward, GridStep,
+    GridVecEnv, Sampler, GRID_CELL_PIXELS, MAX_GRID_ENVS, OBSERVATION_LEN as GRID_OBSERVATION_LEN,
 };
 pub use task::{Instance, ReadyTask, Task, TaskSet, WorldParams};
 

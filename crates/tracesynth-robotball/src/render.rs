@@ -55,12 +55,31 @@ pub const ROBOT: Rgb = [30, 90, 220];
 /// The robot's ring while it holds the ball.
 pub const ROBOT_HOLDING: Rgb = [235, 150, 0];
 
+/// Largest cell size drawn, 256 pixels: a larger `cell` is an error.
+pub const MAX_CELL_PIXELS: usize = 256;
+
+/// Largest frame drawn, 256 MiB (the largest canvas, 255 cells, at the default 32 pixels per
+/// cell is 203 MB): a larger frame is an error, not an allocation that can abort the process.
+pub const MAX_FRAME_BYTES: usize = 1 << 28;
+
 /// `(height, width)` of a frame of a `canvas`-cell canvas at `cell` pixels per cell (clamped
-/// to at least 8), border included, or `None` when it overflows `usize`.
-pub fn frame_size(canvas: u8, cell: usize) -> Option<(usize, usize)> {
-    let side = (usize::from(canvas) + 2).checked_mul(cell.max(MIN_CELL))?;
-    side.checked_mul(side)?.checked_mul(3)?;
-    Some((side, side))
+/// to at least 8), border included. Errs when `cell` is above [`MAX_CELL_PIXELS`] or the frame
+/// would have more than [`MAX_FRAME_BYTES`].
+pub fn frame_size(canvas: u8, cell: usize) -> Result<(usize, usize), RobotBallError> {
+    if cell > MAX_CELL_PIXELS {
+        return Err(RobotBallError::invalid(format!(
+            "cell is {cell} pixels; it must be at most {MAX_CELL_PIXELS} (MAX_CELL_PIXELS)"
+        )));
+    }
+    // Both factors are bounded (the canvas by 255, the cell by MAX_CELL_PIXELS): no overflow.
+    let side = (usize::from(canvas) + 2) * cell.max(MIN_CELL);
+    if side * side * 3 > MAX_FRAME_BYTES {
+        return Err(RobotBallError::invalid(format!(
+            "a {canvas}-cell canvas of {cell}-pixel cells is a frame of more than \
+             {MAX_FRAME_BYTES} bytes (MAX_FRAME_BYTES); use a smaller cell"
+        )));
+    }
+    Ok((side, side))
 }
 
 /// The world drawn on a `canvas`-cell canvas, the goal cell `goal` highlighted (see the
@@ -111,11 +130,7 @@ fn checked_size(
             n = world.size()
         )));
     }
-    frame_size(canvas, cell).ok_or_else(|| {
-        RobotBallError::invalid(format!(
-            "a {canvas}-cell canvas of {cell}-pixel cells is too large"
-        ))
-    })
+    frame_size(canvas, cell)
 }
 
 /// Draws into `out`, a frame `width` pixels square; the caller checked the sizes.
@@ -238,7 +253,7 @@ mod tests {
         let w = world((0, 0), (1, 1), 4);
         let (pixels, h, wd) = render_rgb(&w, (3, 0), 7, S).unwrap();
         assert_eq!((h, wd, pixels.len()), (9 * S, 9 * S, 9 * S * 9 * S * 3));
-        assert_eq!(frame_size(7, 3), Some((72, 72)));
+        assert_eq!(frame_size(7, 3).unwrap(), (72, 72));
         let (pixels, h, _) = render_rgb(&w, (3, 0), 4, 1).unwrap();
         assert_eq!((h, pixels.len()), (48, 48 * 48 * 3));
         assert!(
@@ -246,6 +261,12 @@ mod tests {
             "a 4x4 arena on 3 cells"
         );
         assert!(render_rgb(&w, (3, 0), 4, usize::MAX).is_err());
+        let (side, _) = frame_size(255, 32).unwrap();
+        assert_eq!(side, 257 * 32, "the default cell fits the largest canvas");
+        let big = frame_size(255, MAX_CELL_PIXELS).unwrap_err().to_string();
+        assert!(big.contains("MAX_FRAME_BYTES"), "{big}");
+        let huge = frame_size(4, MAX_CELL_PIXELS + 1).unwrap_err().to_string();
+        assert!(huge.contains("at most 256 (MAX_CELL_PIXELS)"), "{huge}");
     }
 
     #[test]
