@@ -289,7 +289,8 @@ mod tests {
     use super::*;
     use crate::semantics::Budget;
     use crate::{
-        execute_code, parse, random_program, run_in_place, KarelGrammar, Outcome, RandomWorld,
+        execute_code, parse, random_program, run_in_place, KarelGrammar, Observer, Outcome,
+        RandomWorld, Recorder, MAX_TRACE_BYTES,
     };
     use proptest::prelude::*;
     use Action::{Move, PickMarker, PutMarker, TurnLeft, TurnRight};
@@ -301,7 +302,8 @@ mod tests {
     fn check(code: &[Op], start: &World, semantics: &Semantics) -> Vec<Action> {
         let mut cursor = ProgramCursor::new(code.to_vec(), semantics).unwrap();
         let mut world = start.clone();
-        let mut trace = vec![start.clone()];
+        let mut trace = Recorder::new(start, MAX_TRACE_BYTES);
+        assert!(trace.changed(start).is_continue());
         let mut actions = Vec::new();
         let mut crash = None;
         while let Some(action) = cursor.next_action(&world) {
@@ -317,7 +319,11 @@ mod tests {
         assert_eq!(cursor.next_action(&world), None, "and stays finished");
         let whole = execute_code(code, start, semantics, true);
         assert_eq!(actions.len() as u64, whole.actions, "actions {actions:?}");
-        assert_eq!(trace, whole.trace, "trace of actions {actions:?}");
+        assert_eq!(
+            trace.into_snapshots(),
+            whole.trace,
+            "trace of actions {actions:?}"
+        );
         assert_eq!(world, whole.final_world);
         let crashed = match whole.outcome {
             Outcome::Crashed(c) => Some(c),

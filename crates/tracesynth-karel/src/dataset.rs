@@ -46,7 +46,7 @@ use crate::ast::KarelProgram;
 use crate::error::KarelError;
 use crate::generate::Generator;
 use crate::grammar::KarelGrammar;
-use crate::interp::{execute, Outcome};
+use crate::interp::{execute, execute_code, execute_traced, snapshot_bytes, Outcome};
 use crate::semantics::Semantics;
 use crate::syntax::parse;
 use crate::world::World;
@@ -378,6 +378,7 @@ fn read_problem(
     }
     let world =
         |field: String, text: &str| World::from_ascii(text).map_err(|e| at(&field, e.to_string()));
+    let code = program.compile();
     let mut examples = Vec::with_capacity(raw.examples.len());
     for (j, e) in raw.examples.iter().enumerate() {
         let input = world(format!("examples[{j}].input"), &e.input)?;
@@ -394,7 +395,9 @@ fn read_problem(
                 "the trace must start with the input and end with the output".into(),
             ));
         }
-        let run = execute(&program, &input, &semantics, true);
+        // Recording no more states than the file's trace bounds the run's memory by the file's.
+        let room = trace.len() * snapshot_bytes(&input);
+        let run = execute_traced(&code, &input, &semantics, room);
         if run.outcome != Outcome::Finished || run.trace != trace {
             return Err(at(
                 &format!("examples[{j}]"),
@@ -414,7 +417,7 @@ fn read_problem(
     for (j, h) in raw.held_out.iter().enumerate() {
         let input = world(format!("held_out[{j}].input"), &h.input)?;
         let output = world(format!("held_out[{j}].output"), &h.output)?;
-        let run = execute(&program, &input, &semantics, false);
+        let run = execute_code(&code, &input, &semantics, false);
         if run.outcome != Outcome::Finished || run.final_world != output {
             return Err(at(
                 &format!("held_out[{j}]"),

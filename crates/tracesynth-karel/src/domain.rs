@@ -9,6 +9,7 @@ use crate::semantics::Semantics;
 use crate::world::World;
 use std::cell::RefCell;
 use std::hash::Hasher;
+use std::ops::ControlFlow;
 use tracesynth_engine::{Contexts, Domain, Problem, Step, TraceSupport};
 use tracesynth_grammar::{Grammar, NonterminalId, RuleId};
 
@@ -41,8 +42,9 @@ thread_local! {
 struct Steps<'a>(&'a mut dyn FnMut(&World));
 
 impl Observer for Steps<'_> {
-    fn changed(&mut self, world: &World) {
-        (self.0)(world)
+    fn changed(&mut self, world: &World) -> ControlFlow<()> {
+        (self.0)(world);
+        ControlFlow::Continue(())
     }
 }
 

@@ -8,7 +8,8 @@
 //! ([`ProgramCounts`]), and `worlds` random worlds (plus `held_out` more). It runs the program
 //! on them with traces by the thesis' snapshot rule and accepts it when
 //!
-//! - it finishes on every world (no crash, no limit);
+//! - it finishes on every world (no crash, no limit), its traces holding at most
+//!   [`MAX_TRACE_BYTES`] of snapshots together (so a problem's demonstrations are bounded);
 //! - **pick-then-drop** (when asked): on at least one world the hero picks a marker at a cell
 //!   A, moves at least once, then drops one at a different cell B, never picks at B afterwards,
 //!   and at the end B holds more markers than at the start and A fewer;
@@ -26,13 +27,20 @@
 //! as `(turnLeft; IF(noMarkersPresent, turnRight))`).
 //!
 //! Attempts run in parallel batches but are accepted in attempt order, so the dataset depends
-//! only on the parameters, never on the thread count.
+//! only on the parameters, never on the thread count. A batch keeps of each attempt only its
+//! text and verdict, and the few attempts taken are run again for their demonstrations, so
+//! memory is bounded by the attempts in flight (one per thread, each at most
+//! [`MAX_TRACE_BYTES`] of traces and its worlds) and the problems taken.
+//!
+//! The work is bounded too: besides `max_attempts`, a pair stops after the attempts that draw
+//! [`MAX_GENERATION_CELLS`] world cells, each attempt drawing `worlds + held_out` worlds of
+//! `rows x cols` cells, so large worlds get fewer attempts.
 
 use crate::ast::KarelProgram;
 use crate::dataset::{BenchmarkProblem, Dataset, HeldOut};
 use crate::error::KarelError;
 use crate::grammar::KarelGrammar;
-use crate::interp::{execute, Outcome};
+use crate::interp::{execute_code, execute_traced, snapshot_bytes, Outcome, MAX_TRACE_BYTES};
 use crate::semantics::Semantics;
 use crate::world::{RandomWorld, World};
 use rand::{RngExt, SeedableRng};
@@ -125,6 +133,11 @@ pub const MAX_WORLDS: usize = 100;
 /// The most markers a random world of the generator scatters (255): they may all stack on
 /// one cell, which holds at most 255.
 pub const MAX_MARKERS: u32 = 255;
+
+/// The most world cells the attempts of one (depth, action target) pair draw: 2^30, above
+/// the 720 million of the default 2,000,000 attempts of 10 worlds of 6x6, so that on large
+/// worlds the attempts stop long before `max_attempts` (2,752 attempts of 6 worlds of 255x255).
+pub const MAX_GENERATION_CELLS: u64 = 1 << 30;
 
 /// What every attempt shares: the parameters, the grammar, the semantics and the counts.
 struct Context<'a> {
@@ -265,35 +278,136 @@ fn for_target(
     // `found` takes at most `share` texts that a spare may share, so twice `share` distinct
     // spares leave enough.
     let mut spare_texts = HashSet::new();
+    let mut rejected = Rejections::default();
+    let attempts = attempt_cap(params);
     let mut next = 0;
-    while found.len() < share && next < params.max_attempts {
-        let end = (next + BATCH).min(params.max_attempts);
-        let batch: Vec<Option<Accepted>> = (next..end).into_par_iter().map(attempt).collect();
-        next = end;
-        for accepted in batch.into_iter().flatten() {
-            let text = accepted.program.to_string();
-            if !accepted.carried {
-                if spare.len() < 2 * share && !seen.contains(&text) && spare_texts.insert(text) {
-                    spare.push(accepted);
+    while found.len() < share && next < attempts {
+        let end = (next + BATCH).min(attempts);
+        let batch: Vec<Result<(String, bool), Rejection>> = (next..end)
+            .into_par_iter()
+            .map(|k| attempt(k).map(|a| (a.program.to_string(), a.carried)))
+            .collect();
+        for (k, verdict) in (next..end).zip(batch) {
+            let (text, carried) = match verdict {
+                Ok(passed) => passed,
+                Err(why) => {
+                    rejected.count(why);
+                    continue;
+                }
+            };
+            if !carried {
+                if spare.len() < 2 * share
+                    && !seen.contains(&text)
+                    && spare_texts.insert(text.clone())
+                {
+                    spare.push((k, text));
                 }
             } else if found.len() < share && seen.insert(text) {
-                found.push(accepted);
+                found.push(k);
             }
         }
+        next = end;
     }
-    for accepted in spare {
-        if found.len() < share && seen.insert(accepted.program.to_string()) {
-            found.push(accepted);
+    for (k, text) in spare {
+        if found.len() < share && seen.insert(text) {
+            found.push(k);
         }
     }
     if found.len() < share {
         return Err(KarelError::invalid(format!(
-            "only {} of {share} problems of depth {depth} (action target {target}) in {} attempts; relax the filters or raise max_attempts",
+            "only {} of {share} problems of depth {depth} (action target {target}) in {next} attempts{}{}; {}",
             found.len(),
-            params.max_attempts
+            rejected.describe(),
+            capped(params, attempts),
+            if attempts < params.max_attempts {
+                "relax the filters or use fewer or smaller worlds"
+            } else {
+                "relax the filters or raise max_attempts"
+            }
         )));
     }
-    Ok(found)
+    // Attempts are deterministic: one that passed passes again, with the same demonstrations.
+    Ok(found
+        .into_iter()
+        .map(|k| attempt(k).unwrap_or_else(|_| unreachable!("attempt {k} passed once")))
+        .collect())
+}
+
+/// The attempts a pair may make: `max_attempts`, or fewer when they would draw more than
+/// [`MAX_GENERATION_CELLS`] world cells.
+fn attempt_cap(params: &Generator) -> u64 {
+    let cells =
+        (params.worlds + params.held_out) as u64 * (params.world.rows * params.world.cols) as u64;
+    params.max_attempts.min(MAX_GENERATION_CELLS / cells.max(1))
+}
+
+/// How the attempt count of a failed pair came to be below `max_attempts`, or nothing.
+fn capped(params: &Generator, attempts: u64) -> String {
+    if attempts >= params.max_attempts {
+        return String::new();
+    }
+    format!(
+        " (max_attempts cut to the attempts whose {} worlds of {}x{} draw at most 2^30 world cells, MAX_GENERATION_CELLS)",
+        params.worlds + params.held_out,
+        params.world.rows,
+        params.world.cols
+    )
+}
+
+/// Why an attempt gave no problem, as far as a failed generation reports it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Rejection {
+    /// Its demonstrations' traces needed more than [`MAX_TRACE_BYTES`].
+    TraceLimit,
+    /// A run reached the semantics' budget.
+    Budget,
+    /// Anything else: no program or world drawn, a crash, a filter.
+    Other,
+}
+
+/// The rejections a failed generation names: those by a bound.
+#[derive(Default)]
+struct Rejections {
+    trace_limit: u64,
+    budget: u64,
+}
+
+impl Rejections {
+    fn count(&mut self, why: Rejection) {
+        match why {
+            Rejection::TraceLimit => self.trace_limit += 1,
+            Rejection::Budget => self.budget += 1,
+            Rejection::Other => {}
+        }
+    }
+
+    /// `" (n ended at the trace limit ..., m ended at the semantics' budget)"`, or nothing.
+    fn describe(&self) -> String {
+        let mut parts = Vec::new();
+        if self.trace_limit > 0 {
+            parts.push(format!(
+                "{} ended at the trace limit of {MAX_TRACE_BYTES} bytes of snapshots per problem (MAX_TRACE_BYTES)",
+                self.trace_limit
+            ));
+        }
+        if self.budget > 0 {
+            parts.push(format!("{} ended at the semantics' budget", self.budget));
+        }
+        if parts.is_empty() {
+            return String::new();
+        }
+        format!(" ({})", parts.join(", "))
+    }
+}
+
+/// An attempt's rejection when a run ended with `outcome`, or `Ok` when it finished.
+fn finished(outcome: Outcome) -> Result<(), Rejection> {
+    match outcome {
+        Outcome::Finished => Ok(()),
+        Outcome::TraceLimit => Err(Rejection::TraceLimit),
+        Outcome::Limit(_) => Err(Rejection::Budget),
+        Outcome::Crashed(_) => Err(Rejection::Other),
+    }
 }
 
 /// A program that passed the filters, with its demonstrations.
@@ -305,28 +419,32 @@ struct Accepted {
     carried: bool,
 }
 
-fn attempt(ctx: &Context, depth: usize, target: usize, seed: u64) -> Option<Accepted> {
+fn attempt(ctx: &Context, depth: usize, target: usize, seed: u64) -> Result<Accepted, Rejection> {
     let (params, semantics) = (ctx.params, ctx.semantics);
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let tree = ctx
         .counts
-        .sample(&mut rng, ctx.grammar.grammar().start(), depth)?;
-    let program = ctx.grammar.from_tree(&tree).ok()?;
+        .sample(&mut rng, ctx.grammar.grammar().start(), depth)
+        .ok_or(Rejection::Other)?;
+    let program = ctx.grammar.from_tree(&tree).map_err(|_| Rejection::Other)?;
     let mut world = || {
         World::random(&params.world, rng.random::<u64>())
             .map(|w| w.with_bag(params.bag))
-            .ok()
+            .map_err(|_| Rejection::Other)
     };
-    let inputs: Vec<World> = (0..params.worlds).map(|_| world()).collect::<Option<_>>()?;
+    let inputs: Vec<World> = (0..params.worlds)
+        .map(|_| world())
+        .collect::<Result<_, _>>()?;
     let held: Vec<World> = (0..params.held_out)
         .map(|_| world())
-        .collect::<Option<_>>()?;
+        .collect::<Result<_, _>>()?;
+    let code = program.compile();
+    let mut room = MAX_TRACE_BYTES;
     let mut examples = Vec::with_capacity(inputs.len());
     for input in inputs {
-        let run = execute(&program, &input, semantics, true);
-        if run.outcome != Outcome::Finished {
-            return None;
-        }
+        let run = execute_traced(&code, &input, semantics, room);
+        finished(run.outcome)?;
+        room -= run.trace.len() * snapshot_bytes(&input);
         examples.push(Example {
             input,
             trace: run.trace,
@@ -337,20 +455,18 @@ fn attempt(ctx: &Context, depth: usize, target: usize, seed: u64) -> Option<Acce
     let counted = examples.iter().any(|e| e.trace.len() > target);
     let carried = !params.pick_then_drop || examples.iter().any(|e| pick_then_drop(&e.trace));
     if !counted || !(carried || params.fill_without_pick_then_drop) {
-        return None;
+        return Err(Rejection::Other);
     }
     let mut held_out = Vec::with_capacity(held.len());
     for input in held {
-        let run = execute(&program, &input, semantics, false);
-        if run.outcome != Outcome::Finished {
-            return None;
-        }
+        let run = execute_code(&code, &input, semantics, false);
+        finished(run.outcome)?;
         held_out.push(HeldOut {
             input,
             output: run.final_world,
         });
     }
-    Some(Accepted {
+    Ok(Accepted {
         program,
         examples,
         held_out,
@@ -413,7 +529,7 @@ pub fn pick_then_drop(trace: &[World]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::parse;
+    use crate::{execute, parse};
 
     fn trace(program: &str, world: &str) -> Vec<World> {
         let g = KarelGrammar::by_name("thesis").unwrap();
@@ -611,5 +727,48 @@ mod tests {
         // Depth 3 has fewer than 50 programs of at most 12 nodes.
         let few = error(|p| p.depths = vec![3]);
         assert!(few.contains("fewer than per_depth (50)"), "{few}");
+    }
+
+    #[test]
+    fn large_worlds_cut_the_attempts_to_the_cell_bound() {
+        let large = |worlds, held_out| Generator {
+            worlds,
+            held_out,
+            world: RandomWorld {
+                rows: 255,
+                cols: 255,
+                ..RandomWorld::default()
+            },
+            ..Generator::default()
+        };
+        // One attempt draws 6 worlds of 65,025 cells; 2^30 cells make 2,752 attempts.
+        assert_eq!(attempt_cap(&large(1, 5)), 2752);
+        assert_eq!(attempt_cap(&Generator::default()), 2_000_000);
+        let few = Generator {
+            max_attempts: 10,
+            ..large(1, 5)
+        };
+        assert_eq!(attempt_cap(&few), 10);
+        assert!(capped(&few, 10).is_empty());
+        assert!(capped(&large(1, 5), 2752).contains("MAX_GENERATION_CELLS"));
+    }
+
+    #[test]
+    fn a_failed_generation_names_the_bounds_that_fired() {
+        let mut r = Rejections::default();
+        assert_eq!(r.describe(), "");
+        r.count(Rejection::Other);
+        assert_eq!(r.describe(), "");
+        r.count(Rejection::TraceLimit);
+        r.count(Rejection::Budget);
+        r.count(Rejection::Budget);
+        let d = r.describe();
+        assert!(
+            d.contains("1 ended at the trace limit of 67108864 bytes"),
+            "{d}"
+        );
+        assert!(d.contains("2 ended at the semantics' budget"), "{d}");
+        assert_eq!(finished(Outcome::TraceLimit), Err(Rejection::TraceLimit));
+        assert_eq!(finished(Outcome::Finished), Ok(()));
     }
 }

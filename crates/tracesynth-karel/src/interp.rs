@@ -8,6 +8,13 @@
 //! action that changed the state. Failed actions change nothing and leave no snapshot, so
 //! consecutive snapshots always differ.
 //!
+//! A recorded trace is bounded: it holds at most [`MAX_TRACE_BYTES`] of snapshots by default
+//! (any bound with [`execute_traced`]), each counted as [`snapshot_bytes`]. A change that
+//! finds the trace full ends the run with [`Outcome::TraceLimit`]: the trace then holds the
+//! first `max_trace_bytes / snapshot_bytes` states and the final world is the state that did
+//! not fit. Without the bound, a run within the thesis' budget of 10,000,000 events could
+//! record millions of snapshots (gigabytes on a 32x32 world).
+//!
 //! ```
 //! use tracesynth_karel::{execute, parse, KarelGrammar, Outcome, Semantics, World};
 //! let g = KarelGrammar::by_name("thesis").unwrap();
@@ -27,6 +34,18 @@ use crate::semantics::{BagRule, Counting, FailureRule, Semantics};
 use crate::world::World;
 use serde::{Deserialize, Serialize};
 use std::fmt;
+use std::ops::ControlFlow;
+
+/// The default bound of a recorded trace, in bytes of snapshots ([`snapshot_bytes`]): 64 MiB,
+/// some 310,000 snapshots of an 8x8 world, 510 of the largest (255x255), and thousands of
+/// times the longest trace of the shipped datasets.
+pub const MAX_TRACE_BYTES: usize = 64 << 20;
+
+/// What one snapshot of `world` counts against a trace bound: the world value itself and one
+/// byte per cell for its walls and one for its markers, which is what a clone allocates.
+pub fn snapshot_bytes(world: &World) -> usize {
+    std::mem::size_of::<World>() + 2 * world.rows() * world.cols()
+}
 
 /// Why a run crashed (only under [`FailureRule::Crash`], except [`Crash::MarkerOverflow`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -67,6 +86,9 @@ pub enum Outcome {
     Crashed(Crash),
     /// The semantics' budget ran out; the world is as far as the run got.
     Limit(Counting),
+    /// The recorded trace was full (see [`execute_traced`]), or an [`Observer`] stopped the
+    /// run; the world is as far as the run got, one change past the trace's last snapshot.
+    TraceLimit,
 }
 
 impl Outcome {
@@ -75,7 +97,7 @@ impl Outcome {
         match self {
             Outcome::Finished => "finished",
             Outcome::Crashed(_) => "crashed",
-            Outcome::Limit(_) => "limit",
+            Outcome::Limit(_) | Outcome::TraceLimit => "limit",
         }
     }
 
@@ -86,6 +108,7 @@ impl Outcome {
             Outcome::Crashed(c) => Some(c.to_string()),
             Outcome::Limit(Counting::StatementCalls) => Some("statement-call limit".into()),
             Outcome::Limit(Counting::Events) => Some("event limit".into()),
+            Outcome::TraceLimit => Some("trace limit".into()),
         }
     }
 }
@@ -101,8 +124,9 @@ impl fmt::Display for Outcome {
 
 /// Receives the world after every action that changed it.
 pub trait Observer {
-    /// Called after an action changed `world`.
-    fn changed(&mut self, world: &World);
+    /// Called after an action changed `world`; [`ControlFlow::Break`] ends the run with
+    /// [`Outcome::TraceLimit`].
+    fn changed(&mut self, world: &World) -> ControlFlow<()>;
 }
 
 /// The observer that records nothing; runs with it allocate nothing.
@@ -111,13 +135,48 @@ pub struct NoTrace;
 
 impl Observer for NoTrace {
     #[inline(always)]
-    fn changed(&mut self, _: &World) {}
+    fn changed(&mut self, _: &World) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
 }
 
-/// The observer that records every snapshot (without the initial state).
-impl Observer for Vec<World> {
-    fn changed(&mut self, world: &World) {
-        self.push(world.clone());
+/// The observer that records every snapshot, up to a number of them fixed when it is made;
+/// the change that finds it full stops the run.
+#[derive(Clone, Debug)]
+pub struct Recorder {
+    snapshots: Vec<World>,
+    capacity: usize,
+}
+
+impl Recorder {
+    /// A recorder of at most `max_bytes` of snapshots ([`snapshot_bytes`]) of worlds the size
+    /// of `world` (a run never changes the size).
+    pub fn new(world: &World, max_bytes: usize) -> Recorder {
+        Recorder {
+            snapshots: Vec::new(),
+            capacity: max_bytes / snapshot_bytes(world),
+        }
+    }
+
+    /// The snapshots recorded, in order.
+    pub fn into_snapshots(self) -> Vec<World> {
+        self.snapshots
+    }
+}
+
+impl Observer for Recorder {
+    fn changed(&mut self, world: &World) -> ControlFlow<()> {
+        let len = self.snapshots.len();
+        if len == self.capacity {
+            return ControlFlow::Break(());
+        }
+        if len == self.snapshots.capacity() {
+            // Doubling, but never past the capacity, so the buffer stays within the bound.
+            self.snapshots
+                .reserve_exact(len.clamp(1, self.capacity - len));
+        }
+        self.snapshots.push(world.clone());
+        ControlFlow::Continue(())
     }
 }
 
@@ -147,7 +206,8 @@ pub struct Execution {
     pub condition_checks: u64,
 }
 
-/// Runs `program` on a copy of `world`; with `trace`, records the thesis' trace.
+/// Runs `program` on a copy of `world`; with `trace`, records the thesis' trace, at most
+/// [`MAX_TRACE_BYTES`] of it.
 pub fn execute(
     program: &KarelProgram,
     world: &World,
@@ -160,20 +220,46 @@ pub fn execute(
 /// [`execute`] for a program already compiled ([`KarelProgram::compile`]), so that a program
 /// run many times is compiled once.
 pub fn execute_code(code: &[Op], world: &World, semantics: &Semantics, trace: bool) -> Execution {
+    if trace {
+        return execute_traced(code, world, semantics, MAX_TRACE_BYTES);
+    }
     let mut final_world = world.clone();
-    let mut snapshots = Vec::new();
-    let stats = if trace {
-        snapshots.push(world.clone());
-        run_in_place(code, &mut final_world, semantics, &mut snapshots)
-    } else {
-        run_in_place(code, &mut final_world, semantics, &mut NoTrace)
+    let stats = run_in_place(code, &mut final_world, semantics, &mut NoTrace);
+    Execution::new(final_world, Vec::new(), stats)
+}
+
+/// [`execute_code`] with the trace recorded up to `max_trace_bytes` of snapshots
+/// ([`snapshot_bytes`] each, the initial state included): a run whose trace would need more
+/// ends with [`Outcome::TraceLimit`], and one whose initial state does not fit ends before its
+/// first step.
+pub fn execute_traced(
+    code: &[Op],
+    world: &World,
+    semantics: &Semantics,
+    max_trace_bytes: usize,
+) -> Execution {
+    let mut final_world = world.clone();
+    let mut recorder = Recorder::new(world, max_trace_bytes);
+    let stats = match recorder.changed(world) {
+        ControlFlow::Continue(()) => run_in_place(code, &mut final_world, semantics, &mut recorder),
+        ControlFlow::Break(()) => RunStats {
+            outcome: Outcome::TraceLimit,
+            actions: 0,
+            condition_checks: 0,
+        },
     };
-    Execution {
-        final_world,
-        trace: snapshots,
-        outcome: stats.outcome,
-        actions: stats.actions,
-        condition_checks: stats.condition_checks,
+    Execution::new(final_world, recorder.into_snapshots(), stats)
+}
+
+impl Execution {
+    fn new(final_world: World, trace: Vec<World>, stats: RunStats) -> Execution {
+        Execution {
+            final_world,
+            trace,
+            outcome: stats.outcome,
+            actions: stats.actions,
+            condition_checks: stats.condition_checks,
+        }
     }
 }
 
@@ -228,6 +314,7 @@ fn run_machine<O: Observer, const CALLS: bool>(
             Ok(()) => Outcome::Finished,
             Err(Stop::Crash(c)) => Outcome::Crashed(c),
             Err(Stop::Limit(c)) => Outcome::Limit(c),
+            Err(Stop::TraceFull) => Outcome::TraceLimit,
         },
         actions: m.actions,
         condition_checks: m.checks,
@@ -237,6 +324,7 @@ fn run_machine<O: Observer, const CALLS: bool>(
 enum Stop {
     Crash(Crash),
     Limit(Counting),
+    TraceFull,
 }
 
 type Step = Result<(), Stop>;
@@ -380,7 +468,9 @@ impl<O: Observer, const CALLS: bool> Machine<'_, O, CALLS> {
             Err(Crash::MarkerOverflow) => return Err(Stop::Crash(Crash::MarkerOverflow)),
             Err(crash) => return self.fail(crash),
         }
-        self.observer.changed(self.world);
+        if self.observer.changed(self.world).is_break() {
+            return Err(Stop::TraceFull);
+        }
         self.event()
     }
 }
@@ -571,6 +661,57 @@ mod tests {
             execute(&twice, &w, &sem, false).outcome,
             Outcome::Crashed(Crash::MarkerOverflow)
         );
+    }
+
+    /// Snapshot bytes of a world of `rows x cols`, from the world's layout: the value itself,
+    /// then one `bool` wall flag and one `u8` marker count per cell.
+    fn layout_bytes(rows: usize, cols: usize) -> usize {
+        std::mem::size_of::<World>() + rows * cols * (size_of::<bool>() + size_of::<u8>())
+    }
+
+    #[test]
+    fn a_trace_holds_as_many_snapshots_as_its_bytes_allow() {
+        let w = World::new(4, 7).unwrap();
+        let spin = KarelProgram {
+            body: vec![Stmt::Repeat(5, vec![Stmt::Action(Action::TurnLeft); 5])],
+        }
+        .compile();
+        for fit in [0, 1, 2, 17] {
+            let bytes = fit * layout_bytes(4, 7);
+            for bound in [bytes, bytes + layout_bytes(4, 7) - 1] {
+                let ex = execute_traced(&spin, &w, &Semantics::thesis(), bound);
+                assert_eq!(ex.outcome, Outcome::TraceLimit);
+                assert_eq!(ex.trace.len(), fit, "bound {bound}");
+                // The start and `fit - 1` turns are recorded; the next turn did not fit.
+                assert_eq!(ex.actions, fit as u64);
+                let turns = fit % 4;
+                let expected = (0..turns).fold(w.direction(), |d, _| d.left());
+                assert_eq!(ex.final_world.direction(), expected);
+            }
+        }
+        let all = execute_traced(&spin, &w, &Semantics::thesis(), 26 * layout_bytes(4, 7));
+        assert_eq!((all.outcome, all.trace.len()), (Outcome::Finished, 26));
+        assert_eq!(all.outcome.reason(), None);
+        let cut = execute_traced(&spin, &w, &Semantics::thesis(), 25 * layout_bytes(4, 7));
+        assert_eq!(cut.outcome.to_string(), "limit (trace limit)");
+    }
+
+    #[test]
+    fn the_default_trace_bound_stops_a_run_of_millions_of_changes() {
+        let w = World::new(32, 32).unwrap();
+        let ex = run_nested_repeats(&w, true);
+        assert_eq!(ex.outcome, Outcome::TraceLimit);
+        assert_eq!(ex.trace.len(), MAX_TRACE_BYTES / layout_bytes(32, 32));
+        let untraced = run_nested_repeats(&w, false);
+        assert_eq!(untraced.outcome, Outcome::Limit(Counting::Events));
+    }
+
+    /// 11 nested `REPEAT(R=5, ...)` around a turn, issue 15's reproducer: 5^11 turns.
+    fn run_nested_repeats(w: &World, trace: bool) -> Execution {
+        let body = (0..11).fold(vec![Stmt::Action(Action::TurnLeft)], |body, _| {
+            vec![Stmt::Repeat(5, body)]
+        });
+        execute(&KarelProgram { body }, w, &Semantics::thesis(), trace)
     }
 
     #[test]

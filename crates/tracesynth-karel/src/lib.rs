@@ -76,7 +76,8 @@ pub use generate::{
 };
 pub use grammar::{GrammarStyle, KarelGrammar};
 pub use interp::{
-    execute, execute_code, run_in_place, Crash, Execution, NoTrace, Observer, Outcome, RunStats,
+    execute, execute_code, execute_traced, run_in_place, snapshot_bytes, Crash, Execution, NoTrace,
+    Observer, Outcome, Recorder, RunStats, MAX_TRACE_BYTES,
 };
 pub use obs::channels;
 pub use prior::{LlmSamples, Prior, PriorSource, StandInPrior};

@@ -31,9 +31,10 @@ use std::sync::{mpsc, LazyLock};
 use std::time::Duration;
 use tracesynth_grammar::Program;
 use tracesynth_karel::{
-    execute, parse, random_program, Action, BagRule, Block, Cond, Counting, Crash, Direction,
-    Execution, FailureRule, GrammarStyle, KarelError, KarelProgram, NoTrace, Outcome, Position,
-    RandomWorld, Semantics, Stmt, Test, World, MAX_NESTING, MAX_RANDOM_DEPTH,
+    execute, parse, random_program, snapshot_bytes, Action, BagRule, Block, Cond, Counting, Crash,
+    Direction, Execution, FailureRule, GrammarStyle, KarelError, KarelProgram, NoTrace, Observer,
+    Outcome, Position, RandomWorld, Recorder, Semantics, Stmt, Test, World, MAX_NESTING,
+    MAX_RANDOM_DEPTH, MAX_TRACE_BYTES,
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -487,7 +488,7 @@ fn check_against_reference(
     let result = reference.block(&p.body);
     let context = || format!("{} under {} on\n{}", p, sem.name, w.to_ascii());
     match ex.outcome {
-        Outcome::Limit(_) => {
+        Outcome::Limit(_) | Outcome::TraceLimit => {
             prop_assert!(
                 reference.trace.starts_with(&ex.trace),
                 "the budgeted trace is not a prefix of the reference trace: {}",
@@ -625,6 +626,9 @@ fn check_run(p: &KarelProgram, w: &World, sem: &Semantics) -> Result<(), TestCas
     let here = fw.markers_at(hr, hc);
     match ex.outcome {
         Outcome::Finished => {}
+        Outcome::TraceLimit => {
+            prop_assert_eq!(ex.trace.len(), MAX_TRACE_BYTES / snapshot_bytes(w))
+        }
         Outcome::Limit(counting) => {
             prop_assert_eq!(
                 sem.budget.map(|b| b.counting),
@@ -660,8 +664,12 @@ fn check_run(p: &KarelProgram, w: &World, sem: &Semantics) -> Result<(), TestCas
         }
     }
     if sem.failures == FailureRule::Crash {
-        // No failed action goes unnoticed: every action but a crashing one left a snapshot.
-        let failed = u64::from(matches!(ex.outcome, Outcome::Crashed(_)));
+        // No failed action goes unnoticed: every action but a crashing one, or one that found
+        // the trace full, left a snapshot.
+        let failed = u64::from(matches!(
+            ex.outcome,
+            Outcome::Crashed(_) | Outcome::TraceLimit
+        ));
         prop_assert_eq!(
             changes + failed,
             ex.actions,
@@ -713,10 +721,11 @@ fn check_run(p: &KarelProgram, w: &World, sem: &Semantics) -> Result<(), TestCas
         (stats.outcome, stats.actions, stats.condition_checks),
         (ex.outcome, ex.actions, ex.condition_checks)
     );
-    let mut snapshots: Vec<World> = Vec::new();
+    let mut snapshots = Recorder::new(w, MAX_TRACE_BYTES);
+    prop_assert!(snapshots.changed(w).is_continue());
     let mut scratch = w.clone();
     tracesynth_karel::run_in_place(&code, &mut scratch, sem, &mut snapshots);
-    prop_assert_eq!(&snapshots[..], &trace[1..]);
+    prop_assert_eq!(&snapshots.into_snapshots()[..], &trace[..]);
     prop_assert_eq!(
         execute(p, w, sem, true),
         ex,

@@ -11,6 +11,7 @@
 //!   the problem.
 
 use proptest::prelude::*;
+use std::ops::ControlFlow;
 use tracesynth_engine::{
     run_config, solves, Config, Contexts, Domain, Equivalence, Example, Limits, MatchMode, Problem,
     Step,
@@ -101,12 +102,13 @@ struct Follow<'a, 'p> {
 }
 
 impl Observer for Follow<'_, '_> {
-    fn changed(&mut self, world: &World) {
+    fn changed(&mut self, world: &World) -> ControlFlow<()> {
         if self.on_trace && self.at < self.last && self.contexts.state(self.at + 1) == world {
             self.at += 1;
         } else {
             self.on_trace = false;
         }
+        ControlFlow::Continue(())
     }
 }
 
