@@ -2,7 +2,8 @@
 ``KarelDemo-v0`` to a synthesized program acting in it again.
 
 - :func:`collect_demos` runs a policy (``"expert"``: the task's reference program; an SB3
-  model; or a callable ``obs -> action``) for ``n`` episodes and records each :class:`Demo`.
+  model; or a callable ``obs -> action``) for ``n`` episodes and records each :class:`Demo`,
+  at most ``karel.MAX_TRACE_BYTES`` of states an episode.
 - :meth:`Demo.trace` abstracts an episode into the thesis' symbolic trace: steps that change
   nothing are dropped (repeated states collapse); ``cut_loops`` also cuts out every detour
   that comes back to a state already visited.
@@ -83,13 +84,18 @@ def _grammar(env) -> str:
 
 def collect_demos(env, policy="expert", n: int = 5, seed: int = 0) -> list[Demo]:
     """Runs ``policy`` for ``n`` episodes of ``env`` (an env, or a task name for
-    ``KarelDemo-v0``), episode ``k`` reset with seed ``seed + k``, and records them."""
+    ``KarelDemo-v0``), episode ``k`` reset with seed ``seed + k``, and records them.
+
+    An episode records at most ``karel.MAX_TRACE_BYTES`` of states (``karel.snapshot_bytes``
+    each, as a trace counts them); one that has not ended by then is a ``ValueError``, since
+    the env's step limit lets it run longer than a demonstration can be kept."""
     env = _env(env)
     act = _actor(policy, env)
     demos = []
     for k in range(n):
         obs, info = env.reset(seed=seed + k)
         demo = Demo(states=[info["world"]])
+        room = karel.MAX_TRACE_BYTES // karel.snapshot_bytes(info["world"])
         start = True
         while True:
             action = act(obs, start)
@@ -101,6 +107,11 @@ def collect_demos(env, policy="expert", n: int = 5, seed: int = 0) -> list[Demo]
             if terminated or truncated:
                 demo.success = bool(terminated)
                 break
+            if len(demo.states) >= room:
+                raise ValueError(
+                    f"episode {k} recorded {room} states, karel.MAX_TRACE_BYTES of them, without"
+                    " ending; give the env a lower step limit (max_steps)"
+                )
         demos.append(demo)
     return demos
 

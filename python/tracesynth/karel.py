@@ -25,15 +25,37 @@ Semantics (``semantics=``): ``"thesis"`` (failures are no-ops, finite bag, WHILE
 ``2 * max(rows + 2, cols + 2)`` iterations), ``"karel"`` (no-ops, unlimited bag, 50
 statement calls) and ``"karel-for-synthesis"`` (wall moves, empty picks and a 10th marker
 crash; unlimited bag; 1000 events).
+
+Traces are bounded: ``run(..., trace=True)`` records at most ``max_trace_bytes`` of
+snapshots (``MAX_TRACE_BYTES``, 64 MiB, by default), each counting ``snapshot_bytes(world)``
+(the world value and two bytes a cell). A run whose trace would need more ends with outcome
+``"limit"`` and reason ``"trace limit"``: its trace holds the first
+``max_trace_bytes // snapshot_bytes(world)`` states and its final world is one change further.
+
+>>> spin = karel.parse("REPEAT(R=5, REPEAT(R=5, turnLeft))")
+>>> small = karel.World(2, 2)
+>>> cut = karel.run(spin, small, max_trace_bytes=10 * karel.snapshot_bytes(small))
+>>> cut.outcome, cut.reason, len(cut.trace), cut.actions
+('limit', 'trace limit', 10, 10)
 """
 
-from tracesynth._core import Execution, Program, World, parse, random_program, run
+from tracesynth._core import (
+    MAX_TRACE_BYTES,
+    Execution,
+    Program,
+    World,
+    parse,
+    random_program,
+    run,
+    snapshot_bytes,
+)
 
 GRAMMARS = ("thesis", "karel", "standard", "karel-for-synthesis")
 SEMANTICS = ("thesis", "karel", "karel-for-synthesis")
 
 __all__ = [
     "GRAMMARS",
+    "MAX_TRACE_BYTES",
     "SEMANTICS",
     "Execution",
     "Program",
@@ -41,4 +63,5 @@ __all__ = [
     "parse",
     "random_program",
     "run",
+    "snapshot_bytes",
 ]

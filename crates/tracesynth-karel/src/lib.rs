@@ -72,7 +72,8 @@ pub use domain::KarelDomain;
 pub use env::{action, KarelEnv, KarelVecEnv, Step, MAX_ENVS, MAX_VEC_OBSERVATION_BYTES};
 pub use error::{KarelError, ParseError, Position};
 pub use generate::{
-    generate, pick_then_drop, Generator, MAX_GENERATED_SIZE, MAX_MARKERS, MAX_PER_DEPTH, MAX_WORLDS,
+    generate, pick_then_drop, Generator, MAX_GENERATED_SIZE, MAX_GENERATION_CELLS, MAX_MARKERS,
+    MAX_PER_DEPTH, MAX_WORLDS,
 };
 pub use grammar::{GrammarStyle, KarelGrammar};
 pub use interp::{

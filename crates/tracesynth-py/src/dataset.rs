@@ -34,7 +34,10 @@ impl PyDataset {
     /// Generates a dataset with the thesis' generator (Section 6.1.2); every argument is one
     /// of its parameters (`depths` as the thesis counts depth, a leaf at 1; `actions` the list
     /// of action targets), the defaults make the standard set. Parallel, GIL released,
-    /// deterministic for `seed` whatever the thread count.
+    /// deterministic for `seed` whatever the thread count. Bounded: a problem's traces hold
+    /// at most `karel.MAX_TRACE_BYTES` together (an attempt needing more is rejected), and
+    /// the attempts of each (depth, action target) draw at most 2^30 world cells, so large
+    /// worlds get fewer than `max_attempts`; a failed generation names the bound that fired.
     #[staticmethod]
     #[pyo3(signature = (*, depths=ints(&[6, 7, 8]), per_depth=Int::Value(50), worlds=Int::Value(5), held_out=Int::Value(5), rows=Int::Value(6), cols=Int::Value(6), wall_prob=0.1, markers=(Int::Value(1), Int::Value(5)), bag=Int::Value(0), actions=ints(&[3, 4, 5, 6]), pick_then_drop=true, fill_without_pick_then_drop=true, max_size=Int::Value(12), seed=Int::Value(0), max_attempts=Int::Value(2_000_000), grammar=Text::from("thesis"), semantics=Text::from("thesis")))]
     #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature

@@ -26,8 +26,9 @@ use tracesynth_engine::{
     StopReason,
 };
 use tracesynth_karel::{
-    execute_code, parse, random_program, Direction, Execution, KarelDomain, KarelError,
-    KarelGrammar, KarelProgram, Op, RandomWorld, Semantics, World, MAX_SIDE,
+    execute_code, execute_traced, parse, random_program, snapshot_bytes, Direction, Execution,
+    KarelDomain, KarelError, KarelGrammar, KarelProgram, Op, RandomWorld, Semantics, World,
+    MAX_SIDE, MAX_TRACE_BYTES,
 };
 
 /// Runs `f`, turning a panic into `RuntimeError` so that no panic reaches Python.
@@ -436,7 +437,8 @@ impl PyExecution {
     }
 
     /// The initial world, then a snapshot after every action that changed the world (empty
-    /// when `run` was called with `trace=False`).
+    /// when `run` was called with `trace=False`), at most `max_trace_bytes` of them (see
+    /// `run`).
     #[getter]
     fn trace(&self) -> Vec<PyWorld> {
         self.inner
@@ -446,13 +448,14 @@ impl PyExecution {
             .collect()
     }
 
-    /// `"finished"`, `"crashed"` or `"limit"`.
+    /// `"finished"`, `"crashed"` or `"limit"` (the semantics' budget or the trace bound).
     #[getter]
     fn outcome(&self) -> &'static str {
         self.inner.outcome.kind()
     }
 
-    /// Why the run crashed or hit a limit (`None` when it finished).
+    /// Why the run crashed or hit a limit (`None` when it finished): a crash's cause,
+    /// `"statement-call limit"`, `"event limit"` or `"trace limit"`.
     #[getter]
     fn reason(&self) -> Option<String> {
         self.inner.outcome.reason()
@@ -496,19 +499,44 @@ fn py_parse(text: Text, grammar: Text) -> PyResult<PyProgram> {
 }
 
 /// Runs `program` on `world` under a semantics preset; the input world is not changed.
+///
+/// With `trace`, the trace holds at most `max_trace_bytes` of snapshots (`MAX_TRACE_BYTES`,
+/// 64 MiB, by default; a snapshot counts `snapshot_bytes` of the world): a run that would
+/// record more ends with outcome `"limit"` and reason `"trace limit"`, its trace the first
+/// states that fit and its final world one change further.
 #[pyfunction(name = "run")]
-#[pyo3(signature = (program, world, semantics=Text::from("thesis"), trace=true))]
+#[pyo3(signature = (program, world, semantics=Text::from("thesis"), trace=true, max_trace_bytes=None))]
 fn py_run(
     py: Python<'_>,
     program: &PyProgram,
     world: &PyWorld,
     semantics: Text,
     trace: bool,
+    max_trace_bytes: Option<Int>,
 ) -> PyResult<PyExecution> {
     let sem = self::semantics(semantics.get("semantics")?)?;
+    let bound = match max_trace_bytes {
+        Some(bytes) => bytes.within("max_trace_bytes", 0..=i64::MAX as usize)?,
+        None => MAX_TRACE_BYTES,
+    };
     let (code, w) = (&program.code, &world.inner);
-    py.detach(|| guard(|| Ok(execute_code(code, w, &sem, trace))))
-        .map(|inner| PyExecution { inner })
+    py.detach(|| {
+        guard(|| {
+            Ok(if trace {
+                execute_traced(code, w, &sem, bound)
+            } else {
+                execute_code(code, w, &sem, false)
+            })
+        })
+    })
+    .map(|inner| PyExecution { inner })
+}
+
+/// The bytes one snapshot of `world` counts against `max_trace_bytes`: the world value and
+/// two bytes per cell (its walls and markers).
+#[pyfunction(name = "snapshot_bytes")]
+fn py_snapshot_bytes(world: &PyWorld) -> usize {
+    snapshot_bytes(&world.inner)
 }
 
 /// A seeded random program of the grammar of depth at most `max_depth` (a leaf has depth 1;
@@ -981,6 +1009,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyExecution>()?;
     m.add_function(wrap_pyfunction!(py_parse, m)?)?;
     m.add_function(wrap_pyfunction!(py_run, m)?)?;
+    m.add_function(wrap_pyfunction!(py_snapshot_bytes, m)?)?;
+    m.add("MAX_TRACE_BYTES", MAX_TRACE_BYTES)?;
     m.add_function(wrap_pyfunction!(py_random_program, m)?)?;
     m.add_class::<PyProblem>()?;
     m.add_class::<PySynthesisResult>()?;
