@@ -196,7 +196,8 @@ pub struct RunStats {
 pub struct Execution {
     /// The world when the run ended.
     pub final_world: World,
-    /// The initial world and a snapshot after each change; empty when tracing was off.
+    /// The initial world and a snapshot after each change, as many as the trace bound allows
+    /// ([`execute_traced`]); empty when tracing was off.
     pub trace: Vec<World>,
     /// How the run ended.
     pub outcome: Outcome,
