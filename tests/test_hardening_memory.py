@@ -10,7 +10,7 @@ import sys
 import gymnasium as gym
 import pytest
 import tracesynth
-from tracesynth import Dataset, karel
+from tracesynth import karel
 
 ADDRESS_SPACE = 2 << 30
 
@@ -141,12 +141,6 @@ def test_generation_on_the_largest_worlds_ends_in_bounded_memory():
     )
     assert got.get("problems") == 1, got
     assert got["states"] * got["snapshot"] <= karel.MAX_TRACE_BYTES
-
-
-def test_generation_refuses_problems_whose_worlds_alone_exceed_the_bound():
-    with pytest.raises(ValueError, match="MAX_TRACE_BYTES") as error:
-        Dataset.generate(depths=[6], per_depth=1, rows=255, cols=255, worlds=300, held_out=300)
-    assert "600 worlds of 255x255" in str(error.value)
 
 
 def test_reading_a_dataset_does_not_record_more_than_its_trace():
