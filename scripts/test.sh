@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The whole test suite, Rust and Python: formatting, lints, Rust tests (unit, property, doc,
-# bench smoke), the package built and installed from source, the Python tests.
+# bench smoke, a short fuzz pass), the package built and installed from source, the Python tests.
 # Installs what it needs itself (the package, its test extras and the Karel oracles).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,6 +19,9 @@ RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --locked --quiet
 step "cargo test"
 cargo test --workspace --all-targets --locked
 cargo test --workspace --doc --locked
+
+step "fuzz, a short pass (the debug build cargo test made; the hypothesis pass runs in pytest)"
+cargo run --locked --quiet -p tracesynth-fuzz -- --time 24 --out target/fuzz-findings
 
 step "install the package and the test dependencies"
 python -m pip install --quiet --disable-pip-version-check --root-user-action=ignore ".[test]"
