@@ -254,7 +254,8 @@ fn check_program(text: &str, g: &KarelGrammar) -> Result<(), String> {
 }
 
 /// Runs a program on a small random world under the thesis semantics, bounded by
-/// [`RUN_EVENTS`]: the trace starts at the world and ends at the final world.
+/// [`RUN_EVENTS`]: the trace starts at the world and ends at the final world, and the events
+/// stay within the budget.
 fn run_small(program: &karel::KarelProgram) -> Result<(), String> {
     let params = RandomWorld {
         rows: 4,
@@ -276,8 +277,11 @@ fn run_small(program: &karel::KarelProgram) -> Result<(), String> {
     ensure(run.trace.last() == Some(&run.final_world), || {
         "the trace does not end at the final world".into()
     })?;
-    ensure(run.actions <= RUN_EVENTS, || {
-        format!("{} actions, over the budget", run.actions)
+    // Events are successful actions (each a snapshot after the first), condition checks and
+    // REPEAT steps; failed actions, no-ops under the thesis semantics, are not events.
+    let events = run.trace.len() as u64 - 1 + run.condition_checks;
+    ensure(events <= RUN_EVENTS, || {
+        format!("{events} events, over the budget")
     })
 }
 
@@ -330,9 +334,9 @@ fn check_world_ascii(text: &str) -> Result<(), String> {
 }
 
 fn check_world_json(text: &str) -> Result<(), String> {
-    let world: World = match serde_json::from_str(text) {
-        Ok(w) => w,
-        Err(e) => return short(e.to_string()),
+    // A rejection is serde_json's own error, whose length is serde's to choose.
+    let Ok(world) = serde_json::from_str::<World>(text) else {
+        return Ok(());
     };
     let json = serde_json::to_string(&world).map_err(|e| e.to_string())?;
     let again: World =

@@ -1,6 +1,7 @@
 //! Errors of the Karel crate.
 
 use std::fmt;
+use tracesynth_engine::bounded_message;
 
 /// A position in program or world text: 1-based line and column (in characters).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -43,9 +44,11 @@ pub enum KarelError {
     Invalid(String),
 }
 
+/// Messages and the text they quote are bounded ([`tracesynth_engine::MAX_MESSAGE_CHARS`]), so
+/// that an error about a huge input is not itself huge.
 impl KarelError {
     pub(crate) fn invalid(message: impl Into<String>) -> KarelError {
-        KarelError::Invalid(message.into())
+        KarelError::Invalid(bounded_message(message.into()))
     }
 
     pub(crate) fn parse(
@@ -56,7 +59,7 @@ impl KarelError {
         KarelError::Parse(ParseError {
             position,
             expected: expected.into(),
-            found: found.into(),
+            found: bounded_message(found.into()),
         })
     }
 }

@@ -8,9 +8,10 @@ use std::fmt;
 pub struct RobotBallError(pub String);
 
 impl RobotBallError {
-    /// An error with this message.
+    /// An error with this message, bounded ([`tracesynth_engine::bounded_message`]) so that
+    /// an error about a huge input is not itself huge.
     pub fn invalid(message: impl Into<String>) -> RobotBallError {
-        RobotBallError(message.into())
+        RobotBallError(tracesynth_engine::bounded_message(message.into()))
     }
 }
 

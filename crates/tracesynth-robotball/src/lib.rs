@@ -320,8 +320,14 @@ impl GridDomain {
     }
 
     /// The program tree of a text in the syntax [`GridDomain::print`] writes (a top-level
-    /// sequence may omit its parentheses), with the position of the first error.
+    /// sequence may omit its parentheses), with the position of the first error (a message
+    /// of at most [`tracesynth_engine::MAX_MESSAGE_CHARS`], whatever the token it quotes).
     pub fn parse_tree(&self, text: &str) -> Result<Program, String> {
+        self.parse_unbounded(text)
+            .map_err(tracesynth_engine::bounded_message)
+    }
+
+    fn parse_unbounded(&self, text: &str) -> Result<Program, String> {
         let tokens = tokens(text);
         let mut parser = Parser {
             domain: self,
