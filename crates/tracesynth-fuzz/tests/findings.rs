@@ -1,5 +1,6 @@
 //! The campaign's findings, fixed, as regression tests: every reader's error about a huge
-//! input quotes a bounded excerpt of it (issue 15, defect 10, beyond the program parser).
+//! input quotes a bounded excerpt of it (issue 15, defect 10, beyond the program parser), and
+//! the grid parser bounds nesting and length as the Karel parser does.
 
 use tracesynth_engine::MAX_MESSAGE_CHARS;
 
@@ -82,5 +83,25 @@ fn a_grid_program_with_a_huge_token_is_a_short_error() {
         domain
             .parse_tree(&format!("(grab; {})", huge()))
             .unwrap_err(),
+    );
+}
+
+#[test]
+fn a_deeply_nested_or_long_grid_program_is_a_parse_error_not_a_stack_overflow() {
+    use tracesynth_robotball::{GridDomain, MAX_GRID_NESTING, MAX_GRID_STATEMENTS};
+    let domain = GridDomain::new();
+    let nested = |depth: usize| "WHILE(notAtTop, ".repeat(depth) + "grab" + &")".repeat(depth);
+    assert!(domain.parse_tree(&nested(MAX_GRID_NESTING)).is_ok());
+    let deep = domain.parse_tree(&nested(100_000)).unwrap_err();
+    assert!(
+        deep.starts_with("at most 200 nested IFs and WHILEs"),
+        "{deep}"
+    );
+    let long = |n: usize| format!("({})", vec!["moveUp"; n].join("; "));
+    assert!(domain.parse_tree(&long(MAX_GRID_STATEMENTS)).is_ok());
+    let err = domain.parse_tree(&long(100_000)).unwrap_err();
+    assert!(
+        err.starts_with("at most 1024 operations in a program"),
+        "{err}"
     );
 }

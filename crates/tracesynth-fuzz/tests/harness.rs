@@ -147,3 +147,25 @@ fn bad_flags_are_a_usage_error() {
         assert!(String::from_utf8_lossy(&run.stderr).starts_with("tracesynth-fuzz: "));
     }
 }
+
+#[test]
+fn the_campaign_s_stack_overflow_in_the_grid_parser_replays_clean() {
+    let replay = Command::new(EXE)
+        .args([
+            "--target",
+            "grid-program",
+            "--seed",
+            "2026",
+            "--index",
+            "183055",
+        ])
+        .output()
+        .expect("the fuzz binary runs");
+    let stdout = String::from_utf8_lossy(&replay.stdout);
+    assert!(
+        stdout.starts_with("input: \"WHILE(notAtTop, WHILE(notAtTop, "),
+        "{stdout}"
+    );
+    assert_eq!(replay.status.code(), Some(0), "{replay:?}");
+    assert!(stdout.ends_with("ok\n"), "{stdout}");
+}

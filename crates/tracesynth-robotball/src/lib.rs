@@ -93,6 +93,15 @@ pub const WHILE_CAP_PER_SIDE: usize = 4;
 /// primitives.
 pub const PRIMITIVES_PER_CELL: usize = 4;
 
+/// The deepest nesting of `IF`s and `WHILE`s a program text may have; deeper text is a parse
+/// error rather than a risk to the stack (every walk of a program tree recurses per level).
+pub const MAX_GRID_NESTING: usize = 200;
+
+/// The most operations a program text may have. A sequence is a chain of nested rules in the
+/// tree (`(a; (b; ...))`), which printing, running and dropping a program follow one level
+/// at a time, so a longer program is a parse error rather than a risk to the stack.
+pub const MAX_GRID_STATEMENTS: usize = 1_024;
+
 /// A run in progress: the state, the primitives it may still execute, and where it reports
 /// changes.
 struct Run<'a> {
@@ -333,6 +342,8 @@ impl GridDomain {
             domain: self,
             tokens: &tokens,
             next: 0,
+            depth: 0,
+            statements: 0,
         };
         let ops = parser.sequence_items(true)?;
         if parser.next != tokens.len() {
@@ -547,6 +558,10 @@ struct Parser<'a> {
     domain: &'a GridDomain,
     tokens: &'a [String],
     next: usize,
+    /// `IF`s and `WHILE`s open, bounded by [`MAX_GRID_NESTING`].
+    depth: usize,
+    /// Operations read so far, bounded by [`MAX_GRID_STATEMENTS`].
+    statements: usize,
 }
 
 impl Parser<'_> {
@@ -598,11 +613,36 @@ impl Parser<'_> {
             .ok_or("expected an operation, found the end")?
             .to_string();
         self.next += 1;
+        self.statements += 1;
+        if self.statements > MAX_GRID_STATEMENTS {
+            return Err(format!(
+                "at most {MAX_GRID_STATEMENTS} operations in a program, found more at token {}",
+                self.next
+            ));
+        }
         if let Some(p) = Primitive::ALL.iter().find(|p| p.name() == word) {
             let leaf = Program::leaf(d.rule(p.name()));
             return Ok(Program::new(d.rule("Operation=Transformation"), vec![leaf]));
         }
-        let control = match word.as_str() {
+        if matches!(word.as_str(), "IF" | "WHILE") && self.depth == MAX_GRID_NESTING {
+            return Err(format!(
+                "at most {MAX_GRID_NESTING} nested IFs and WHILEs, found more at token {}",
+                self.next
+            ));
+        }
+        self.depth += 1;
+        let control = self.control(&word);
+        self.depth -= 1;
+        Ok(Program::new(
+            d.rule("Operation=ControlStatement"),
+            vec![control?],
+        ))
+    }
+
+    /// The `IF` or `WHILE` whose name `word` was just read.
+    fn control(&mut self, word: &str) -> Result<Program, String> {
+        let d = self.domain;
+        let control = match word {
             "IF" => {
                 self.expect("(")?;
                 let c = self.condition()?;
@@ -628,10 +668,7 @@ impl Parser<'_> {
                 ))
             }
         };
-        Ok(Program::new(
-            d.rule("Operation=ControlStatement"),
-            vec![control],
-        ))
+        Ok(control)
     }
 
     fn condition(&mut self) -> Result<Program, String> {
