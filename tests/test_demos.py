@@ -7,6 +7,8 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import tracesynth
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from tracesynth import envs, karel
 from tracesynth.demos import task_max_depth
 
@@ -58,6 +60,25 @@ def test_a_demo_trace_is_the_thesis_trace_of_its_actions():
     loop = tracesynth.Demo(states=["a", "b", "b", "c", "b", "d"])
     assert loop.trace() == ["a", "b", "c", "b", "d"]
     assert loop.trace(cut_loops=True) == ["a", "b", "d"]
+
+
+def cut_loops_by_search(states: list) -> list:
+    """The loop cutting written as plainly as possible: search the trace for each state."""
+    trace = []
+    for state in states:
+        if trace and trace[-1] == state:
+            continue
+        if state in trace:
+            del trace[trace.index(state) + 1 :]
+            continue
+        trace.append(state)
+    return trace
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.integers(0, 6), max_size=60))
+def test_cutting_loops_agrees_with_a_plain_search(states):
+    assert tracesynth.Demo(states=states).trace(cut_loops=True) == cut_loops_by_search(states)
 
 
 def test_the_program_policy_acts_as_the_program_runs():

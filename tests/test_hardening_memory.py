@@ -8,6 +8,7 @@ import subprocess
 import sys
 
 import gymnasium as gym
+import numpy as np
 import pytest
 import tracesynth
 from tracesynth import karel
@@ -178,3 +179,22 @@ def test_a_demo_that_never_ends_stops_at_the_trace_bound():
         tracesynth.collect_demos(env, lambda obs: 1, n=1)
     states = karel.MAX_TRACE_BYTES // karel.snapshot_bytes(karel.World(255, 255))
     assert f"episode 0 recorded {states} states" in str(error.value)
+
+
+def test_a_robotball_demo_that_never_ends_stops_at_its_byte_bound():
+    from tracesynth import robotball_demos
+
+    env = gym.make("RobotBall-v0")
+    obs, _ = env.reset(seed=0)
+    rest = np.zeros(env.action_space.shape, np.float32)  # never reaches the goal
+    step_bytes = obs.nbytes + rest.nbytes + 8
+    env.close()
+    with pytest.raises(ValueError, match="recorded 10 steps") as error:
+        robotball_demos.collect_robotball_demos(
+            1,
+            None,
+            lambda obs: rest,
+            max_steps=1_000_000,
+            max_demo_bytes=obs.nbytes + 10 * step_bytes,
+        )
+    assert "max_steps" in str(error.value)

@@ -43,13 +43,16 @@ class Demo:
         """The episode as the thesis' trace: the start state and every state an action
         changed; consecutive repeats collapse. With ``cut_loops``, a return to an earlier
         state cuts out everything since it (a dithering agent's detours)."""
-        trace = []
+        trace, where = [], {}  # where: each kept state's index, so a cut costs what it removes
         for state in self.states:
             if trace and trace[-1] == state:
                 continue
-            if cut_loops and state in trace:
-                del trace[trace.index(state) + 1 :]
+            if cut_loops and state in where:
+                for gone in trace[where[state] + 1 :]:
+                    del where[gone]
+                del trace[where[state] + 1 :]
                 continue
+            where[state] = len(trace)
             trace.append(state)
         return trace
 

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 import gymnasium as gym
 import numpy as np
 
-from tracesynth import _core, robotball
+from tracesynth import _core, karel, robotball
 from tracesynth.demos import TransferRow
 
 ENV_ID = "RobotBall-v0"
@@ -119,18 +119,28 @@ def _env(task, **kwargs) -> gym.Env:
 
 
 def collect_robotball_demos(
-    n: int, task=None, policy="scripted", seed: int = 0, **env_kwargs
+    n: int,
+    task=None,
+    policy="scripted",
+    seed: int = 0,
+    max_demo_bytes: int = karel.MAX_TRACE_BYTES,
+    **env_kwargs,
 ) -> list[RobotBallDemo]:
     """Runs ``policy`` for ``n`` episodes of ``task`` (episode ``k`` reset with seed
     ``seed + k``) and records them. ``policy`` is ``"scripted"`` (the task's reference
-    program), a program text, an SB3 model, or a callable ``obs -> action``."""
+    program), a program text, an SB3 model, or a callable ``obs -> action``.
+
+    An episode records at most ``max_demo_bytes`` (by default ``karel.MAX_TRACE_BYTES``, the
+    bound of a Karel trace) of observations, actions and rewards, counted by their data bytes;
+    one that has not ended by then is a ``ValueError``, since a task's step limit (up to
+    2^32 - 1) lets it run longer than a demonstration can be kept."""
     env = _env(task, **env_kwargs)
     act = _actor(policy, env)
     demos = []
     for k in range(n):
         obs, _ = env.reset(seed=seed + k)
         demo = RobotBallDemo([obs])
-        start = True
+        start, recorded = True, obs.nbytes
         while True:
             action = np.asarray(act(obs, start), dtype=np.float32)
             start = False
@@ -141,6 +151,13 @@ def collect_robotball_demos(
             if terminated or truncated:
                 demo.success = bool(terminated)
                 break
+            recorded += obs.nbytes + action.nbytes + 8
+            if recorded >= max_demo_bytes:
+                env.close()
+                raise ValueError(
+                    f"episode {k} recorded {len(demo.actions)} steps, {max_demo_bytes} bytes,"
+                    " without ending; give the task a lower step limit (max_steps)"
+                )
         demos.append(demo)
     env.close()
     return demos
