@@ -2,18 +2,12 @@
 (a subprocess), with the error it must give instead."""
 
 import json
-import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+from isolated import run_isolated
 from tracesynth import karel
-
-
-def run_isolated(code: str) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, timeout=300, check=False
-    )
 
 
 def test_a_long_flat_sequence_is_a_parse_error_not_a_stack_overflow():

@@ -5,32 +5,14 @@ classes pickle."""
 
 import multiprocessing
 import pickle
-import resource
-import subprocess
-import sys
 
 import pytest
 import tracesynth
+from isolated import run_isolated
 from tracesynth import karel
 
 SURROGATE = "\ud800"
 EXAMPLE = "(move; putMarker)"
-
-
-def run_isolated(code: str) -> subprocess.CompletedProcess:
-    """Runs `code` in a fresh interpreter limited to 4 GB of address space."""
-
-    def limit_memory():
-        resource.setrlimit(resource.RLIMIT_AS, (4 << 30, 4 << 30))
-
-    return subprocess.run(
-        [sys.executable, "-c", code],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        check=False,
-        preexec_fn=limit_memory,
-    )
 
 
 def demonstrations(text: str, seeds) -> list:

@@ -6,39 +6,17 @@ and assert the error they must give instead."""
 
 import json
 import math
-import resource
-import subprocess
-import sys
 import warnings
 
 import gymnasium as gym
 import numpy as np
 import pytest
 import tracesynth  # noqa: F401  (registers the envs)
+from isolated import run_isolated
 from tracesynth import envs, grid, robotball
 from tracesynth.envs import KarelDemoEnv, KarelDemoVecEnv
 from tracesynth.grid import RobotBallGridEnv, RobotBallGridVecEnv
 from tracesynth.robotball import RobotBallEnv
-
-MEMORY_LIMIT = 3 << 30
-"""Address space of an isolated reproducer: far below what the old aborts tried to allocate
-(a 10**6-pixel cell, 10**7 or 10**8 envs), enough for the package and its threads."""
-
-
-def _limit_memory():
-    resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, MEMORY_LIMIT))
-
-
-def run_isolated(code: str) -> subprocess.CompletedProcess:
-    """``code`` run by a fresh interpreter under ``MEMORY_LIMIT``."""
-    return subprocess.run(
-        [sys.executable, "-c", code],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        check=False,
-        preexec_fn=_limit_memory,
-    )
 
 
 def _value_errors(attempts: dict[str, str]) -> dict[str, str]:

@@ -3,32 +3,20 @@ bytes. Each reproducer runs in a subprocess under an address-space limit (a fail
 there aborts the subprocess, not the test run) and must end with the outcome named here."""
 
 import json
-import resource
 import subprocess
-import sys
 
 import gymnasium as gym
 import numpy as np
 import pytest
 import tracesynth
+from isolated import run_isolated
 from tracesynth import karel
 
 ADDRESS_SPACE = 2 << 30
 
 
-def limit_address_space() -> None:
-    resource.setrlimit(resource.RLIMIT_AS, (ADDRESS_SPACE, ADDRESS_SPACE))
-
-
 def run_limited(code: str) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-c", code],
-        capture_output=True,
-        text=True,
-        timeout=600,
-        check=False,
-        preexec_fn=limit_address_space,
-    )
+    return run_isolated(code, ADDRESS_SPACE, timeout=600)
 
 
 def report(code: str) -> dict:
