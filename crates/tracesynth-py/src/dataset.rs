@@ -1,7 +1,7 @@
 //! Benchmark datasets from Python: `Dataset` (generate, load, save) and `BenchmarkProblem`.
 
 use crate::args::{ints, Int, PathArg, Text};
-use crate::{guard, reduce_to, value_error, PyProblem, PyProgram, PyWorld};
+use crate::{guard, only_problem, reduce_to, value_error, PyProblem, PyProgram, PyWorld};
 use pyo3::exceptions::{PyIndexError, PyKeyError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
@@ -300,13 +300,9 @@ impl PyBenchmarkProblem {
     #[staticmethod]
     #[pyo3(name = "_from_json")]
     fn from_json(text: Text) -> PyResult<PyBenchmarkProblem> {
-        let mut set = Dataset::from_json(text.get("text")?).map_err(value_error)?;
-        match set.problems.pop() {
-            Some(inner) if set.problems.is_empty() => Ok(PyBenchmarkProblem { inner }),
-            _ => Err(PyValueError::new_err(
-                "a pickled problem is a one-problem dataset",
-            )),
-        }
+        let set = Dataset::from_json(text.get("text")?).map_err(value_error)?;
+        let inner = only_problem(set.problems)?;
+        Ok(PyBenchmarkProblem { inner })
     }
 
     fn __reduce__<'py>(

@@ -3,7 +3,7 @@
 
 use crate::args::{ints, Int, PathArg, Text};
 use crate::dataset::progress_line;
-use crate::{guard, reduce_to};
+use crate::{guard, only_problem, reduce_to};
 use pyo3::exceptions::{PyIndexError, PyKeyError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -236,13 +236,9 @@ impl PyGridProblem {
     #[staticmethod]
     #[pyo3(name = "_from_json")]
     fn from_json(text: Text) -> PyResult<PyGridProblem> {
-        let mut set = GridDataset::from_json(text.get("text")?).map_err(grid_error)?;
-        match set.problems.pop() {
-            Some(inner) if set.problems.is_empty() => Ok(PyGridProblem { inner }),
-            _ => Err(PyValueError::new_err(
-                "a pickled problem is a one-problem dataset",
-            )),
-        }
+        let set = GridDataset::from_json(text.get("text")?).map_err(grid_error)?;
+        let inner = only_problem(set.problems)?;
+        Ok(PyGridProblem { inner })
     }
 
     fn __reduce__<'py>(

@@ -57,6 +57,16 @@ pub(crate) fn reduce_to<'py, T: pyo3::PyTypeInfo>(
 }
 
 /// A value's JSON, for pickling.
+/// The problem of a pickled problem, which is written as a one-problem dataset.
+pub(crate) fn only_problem<T>(mut problems: Vec<T>) -> PyResult<T> {
+    match (problems.pop(), problems.is_empty()) {
+        (Some(problem), true) => Ok(problem),
+        _ => Err(PyValueError::new_err(
+            "a pickled problem is a one-problem dataset",
+        )),
+    }
+}
+
 pub(crate) fn to_json(value: &impl serde::Serialize) -> PyResult<String> {
     serde_json::to_string(value).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
