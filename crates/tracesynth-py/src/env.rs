@@ -2,11 +2,10 @@
 //! `tracesynth.envs` wrap these.
 
 use crate::args::Text;
+use crate::buffers::{Bound4, VecBuffers};
 use crate::{guard, value_error, PyWorld};
-use numpy::{
-    IntoPyArray, PyArray1, PyArray3, PyArray4, PyArrayMethods, PyReadonlyArray1,
-    PyUntypedArrayMethods,
-};
+use numpy::ndarray::Ix4;
+use numpy::{IntoPyArray, PyArray3, PyArrayMethods, PyReadonlyArray1, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use std::sync::Arc;
@@ -154,24 +153,13 @@ impl PyEnvCore {
     }
 }
 
-/// A vector env's buffers: observations, rewards, terminated and truncated flags.
-type Buffers<'py> = (
-    Bound<'py, PyArray4<u8>>,
-    Bound<'py, PyArray1<f64>>,
-    Bound<'py, PyArray1<bool>>,
-    Bound<'py, PyArray1<bool>>,
-);
-
 /// `n` Karel envs stepped together in Rust: `KarelVecEnvCore(name, task_json, n, canvas=None)`.
 /// `reset` and `step` write into arrays the core owns (`obs`, `rewards`, `terminated`,
 /// `truncated`), overwritten by the next call.
 #[pyclass(module = "tracesynth._core", name = "KarelVecEnvCore")]
 pub(crate) struct PyVecEnvCore {
     inner: KarelVecEnv,
-    obs: Py<PyArray4<u8>>,
-    rewards: Py<PyArray1<f64>>,
-    terminated: Py<PyArray1<bool>>,
-    truncated: Py<PyArray1<bool>>,
+    buffers: VecBuffers<u8, Ix4, f64>,
 }
 
 #[pymethods]
@@ -196,38 +184,25 @@ impl PyVecEnvCore {
         let inner = KarelVecEnv::new(ready(&name, &task_json)?, n, canvas).map_err(value_error)?;
         let (c, h, w) = inner.envs()[0].observation_shape();
         Ok(PyVecEnvCore {
-            obs: vec![0u8; n * c * h * w]
-                .into_pyarray(py)
-                .reshape([n, c, h, w])?
-                .unbind(),
-            rewards: vec![0.0; n].into_pyarray(py).unbind(),
-            terminated: vec![false; n].into_pyarray(py).unbind(),
-            truncated: vec![false; n].into_pyarray(py).unbind(),
+            buffers: VecBuffers::zeros(py, [n, c, h, w], n),
             inner,
         })
     }
 
     /// The buffers: `(obs, rewards, terminated, truncated)`.
-    fn buffers<'py>(&self, py: Python<'py>) -> Buffers<'py> {
-        (
-            self.obs.bind(py).clone(),
-            self.rewards.bind(py).clone(),
-            self.terminated.bind(py).clone(),
-            self.truncated.bind(py).clone(),
-        )
+    fn buffers<'py>(&self, py: Python<'py>) -> Bound4<'py, u8, Ix4, f64> {
+        self.buffers.bound(py)
     }
 
     /// New episodes everywhere, seeded from `seed`; writes `obs`.
     fn reset(&mut self, py: Python<'_>, seed: u64) -> PyResult<()> {
-        let mut obs = self.obs.bind(py).readwrite();
-        let obs = obs
-            .as_slice_mut()
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
         let inner = &mut self.inner;
-        py.detach(|| {
-            guard(|| {
-                inner.reset(seed, obs);
-                Ok(())
+        self.buffers.with_obs(py, |obs| {
+            py.detach(|| {
+                guard(|| {
+                    inner.reset(seed, obs);
+                    Ok(())
+                })
             })
         })
     }
@@ -246,29 +221,14 @@ impl PyVecEnvCore {
                 PyValueError::new_err(format!("actions must be {n} integers in 0..5"))
             })?;
         let actions = &actions[..];
-        let (mut obs, mut rewards) = (
-            self.obs.bind(py).readwrite(),
-            self.rewards.bind(py).readwrite(),
-        );
-        let (mut te, mut tr) = (
-            self.terminated.bind(py).readwrite(),
-            self.truncated.bind(py).readwrite(),
-        );
-        let contiguous = |e: numpy::AsSliceError| PyValueError::new_err(e.to_string());
-        let (obs, rewards) = (
-            obs.as_slice_mut().map_err(contiguous)?,
-            rewards.as_slice_mut().map_err(contiguous)?,
-        );
-        let (te, tr) = (
-            te.as_slice_mut().map_err(contiguous)?,
-            tr.as_slice_mut().map_err(contiguous)?,
-        );
         let inner = &mut self.inner;
-        py.detach(|| {
-            guard(|| {
-                inner
-                    .step(actions, obs, rewards, te, tr)
-                    .map_err(value_error)
+        self.buffers.with_all(py, |obs, rewards, te, tr| {
+            py.detach(|| {
+                guard(|| {
+                    inner
+                        .step(actions, obs, rewards, te, tr)
+                        .map_err(value_error)
+                })
             })
         })
     }
@@ -276,12 +236,9 @@ impl PyVecEnvCore {
     /// Resets the envs whose episode ended on the last step (same-step autoreset); writes
     /// their new observations into `obs`. Returns how many.
     fn reset_ended(&mut self, py: Python<'_>) -> PyResult<usize> {
-        let mut obs = self.obs.bind(py).readwrite();
-        let obs = obs
-            .as_slice_mut()
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
         let inner = &mut self.inner;
-        py.detach(|| guard(|| Ok(inner.reset_ended(obs))))
+        self.buffers
+            .with_obs(py, |obs| py.detach(|| guard(|| Ok(inner.reset_ended(obs)))))
     }
 
     /// The world of env `i`.

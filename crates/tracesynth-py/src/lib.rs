@@ -14,6 +14,7 @@ use pyo3::types::PyTuple;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 mod args;
+mod buffers;
 mod dataset;
 mod env;
 mod grid_dataset;

@@ -2,11 +2,11 @@
 //! classes in `tracesynth.robotball` wrap these.
 
 use crate::args::Text;
+use crate::buffers::{Bound4, VecBuffers};
 use crate::grid_dataset::{grid_error, state_dict};
 use crate::guard;
-use numpy::{
-    PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods,
-};
+use numpy::ndarray::Ix2;
+use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -200,28 +200,13 @@ impl PyContinuousEnvCore {
     }
 }
 
-/// A vector env's buffers: observations, rewards, terminated and truncated flags.
-type Buffers<'py> = (
-    Bound<'py, PyArray2<f32>>,
-    Bound<'py, PyArray1<f32>>,
-    Bound<'py, PyArray1<bool>>,
-    Bound<'py, PyArray1<bool>>,
-);
-
 /// `n` continuous envs stepped together in Rust: `RobotBallVecEnvCore(name, task_json, n)`.
 /// `reset`, `step` and `reset_ended` write into arrays the core owns (`obs` `(n, 12)`,
 /// `rewards`, `terminated`, `truncated`), overwritten by the next call.
 #[pyclass(module = "tracesynth._core", name = "RobotBallVecEnvCore")]
 pub(crate) struct PyContinuousVecEnvCore {
     inner: ContinuousVecEnv,
-    obs: Py<PyArray2<f32>>,
-    rewards: Py<PyArray1<f32>>,
-    terminated: Py<PyArray1<bool>>,
-    truncated: Py<PyArray1<bool>>,
-}
-
-fn contiguous(e: numpy::AsSliceError) -> PyErr {
-    PyValueError::new_err(e.to_string())
+    buffers: VecBuffers<f32, Ix2, f32>,
 }
 
 #[pymethods]
@@ -242,22 +227,14 @@ impl PyContinuousVecEnvCore {
             ContinuousVecEnv::new(&task, TaskSet::standard().world, n).map_err(grid_error)
         })?;
         Ok(PyContinuousVecEnvCore {
-            obs: PyArray2::zeros(py, [n, OBSERVATION_LEN], false).unbind(),
-            rewards: PyArray1::zeros(py, n, false).unbind(),
-            terminated: PyArray1::zeros(py, n, false).unbind(),
-            truncated: PyArray1::zeros(py, n, false).unbind(),
+            buffers: VecBuffers::zeros(py, [n, OBSERVATION_LEN], n),
             inner,
         })
     }
 
     /// The buffers: `(obs, rewards, terminated, truncated)`.
-    fn buffers<'py>(&self, py: Python<'py>) -> Buffers<'py> {
-        (
-            self.obs.bind(py).clone(),
-            self.rewards.bind(py).clone(),
-            self.terminated.bind(py).clone(),
-            self.truncated.bind(py).clone(),
-        )
+    fn buffers<'py>(&self, py: Python<'py>) -> Bound4<'py, f32, Ix2, f32> {
+        self.buffers.bound(py)
     }
 
     /// The observation's `(low, high)` bounds, the same for every env.
@@ -268,13 +245,13 @@ impl PyContinuousVecEnvCore {
 
     /// New episodes everywhere, their seeds drawn from `seed`; writes `obs`.
     fn reset(&mut self, py: Python<'_>, seed: u64) -> PyResult<()> {
-        let mut obs = self.obs.bind(py).readwrite();
-        let obs = obs.as_slice_mut().map_err(contiguous)?;
         let inner = &mut self.inner;
-        py.detach(|| {
-            guard(|| {
-                inner.reset(seed, obs);
-                Ok(())
+        self.buffers.with_obs(py, |obs| {
+            py.detach(|| {
+                guard(|| {
+                    inner.reset(seed, obs);
+                    Ok(())
+                })
             })
         })
     }
@@ -296,28 +273,14 @@ impl PyContinuousVecEnvCore {
             Err(_) => actions.as_array().iter().copied().collect(),
         };
         let actions = &actions[..];
-        let (mut obs, mut rewards) = (
-            self.obs.bind(py).readwrite(),
-            self.rewards.bind(py).readwrite(),
-        );
-        let (mut te, mut tr) = (
-            self.terminated.bind(py).readwrite(),
-            self.truncated.bind(py).readwrite(),
-        );
-        let (obs, rewards) = (
-            obs.as_slice_mut().map_err(contiguous)?,
-            rewards.as_slice_mut().map_err(contiguous)?,
-        );
-        let (te, tr) = (
-            te.as_slice_mut().map_err(contiguous)?,
-            tr.as_slice_mut().map_err(contiguous)?,
-        );
         let inner = &mut self.inner;
-        py.detach(|| {
-            guard(|| {
-                inner
-                    .step(actions, obs, rewards, te, tr)
-                    .map_err(grid_error)
+        self.buffers.with_all(py, |obs, rewards, te, tr| {
+            py.detach(|| {
+                guard(|| {
+                    inner
+                        .step(actions, obs, rewards, te, tr)
+                        .map_err(grid_error)
+                })
             })
         })
     }
@@ -325,10 +288,9 @@ impl PyContinuousVecEnvCore {
     /// Resets now the envs whose episode ended on the last step (same-step autoreset, as
     /// stable-baselines3 does), writing their first observations into `obs`. Returns how many.
     fn reset_ended(&mut self, py: Python<'_>) -> PyResult<usize> {
-        let mut obs = self.obs.bind(py).readwrite();
-        let obs = obs.as_slice_mut().map_err(contiguous)?;
         let inner = &mut self.inner;
-        py.detach(|| guard(|| Ok(inner.reset_ended(obs))))
+        self.buffers
+            .with_obs(py, |obs| py.detach(|| guard(|| Ok(inner.reset_ended(obs)))))
     }
 
     /// The grid instance of env `i`'s episode: `{"start": state dict, "goal": (x, y)}`.

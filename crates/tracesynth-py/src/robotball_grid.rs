@@ -2,9 +2,11 @@
 //! wraps it.
 
 use crate::args::Text;
+use crate::buffers::{contiguous, Bound4, VecBuffers};
 use crate::grid_dataset::{grid_error, state_dict};
 use crate::guard;
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1};
+use numpy::ndarray::Ix2;
+use numpy::{IntoPyArray, PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -276,28 +278,13 @@ impl PyGridEnvCore {
     }
 }
 
-/// A vector env's buffers: observations, rewards, terminated and truncated flags.
-type Buffers<'py> = (
-    Bound<'py, PyArray2<i64>>,
-    Bound<'py, PyArray1<f64>>,
-    Bound<'py, PyArray1<bool>>,
-    Bound<'py, PyArray1<bool>>,
-);
-
-fn contiguous(e: numpy::AsSliceError) -> PyErr {
-    PyValueError::new_err(e.to_string())
-}
-
 /// `n` grid envs stepped together in Rust: `RobotBallGridVecEnvCore(n, ...)`, the other
 /// arguments those of `RobotBallGridCore`. `reset` and `step` write into arrays the core owns
 /// (`obs` `(n, 8)` int64, `rewards`, `terminated`, `truncated`), overwritten by the next call.
 #[pyclass(module = "tracesynth._core", name = "RobotBallGridVecEnvCore")]
 pub(crate) struct PyGridVecEnvCore {
     inner: GridVecEnv,
-    obs: Py<PyArray2<i64>>,
-    rewards: Py<PyArray1<f64>>,
-    terminated: Py<PyArray1<bool>>,
-    truncated: Py<PyArray1<bool>>,
+    buffers: VecBuffers<i64, Ix2, f64>,
 }
 
 #[pymethods]
@@ -334,10 +321,7 @@ impl PyGridVecEnvCore {
         )?;
         let inner = GridVecEnv::new(one.inner, n).map_err(grid_error)?;
         Ok(PyGridVecEnvCore {
-            obs: PyArray2::zeros(py, [n, GRID_OBSERVATION_LEN], false).unbind(),
-            rewards: PyArray1::zeros(py, n, false).unbind(),
-            terminated: PyArray1::zeros(py, n, false).unbind(),
-            truncated: PyArray1::zeros(py, n, false).unbind(),
+            buffers: VecBuffers::zeros(py, [n, GRID_OBSERVATION_LEN], n),
             inner,
         })
     }
@@ -349,22 +333,18 @@ impl PyGridVecEnvCore {
     }
 
     /// The buffers: `(obs, rewards, terminated, truncated)`.
-    fn buffers<'py>(&self, py: Python<'py>) -> Buffers<'py> {
-        (
-            self.obs.bind(py).clone(),
-            self.rewards.bind(py).clone(),
-            self.terminated.bind(py).clone(),
-            self.truncated.bind(py).clone(),
-        )
+    fn buffers<'py>(&self, py: Python<'py>) -> Bound4<'py, i64, Ix2, f64> {
+        self.buffers.bound(py)
     }
 
     /// New episodes everywhere, their seeds drawn from `seed`; writes `obs`.
     fn reset(&mut self, py: Python<'_>, seed: u64) -> PyResult<()> {
-        let mut obs = self.obs.bind(py).readwrite();
-        let obs = obs.as_slice_mut().map_err(contiguous)?;
-        guard(|| {
-            self.inner.reset(seed, obs);
-            Ok(())
+        let inner = &mut self.inner;
+        self.buffers.with_obs(py, |obs| {
+            guard(|| {
+                inner.reset(seed, obs);
+                Ok(())
+            })
         })
     }
 
@@ -372,26 +352,13 @@ impl PyGridVecEnvCore {
     /// steps), next-step autoreset; writes the buffers.
     fn step(&mut self, py: Python<'_>, actions: PyReadonlyArray1<'_, i64>) -> PyResult<()> {
         let actions = actions.as_slice().map_err(contiguous)?;
-        let (mut obs, mut rewards) = (
-            self.obs.bind(py).readwrite(),
-            self.rewards.bind(py).readwrite(),
-        );
-        let (mut te, mut tr) = (
-            self.terminated.bind(py).readwrite(),
-            self.truncated.bind(py).readwrite(),
-        );
-        let (obs, rewards) = (
-            obs.as_slice_mut().map_err(contiguous)?,
-            rewards.as_slice_mut().map_err(contiguous)?,
-        );
-        let (te, tr) = (
-            te.as_slice_mut().map_err(contiguous)?,
-            tr.as_slice_mut().map_err(contiguous)?,
-        );
-        guard(|| {
-            self.inner
-                .step(actions, obs, rewards, te, tr)
-                .map_err(grid_error)
+        let inner = &mut self.inner;
+        self.buffers.with_all(py, |obs, rewards, te, tr| {
+            guard(|| {
+                inner
+                    .step(actions, obs, rewards, te, tr)
+                    .map_err(grid_error)
+            })
         })
     }
 
