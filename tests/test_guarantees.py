@@ -30,20 +30,8 @@ def _env(**extra) -> dict:
     return {**os.environ, KEY_ENV: SECRET, **extra}
 
 
-def _cli(argv: list[str], **extra) -> subprocess.CompletedProcess:
-    done = subprocess.run(
-        [sys.executable, "-c", CLI, *argv],
-        env=_env(**extra),
-        capture_output=True,
-        text=True,
-        timeout=TIMEOUT,
-        check=False,
-    )
-    assert done.returncode == 0, done.stderr[-2000:]
-    return done
-
-
 def _python(code: str, *args: str, **extra) -> str:
+    """What ``python -c code args`` printed, asserting it succeeded."""
     done = subprocess.run(
         [sys.executable, "-c", code, *args],
         env=_env(**extra),
@@ -54,6 +42,10 @@ def _python(code: str, *args: str, **extra) -> str:
     )
     assert done.returncode == 0, done.stderr[-2000:]
     return done.stdout
+
+
+def _cli(argv: list[str], **extra) -> str:
+    return _python(CLI, *argv, **extra)
 
 
 def _lines(path) -> list[str]:
