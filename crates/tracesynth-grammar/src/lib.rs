@@ -48,7 +48,7 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 
 mod sample;
-pub use sample::{stream_seed, ProgramCounts};
+pub use sample::{check_depths, check_range, stream_seed, ProgramCounts};
 
 /// Index of a nonterminal in its [`Grammar`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]

@@ -24,6 +24,30 @@ pub fn stream_seed(seed: u64, depth: usize, k: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// Checks that a generator's parameter `name` is from `lo` to `hi`; the error names it.
+pub fn check_range(name: &str, value: usize, lo: usize, hi: usize) -> Result<(), String> {
+    if (lo..=hi).contains(&value) {
+        Ok(())
+    } else {
+        Err(format!("{name} must be from {lo} to {hi}, got {value}"))
+    }
+}
+
+/// Checks a generator's target depths: at least one, distinct, each from 1 to `max_size`
+/// (a program has at least as many nodes as levels).
+pub fn check_depths(depths: &[usize], max_size: usize) -> Result<(), String> {
+    if depths.is_empty() {
+        return Err("give at least one depth".into());
+    }
+    for (i, &depth) in depths.iter().enumerate() {
+        check_range(&format!("depths[{i}]"), depth, 1, max_size)?;
+        if depths[..i].contains(&depth) {
+            return Err(format!("depth {depth} is given twice"));
+        }
+    }
+    Ok(())
+}
+
 /// How many programs each nonterminal has, by [depth](crate#depth) bound and size, and exactly
 /// uniform sampling by depth from those counts: every program of exactly the asked depth (and
 /// at most the size bound) is drawn with the same probability, unlike

@@ -49,7 +49,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use tracesynth_engine::Example;
-use tracesynth_grammar::{stream_seed, ProgramCounts};
+use tracesynth_grammar::{check_depths, check_range, stream_seed, ProgramCounts};
 
 /// The generator's parameters; every one is a flag of `tracesynth dataset generate`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -202,29 +202,14 @@ pub fn generate(params: &Generator) -> Result<Dataset, KarelError> {
 /// Checks every parameter against its range before any attempt, so that a bad one is named
 /// at once rather than after `max_attempts` attempts that cannot succeed.
 fn check(params: &Generator) -> Result<(), KarelError> {
-    let range = |name: &str, value: usize, lo: usize, hi: usize| {
-        if (lo..=hi).contains(&value) {
-            Ok(())
-        } else {
-            Err(KarelError::invalid(format!(
-                "{name} must be from {lo} to {hi}, got {value}"
-            )))
-        }
+    let counts = || {
+        check_range("max_size", params.max_size, 1, MAX_GENERATED_SIZE)?;
+        check_depths(&params.depths, params.max_size)?;
+        check_range("per_depth", params.per_depth, 1, MAX_PER_DEPTH)?;
+        check_range("worlds", params.worlds, 1, MAX_WORLDS)?;
+        check_range("held_out", params.held_out, 0, MAX_WORLDS)
     };
-    range("max_size", params.max_size, 1, MAX_GENERATED_SIZE)?;
-    if params.depths.is_empty() {
-        return Err(KarelError::invalid("give at least one depth"));
-    }
-    for (i, &depth) in params.depths.iter().enumerate() {
-        // A program has at least as many nodes as levels.
-        range(&format!("depths[{i}]"), depth, 1, params.max_size)?;
-        if params.depths[..i].contains(&depth) {
-            return Err(KarelError::invalid(format!("depth {depth} is given twice")));
-        }
-    }
-    range("per_depth", params.per_depth, 1, MAX_PER_DEPTH)?;
-    range("worlds", params.worlds, 1, MAX_WORLDS)?;
-    range("held_out", params.held_out, 0, MAX_WORLDS)?;
+    counts().map_err(KarelError::invalid)?;
     if params.actions.is_empty() {
         return Err(KarelError::invalid("give at least one action target"));
     }

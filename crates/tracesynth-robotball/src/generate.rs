@@ -33,7 +33,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use tracesynth_engine::{Domain, Example};
-use tracesynth_grammar::{stream_seed, Program, ProgramCounts};
+use tracesynth_grammar::{check_depths, check_range, stream_seed, Program, ProgramCounts};
 
 /// The generator's parameters; every one is a flag of
 /// `tracesynth dataset generate --domain robotball-grid`.
@@ -136,38 +136,21 @@ pub fn generate_grid(params: &GridGenerator) -> Result<GridDataset, RobotBallErr
 /// Checks every parameter against its range before any attempt, so that a bad one is named
 /// at once rather than after `max_attempts` attempts that cannot succeed.
 fn check(params: &GridGenerator) -> Result<(), RobotBallError> {
-    let range = |name: &str, value: usize, lo: usize, hi: usize| {
-        if (lo..=hi).contains(&value) {
-            Ok(())
-        } else {
-            Err(RobotBallError::invalid(format!(
-                "{name} must be from {lo} to {hi}, got {value}"
-            )))
-        }
-    };
     let (lo, hi) = params.sizes;
     if lo == 0 || lo > hi {
         return Err(RobotBallError::invalid(format!(
             "sizes must satisfy 1 <= min <= max, got ({lo}, {hi})"
         )));
     }
-    range("max_size", params.max_size, 1, MAX_GRID_GENERATED_SIZE)?;
-    if params.depths.is_empty() {
-        return Err(RobotBallError::invalid("give at least one depth"));
-    }
-    for (i, &depth) in params.depths.iter().enumerate() {
-        // A program has at least as many nodes as levels.
-        range(&format!("depths[{i}]"), depth, 1, params.max_size)?;
-        if params.depths[..i].contains(&depth) {
-            return Err(RobotBallError::invalid(format!(
-                "depth {depth} is given twice"
-            )));
-        }
-    }
-    range("per_depth", params.per_depth, 1, MAX_GRID_PER_DEPTH)?;
-    range("worlds", params.worlds, 1, MAX_GRID_WORLDS)?;
-    range("held_out", params.held_out, 0, MAX_GRID_WORLDS)?;
-    range("max_actions", params.max_actions, 1, usize::MAX)?;
+    let counts = || {
+        check_range("max_size", params.max_size, 1, MAX_GRID_GENERATED_SIZE)?;
+        check_depths(&params.depths, params.max_size)?;
+        check_range("per_depth", params.per_depth, 1, MAX_GRID_PER_DEPTH)?;
+        check_range("worlds", params.worlds, 1, MAX_GRID_WORLDS)?;
+        check_range("held_out", params.held_out, 0, MAX_GRID_WORLDS)?;
+        check_range("max_actions", params.max_actions, 1, usize::MAX)
+    };
+    counts().map_err(RobotBallError::invalid)?;
     if params.max_attempts == 0 {
         return Err(RobotBallError::invalid("max_attempts must be at least 1"));
     }
