@@ -6,7 +6,7 @@ test modules (from the first `#[cfg(test)]` on) are left out, since they are not
 dependencies. Python: within each package, a module depends on every module it imports, lazily
 or not. Exits 1, listing every offence.
 
-    python scripts/check_layout.py
+    python scripts/check_layout.py [ROOT]
 """
 
 from __future__ import annotations
@@ -26,14 +26,14 @@ USE_GROUP = re.compile(r"\buse\s+(crate|super|self)((?:::\w+)*)::\{([^;]*)\};", 
 REEXPORT = re.compile(r"\bpub(?:\([^)]*\))?\s+use\s+(\w+)((?:::\w+)*)::\{?([^;]*?)\}?;", re.S)
 
 
-def long_files() -> list[str]:
+def long_files(root: Path) -> list[str]:
     found = []
     for top in SOURCE_DIRS:
-        for path in sorted((ROOT / top).rglob("*")):
+        for path in sorted((root / top).rglob("*")):
             if path.suffix in (".rs", ".py") and "target" not in path.parts:
                 lines = path.read_text(encoding="utf-8").count("\n")
                 if lines > MAX_LINES:
-                    found.append(f"{path.relative_to(ROOT)}: {lines} lines (at most {MAX_LINES})")
+                    found.append(f"{path.relative_to(root)}: {lines} lines (at most {MAX_LINES})")
     return found
 
 
@@ -51,13 +51,17 @@ def library_text(file: Path) -> str:
     return text if cut < 0 else text[:cut]
 
 
-def rust_cycles(src: Path) -> list[list[str]]:
+def rust_cycles(root: Path, src: Path) -> list[list[str]]:
     files = {module_of(src, f): f for f in sorted(src.rglob("*.rs")) if f.name != "main.rs"}
     texts = {m: library_text(f) for m, f in files.items()}
     reexports: dict[tuple[str, ...], tuple[str, ...]] = {}
     for module, text in texts.items():
         for m in REEXPORT.finditer(text):
             head = (m.group(1),) + tuple(p for p in m.group(2).split("::") if p)
+            if head[0] not in ("crate", "self", "super"):
+                if module + (head[0],) not in files:
+                    continue  # another crate's item
+                head = ("self",) + head
             for name in re.findall(r"\w+", m.group(3)):
                 target = resolve(module, head + (name,), files, {})
                 if target is not None and (module + (name,)) not in files:
@@ -76,16 +80,21 @@ def rust_cycles(src: Path) -> list[list[str]]:
         return {t for t in found if t is not None and t != module}
 
     graph = {m: edges(m) for m in files}
-    return [[str(files[m].relative_to(ROOT)) for m in c] for c in cycles(graph)]
+    return [[str(files[m].relative_to(root)) for m in c] for c in cycles(graph)]
 
 
 def resolve(module, path, files, reexports):
     head, rest = path[0], list(path[1:])
-    base = {"crate": (), "self": module, "super": module[:-1]}[head] if head in (
-        "crate",
-        "self",
-        "super",
-    ) else None
+    base = (
+        {"crate": (), "self": module, "super": module[:-1]}[head]
+        if head
+        in (
+            "crate",
+            "self",
+            "super",
+        )
+        else None
+    )
     if base is None:
         return None
     while rest and rest[0] == "super":
@@ -103,7 +112,7 @@ def resolve(module, path, files, reexports):
     return best
 
 
-def python_cycles(package: Path) -> list[list[str]]:
+def python_cycles(root: Path, package: Path) -> list[list[str]]:
     name = package.name
     files = {}
     for f in sorted(package.rglob("*.py")):
@@ -136,7 +145,7 @@ def python_cycles(package: Path) -> list[list[str]]:
         return found
 
     graph = {m: edges(m) for m in files}
-    return [[str(files[m].relative_to(ROOT)) for m in c] for c in cycles(graph)]
+    return [[str(files[m].relative_to(root)) for m in c] for c in cycles(graph)]
 
 
 def cycles(graph):
@@ -173,18 +182,24 @@ def cycles(graph):
     return found
 
 
+def problems(root: Path) -> list[str]:
+    """Every offence in the tree at `root`, one line each."""
+    found = long_files(root)
+    for src in sorted(root.glob("crates/*/src")):
+        for c in rust_cycles(root, src):
+            found.append("import cycle: " + " <-> ".join(c))
+    for package in sorted(p.parent for p in root.glob("python/*/__init__.py")):
+        for c in python_cycles(root, package):
+            found.append("import cycle: " + " <-> ".join(c))
+    return found
+
+
 def main() -> int:
-    problems = long_files()
-    for src in sorted(ROOT.glob("crates/*/src")):
-        for c in rust_cycles(src):
-            problems.append("import cycle: " + " <-> ".join(c))
-    for package in (ROOT / "python" / "tracesynth",):
-        for c in python_cycles(package):
-            problems.append("import cycle: " + " <-> ".join(c))
-    for p in problems:
+    problems_found = problems(Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT)
+    for p in problems_found:
         print(p)
-    print(f"layout: {len(problems)} problem(s)")
-    return 1 if problems else 0
+    print(f"layout: {len(problems_found)} problem(s)")
+    return 1 if problems_found else 0
 
 
 if __name__ == "__main__":
