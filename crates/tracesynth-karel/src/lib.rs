@@ -38,34 +38,22 @@
 
 #![deny(missing_docs)]
 
-mod answer;
-mod ascii;
-mod ast;
+mod benchmark;
+mod language;
+mod rl;
+
 mod bench;
-mod code;
-mod compose;
-mod cursor;
 mod dataset;
-mod domain;
 mod env;
-mod error;
-mod generate;
-mod grammar;
-mod guard;
-mod interp;
-mod leaps_eval;
-mod leaps_reward;
-mod leaps_world;
-mod obs;
-mod prior;
-mod random;
-mod random_state;
-mod render;
-mod semantics;
-mod signature;
-mod syntax;
 mod task;
-mod world;
+
+// The modules by their flat paths (`crate::world`, ...), as the crate named them before its
+// split into parts: the re-exports below and the files not yet moved into a part use them.
+pub(crate) use benchmark::{answer, generate, prior, random};
+pub(crate) use language::{
+    ast, code, compose, domain, error, grammar, interp, semantics, syntax, world,
+};
+pub(crate) use rl::{cursor, leaps_eval, leaps_reward, leaps_world, obs, random_state, render};
 
 pub use answer::{count_answers, read_answer, AnswerCounts, Reading, PRIOR_MAX_DEPTH};
 pub use ast::{Action, Block, Cond, KarelProgram, Stmt, Test};
