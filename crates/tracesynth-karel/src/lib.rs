@@ -1,8 +1,16 @@
 //! The Karel world of tracesynth.
 //!
+//! The crate is three parts, each a folder of `src/` whose module doc says what it is: the
+//! language the thesis synthesizes in (`language`), the benchmark its synthesis is measured on
+//! (`benchmark`) and the environments that run Karel for reinforcement learning (`rl`). The
+//! language uses neither of the others; the benchmark uses the language; the RL part uses the
+//! language and reads a benchmark problem as a task. Every public item is re-exported here,
+//! at the crate root.
+//!
+//! **The language**
 //! - [`World`]: walls, markers, hero and bag; the ASCII format ([`World::to_ascii`],
 //!   [`World::from_ascii`]), JSON through serde, seeded random worlds ([`World::random`]) and
-//!   the observation tensor ([`World::observation`]).
+//!   the observation tensor ([`World::observation`], drawn by the RL part).
 //! - [`Semantics`]: what failures, the bag and loop limits do, with one named preset per
 //!   implementation in the field.
 //! - [`KarelGrammar`]: the thesis' grammar and the standard Karel grammar, as generic
@@ -13,6 +21,8 @@
 //!   thesis' traces.
 //! - [`KarelDomain`]: Karel as a domain of the synthesis engine, compiling candidates part by
 //!   part ([`KarelGrammar::compose`]).
+//!
+//! **Reinforcement learning**
 //! - [`render_rgb`]: the world drawn as an RGB image (a Gymnasium env's `rgb_array`), marker
 //!   counts in digits and the bag's count under a finite bag, also into a caller's buffer
 //!   ([`render_rgb_into`]) of [`frame_size`].
@@ -23,6 +33,8 @@
 //!   tasks (a task layout of [`TaskSet::standard`]), their rewards and numpy's legacy
 //!   `RandomState` their instances are drawn with; [`leaps_mean`]: a program scored on them
 //!   as the paper scores it.
+//!
+//! **The benchmark**
 //! - [`Dataset`] and [`generate`]: benchmark sets in a versioned JSON format and the thesis'
 //!   generator; [`run_bench`]: configurations over a dataset, resumable.
 //!

@@ -38,7 +38,7 @@ fn runs_and_search_do_not_allocate_per_step() {
 /// buffer grows (geometrically), not once per candidate: far fewer allocations than
 /// candidates, and doubling the candidates adds far fewer allocations than candidates.
 fn search_allocates_only_as_its_buffers_grow() {
-    use tracesynth_engine::{search, CostModel, Example, Limits, MatchMode, Problem};
+    use tracesynth_engine::{search, CostModel, Limits, MatchMode, Problem};
     use tracesynth_karel::{execute, KarelDomain};
     let domain = KarelDomain {
         grammar: KarelGrammar::by_name("thesis").unwrap(),
@@ -54,12 +54,7 @@ fn search_allocates_only_as_its_buffers_grow() {
             let input = World::random(&RandomWorld::default(), seed)
                 .unwrap()
                 .with_bag(3);
-            let run = execute(&reference, &input, &domain.semantics, true);
-            Example {
-                input,
-                trace: run.trace,
-                output: run.final_world,
-            }
+            execute(&reference, &input, &domain.semantics, true).into_example(input)
         })
         .collect();
     let problem = Problem::new(examples, MatchMode::Exact);

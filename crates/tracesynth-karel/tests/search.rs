@@ -1,6 +1,6 @@
 //! The engine's search on Karel problems built from reference programs.
 
-use tracesynth_engine::{search, CostModel, Example, Limits, MatchMode, Problem, StopReason};
+use tracesynth_engine::{search, CostModel, Limits, MatchMode, Problem, StopReason};
 use tracesynth_karel::{
     execute, parse, KarelDomain, KarelGrammar, KarelProgram, RandomWorld, Semantics, World,
 };
@@ -22,12 +22,7 @@ fn problem(reference: &str, seeds: &[u64], mode: MatchMode) -> (KarelProgram, Pr
             let input = World::random(&RandomWorld::default(), seed)
                 .unwrap()
                 .with_bag(2);
-            let run = execute(&p, &input, &d.semantics, true);
-            Example {
-                input,
-                trace: run.trace,
-                output: run.final_world,
-            }
+            execute(&p, &input, &d.semantics, true).into_example(input)
         })
         .collect();
     (p, Problem::new(examples, mode))
@@ -164,12 +159,7 @@ fn trace_fit_rewards_programs_that_follow_the_demonstration() {
         .iter()
         .map(|text| {
             let input = World::from_ascii(text).unwrap();
-            let run = execute(&reference, &input, &d.semantics, true);
-            Example {
-                input,
-                trace: run.trace,
-                output: run.final_world,
-            }
+            execute(&reference, &input, &d.semantics, true).into_example(input)
         })
         .collect();
     let problem = Problem::new(examples, MatchMode::Exact);

@@ -48,11 +48,7 @@ fn problem(domain: &KarelDomain, reference: &KarelProgram, seed: u64) -> Option<
         .filter_map(|i| {
             let input = World::random(&params, seed * 16 + i).unwrap().with_bag(3);
             let run = execute(reference, &input, &domain.semantics, true);
-            (run.outcome == Outcome::Finished).then_some(Example {
-                input,
-                trace: run.trace,
-                output: run.final_world,
-            })
+            (run.outcome == Outcome::Finished).then(|| run.into_example(input))
         })
         .take(4)
         .collect();

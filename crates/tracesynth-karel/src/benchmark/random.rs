@@ -60,7 +60,10 @@ mod tests {
         // by the round-trip property test), which the parser would refuse.
         let g = KarelGrammar::by_name("karel-for-synthesis").unwrap();
         let p = random_program(&g, 124, 15_635_003_980_166_115_043).unwrap();
-        assert_eq!(crate::language::syntax::parse(&p.to_string(), &g).unwrap(), p);
+        assert_eq!(
+            crate::language::syntax::parse(&p.to_string(), &g).unwrap(),
+            p
+        );
         let mut rng = ChaCha8Rng::seed_from_u64(15_635_003_980_166_115_043);
         let first = g
             .from_tree(&g.grammar().random_program(&mut rng, 124).unwrap())

@@ -139,7 +139,10 @@ fn read_grid(grid: &[(usize, &str)], total_lines: usize) -> Result<Cells, KarelE
     if rows > crate::language::world::MAX_SIDE || cols > crate::language::world::MAX_SIDE {
         return Err(KarelError::parse(
             at(first_line, 1),
-            format!("at most {0} x {0} interior cells", crate::language::world::MAX_SIDE),
+            format!(
+                "at most {0} x {0} interior cells",
+                crate::language::world::MAX_SIDE
+            ),
             format!("{rows} x {cols}"),
         ));
     }

@@ -1,7 +1,7 @@
 //! Building flat code from grammar rules, one rule at a time: how the synthesis engine
 //! compiles a candidate from its already-compiled children without building a tree.
 
-use crate::language::ast::{Action, Cond, Test};
+use crate::language::ast::{Action, Cond};
 use crate::language::code::Op;
 use crate::language::grammar::KarelGrammar;
 use crate::language::rules::Kind;
@@ -157,4 +157,3 @@ impl KarelGrammar {
         matches!(self.kind(rule), Kind::Pass | Kind::Statement)
     }
 }
-

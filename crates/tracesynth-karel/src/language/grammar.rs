@@ -38,9 +38,9 @@
 //! ```
 
 use crate::language::ast::{Action, Block, Cond, KarelProgram, Stmt, Test};
-use crate::language::rules::{build, kinds, Ids, Kind};
 use crate::language::error::KarelError;
 pub use crate::language::rules::GrammarStyle;
+use crate::language::rules::{build, kinds, Ids, Kind};
 use tracesynth_grammar::{Grammar, Program, RuleId};
 
 /// A Karel grammar: its shape, its REPEAT counts and the generic [`Grammar`] it induces.

@@ -65,7 +65,13 @@ pub(crate) enum Kind {
 }
 
 /// The generic grammar of a shape and REPEAT range, with the ids of its rules.
-pub(crate) fn build(name: &str, style: GrammarStyle, lo: u8, hi: u8, empty_blocks: bool) -> (Grammar, Ids) {
+pub(crate) fn build(
+    name: &str,
+    style: GrammarStyle,
+    lo: u8,
+    hi: u8,
+    empty_blocks: bool,
+) -> (Grammar, Ids) {
     let thesis = style == GrammarStyle::Thesis;
     let mut g = Grammar::builder(name, "Start");
     let start_nt = g.nonterminal("Start");
@@ -151,7 +157,6 @@ pub(crate) fn build(name: &str, style: GrammarStyle, lo: u8, hi: u8, empty_block
         },
     )
 }
-
 
 /// The kind of every rule of a grammar, by id.
 pub(crate) fn kinds(style: GrammarStyle, lo: u8, grammar: &Grammar, ids: &Ids) -> Vec<Kind> {

@@ -16,11 +16,11 @@
 
 use crate::language::code::Op;
 use crate::language::compose::Part;
-use crate::language::rules::Kind;
+use crate::language::domain::KarelDomain;
 use crate::language::interp::{perform, Rules};
+use crate::language::rules::Kind;
 use crate::language::semantics::{Counting, FailureRule};
 use crate::language::world::World;
-use crate::language::domain::KarelDomain;
 use std::cell::RefCell;
 use tracesynth_engine::{fill, work_bound, Contexts, Problem, Step, TraceSupport, Work};
 use tracesynth_grammar::RuleId;

@@ -6,12 +6,12 @@
 //! return over instances 0..16 ([`leaps_mean`]).
 
 use crate::language::code::Op;
-use crate::rl::cursor::ProgramCursor;
 use crate::language::error::KarelError;
 use crate::language::interp::{NoTrace, Outcome};
+use crate::language::semantics::Semantics;
+use crate::rl::cursor::ProgramCursor;
 use crate::rl::leaps_reward::LeapsReward;
 use crate::rl::leaps_world::LeapsTask;
-use crate::language::semantics::Semantics;
 use rayon::prelude::*;
 
 /// Most seeds one [`leaps_mean`] call scores, 65,536: each is a whole episode.

@@ -36,11 +36,13 @@
 //! [`MAX_GENERATION_CELLS`] world cells, each attempt drawing `worlds + held_out` worlds of
 //! `rows x cols` cells, so large worlds get fewer attempts.
 
-use crate::language::ast::KarelProgram;
 use crate::dataset::{BenchmarkProblem, Dataset, HeldOut};
+use crate::language::ast::KarelProgram;
 use crate::language::error::KarelError;
 use crate::language::grammar::KarelGrammar;
-use crate::language::interp::{execute_code, execute_traced, snapshot_bytes, Outcome, MAX_TRACE_BYTES};
+use crate::language::interp::{
+    execute_code, execute_traced, snapshot_bytes, Outcome, MAX_TRACE_BYTES,
+};
 use crate::language::semantics::Semantics;
 use crate::language::world::{RandomWorld, World};
 use rand::{RngExt, SeedableRng};
@@ -430,11 +432,7 @@ fn attempt(ctx: &Context, depth: usize, target: usize, seed: u64) -> Result<Acce
         let run = execute_traced(&code, &input, semantics, room);
         finished(run.outcome)?;
         room -= run.trace.len() * snapshot_bytes(&input);
-        examples.push(Example {
-            input,
-            trace: run.trace,
-            output: run.final_world,
-        });
+        examples.push(run.into_example(input));
     }
     // A trace holds the initial state and then one snapshot per action that changed it.
     let counted = examples.iter().any(|e| e.trace.len() > target);

@@ -1,4 +1,4 @@
-//! The generator's unit tests: its limits, its determinism and the problems it accepts.
+//! The generator's unit tests: determinism, shares among targets, bad parameters and bounds.
 
 use super::*;
 use crate::{execute, parse};

@@ -88,4 +88,3 @@ pub(crate) fn perform(w: &mut World, action: Action, rules: &Rules) -> Result<()
     }
     Ok(())
 }
-

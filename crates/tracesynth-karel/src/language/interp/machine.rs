@@ -2,7 +2,7 @@
 //! semantics asks for, with counting and the WHILE guard compiled in or out
 //! (const generics), so that the common run pays for nothing it does not use.
 
-use crate::language::ast::Cond;
+use crate::language::ast::{Action, Cond};
 use crate::language::code::Op;
 use crate::language::guard::WhileGuard;
 use crate::language::interp::action::{perform, Rules};
@@ -10,7 +10,6 @@ use crate::language::interp::outcome::{Crash, Outcome, RunStats};
 use crate::language::interp::trace::Observer;
 use crate::language::semantics::{Counting, FailureRule, Semantics};
 use crate::language::world::World;
-use std::ops::ControlFlow;
 
 /// What a run is given besides the world and the observer.
 pub(super) struct Run<'a> {
@@ -305,4 +304,3 @@ impl<O: Observer, const CALLS: bool, const API: bool, const GUARD: bool>
         limit
     }
 }
-

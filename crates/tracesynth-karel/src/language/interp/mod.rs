@@ -46,6 +46,7 @@ use crate::language::world::World;
 use machine::Run;
 use serde::{Deserialize, Serialize};
 use std::ops::ControlFlow;
+use tracesynth_engine::Example;
 
 /// A finished run: the final world, the trace if one was asked for, and the counts.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -109,6 +110,26 @@ pub fn execute_traced(
 }
 
 impl Execution {
+    /// The run as a demonstration the engine learns from: `input`, the world it started in
+    /// (the trace's first state when traced), then the trace and the final world.
+    ///
+    /// ```
+    /// use tracesynth_karel::{execute, parse, KarelGrammar, Semantics, World};
+    /// let g = KarelGrammar::by_name("thesis").unwrap();
+    /// let input = World::from_ascii("#####\n#>..#\n#####\n").unwrap();
+    /// let run = execute(&parse("move", &g).unwrap(), &input, &Semantics::thesis(), true);
+    /// let example = run.into_example(input);
+    /// assert_eq!(example.trace.len(), 2);
+    /// assert_eq!(example.output.hero(), (0, 1));
+    /// ```
+    pub fn into_example(self, input: World) -> Example<World> {
+        Example {
+            input,
+            trace: self.trace,
+            output: self.final_world,
+        }
+    }
+
     fn new(final_world: World, trace: Vec<World>, stats: RunStats) -> Execution {
         Execution {
             final_world,

@@ -1,14 +1,13 @@
 //! How a run ended and what it counted: the interpreter's answer besides the world.
 
 use crate::language::semantics::Counting;
-#[cfg(doc)]
-use crate::language::semantics::{FailureRule, Semantics};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
-
 /// Why a run crashed (only under [`FailureRule::Crash`], except [`Crash::MarkerOverflow`] and
 /// [`Crash::RepeatedState`]).
+///
+/// [`FailureRule::Crash`]: crate::FailureRule::Crash
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Crash {
     /// `move` with a wall in front.
@@ -25,6 +24,8 @@ pub enum Crash {
     MarkerOverflow,
     /// A WHILE's condition held in a state that same WHILE statement had seen it hold in
     /// before (only under [`Semantics::while_guard`]); the world is that state.
+    ///
+    /// [`Semantics::while_guard`]: crate::Semantics::while_guard
     RepeatedState,
 }
 
@@ -54,6 +55,9 @@ pub enum Outcome {
     Limit(Counting),
     /// The recorded trace was full (see [`execute_traced`]), or an [`Observer`] stopped the
     /// run; the world is as far as the run got, one change past the trace's last snapshot.
+    ///
+    /// [`execute_traced`]: crate::execute_traced
+    /// [`Observer`]: crate::Observer
     TraceLimit,
 }
 
@@ -99,4 +103,3 @@ pub struct RunStats {
     /// Conditions evaluated (a `NOT` does not add an evaluation).
     pub condition_checks: u64,
 }
-

@@ -1,6 +1,7 @@
 //! The interpreter's unit tests: each semantics rule on small worlds.
 
 use super::*;
+use crate::language::ast::{Action, Cond};
 use crate::{parse, KarelGrammar, Stmt};
 
 fn run(src: &str, grammar: &str, world: &str, sem: Semantics) -> Execution {

@@ -3,8 +3,6 @@
 //! bytes ([`Recorder`]).
 
 use crate::language::world::World;
-#[cfg(doc)]
-use crate::language::interp::{execute_traced, Outcome};
 use std::ops::ControlFlow;
 
 /// The default bound of a recorded trace, in bytes of snapshots ([`snapshot_bytes`]): 64 MiB,
@@ -20,7 +18,7 @@ pub fn snapshot_bytes(world: &World) -> usize {
 /// Receives the world after every action that changed it.
 pub trait Observer {
     /// Called after an action changed `world`; [`ControlFlow::Break`] ends the run with
-    /// [`Outcome::TraceLimit`].
+    /// [`Outcome::TraceLimit`](crate::Outcome::TraceLimit).
     fn changed(&mut self, world: &World) -> ControlFlow<()>;
 }
 

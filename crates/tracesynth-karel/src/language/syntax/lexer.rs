@@ -78,4 +78,3 @@ pub(super) fn end_position(text: &str) -> Position {
     let column = text.lines().last().map_or(0, |l| l.chars().count()) + 1;
     Position { line, column }
 }
-

@@ -6,7 +6,6 @@ use crate::language::error::{KarelError, Position};
 use crate::language::grammar::{GrammarStyle, KarelGrammar};
 use crate::language::syntax::lexer::{end_position, excerpt, lex, Token};
 
-
 /// Parses a program in either surface syntax and checks it against `grammar`.
 ///
 /// ```
@@ -380,4 +379,3 @@ impl<'a> Parser<'a, '_> {
         Ok(c)
     }
 }
-

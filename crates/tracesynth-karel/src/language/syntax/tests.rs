@@ -1,7 +1,8 @@
 //! The parser's and printer's unit tests: both syntaxes, their errors and round trips.
 
-mod tests {
 use super::*;
+use crate::language::error::KarelError;
+use crate::language::grammar::KarelGrammar;
 
 fn g(name: &str) -> KarelGrammar {
     KarelGrammar::by_name(name).unwrap()

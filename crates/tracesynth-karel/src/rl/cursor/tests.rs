@@ -1,4 +1,5 @@
-//! The cursor's unit tests: each step agrees with the whole run, under every semantics rule.
+//! The cursor's unit tests: step by step, it acts as the whole run does, under every budget,
+//! cap and failure rule.
 
 use super::*;
 use crate::language::semantics::Budget;
@@ -48,12 +49,14 @@ fn check(code: &[Op], start: &World, semantics: &Semantics) -> Vec<Action> {
     actions
 }
 
-fn with_api_calls(mut semantics: Semantics, max: u64) -> Semantics {
-    semantics.budget = Some(Budget {
-        counting: Counting::ApiCalls,
-        max,
-    });
+/// `semantics` with a budget of `max` of what `counting` counts.
+fn with_budget(mut semantics: Semantics, counting: Counting, max: u64) -> Semantics {
+    semantics.budget = Some(Budget { counting, max });
     semantics
+}
+
+fn with_api_calls(semantics: Semantics, max: u64) -> Semantics {
+    with_budget(semantics, Counting::ApiCalls, max)
 }
 
 #[test]
@@ -95,8 +98,7 @@ fn the_move_past_an_api_call_budget_is_flagged() {
         let s = with_api_calls(Semantics::leaps(), max);
         assert_eq!(check(&p, &w, &s).len(), moves + 1);
     }
-    let mut cursor =
-        ProgramCursor::new(p.clone(), &with_api_calls(Semantics::leaps(), 1)).unwrap();
+    let mut cursor = ProgramCursor::new(p.clone(), &with_api_calls(Semantics::leaps(), 1)).unwrap();
     assert_eq!(cursor.next_action(&w), Some(TurnLeft));
     assert!(!cursor.move_turns_around() && !cursor.finished());
     assert_eq!(cursor.next_action(&w), Some(Move));
@@ -122,12 +124,8 @@ fn world(ascii: &str) -> World {
 /// A 1 x 3 corridor, the hero at its west end facing East.
 const ROW: &str = "#####\n#>..#\n#####\n";
 
-fn with_events(mut semantics: Semantics, max: u64) -> Semantics {
-    semantics.budget = Some(Budget {
-        counting: Counting::Events,
-        max,
-    });
-    semantics
+fn with_events(semantics: Semantics, max: u64) -> Semantics {
+    with_budget(semantics, Counting::Events, max)
 }
 
 #[test]

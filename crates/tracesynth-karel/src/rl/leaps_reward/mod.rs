@@ -25,9 +25,9 @@
 //! the body or later food there).
 
 use crate::language::error::KarelError;
+use crate::language::world::{Direction, World};
 use crate::rl::leaps_world::{door_column, LeapsKind, LeapsTask, MAX_DRAWS};
 use crate::rl::random_state::RandomState;
-use crate::language::world::{Direction, World};
 
 /// prog_policies' `crash_penalty`: the reward of a step that fails the task.
 pub const FAILURE: f64 = -1.0;

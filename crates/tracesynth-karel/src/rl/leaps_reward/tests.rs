@@ -1,4 +1,4 @@
-//! The LEAPS rewards' unit tests, against prog_policies' reward on fixed episodes.
+//! The LEAPS rewards' unit tests: what each task pays along short episodes, and when it ends.
 
 use super::*;
 

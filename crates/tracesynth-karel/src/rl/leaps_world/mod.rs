@@ -21,8 +21,8 @@
 //! ```
 
 use crate::language::error::KarelError;
-use crate::rl::random_state::RandomState;
 use crate::language::world::{Direction, World, MAX_SIDE};
+use crate::rl::random_state::RandomState;
 
 /// Which of prog_policies' ten task families.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -1,4 +1,4 @@
-//! The LEAPS worlds' unit tests, against worlds prog_policies draws.
+//! The LEAPS worlds' unit tests: each task's layout, counts and size limits.
 
 use super::*;
 

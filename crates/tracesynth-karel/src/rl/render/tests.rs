@@ -1,5 +1,6 @@
-//! The renderer's unit tests: sizes, colours, digits and the bag strip.
+//! The renderer's unit tests: sizes, colours, the hero, marker counts, the bag strip and bounds.
 
+use super::canvas::{INK, INK_ON_DARK};
 use super::*;
 
 /// The colour of pixel `(x, y)` of an image `width` pixels wide.
