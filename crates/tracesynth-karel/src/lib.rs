@@ -1,8 +1,16 @@
 //! The Karel world of tracesynth.
 //!
+//! The crate is three parts, each a folder of `src/` whose module doc says what it is: the
+//! language the thesis synthesizes in (`language`), the benchmark its synthesis is measured on
+//! (`benchmark`) and the environments that run Karel for reinforcement learning (`rl`). The
+//! language uses neither of the others; the benchmark uses the language; the RL part uses the
+//! language and reads a benchmark problem as a task. Every public item is re-exported here,
+//! at the crate root.
+//!
+//! **The language**
 //! - [`World`]: walls, markers, hero and bag; the ASCII format ([`World::to_ascii`],
 //!   [`World::from_ascii`]), JSON through serde, seeded random worlds ([`World::random`]) and
-//!   the observation tensor ([`World::observation`]).
+//!   the observation tensor ([`World::observation`], drawn by the RL part).
 //! - [`Semantics`]: what failures, the bag and loop limits do, with one named preset per
 //!   implementation in the field.
 //! - [`KarelGrammar`]: the thesis' grammar and the standard Karel grammar, as generic
@@ -13,6 +21,8 @@
 //!   thesis' traces.
 //! - [`KarelDomain`]: Karel as a domain of the synthesis engine, compiling candidates part by
 //!   part ([`KarelGrammar::compose`]).
+//!
+//! **Reinforcement learning**
 //! - [`render_rgb`]: the world drawn as an RGB image (a Gymnasium env's `rgb_array`), marker
 //!   counts in digits and the bag's count under a finite bag, also into a caller's buffer
 //!   ([`render_rgb_into`]) of [`frame_size`].
@@ -23,6 +33,8 @@
 //!   tasks (a task layout of [`TaskSet::standard`]), their rewards and numpy's legacy
 //!   `RandomState` their instances are drawn with; [`leaps_mean`]: a program scored on them
 //!   as the paper scores it.
+//!
+//! **The benchmark**
 //! - [`Dataset`] and [`generate`]: benchmark sets in a versioned JSON format and the thesis'
 //!   generator; [`run_bench`]: configurations over a dataset, resumable.
 //!
@@ -38,34 +50,22 @@
 
 #![deny(missing_docs)]
 
-mod answer;
-mod ascii;
-mod ast;
+mod benchmark;
+mod language;
+mod rl;
+
 mod bench;
-mod code;
-mod compose;
-mod cursor;
 mod dataset;
-mod domain;
 mod env;
-mod error;
-mod generate;
-mod grammar;
-mod guard;
-mod interp;
-mod leaps_eval;
-mod leaps_reward;
-mod leaps_world;
-mod obs;
-mod prior;
-mod random;
-mod random_state;
-mod render;
-mod semantics;
-mod signature;
-mod syntax;
 mod task;
-mod world;
+
+// The modules by their flat paths (`crate::world`, ...), as the crate named them before its
+// split into parts: the re-exports below and the files not yet moved into a part use them.
+pub(crate) use benchmark::{answer, generate, prior, random};
+pub(crate) use language::{
+    ast, code, compose, domain, error, grammar, interp, semantics, syntax, world,
+};
+pub(crate) use rl::{cursor, leaps_eval, leaps_reward, leaps_world, obs, random_state, render};
 
 pub use answer::{count_answers, read_answer, AnswerCounts, Reading, PRIOR_MAX_DEPTH};
 pub use ast::{Action, Block, Cond, KarelProgram, Stmt, Test};
