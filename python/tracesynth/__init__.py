@@ -2,41 +2,52 @@
 
 The Rust core lives in :mod:`tracesynth._core`; this package adds the Pythonic layer:
 
-- :mod:`tracesynth.karel` -- the Karel world, its grammars, parser and interpreter.
+- :mod:`tracesynth.karel` -- the Karel domain: the world, its grammars, parser and interpreter
+  (the package's own names), and by module its envs (:mod:`~tracesynth.karel.envs`,
+  ``KarelDemo-v0``, registered on import), demos (:mod:`~tracesynth.karel.demos`), programs
+  as policies (:mod:`~tracesynth.karel.policy`), the LEAPS / KAREL-HARD task suite
+  (:mod:`~tracesynth.karel.leaps`, registered as ``Karel-<Task>-v0``, and
+  :mod:`~tracesynth.karel.leaps_suite`, its measured run) and the benchmark sets drawn or
+  converted here (:mod:`~tracesynth.karel.package_set`, :mod:`~tracesynth.karel.thesis_import`,
+  :mod:`~tracesynth.karel.julia_serialization`).
+- :mod:`tracesynth.robotball` -- the robot-and-ball domain: the grid ``RobotBallGrid-v0``
+  (:mod:`~tracesynth.robotball.grid`), the continuous ``RobotBall-v0``
+  (:mod:`~tracesynth.robotball.continuous`, the package's own names), both registered on
+  import, and demos abstracted into grid traces (:mod:`~tracesynth.robotball.demos`).
+- What both domains share: the argument checks (:mod:`tracesynth.checks`), an episode's end
+  (:mod:`tracesynth.episode`), the vector-env protocol over a Rust core
+  (:mod:`tracesynth.vector`), stable-baselines3's ``VecEnv`` over it (:mod:`tracesynth.sb3`),
+  transfer to fresh episodes (:mod:`tracesynth.transfer`) and training SB3 agents
+  (:mod:`tracesynth.rl`).
 - :class:`Problem`, :func:`synthesize`, :func:`configs` -- the synthesis engine on Karel
   demonstrations.
 - :class:`Dataset`, :class:`BenchmarkProblem` -- benchmark sets: the thesis' generator and the
-  versioned JSON format, the standard set and the thesis' own (``Dataset.thesis()``,
-  converted by :mod:`tracesynth.thesis_import` from its Julia file, which
-  :mod:`tracesynth.julia_serialization` reads), and two drawn as PyPI ``karel`` 1.3.0 draws
-  them (``Dataset.named("karel-package-shallow")`` and ``("karel-package-deep")``, made by
-  :mod:`tracesynth.karel_package_set`); :func:`bench` runs configurations over one,
-  resumably.
+  versioned JSON format, the standard set, the thesis' own (``Dataset.thesis()``) and two drawn
+  as PyPI ``karel`` 1.3.0 draws them (``Dataset.named("karel-package-shallow")`` and
+  ``("karel-package-deep")``); :func:`bench` runs configurations over one, resumably.
 - :class:`GridDataset`, :class:`GridProblem` -- the same for the robot-and-ball grid domain;
   :func:`bench` takes them too.
 - :mod:`tracesynth.prior` -- HYSYNTH priors from LLMs: prompts, an OpenAI-compatible client,
   a samples cache; :func:`read_answer`, :func:`count_answers` and :class:`PriorCounts` read
   answers and count their rules per depth.
-- :mod:`tracesynth.envs` -- the Gymnasium environment ``KarelDemo-v0`` (registered on import),
-  its native vector env and a stable-baselines3 ``VecEnv``.
-- :mod:`tracesynth.leaps` -- the programmatic-RL task suite (LEAPS and KAREL-HARD as
-  prog_policies implements them), registered as ``Karel-<Task>-v0`` (``Karel-Maze-v0``, ...)
-  and as ``task=`` names of ``KarelDemo-v0``, and its program evaluation.
-- :mod:`tracesynth.grid` -- the Gymnasium environment ``RobotBallGrid-v0`` (registered on
-  import): the robot-and-ball grid.
-- :mod:`tracesynth.robotball_demos` -- demos in the continuous ``RobotBall-v0``, abstracted
-  into grid traces, a grid program synthesized from them, and :class:`RobotBallProgramPolicy`
-  driving the physical robot with it.
-- :mod:`tracesynth.robotball` -- the Gymnasium environment ``RobotBall-v0`` (registered on
-  import): the continuous robot-and-ball world, its native vector env and an SB3 ``VecEnv``.
-- :mod:`tracesynth.rl` -- training SB3 agents: :func:`tracesynth.rl.configure_torch` (one
-  torch thread unless told otherwise) and :func:`tracesynth.rl.learn` (with progress).
-- ``tracesynth`` -- the command line (:mod:`tracesynth.cli`).
+- :mod:`tracesynth.report` -- the bench report's tables and plots.
+- ``tracesynth`` (or ``python -m tracesynth``) -- the command line (:mod:`tracesynth.cli`).
+
+The modules' earlier paths (``tracesynth.envs``, ``tracesynth.demos``, ``tracesynth.grid``,
+``tracesynth.leaps``, ``tracesynth.leaps_suite``, ``tracesynth.robotball_demos``,
+``tracesynth.karel_package_set``, ``tracesynth.thesis_import``,
+``tracesynth.julia_serialization``, ``tracesynth._sb3``) still import: each is the module it
+moved to, or re-exports it.
 """
 
 import gymnasium as _gym
 
-from tracesynth import karel, leaps, prior
+# The compatibility paths among these (envs, demos, robotball_demos) are imported so that,
+# as before the domains became packages, `import tracesynth` makes them attributes.
+from tracesynth import demos as demos
+from tracesynth import envs as envs
+from tracesynth import karel, prior, robotball
+from tracesynth import robotball_demos as robotball_demos
 from tracesynth._core import (
     BenchmarkProblem,
     Dataset,
@@ -53,21 +64,17 @@ from tracesynth._core import (
 from tracesynth._core import bench as _bench
 from tracesynth._core import grid_bench as _grid_bench
 from tracesynth._core import synthesize as _synthesize
-from tracesynth.demos import (
-    Demo,
-    ProgramPolicy,
-    TransferRow,
-    collect_demos,
-    demo_problem,
-    evaluate_transfer,
-)
-from tracesynth.robotball_demos import (
+from tracesynth.karel import leaps
+from tracesynth.karel.demos import Demo, collect_demos, demo_problem, evaluate_transfer
+from tracesynth.karel.policy import ProgramPolicy
+from tracesynth.robotball.demos import (
     RobotBallDemo,
     RobotBallProgramPolicy,
     collect_robotball_demos,
     evaluate_robotball_transfer,
     synthesize_robotball,
 )
+from tracesynth.transfer import TransferRow
 
 
 def synthesize(problem, config=None, *, match="exact", cut_loops=False, **kwargs):
@@ -99,21 +106,21 @@ def bench(dataset, configs, out, **kwargs):
 
 _gym.register(
     id="KarelDemo-v0",
-    entry_point="tracesynth.envs:KarelDemoEnv",
-    vector_entry_point="tracesynth.envs:KarelDemoVecEnv",
+    entry_point="tracesynth.karel.envs:KarelDemoEnv",
+    vector_entry_point="tracesynth.karel.envs:KarelDemoVecEnv",
 )
 for _task in leaps.TASKS:
     _gym.register(
         id=leaps.env_id(_task),
-        entry_point="tracesynth.envs:KarelDemoEnv",
-        vector_entry_point="tracesynth.envs:KarelDemoVecEnv",
+        entry_point="tracesynth.karel.envs:KarelDemoEnv",
+        vector_entry_point="tracesynth.karel.envs:KarelDemoVecEnv",
         kwargs={"task": _task},
         max_episode_steps=leaps.MAX_EPISODE_STEPS,
     )
 _gym.register(
     id="RobotBallGrid-v0",
-    entry_point="tracesynth.grid:RobotBallGridEnv",
-    vector_entry_point="tracesynth.grid:RobotBallGridVecEnv",
+    entry_point="tracesynth.robotball.grid:RobotBallGridEnv",
+    vector_entry_point="tracesynth.robotball.grid:RobotBallGridVecEnv",
 )
 _gym.register(
     id="RobotBall-v0",
@@ -148,5 +155,6 @@ __all__ = [
     "leaps",
     "prior",
     "read_answer",
+    "robotball",
     "synthesize",
 ]

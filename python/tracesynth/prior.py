@@ -39,7 +39,7 @@ from importlib import resources
 from pathlib import Path
 
 from tracesynth._core import PriorCounts, grammar_cfg, prior_counts
-from tracesynth.report import write_atomically
+from tracesynth.results import write_atomically
 
 TEMPLATES = ("karel", "sygus")
 """The shipped prompt templates (Appendix A of the thesis): ``karel`` (with traces) and

@@ -14,10 +14,19 @@ Plots need matplotlib (``pip install tracesynth[report]``).
 
 from __future__ import annotations
 
-import gzip
-import json
 from collections import defaultdict
 from pathlib import Path
+
+from tracesynth.results import read_jsonl, replace_section, write_atomically
+from tracesynth.runs import (
+    mean,
+    prior_label,
+    read_rows,
+    run_label,
+    setting,
+    summarise,
+    tie_seed,
+)
 
 # The thesis' Karel tables: (figure, tables, title, configuration names).
 THESIS_TABLES = [
@@ -118,163 +127,11 @@ def _thesis_run(name: str, solved, mean_steps, by_depth) -> dict:
     }
 
 
-def read_jsonl(path: str | Path) -> list:
-    """The lines of a results file (JSON lines), plain or gzipped (``.gz``); a torn last line,
-    from a killed run, is skipped, and any other line that is not JSON is a ``ValueError``
-    naming it."""
-    data = Path(path).read_bytes()
-    if Path(path).suffix == ".gz":
-        data = gzip.decompress(data)
-    lines = data.decode().splitlines()
-    rows = []
-    for i, line in enumerate(lines):
-        try:
-            rows.append(json.loads(line))
-        except json.JSONDecodeError:
-            if i + 1 < len(lines):
-                raise ValueError(f"{path}, line {i + 1}: not a result row") from None
-    return rows
-
-
-def read_rows(path: str | Path) -> list[dict]:
-    """The rows of a ``tracesynth bench run`` results file, as :func:`read_jsonl` reads them."""
-    rows = read_jsonl(path)
-    for i, row in enumerate(rows):
-        if not isinstance(row, dict) or not {"problem", "config", "limits"} <= row.keys():
-            raise ValueError(
-                f"{path}, line {i + 1}: not a result row of tracesynth bench run "
-                "(it has no problem, config and limits)"
-            )
-    return rows
-
-
-def prior_label(prior: dict) -> str:
-    """A short name of the prior a row ran with; the stand-in says it is not an LLM."""
-    if prior["kind"] == "stand-in":
-        return f"stand-in prior (not an LLM) at rate {prior['rate']}, seed {prior['seed']}"
-    models = f" ({', '.join(prior['models'])})" if prior["models"] else ""
-    return f"LLM samples {prior['file']}{models}"
-
-
-def run_label(row: dict) -> str:
-    """The name of a row's run: its configuration and what it ran with beyond the name."""
-    parts = [row["config"]["name"]] + _setting_parts(row)
-    if row.get("prior"):
-        parts.insert(-1 - _limit_parts(row), prior_label(row["prior"]))
-    return ", ".join(parts)
-
-
-def setting(row: dict) -> str:
-    """What a row ran under, apart from its configuration's name and prior: the search
-    (``exact`` or the beam), any RQ3 cap or equivalence, and its limits."""
-    parts = _setting_parts(row)
-    return ", ".join(parts if row["config"].get("beam") else ["exact", *parts])
-
-
-def _limit_parts(row: dict) -> int:
-    limits = row["limits"]
-    return (limits["max_size"] != 12) + (limits["max_depth"] != 8)
-
-
-def _setting_parts(row: dict) -> list[str]:
-    config = row["config"]
-    parts = []
-    if config.get("beam"):
-        parts.append(f"beam {config['beam']['width']}")
-    fit = (config.get("probe") or {}).get("fit")
-    if isinstance(fit, dict) and fit.get("Trace", {}).get("max_states") is not None:
-        parts.append(f"states {fit['Trace']['max_states']}")
-    if config.get("equivalence") == "Observational":
-        parts.append("equivalence")
-    if config.get("equivalence") == "Trace" and "signatures" not in config["name"]:
-        parts.append("signatures")
-    limits = row["limits"]
-    parts.append(f"budget {limits['budget']}")
-    if limits.get("time_limit"):
-        t = limits["time_limit"]
-        parts.append(f"{t['secs'] + t['nanos'] / 1e9:g} s")
-    if limits["max_size"] != 12:
-        parts.append(f"size {limits['max_size']}")
-    if limits["max_depth"] != 8:
-        parts.append(f"depth {limits['max_depth']}")
-    return parts
-
-
-def tie_seed(row: dict) -> int | None:
-    """The seed of the beam's order among shapes of equal bound (``None`` without a beam)."""
-    beam = row["config"].get("beam")
-    return beam.get("tie_seed", 0) if beam else None
-
-
-def summarise(rows: list[dict]) -> dict[str, dict]:
-    """Per run: problems, solved and mean steps overall and per depth, mean transfer. A run
-    under the beam with several tie seeds gives the mean over its seeds, with the least and
-    most solved in ``solved_range`` (and per depth)."""
-    runs: dict[str, list[dict]] = defaultdict(list)
-    for row in rows:
-        runs[run_label(row)].append(row)
-    out = {}
-    for label, mine in runs.items():
-        seeds: dict = defaultdict(list)
-        for r in mine:
-            seeds[tie_seed(r)].append(r)
-        per_seed = [_one_order(rs) for rs in seeds.values()]
-        fit = (mine[0]["config"].get("probe") or {}).get("fit")
-        found = [r["transfer"] for r in mine if r["solved"] and r["transfer"] is not None]
-        depths = sorted({d for s in per_seed for d in s["by_depth"]})
-        out[label] = {
-            "name": mine[0]["config"]["name"],
-            "setting": setting(mine[0]),
-            "prior": prior_label(mine[0]["prior"]) if mine[0].get("prior") else None,
-            "max_states": fit["Trace"]["max_states"] if isinstance(fit, dict) else None,
-            "seeds": len(per_seed),
-            "problems": per_seed[0]["problems"],
-            "solved": _mean([s["solved"] for s in per_seed]),
-            "solved_range": _range([s["solved"] for s in per_seed]),
-            "mean_steps": _mean([s["mean_steps"] for s in per_seed]),
-            "transfer": sum(found) / len(found) if found else None,
-            "by_depth": {
-                d: {
-                    "solved": _mean([s["by_depth"][d]["solved"] for s in per_seed]),
-                    "solved_range": _range([s["by_depth"][d]["solved"] for s in per_seed]),
-                    "mean_steps": _mean([s["by_depth"][d]["mean_steps"] for s in per_seed]),
-                }
-                for d in depths
-            },
-        }
-    return out
-
-
-def _one_order(mine: list[dict]) -> dict:
-    """Problems, solved and mean steps of one tie order's rows, overall and per depth."""
-    depths = sorted({r["depth"] for r in mine})
-    return {
-        "problems": len(mine),
-        "solved": sum(r["solved"] for r in mine),
-        "mean_steps": _mean([r["enumerated"] for r in mine]),
-        "by_depth": {
-            d: {
-                "solved": sum(r["solved"] for r in mine if r["depth"] == d),
-                "mean_steps": _mean([r["enumerated"] for r in mine if r["depth"] == d]),
-            }
-            for d in depths
-        },
-    }
-
-
-def _range(values: list[float]) -> tuple:
-    return (min(values), max(values))
-
-
 def _solved(count: float, spread: tuple | None = None) -> str:
     """A solved count: whole for one order, else the mean over seeds with its least-most."""
     if spread is None or spread[0] == spread[1]:
         return f"{count:g}" if count == int(count) else f"{count:.1f}"
     return f"{count:.1f} ({spread[0]}-{spread[1]})"
-
-
-def _mean(values: list[float]) -> float:
-    return sum(values) / len(values)
 
 
 def _overall_table(runs: dict[str, dict], labels: list[str]) -> list[str]:
@@ -555,19 +412,6 @@ def update_readme(results: str | Path, readme: str | Path, section: str = "bench
     return replace_section(readme, begin, end, readme_section(read_rows(results), section))
 
 
-def replace_section(readme: str | Path, begin: str, end: str, body: str) -> Path:
-    """Replaces the text between the markers ``begin`` and ``end`` of ``readme`` by ``body``,
-    atomically; a ``ValueError`` when the file lacks them."""
-    path = Path(readme)
-    text = path.read_text()
-    if begin not in text or end not in text:
-        raise ValueError(f"{path}: no '{begin}' ... '{end}' section to replace")
-    head, rest = text.split(begin, 1)
-    _, tail = rest.split(end, 1)
-    write_atomically(path, f"{head}{begin}\n\n{body}\n{end}{tail}")
-    return path
-
-
 def search_table(rows: list[dict]) -> str:
     """One results file's runs side by side: problems solved (and per depth), mean steps,
     mean and slowest seconds per problem, held-out transfer, and mean steps and mean seconds
@@ -604,7 +448,7 @@ def search_table(rows: list[dict]) -> str:
     head += " " + " | ".join(f"d{d}" for d in depths) + " |"
     rule += "---:|" * len(depths)
     lines = [head, rule]
-    mean_s = {lb: _mean(seconds[lb]) for lb in labels}
+    mean_s = {lb: mean(seconds[lb]) for lb in labels}
     for lb in labels:
         s = runs[lb]
         transfer = "-" if s["transfer"] is None else f"{s['transfer']:.2f}"
@@ -630,9 +474,31 @@ def _ratio(value: float, base: float) -> str:
     return "-" if base == 0 else f"{value / base:.3g}"
 
 
-def write_atomically(path: Path, text: str) -> None:
-    """Writes ``text`` to ``path`` through a temporary file beside it, so a reader never sees
-    half of it."""
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(text)
-    tmp.replace(path)
+
+
+# The results-file and run helpers live in tracesynth.results and tracesynth.runs; they stay
+# importable from here, where the task suite and the prior's samples first found them.
+__all__ = [
+    "README_BEGIN",
+    "README_END",
+    "THESIS_RESULTS",
+    "THESIS_STATES",
+    "THESIS_TABLES",
+    "cactus",
+    "markdown",
+    "markers",
+    "prior_label",
+    "read_jsonl",
+    "read_rows",
+    "readme_section",
+    "replace_section",
+    "run_label",
+    "search_table",
+    "setting",
+    "side_by_side",
+    "summarise",
+    "tie_seed",
+    "update_readme",
+    "write_atomically",
+    "write_report",
+]

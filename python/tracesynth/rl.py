@@ -12,7 +12,7 @@ import os
 import sys
 import time
 
-from tracesynth.envs import whole_number
+from tracesynth.checks import whole_number
 
 TORCH_THREADS_VARIABLE = "TRACESYNTH_TORCH_THREADS"
 """The environment variable that, when set, gives :func:`configure_torch`'s default."""

@@ -8,7 +8,6 @@ without the import. The tasks (``envs/robotball/tasks.json``) are shared with
 
 from __future__ import annotations
 
-import json
 from typing import NamedTuple
 
 import gymnasium as gym
@@ -16,14 +15,10 @@ import numpy as np
 from gymnasium import spaces
 
 from tracesynth import _core
-from tracesynth.envs import (
-    RustVectorEnv,
-    ended,
-    quoted,
-    success_info,
-    task_json,
-    whole_number,
-)
+from tracesynth.checks import task_json, whole_number
+from tracesynth.episode import ended, success_info
+from tracesynth.robotball.task import task_spec
+from tracesynth.vector import RustVectorEnv
 
 _Core = _core.RobotBallEnvCore
 
@@ -55,45 +50,6 @@ class Instance(NamedTuple):
 
 def _instance(d: dict) -> Instance:
     return Instance(GridStart(**d["start"]), d["goal"])
-
-
-def tasks() -> list[str]:
-    """The shipped tasks' names (``envs/robotball/tasks.json``)."""
-    return _Core.task_names()[0]
-
-
-def default_task() -> str:
-    """The task an env runs when none is named."""
-    return _Core.task_names()[1]
-
-
-def world() -> dict:
-    """The shipped world's physical parameters (the ``world`` of ``envs/robotball/tasks.json``)."""
-    return json.loads(_Core.world_json())
-
-
-def task_spec(task: str | dict | None = None, *, max_steps=None):
-    """A task's name and definition (the format of a task in ``envs/robotball/tasks.json``):
-    a shipped task by name (``None``: the default) or a definition given as a dict (its
-    ``name`` key, if any, names it). ``max_steps`` replaces ``RobotBall-v0``'s step limit
-    (``max_steps.continuous``)."""
-    if task is None:
-        task = default_task()
-    if isinstance(task, dict):
-        name, spec = task.get("name", "custom"), {k: v for k, v in task.items() if k != "name"}
-    else:
-        name, spec = task, json.loads(_Core.task_json(task))
-    limits = spec.get("max_steps")
-    if not isinstance(limits, dict):
-        raise ValueError(
-            f"task {name!r}: max_steps is the step limits of both envs, "
-            f'{{"grid": n, "continuous": n}} (RobotBallGrid-v0 and RobotBall-v0 count steps '
-            f"of different lengths); got {quoted(limits)}"
-        )
-    if max_steps is not None:
-        limit = whole_number(max_steps, "max_steps", 1, 2**32 - 1)
-        spec["max_steps"] = {**limits, "continuous": limit}
-    return name, spec
 
 
 def _observation_space(bounds) -> spaces.Box:
@@ -179,7 +135,7 @@ class RobotBallEnv(gym.Env):
     ``gym.make_vec("RobotBall-v0", num_envs=N, vectorization_mode="vector_entry_point")`` gives
     :class:`RobotBallVecEnv` (``N`` in ``1..=MAX_ENVS``, 16,384), whose env ``i`` plays the
     episodes of this env reset with ``seed + i`` (as Gymnasium's ``SyncVectorEnv``), with the
-    vector info convention of :class:`tracesynth.envs.RustVectorEnv`;
+    vector info convention of :class:`tracesynth.vector.RustVectorEnv`;
     :func:`robotball_sb3_vec_env` an SB3 ``VecEnv``.
     """
 
@@ -224,7 +180,7 @@ class RobotBallVecEnv(RustVectorEnv):
     rayon from 64 envs). Next-step autoreset: an env whose episode ended on one step is reset
     by the next, which ignores its action and returns the new episode's first observation
     with reward 0. Actions are a float32 ``(num_envs, 3)`` array, checked in Rust before any
-    env steps (``ValueError``). Seeds and info as :class:`tracesynth.envs.RustVectorEnv`: the
+    env steps (``ValueError``). Seeds and info as :class:`tracesynth.vector.RustVectorEnv`: the
     episodes of ``SyncVectorEnv`` over ``RobotBall-v0`` reset with the same seed;
     ``terminated`` is success; ``core.instance(i)`` is env ``i``'s
     grid instance (a dict). With ``copy=False`` the returned arrays are the core's own buffers,
@@ -266,6 +222,6 @@ def robotball_sb3_vec_env(num_envs: int = 8, task=None, **kwargs):
     same-step autoreset (``info["terminal_observation"]``, ``info["TimeLimit.truncated"]``,
     ``info["is_success"]``), so ``PPO("MlpPolicy", robotball_sb3_vec_env(8))`` trains on it.
     Needs stable-baselines3."""
-    from tracesynth._sb3 import RustSB3VecEnv
+    from tracesynth.sb3 import RustSB3VecEnv
 
     return RustSB3VecEnv(RobotBallVecEnv(num_envs, task, copy=False, **kwargs))

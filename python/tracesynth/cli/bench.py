@@ -1,0 +1,189 @@
+"""``tracesynth bench run | report``: configurations over a dataset of either domain into a
+resumable JSONL file, and the report of one (``--page FILE`` fills a results page between its
+markers)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import tracesynth
+from tracesynth._core import configs
+from tracesynth.cli.common import DOMAINS, GRID, MAX_DEPTH, bench_dataset, max_size, natural
+
+# The thesis' rows, and those without a prior ('all' and 'prior-free'; the rows keyed by trace
+# signatures are named one by one).
+THESIS_ROWS = [n for n in configs() if "signatures" not in n]
+PRIOR_FREE = [n for n in THESIS_ROWS if not n.startswith("hysynth")]
+
+
+def _config_names(names: list[str], prior: str | Path | None) -> list[str]:
+    out: list[str] = []
+    for name in names:
+        if name == "prior-free":
+            out.extend(PRIOR_FREE)
+        elif name == "all" and prior is None:
+            raise ValueError(
+                "'all' includes the HYSYNTH rows, which need a prior: add --prior-samples FILE "
+                "(LLM answers) or --prior stand-in, or use 'prior-free'"
+            )
+        elif name == "all":
+            out.extend(THESIS_ROWS)
+        else:
+            out.append(name)
+    return out
+
+
+def _cmd_bench_run(args: argparse.Namespace) -> int:
+    domain, data = bench_dataset(args.dataset, args.domain)
+    if domain == GRID and args.prior_samples:
+        raise ValueError(
+            "LLM samples (--prior-samples) are Karel-only; on robotball-grid use --prior stand-in"
+        )
+    if args.tie_seeds and args.beam is None:
+        raise ValueError("--tie-seeds orders the beam's ties: give --beam WIDTH too")
+    for tie_seed in args.tie_seeds or [None]:
+        rows = tracesynth.bench(
+            data,
+            _config_names(args.configs, args.prior or args.prior_samples),
+            args.out,
+            budget=args.budget,
+            max_depth=args.max_depth or MAX_DEPTH[domain],
+            max_size=max_size(args.max_size, domain, 1),
+            time_limit=args.time_limit,
+            beam=args.beam,
+            tie_seed=tie_seed,
+            cycle=args.cycle,
+            max_states=args.max_states,
+            equivalence=True if args.equivalence else None,
+            prior=args.prior,
+            prior_samples=args.prior_samples,
+            stand_in_samples=args.stand_in_samples,
+            stand_in_rate=args.stand_in_rate,
+            seed=args.seed,
+            progress=not args.quiet,
+        )
+    solved = sum(r["solved"] for r in rows)
+    print(f"{len(rows)} rows in {args.out}, {solved} solved")
+    return 0
+
+
+def _cmd_bench_report(args: argparse.Namespace) -> int:
+    from tracesynth.report import update_readme, write_report
+
+    if args.page:
+        print(f"wrote {update_readme(args.results, args.page, args.section)}")
+        return 0
+    for path in write_report(args.results, args.out):
+        print(f"wrote {path}")
+    return 0
+
+
+def add_commands(commands) -> None:
+    bench_cmd = commands.add_parser(
+        "bench",
+        help="run configurations over a dataset",
+        description="Benchmark configurations over a dataset.",
+    )
+    bench_sub = bench_cmd.add_subparsers(dest="bench_command", required=True, metavar="COMMAND")
+    run_bench = bench_sub.add_parser(
+        "run",
+        help="run configurations over a dataset into a JSONL file",
+        description="Run each configuration on each problem, in parallel, appending one JSON "
+        "row per (problem, configuration) to --out as it finishes. A rerun skips the rows the "
+        "file holds, so an interrupted run resumes.",
+    )
+    run_bench.add_argument("--out", type=Path, required=True, help="the results file (JSONL)")
+    run_bench.add_argument(
+        "--dataset",
+        default="standard",
+        help="a dataset file (its domain is read from it), or a shipped set: 'standard' "
+        "(default), 'thesis' (the thesis' own Karel set), 'karel-package-shallow' or "
+        "'karel-package-deep' (drawn as PyPI karel 1.3.0 draws them)",
+    )
+    run_bench.add_argument(
+        "--domain",
+        choices=DOMAINS,
+        help="the domain: of 'standard' (default karel), or the one a file must have",
+    )
+    run_bench.add_argument(
+        "--configs",
+        nargs="+",
+        default=["prior-free"],
+        help="configuration names, 'prior-free' for the thesis' rows without a prior, or 'all' "
+        "for all 13 of the thesis' rows",
+    )
+    run_bench.add_argument("--budget", type=natural, default=100_000, help="programs (100000)")
+    run_bench.add_argument(
+        "--max-depth",
+        type=natural,
+        help="max depth, a leaf at 1 (default karel 8, robotball-grid 9)",
+    )
+    run_bench.add_argument(
+        "--max-size", type=natural, help="max nodes (default karel 12, robotball-grid 18)"
+    )
+    run_bench.add_argument(
+        "--time-limit", type=float, metavar="SECONDS", help="wall-clock limit per search"
+    )
+    run_bench.add_argument("--beam", type=natural, help="the thesis' shape beam of this width")
+    run_bench.add_argument(
+        "--tie-seeds",
+        type=natural,
+        nargs="+",
+        metavar="SEED",
+        help="with --beam: run once per seed of the order among shapes of equal bound "
+        "(the thesis' order is arbitrary; default: seed 0)",
+    )
+    run_bench.add_argument("--cycle", type=natural, help="Probe's cycle length (thesis: 20000)")
+    run_bench.add_argument(
+        "--max-states", type=natural, help="use the first N intermediate states of each trace (RQ3)"
+    )
+    run_bench.add_argument(
+        "--equivalence", action="store_true", help="turn observational equivalence on"
+    )
+    run_bench.add_argument(
+        "--prior-samples",
+        type=Path,
+        metavar="FILE",
+        help="the HYSYNTH rows' prior: LLM answers (JSONL of problem and completions, as "
+        "'tracesynth prior sample' writes)",
+    )
+    run_bench.add_argument(
+        "--prior",
+        choices=("stand-in",),
+        help="offline instead: the stand-in prior (random edits of the reference; not an LLM)",
+    )
+    run_bench.add_argument(
+        "--stand-in-samples", type=natural, default=20, help="stand-in samples per problem (20)"
+    )
+    run_bench.add_argument(
+        "--stand-in-rate", type=float, default=0.2, help="stand-in edit rate per node (0.2)"
+    )
+    run_bench.add_argument("--seed", type=natural, default=0, help="the stand-in prior's seed (0)")
+    run_bench.add_argument("--quiet", action="store_true", help="no progress line")
+    run_bench.set_defaults(func=_cmd_bench_run)
+    report = bench_sub.add_parser(
+        "report",
+        help="the thesis' tables and cactus plots from a results file",
+        description="Write report.md (every run, then the thesis' Tables 6.1-6.12 for the runs "
+        "they name) and cactus plots (PNG, needs matplotlib) from a results file.",
+    )
+    report.add_argument("results", type=Path, help="a results file of tracesynth bench run")
+    report.add_argument("--out", type=Path, default=Path("report"), help="directory (report)")
+    report.add_argument(
+        "--page",
+        "--readme",
+        dest="page",
+        type=Path,
+        metavar="FILE",
+        help="instead, put the side-by-side tables into FILE (a results page such as "
+        "docs/results.md; --readme is its earlier name) between its bench-report markers",
+    )
+    report.add_argument(
+        "--section",
+        default="bench",
+        help="with --page: which markers to fill, 'bench' (the thesis' tables, default) or "
+        "another name (a search table of the results: solved, steps, seconds, transfer and "
+        "ratios to the exact and beam baselines)",
+    )
+    report.set_defaults(func=_cmd_bench_report)
