@@ -33,5 +33,8 @@ step "ruff"
 python -m ruff check python tests scripts
 python -m ruff format --check python tests scripts
 
+step "mypy (the package, against the compiled module's stubs)"
+python -m mypy python/tracesynth
+
 step "pytest"
 python -m pytest -q

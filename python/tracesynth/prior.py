@@ -206,6 +206,7 @@ def complete(prompt: str, config: LLMConfig, client=None) -> list[str]:
 
     key = getattr(client, "api_key", None)
     answers: list[str] = []
+    error: Exception | None = None
     malformed = 0
     while len(answers) < config.n:
         try:

@@ -284,9 +284,9 @@ def markdown(rows: list[dict]) -> str:
     out += ["## Intermediate states (the thesis' Table 6.12, Figure 6.8)", ""]
     side = dict(runs)
     order = []
-    for cap, by_depth in THESIS_STATES.items():
+    for cap, per_depth in THESIS_STATES.items():
         states = "all" if cap is None else str(cap)
-        side[f"thesis: states {states}"] = _thesis_run("probe+traces+depth", None, None, by_depth)
+        side[f"thesis: states {states}"] = _thesis_run("probe+traces+depth", None, None, per_depth)
         order.append(f"thesis: states {states}")
         order += [
             label
@@ -345,11 +345,12 @@ def _states(row: dict):
 def _plots(rows: list[dict]):
     """(file stem, title, rows, line label) per plot: each thesis figure once per setting and
     HYSYNTH prior, and Figure 6.8 (state caps) once per setting."""
-    priors = sorted({prior_label(r["prior"]) for r in rows if r.get("prior")}) or [None]
+    labels = sorted({prior_label(r["prior"]) for r in rows if r.get("prior")})
+    priors: list[str | None] = [*labels] if labels else [None]
     plain = [r for r in rows if _states(r) is None]
     for prior in priors:
         mine = [r for r in plain if not r.get("prior") or prior_label(r["prior"]) == prior]
-        suffix = "" if len(priors) == 1 else f"-{_slug(prior)}"
+        suffix = "" if prior is None or len(priors) == 1 else f"-{_slug(prior)}"
         for figure, _, title, names in THESIS_TABLES:
             for where in sorted({setting(r) for r in mine}):
                 chosen = [r for r in mine if r["config"]["name"] in names and setting(r) == where]
@@ -472,8 +473,6 @@ def search_table(rows: list[dict]) -> str:
 
 def _ratio(value: float, base: float) -> str:
     return "-" if base == 0 else f"{value / base:.3g}"
-
-
 
 
 # The results-file and run helpers live in tracesynth.results and tracesynth.runs; they stay

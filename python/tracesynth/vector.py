@@ -82,6 +82,10 @@ class RustVectorEnv(VectorEnv):
         self._every = np.ones(num_envs, dtype=bool)
         self._seeded = False
 
+    def _core_actions(self, actions):
+        """``actions`` checked and converted as the core takes them (each env says how)."""
+        raise NotImplementedError
+
     def _out(self, array):
         return array.copy() if self.copy else array
 

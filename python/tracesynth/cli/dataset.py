@@ -33,7 +33,7 @@ def _cmd_dataset_generate(args: argparse.Namespace) -> int:
         max_attempts=args.max_attempts,
     )
     if args.domain == GRID:
-        data = GridDataset.generate(
+        data: Dataset | GridDataset = GridDataset.generate(
             **shared,
             sizes=tuple(args.sizes),
             max_actions=args.max_actions,
@@ -61,7 +61,7 @@ def _cmd_dataset_generate(args: argparse.Namespace) -> int:
 
 
 def _cmd_dataset_import_thesis(args: argparse.Namespace) -> int:
-    from tracesynth.thesis_import import convert
+    from tracesynth.karel.thesis_import import convert
 
     doc, left_out = convert(args.jls)
     data = Dataset.from_json(json.dumps(doc))
@@ -78,10 +78,10 @@ def _cmd_dataset_import_thesis(args: argparse.Namespace) -> int:
 
 
 def _cmd_dataset_karel_package(args: argparse.Namespace) -> int:
-    from tracesynth import karel_package_set
+    from tracesynth.karel import package_set
 
     try:
-        doc = karel_package_set.generate(
+        doc = package_set.generate(
             args.kind, args.count, args.seed, max_draws=args.max_draws, progress=not args.quiet
         )
     except ImportError as e:

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import gymnasium as gym
 import numpy as np
@@ -27,6 +28,9 @@ from tracesynth import _core
 from tracesynth.karel.envs import task_spec
 from tracesynth.karel.policy import ProgramPolicy
 from tracesynth.transfer import TransferRow, evaluate_episodes
+
+if TYPE_CHECKING:
+    from tracesynth._core import _Match
 
 THESIS_MAX_DEPTH = 8
 """The thesis' search limit on depth (a leaf has depth 1, as ``Program.depth`` counts)."""
@@ -46,7 +50,8 @@ class Demo:
         """The episode as the thesis' trace: the start state and every state an action
         changed; consecutive repeats collapse. With ``cut_loops``, a return to an earlier
         state cuts out everything since it (a dithering agent's detours)."""
-        trace, where = [], {}  # where: each kept state's index, so a cut costs what it removes
+        trace: list = []
+        where: dict = {}  # where: each kept state's index, so a cut costs what it removes
         for state in self.states:
             if trace and trace[-1] == state:
                 continue
@@ -66,7 +71,7 @@ def _env(env, **kwargs) -> gym.Env:
     return gym.make("KarelDemo-v0", task=env, **kwargs)
 
 
-def _actor(policy, env: gym.Env) -> tuple[Callable, Callable | None]:
+def _actor(policy, env) -> tuple[Callable, Callable | None]:
     """A function ``(obs, episode_start) -> action`` for a policy argument, and for a program
     (``"expert"`` or a :class:`ProgramPolicy`) a function saying whether the program has run
     out (``None`` for other policies)."""
@@ -143,7 +148,7 @@ def collect_demos(env, policy="expert", n: int = 5, seed: int = 0) -> list[Demo]
 def demo_problem(
     demos: list[Demo],
     *,
-    match: str = "exact",
+    match: _Match = "exact",
     successful_only: bool = True,
     cut_loops: bool = False,
     grammar: str = "thesis",

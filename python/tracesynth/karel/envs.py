@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import os
+from typing import TYPE_CHECKING
 
 import gymnasium as gym
 import numpy as np
@@ -19,8 +20,11 @@ from gymnasium import spaces
 
 from tracesynth import _core
 from tracesynth.checks import discrete_action, quoted, task_json, whole_number
-from tracesynth.episode import ended, success_info
+from tracesynth.episode import EndedEpisode, ended, success_info
 from tracesynth.vector import RustVectorEnv, discrete_actions
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 ACTIONS = ("move", "turnLeft", "turnRight", "pickMarker", "putMarker")
 """The action indices' primitives."""
@@ -251,6 +255,7 @@ class KarelDemoEnv(gym.Env):
     """
 
     metadata = {"render_modes": ["ansi", "rgb_array", *_HUMAN], "render_fps": 4}
+    action_space: spaces.Discrete
 
     def __init__(
         self,
@@ -271,8 +276,8 @@ class KarelDemoEnv(gym.Env):
         self.observation_space = _observation_space(self.core.observation_shape)
         self.action_space = spaces.Discrete(6 if idle_action else 5)
         self.render_mode = render_mode
-        self._figure = None
-        self._ended = None
+        self._figure: Figure | None = None
+        self._ended: EndedEpisode | None = None
 
     @property
     def expert(self):
@@ -361,13 +366,18 @@ class KarelDemoVecEnv(RustVectorEnv):
             raise ValueError("the vector env does not render; render a single KarelDemo-v0")
         self.task, spec = task_spec(task, layout=layout, max_steps=max_episode_steps or max_steps)
         num_envs = whole_number(num_envs, "num_envs", 1, MAX_ENVS)
-        spec = task_json(self.task, spec)
         core = _core.KarelVecEnvCore(
-            self.task, spec, num_envs, _canvas(canvas), idle_action=bool(idle_action)
+            self.task,
+            task_json(self.task, spec),
+            num_envs,
+            _canvas(canvas),
+            idle_action=bool(idle_action),
         )
         shape = core.buffers()[0].shape[1:]
         action_space = spaces.Discrete(6 if idle_action else 5)
         self._attach(core, num_envs, _observation_space(shape), action_space, copy)
+
+    single_action_space: spaces.Discrete
 
     def _core_actions(self, actions):
         return discrete_actions(actions, self.num_envs, int(self.single_action_space.n))

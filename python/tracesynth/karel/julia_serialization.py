@@ -322,7 +322,7 @@ class _Reader:
 
     def module(self, depth: int, at: int) -> Module:
         self.value(depth)  # the root package's UUID (an UInt128), or nothing for Core/Base
-        path = []
+        path: list[str] = []
         while True:
             name = self.value(depth)
             if name == ():
@@ -384,7 +384,7 @@ class _Reader:
             return [struct.unpack_from(fmt, raw, i * size)[0] for i in range(n)]
         if self.isbits(eltype):
             raise self.fail(f"arrays of {eltype.qualname} are stored inline; not supported", at)
-        out = []
+        out: list = []
         for _ in range(n):
             if self.data[self.pos : self.pos + 1] == bytes([TAGS["UNDEFREF"]]):
                 self.pos += 1

@@ -50,6 +50,7 @@ import sys
 import time
 import warnings
 from collections import Counter
+from typing import Any
 
 from tracesynth import karel
 from tracesynth._core import Dataset
@@ -320,7 +321,8 @@ class _Package:
         return world.trace
 
 
-def _tap_class(base):
+def _tap_class(base: Any) -> Any:
+    # The base is the optional, untyped package's Karel, known only once it is imported.
     class Tap(base):
         """The package's Karel, recording a snapshot after each action that changed the hero
         or the markers (the parser calls the actions by their token names at run time)."""
@@ -336,7 +338,8 @@ def _tap_class(base):
             rows, cols = len(self.world) - 2, len(self.world[0]) - 2
             walls = [[self.world[r + 1][c + 1] == "#" for c in range(cols)] for r in range(rows)]
             markers = [[0] * cols for _ in range(rows)]
-            for (x, y), n in Counter(self.markers).items():
+            counts: Counter[tuple[int, int]] = Counter(self.markers)
+            for (x, y), n in counts.items():
                 markers[int(y) - 1][int(x) - 1] = n
             x, y = self.hero.position
             world = karel.World(

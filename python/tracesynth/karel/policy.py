@@ -13,11 +13,11 @@ from tracesynth.checks import quoted
 from tracesynth.robotball.policy import RobotBallProgramPolicy
 
 
-def program_policy(program, *args, env=None, **kwargs) -> ProgramPolicy | RobotBallProgramPolicy:
+def program_policy(program, *, env=None, **kwargs) -> ProgramPolicy | RobotBallProgramPolicy:
     """The program policy of ``env``'s domain: a :class:`RobotBallProgramPolicy` of a grid
     program for ``RobotBall-v0`` (an env id or an env), else a Karel :class:`ProgramPolicy`
-    (``args`` and ``kwargs`` are its own)."""
-    return ProgramPolicy(program, *args, env=env, **kwargs)
+    (``kwargs`` are its own)."""
+    return ProgramPolicy(program, env=env, **kwargs)
 
 
 class _ForEnv(type):

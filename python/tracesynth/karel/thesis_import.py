@@ -41,14 +41,14 @@ from tracesynth.karel import julia_serialization as jl
 
 KAREL = "HerbBenchmarks.Karel_2018"
 # The layouts of the file's user types, as HerbBenchmarks defines them.
-JULIA_TYPES = {
+JULIA_TYPES: dict[str, jl.Struct | jl.Primitive] = {
     f"{KAREL}.KarelState": jl.Struct(("world", "markers", "hero")),
     f"{KAREL}.Hero": jl.Struct(("position", "direction", "marker_count")),
     f"{KAREL}.Direction": jl.Primitive(4),
     "HerbSpecification.Trace": jl.Struct(("exec_path",), parametric=True),
 }
 DIRECTIONS = {1: "N", 2: "E", 3: "S", 4: "W"}
-SOURCE = {
+SOURCE: dict[str, object] = {
     "repository": "https://github.com/rutgerklaassen/HYSYNTH_julia",
     "path": "src/karel_dataset_experiments.jls",
     "commit": "fa18c5c8",
@@ -80,7 +80,10 @@ def convert(path: str | Path) -> tuple[dict, list[str]]:
     data = jl.load(path, JULIA_TYPES)
     if not isinstance(data, dict) or not isinstance(data.get("programs"), list):
         raise ValueError(f"{path}: not the thesis' problem set (no 'programs' list)")
-    problems, notes, left_out, ids = [], [], [], []
+    problems: list[dict] = []
+    notes: list[str] = []
+    left_out: list[str] = []
+    ids: list[tuple[int, bool]] = []
     for i, entry in enumerate(data["programs"]):
         depth = entry["depth"]
         pid = f"t{depth}-{sum(d == depth for d, _ in ids):03d}"
@@ -250,7 +253,9 @@ def _tokens(text: str) -> list[tuple[int, str]]:
         m = _TOKEN.match(text, pos)
         if m is None:
             raise ValueError(f"program text: unexpected {text[pos:].lstrip()[:1]!r} near {pos}")
-        tokens.append((m.start(m.lastgroup), m.group(m.lastgroup)))
+        kind = m.lastgroup
+        assert kind is not None  # every alternative of _TOKEN is a named group
+        tokens.append((m.start(kind), m.group(kind)))
         pos = m.end()
     return tokens
 

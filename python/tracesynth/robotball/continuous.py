@@ -16,7 +16,7 @@ from gymnasium import spaces
 
 from tracesynth import _core
 from tracesynth.checks import task_json, whole_number
-from tracesynth.episode import ended, success_info
+from tracesynth.episode import EndedEpisode, ended, success_info
 from tracesynth.robotball.task import task_spec
 from tracesynth.vector import RustVectorEnv
 
@@ -150,7 +150,7 @@ class RobotBallEnv(gym.Env):
         self.action_space = _action_space()
         self.render_mode = render_mode
         self._instance = _instance(self.core.instance())
-        self._ended = None
+        self._ended: EndedEpisode | None = None
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)

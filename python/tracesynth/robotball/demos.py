@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import gymnasium as gym
 import numpy as np
@@ -28,6 +29,9 @@ from tracesynth.robotball.continuous import robotball_sb3_vec_env
 from tracesynth.robotball.policy import IDLE, RobotBallProgramPolicy
 from tracesynth.robotball.task import task_spec
 from tracesynth.transfer import TransferRow, evaluate_episodes
+
+if TYPE_CHECKING:
+    from tracesynth._core import _Match
 
 ENV_ID = "RobotBall-v0"
 
@@ -118,7 +122,7 @@ def collect_robotball_demos(
 
 
 def synthesize_robotball(
-    demos: list[RobotBallDemo], match: str = "exact", margin: float | None = None, **kwargs
+    demos: list[RobotBallDemo], match: _Match = "exact", margin: float | None = None, **kwargs
 ):
     """A grid program for the successful ``demos`` (failed episodes are left out): their
     traces matched ``"exact"``ly or on their end states (``"output"``). The keyword arguments
@@ -173,6 +177,7 @@ def train_robotball_agent(
     from tracesynth import rl
 
     rl.configure_torch(torch_threads)
+    model: PPO | SAC
     if algo == "ppo":
         venv = robotball_sb3_vec_env(8, task=task)
         venv.seed(seed)

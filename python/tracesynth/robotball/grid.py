@@ -14,7 +14,7 @@ from gymnasium import spaces
 
 from tracesynth import _core
 from tracesynth.checks import discrete_action, task_json, whole_number
-from tracesynth.episode import ended, success_info
+from tracesynth.episode import EndedEpisode, ended, success_info
 from tracesynth.robotball.task import task_spec
 from tracesynth.vector import RustVectorEnv, discrete_actions
 
@@ -178,7 +178,7 @@ class RobotBallGridEnv(gym.Env):
         self.observation_space = _observation_space(self.core.max_side)
         self.action_space = spaces.Discrete(len(ACTIONS))
         self.render_mode = render_mode
-        self._ended = None
+        self._ended: EndedEpisode | None = None
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
