@@ -1,13 +1,28 @@
-"""The timing loop and table helpers the env benchmarks share (``bench_env.py``,
-``bench_robotball.py``)."""
+"""What the env benchmarks share (``bench_env.py``: ``KarelDemo-v0`` against MiniGrid;
+``bench_robotball.py``: ``RobotBall-v0`` against LunarLander): the timing loop, and a
+:class:`Comparison` of a tracesynth env with a baseline env, measured single (wrapped and
+unwrapped) and as N envs in lockstep (the native vector env, with and without ``copy=False``,
+against Gymnasium's ``SyncVectorEnv`` over each), then printed as two tables. Each script
+says only what differs: its envs, their actions and their defaults."""
 
 from __future__ import annotations
 
+import argparse
+import itertools
 import json
 import os
+import platform
+import sys
 import tempfile
 import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+POOL = 4096  # pre-drawn actions (single env) or rows of N actions (vector envs), cycled
 
 
 def measure(step, min_seconds: float, warmup: float = 0.2) -> float:
@@ -39,3 +54,147 @@ def write_json(path: Path, results: dict) -> None:
     with tempfile.NamedTemporaryFile("w", dir=path.parent, suffix=".tmp", delete=False) as f:
         json.dump(results, f, indent=2)
     os.replace(f.name, path)
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """A tracesynth env (``ours``, which has a native vector env) against a ``baseline``:
+    ``draw(env_id, shape)`` draws the actions of shape ``shape`` from a seeded generator, and
+    ``kwargs`` holds ``gym.make``'s arguments per env id."""
+
+    ours: str
+    baseline: str
+    draw: Callable[[str, tuple], np.ndarray]
+    kwargs: dict[str, dict] = field(default_factory=dict)
+
+    def make(self, env_id: str):
+        return gym.make(env_id, **self.kwargs.get(env_id, {}))
+
+    def single_stepper(self, env, env_id: str):
+        """One ``step`` (and ``reset`` when the episode ended) of ``env``."""
+        env.reset(seed=0)
+        pool = itertools.cycle(self.draw(env_id, (POOL,)))
+
+        def step():
+            _, _, terminated, truncated, _ = env.step(next(pool))
+            if terminated or truncated:
+                env.reset()
+
+        return step
+
+    def vector_stepper(self, env, env_id: str, n: int):
+        """One batch step of the vector env ``env`` (which autoresets itself)."""
+        env.reset(seed=0)
+        pool = itertools.cycle(self.draw(env_id, (max(1, min(POOL, 2**20 // n)), n)))
+        return lambda: env.step(next(pool))
+
+    def sync_vec(self, env_id: str, n: int):
+        return gym.vector.SyncVectorEnv([lambda: self.make(env_id) for _ in range(n)])
+
+    def native_vec(self, n: int, **kwargs):
+        return gym.make_vec(
+            self.ours, num_envs=n, vectorization_mode="vector_entry_point", **kwargs
+        )
+
+    def bench_single(self, env_ids, seconds: float) -> list[dict]:
+        rows = []
+        for env_id in env_ids:
+            for wrapped in (True, False):
+                env = self.make(env_id)
+                stepper = self.single_stepper(env if wrapped else env.unwrapped, env_id)
+                rate = measure(stepper, seconds)
+                env.close()
+                name = f"gym.make({env_id!r})" + ("" if wrapped else ".unwrapped")
+                rows.append(
+                    {"env": name, "env_id": env_id, "wrapped": wrapped, "steps_per_s": rate}
+                )
+        return rows
+
+    def bench_vector(
+        self, sizes: list[int], seconds: float, baseline: bool = True
+    ) -> tuple[list[dict], list[str]]:
+        """Env steps per second at each size; a SyncVectorEnv over the baseline is skipped when,
+        extrapolated from the previous size, fewer than 10 batch steps would fit ``seconds``."""
+        rows, skipped, baseline_step_s = [], [], 0.0
+        for n in sizes:
+            cases = {
+                "native": lambda n=n: self.native_vec(n),
+                "native copy=False": lambda n=n: self.native_vec(n, copy=False),
+                f"SyncVectorEnv({self.ours})": lambda n=n: self.sync_vec(self.ours, n),
+            }
+            if baseline:
+                cases[f"SyncVectorEnv({self.baseline})"] = lambda n=n: self.sync_vec(
+                    self.baseline, n
+                )
+            for name, make in cases.items():
+                env_id = self.baseline if self.baseline in name else self.ours
+                if env_id == self.baseline and baseline_step_s * n * 10 > seconds:
+                    skipped.append(
+                        f"{name} at N={n}: ~{baseline_step_s * n:.2f} s per batch step "
+                        f"(extrapolated), fewer than 10 would fit --seconds {seconds}"
+                    )
+                    continue
+                env = make()
+                batches = measure(self.vector_stepper(env, env_id, n), seconds)
+                env.close()
+                if env_id == self.baseline:
+                    baseline_step_s = 1 / (batches * n)  # seconds per env step
+                rows.append({"env": name, "num_envs": n, "steps_per_s": batches * n})
+        return rows, skipped
+
+    def print_tables(self, results: dict) -> None:
+        m = results["machine"]
+        print(f"cpu_count {m['cpu_count']}, Python {m['python']}, {m['platform']}")
+        print(", ".join(f"{k} {v}" for k, v in m["versions"].items()))
+        print(f"{results['seconds']} s per measurement\n")
+
+        base = {(r["env_id"], r["wrapped"]): r["steps_per_s"] for r in results["single"]}
+        print(
+            f"| single env | us/step | steps/s | vs {self.baseline} (same wrapping) | vs wrapped |"
+        )
+        print("|---|---:|---:|---:|---:|")
+        for r in results["single"]:
+            rate = r["steps_per_s"]
+            ours = r["env_id"] == self.ours
+            vs_base = ratio(rate, base.get((self.baseline, r["wrapped"]))) if ours else "-"
+            vs_wrapped = "-" if r["wrapped"] else ratio(rate, base[(r["env_id"], True)])
+            print(f"| {r['env']} | {1e6 / rate:.2f} | {rate:,.0f} | {vs_base} | {vs_wrapped} |")
+
+        vec = {(r["env"], r["num_envs"]): r["steps_per_s"] for r in results["vector"]}
+        sync_ours, sync_base = f"SyncVectorEnv({self.ours})", f"SyncVectorEnv({self.baseline})"
+        print(f"\n| N | vector env | env steps/s | us/env step | vs {sync_ours} | vs {sync_base} |")
+        print("|---:|---|---:|---:|---:|---:|")
+        for (name, n), rate in vec.items():
+            vs_ours = ratio(rate, vec.get((sync_ours, n))) if name != sync_ours else "-"
+            vs_base = ratio(rate, vec.get((sync_base, n))) if name != sync_base else "-"
+            print(f"| {n} | {name} | {rate:,.0f} | {1e6 / rate:.3f} | {vs_ours} | {vs_base} |")
+        for line in results["skipped"]:
+            print(f"\nskipped: {line}")
+
+
+def arguments(doc: str, sizes: list[int]) -> argparse.Namespace:
+    """The benchmarks' command line: ``--seconds``, ``--sizes`` (default ``sizes``), ``--json``."""
+    parser = argparse.ArgumentParser(description=doc.splitlines()[0])
+    parser.add_argument("--seconds", type=float, default=1.0, help="wall time per measurement")
+    parser.add_argument("--sizes", type=int, nargs="+", default=sizes)
+    parser.add_argument("--json", type=Path, help="also write the results here as JSON")
+    return parser.parse_args()
+
+
+def machine(versions: dict) -> dict:
+    """Where a run measured: the CPU count, Python, the platform and the packages' versions."""
+    return {
+        "cpu_count": os.cpu_count(),
+        "python": sys.version.split()[0],
+        "platform": platform.platform(),
+        "versions": versions,
+    }
+
+
+def finish(comparison: Comparison, results: dict, start: float, out: Path | None) -> None:
+    """Prints the tables and the total time, and writes the results to ``out`` if given."""
+    results["total_seconds"] = time.perf_counter() - start
+    comparison.print_tables(results)
+    print(f"\ntotal {results['total_seconds']:.1f} s")
+    if out:
+        write_json(out, results)
