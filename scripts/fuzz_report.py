@@ -1,7 +1,8 @@
-"""The README's fuzz campaign block, from the summary ``tracesynth-fuzz --summary`` wrote.
+"""The fuzz campaign block of a results page, from the summary ``tracesynth-fuzz --summary``
+wrote (``--page FILE``; ``--readme`` is its earlier name).
 
-python scripts/fuzz_report.py results/fuzz-campaign.json               # print the block
-python scripts/fuzz_report.py results/fuzz-campaign.json --readme README.md  # fill it in
+python scripts/fuzz_report.py results/fuzz-campaign.json                  # print the block
+python scripts/fuzz_report.py results/fuzz-campaign.json --page README.md  # fill it in
 """
 
 import argparse
@@ -80,22 +81,29 @@ def block(summaries: list[dict]) -> str:
     return "\n".join(rows) + "\n\n" + text + "\n"
 
 
-def update(readme: Path, summaries: list[dict]) -> None:
-    """Replaces the README's block between the markers."""
-    text = readme.read_text()
+def update(page: Path, summaries: list[dict]) -> None:
+    """Replaces the page's block between the markers."""
+    text = page.read_text()
     head, rest = text.split(BEGIN, 1)
     _, tail = rest.split(END, 1)
-    readme.write_text(f"{head}{BEGIN}\n{block(summaries)}{END}{tail}")
+    page.write_text(f"{head}{BEGIN}\n{block(summaries)}{END}{tail}")
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("summaries", type=Path, nargs="+")
-    parser.add_argument("--readme", type=Path)
+    parser.add_argument(
+        "--page",
+        "--readme",
+        dest="page",
+        type=Path,
+        metavar="FILE",
+        help="fill the block between FILE's fuzz-report markers (--readme: the earlier name)",
+    )
     args = parser.parse_args(argv)
     summaries = [json.loads(path.read_text()) for path in args.summaries]
-    if args.readme:
-        update(args.readme, summaries)
+    if args.page:
+        update(args.page, summaries)
     else:
         sys.stdout.write(block(summaries))
     return 0
