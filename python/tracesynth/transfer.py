@@ -4,7 +4,9 @@ demonstrator (:func:`tracesynth.karel.demos.evaluate_transfer`,
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -19,7 +21,7 @@ class TransferRow:
     mean_return: float
 
 
-def evaluate_episodes(actor, env, episodes: int, seed: int, finished=None) -> tuple:
+def evaluate_episodes(actor, env, episodes: int, seed: int, finished=None) -> tuple[float, float]:
     """Success rate and mean return over ``episodes`` episodes; ``finished`` (for programs)
     ends an episode, failed, when the program has run out before the goal: the action it
     offers then is an idle (or its restart's), so it is not taken."""
@@ -39,3 +41,14 @@ def evaluate_episodes(actor, env, episodes: int, seed: int, finished=None) -> tu
                 break
         returns.append(total)
     return successes / episodes, float(np.mean(returns))
+
+
+def transfer_rows(
+    program, demonstrator, episodes: int, score: Callable[[Any], tuple[float, float]]
+) -> list[TransferRow]:
+    """The program's row, then the demonstrator's when there is one, each policy ``score``d
+    (its success rate and mean return) on the same ``episodes`` episodes."""
+    candidates = [("program", program)]
+    if demonstrator is not None:
+        candidates.append(("demonstrator", demonstrator))
+    return [TransferRow(label, episodes, *score(policy)) for label, policy in candidates]

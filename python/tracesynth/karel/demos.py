@@ -27,7 +27,7 @@ import numpy as np
 from tracesynth import _core
 from tracesynth.karel.envs import task_spec
 from tracesynth.karel.policy import ProgramPolicy
-from tracesynth.transfer import TransferRow, evaluate_episodes
+from tracesynth.transfer import TransferRow, evaluate_episodes, transfer_rows
 
 if TYPE_CHECKING:
     from tracesynth._core import _Match
@@ -192,19 +192,16 @@ def evaluate_transfer(
     an SB3 model or a callable) on the same worlds. A program's episode ends, failed, once the
     program has finished without reaching the goal."""
     env = _env(task, **env_kwargs)
-    rows = []
-    candidates = [("program", policy_or_program)]
-    if demonstrator is not None:
-        candidates.append(("demonstrator", demonstrator))
-    for label, policy in candidates:
+
+    def score(policy) -> tuple[float, float]:
         if isinstance(policy, str | _core.Program) and not (
             isinstance(policy, str) and policy == "expert"
         ):
             policy = ProgramPolicy(policy, grammar=_grammar(env), semantics=_semantics(env))
         act, finished = _actor(policy, env)
-        rate, mean = evaluate_episodes(act, env, episodes, seed, finished)
-        rows.append(TransferRow(label, episodes, rate, mean))
-    return rows
+        return evaluate_episodes(act, env, episodes, seed, finished)
+
+    return transfer_rows(policy_or_program, demonstrator, episodes, score)
 
 
 __all__ = [

@@ -10,7 +10,6 @@ works without the import.
 
 from __future__ import annotations
 
-import json
 import os
 from typing import TYPE_CHECKING
 
@@ -21,6 +20,7 @@ from gymnasium import spaces
 from tracesynth import _core
 from tracesynth.checks import discrete_action, quoted, task_json, whole_number
 from tracesynth.episode import EndedEpisode, ended, success_info
+from tracesynth.task import named_task
 from tracesynth.vector import RustVectorEnv, discrete_actions
 
 if TYPE_CHECKING:
@@ -82,12 +82,7 @@ def task_spec(task: str | dict | None = None, *, layout=None, max_steps=None) ->
     task by name, ``"bench:<problem id>"``, or a definition given as a dict. ``layout``
     updates the layout's parameters (``{"length": [13, 30]}`` for longer corridors) and
     ``max_steps`` replaces the step limit."""
-    if task is None:
-        task = default_task()
-    if isinstance(task, dict):
-        name, spec = task.get("name", "custom"), {k: v for k, v in task.items() if k != "name"}
-    else:
-        name, spec = task, json.loads(_core.task_json(task))
+    name, spec = named_task(task, default_task, _core.task_json)
     if layout:
         if not isinstance(layout, dict) or not isinstance(spec.get("layout", {}), dict):
             raise ValueError(

@@ -28,7 +28,7 @@ from tracesynth import _core
 from tracesynth.robotball.continuous import robotball_sb3_vec_env
 from tracesynth.robotball.policy import IDLE, RobotBallProgramPolicy
 from tracesynth.robotball.task import task_spec
-from tracesynth.transfer import TransferRow, evaluate_episodes
+from tracesynth.transfer import TransferRow, evaluate_episodes, transfer_rows
 
 if TYPE_CHECKING:
     from tracesynth._core import _Match
@@ -143,13 +143,12 @@ def evaluate_robotball_transfer(
     or a callable) on the same episodes. A program that ends before success idles until the
     episode is truncated."""
     env = _env(task, **env_kwargs)
-    rows = []
-    candidates = [("program", program)]
-    if demonstrator is not None:
-        candidates.append(("demonstrator", demonstrator))
-    for label, policy in candidates:
-        rate, mean = evaluate_episodes(_actor(policy, env), env, episodes, seed)
-        rows.append(TransferRow(label, episodes, rate, mean))
+    rows = transfer_rows(
+        program,
+        demonstrator,
+        episodes,
+        lambda p: evaluate_episodes(_actor(p, env), env, episodes, seed),
+    )
     env.close()
     return rows
 

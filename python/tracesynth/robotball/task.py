@@ -8,6 +8,7 @@ import json
 
 from tracesynth import _core
 from tracesynth.checks import quoted, whole_number
+from tracesynth.task import named_task
 
 _Core = _core.RobotBallEnvCore
 
@@ -32,12 +33,7 @@ def task_spec(task: str | dict | None = None, *, max_steps=None):
     a shipped task by name (``None``: the default) or a definition given as a dict (its
     ``name`` key, if any, names it). ``max_steps`` replaces ``RobotBall-v0``'s step limit
     (``max_steps.continuous``)."""
-    if task is None:
-        task = default_task()
-    if isinstance(task, dict):
-        name, spec = task.get("name", "custom"), {k: v for k, v in task.items() if k != "name"}
-    else:
-        name, spec = task, json.loads(_Core.task_json(task))
+    name, spec = named_task(task, default_task, _Core.task_json)
     limits = spec.get("max_steps")
     if not isinstance(limits, dict):
         raise ValueError(
