@@ -1,6 +1,6 @@
 """A program acting as a policy in the env it was learned for: :class:`ProgramPolicy` acts out
-a Karel program on ``KarelDemo-v0``'s observations; :func:`program_policy` makes the policy of
-an env's domain, which is what ``ProgramPolicy(program, env=...)`` calls."""
+a Karel program on ``KarelDemo-v0``'s observations, and ``ProgramPolicy(program,
+env="RobotBall-v0")`` makes the robot-and-ball domain's policy instead."""
 
 from __future__ import annotations
 
@@ -13,13 +13,6 @@ from tracesynth.checks import quoted
 from tracesynth.robotball.policy import RobotBallProgramPolicy
 
 
-def program_policy(program, *, env=None, **kwargs) -> ProgramPolicy | RobotBallProgramPolicy:
-    """The program policy of ``env``'s domain: a :class:`RobotBallProgramPolicy` of a grid
-    program for ``RobotBall-v0`` (an env id or an env), else a Karel :class:`ProgramPolicy`
-    (``kwargs`` are its own)."""
-    return ProgramPolicy(program, env=env, **kwargs)
-
-
 class _ForEnv(type):
     """``ProgramPolicy``'s metaclass: calling the class with a ``RobotBall-v0`` ``env`` makes a
     :class:`RobotBallProgramPolicy`, so that the one public name
@@ -27,10 +20,18 @@ class _ForEnv(type):
     ``isinstance(policy, ProgramPolicy)`` still names the Karel policy (a class whose
     ``__new__`` returned another class's object skipped its ``__init__`` unseen)."""
 
-    def __call__(cls, program, *args: Any, env=None, **kwargs: Any) -> Any:
+    # The signature is ProgramPolicy.__init__'s, since help() and IDEs read this one.
+    def __call__(
+        cls,
+        program,
+        semantics: str = "thesis",
+        grammar: str = "thesis",
+        env=None,
+        on_end: str = "idle",
+    ) -> Any:
         if _is_robotball(env):
             return RobotBallProgramPolicy(program)
-        return super().__call__(program, *args, **kwargs)
+        return super().__call__(program, semantics, grammar, on_end=on_end)
 
 
 class ProgramPolicy(metaclass=_ForEnv):
@@ -54,7 +55,7 @@ class ProgramPolicy(metaclass=_ForEnv):
 
     With ``env="RobotBall-v0"`` (or a ``RobotBall-v0`` env) the program is a grid program and
     the policy a :class:`tracesynth.robotball.policy.RobotBallProgramPolicy`
-    (:func:`program_policy`).
+    (the metaclass makes it).
     """
 
     def __init__(
