@@ -1,5 +1,14 @@
 """The Karel world: worlds, programs, semantics presets and the interpreter.
 
+These are the package's own names; the rest of the Karel domain is by module:
+:mod:`~tracesynth.karel.envs` (``KarelDemo-v0``), :mod:`~tracesynth.karel.demos`
+(demonstrations and transfer), :mod:`~tracesynth.karel.policy` (a program as a policy),
+:mod:`~tracesynth.karel.leaps` and :mod:`~tracesynth.karel.leaps_suite` (the LEAPS /
+KAREL-HARD tasks and their measured run), and the benchmark sets drawn or converted here
+(:mod:`~tracesynth.karel.package_set`, :mod:`~tracesynth.karel.thesis_import`,
+:mod:`~tracesynth.karel.julia_serialization`). They import the language; it imports none of
+them.
+
 >>> from tracesynth import karel
 >>> world = karel.World.from_ascii('''
 ... #####
