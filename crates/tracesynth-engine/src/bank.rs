@@ -1,133 +1,23 @@
 //! The bank's compiled side: every program the enumerator admits, compiled at once from its
 //! children's parts, and the equivalence that keeps some out.
 
-use crate::domain::{Domain, Problem};
+use crate::domain::Domain;
 use crate::enumerate::Admit;
-use crate::search::Limits;
+use crate::hash::{Prehashed, ResultHasher, Seen};
+use crate::limits::Limits;
 use crate::signature::{Contexts, Step, TraceSupport};
-use serde::{Deserialize, Serialize};
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 use std::time::Instant;
 use tracesynth_grammar::{NonterminalId, RuleId};
-
-/// Observational equivalence: which candidates and subprograms are discarded because they
-/// behave like an earlier one.
-///
-/// With [`Equivalence::Observational`]:
-/// - a **candidate** whose results on all examples (outcome, every state of its trace and its
-///   final state) equal an earlier candidate's is discarded: it counts as enumerated and as
-///   equivalent, and Probe does not learn from it again;
-/// - a **subprogram** is left out of the bank when, from every *context* (each example's input
-///   and every demonstrated state), it does what an earlier, no dearer subprogram of the same
-///   stream does ([`Domain::observe`]).
-///
-/// In the `exact` match mode with whole traces, every subprogram of a solution starts from a
-/// demonstrated state (the thesis' traces record every change of state), so the pruning loses
-/// no solution, only dearer copies; it can lose one when the domain's run limits bind (two
-/// subprograms that behave alike may use up different amounts of a work limit), with `output`
-/// matching, or with a cap on the states used, where a solution may pass through undemonstrated
-/// states. Results are compared by 64-bit hashes, so a hash collision (about one in 2^64 per
-/// pair) could discard a distinct program. The thesis' own code had none of this, so it is off
-/// in the thesis' rows.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Equivalence {
-    /// Every program is kept (the thesis).
-    #[default]
-    Off,
-    /// Candidates and subprograms equivalent on the examples are discarded.
-    Observational,
-    /// The bank is keyed by trace signatures ([`crate::signature`]): subprograms that do the
-    /// same along the demonstrations from every trace position are kept once. Where
-    /// signatures are not sound it is [`Equivalence::Observational`]
-    /// ([`SearchResult::equivalence`](crate::SearchResult::equivalence) says which ran).
-    Trace,
-}
-
-/// The states a subprogram can start from in a solution: every input and demonstrated state,
-/// each once.
-pub(crate) fn contexts<S: PartialEq>(problem: &Problem<S>) -> Vec<&S> {
-    let mut out: Vec<&S> = Vec::new();
-    for example in &problem.examples {
-        for state in std::iter::once(&example.input).chain(&example.trace) {
-            if !out.contains(&state) {
-                out.push(state);
-            }
-        }
-    }
-    out
-}
-
-/// A hasher for keys that are already hashes.
-#[derive(Default)]
-pub(crate) struct Prehashed(u64);
-
-impl Hasher for Prehashed {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 = (self.0 << 8) ^ u64::from(b);
-        }
-    }
-    fn write_u64(&mut self, h: u64) {
-        self.0 = h;
-    }
-}
-
-/// Result hashes seen.
-pub(crate) type Seen = HashSet<u64, BuildHasherDefault<Prehashed>>;
-
-/// A fast non-cryptographic hasher (FxHash's multiply-rotate) for observed results.
-#[derive(Default)]
-pub(crate) struct ResultHasher(u64);
-
-impl Hasher for ResultHasher {
-    fn finish(&self) -> u64 {
-        // A final avalanche, so that nearby inputs spread over the table.
-        let mut h = self.0;
-        h ^= h >> 33;
-        h = h.wrapping_mul(0xff51_afd7_ed55_8ccd);
-        h ^ (h >> 33)
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        let mut chunks = bytes.chunks_exact(8);
-        for c in &mut chunks {
-            self.mix(u64::from_le_bytes(c.try_into().expect("8 bytes")));
-        }
-        for &b in chunks.remainder() {
-            self.mix(u64::from(b));
-        }
-    }
-    fn write_u8(&mut self, i: u8) {
-        self.mix(u64::from(i));
-    }
-    fn write_u32(&mut self, i: u32) {
-        self.mix(u64::from(i));
-    }
-    fn write_u64(&mut self, i: u64) {
-        self.mix(i);
-    }
-    fn write_usize(&mut self, i: usize) {
-        self.mix(i as u64);
-    }
-}
-
-impl ResultHasher {
-    #[inline]
-    pub(crate) fn mix(&mut self, word: u64) {
-        self.0 = (self.0.rotate_left(5) ^ word).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-}
 
 /// What the bank compares subprograms by, as the search sets it up.
 pub(crate) enum Keeping<'p, S> {
     /// Nothing: every program is kept.
     All,
-    /// Results from every context ([`Equivalence::Observational`]).
+    /// Results from every context ([`Equivalence::Observational`](crate::Equivalence::Observational)).
     Observed(&'p [&'p S]),
-    /// Trace signatures ([`Equivalence::Trace`]).
+    /// Trace signatures ([`Equivalence::Trace`](crate::Equivalence::Trace)).
     Traced(&'p Contexts<'p, S>, TraceSupport),
 }
 

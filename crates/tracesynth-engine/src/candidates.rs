@@ -1,11 +1,13 @@
 //! Where candidates come from: the exact cost-ordered bank, or the thesis' shape beam.
 
-use crate::bank::{Bank, Halt, Keeping, ResultHasher};
+use crate::bank::{Bank, Halt, Keeping};
 use crate::beam::ShapeEnumerator;
 use crate::cost::CostModel;
 use crate::domain::Domain;
 use crate::enumerate::Enumerator;
-use crate::search::{Limits, Options};
+use crate::hash::ResultHasher;
+use crate::limits::Limits;
+use crate::options::Options;
 use crate::signature::Step;
 use std::hash::Hasher;
 use std::time::Instant;

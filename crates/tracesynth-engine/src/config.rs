@@ -16,12 +16,16 @@
 //! assert_eq!(serde_json::from_str::<Config>(&json).unwrap(), c);
 //! ```
 
-use crate::bank::Equivalence;
 use crate::beam::ShapeBeam;
 use crate::cost::{CostError, CostModel, PriorParams, RuleCounts};
-use crate::domain::{Domain, Problem};
+use crate::domain::Domain;
+use crate::equivalence::Equivalence;
+use crate::limits::Limits;
+use crate::options::Options;
+use crate::outcome::SearchResult;
 use crate::probe::{FitSignal, Probe, Schedule};
-use crate::search::{search_with, Limits, Options, SearchResult};
+use crate::problem::Problem;
+use crate::search::search_with;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 

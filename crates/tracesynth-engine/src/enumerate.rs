@@ -381,7 +381,7 @@ impl<A: Admit> Iterator for Enumerator<'_, A> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::testing::{all, costs, grammar};
+    use crate::testing::{all, costed_grammar, one_nonterminal};
     use proptest::prelude::*;
 
     proptest! {
@@ -390,14 +390,11 @@ mod tests {
         /// The enumeration equals brute-force enumeration sorted by cost, with and without depth.
         #[test]
         fn order_matches_brute_force(
-            g in grammar(),
-            depth_aware in any::<bool>(),
-            seed in proptest::collection::vec(0.05f64..4.0, 1..40),
+            costed in costed_grammar(|x| x),
             height in 1usize..5,
             max_size in 1usize..20,
         ) {
-            let Some(g) = g else { return Ok(()) };
-            let model = costs(g.len(), depth_aware, seed);
+            let Some((g, model)) = costed else { return Ok(()) };
             let mut expected: Vec<(f64, Program)> = all(&g, g.start(), height)
                 .into_iter()
                 .filter(|p| p.size() <= max_size)
@@ -423,13 +420,7 @@ mod tests {
 
     #[test]
     fn uniform_costs_enumerate_by_size() {
-        let mut b = Grammar::builder("toy", "E");
-        let e = b.nonterminal("E");
-        b.rule("x", e, &[]);
-        b.rule("y", e, &[]);
-        b.rule("neg", e, &[e]);
-        b.rule("+", e, &[e, e]);
-        let g = b.build().unwrap();
+        let g = one_nonterminal("E", &[("x", 0), ("y", 0), ("neg", 1), ("+", 2)]);
         let costs = CostModel::uniform();
         let sizes: Vec<usize> = Enumerator::new(&g, &costs, 4, 7)
             .map(|(p, _)| p.size())
@@ -442,11 +433,7 @@ mod tests {
     fn depth_aware_costs_reorder_programs() {
         // S = a | f(S); f is cheap at the root and dear below, so f(a) comes before f(f(a))
         // even though a at depth 2 is cheap.
-        let mut b = Grammar::builder("toy", "S");
-        let s = b.nonterminal("S");
-        b.rule("a", s, &[]);
-        b.rule("f", s, &[s]);
-        let g = b.build().unwrap();
+        let g = one_nonterminal("S", &[("a", 0), ("f", 1)]);
         let costs = CostModel::DepthPcfg {
             cost: vec![vec![5.0, 0.5], vec![1.0, 3.0], vec![0.1, 3.0]],
         };

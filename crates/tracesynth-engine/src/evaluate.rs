@@ -1,10 +1,11 @@
 //! The evaluator: runs a candidate on every example once and measures what every purpose
 //! needs (match, fit, the hash of its results).
 
-use crate::bank::ResultHasher;
-use crate::domain::{compile, Domain, MatchMode, Problem};
+use crate::domain::{compile, Domain};
 use crate::fit::{measure, used_states, Measure, TraceFit};
+use crate::hash::ResultHasher;
 use crate::probe::FitSignal;
+use crate::problem::{MatchMode, Problem};
 use crate::signature::{Contexts, Step};
 use std::hash::{Hash, Hasher};
 use tracesynth_grammar::Program;

@@ -16,8 +16,9 @@
 //! **IO fit** (the original Probe): the fraction of examples whose output the candidate
 //! produces.
 
-use crate::bank::ResultHasher;
-use crate::domain::{compile, Domain, Example, Problem};
+use crate::domain::{compile, Domain};
+use crate::hash::ResultHasher;
+use crate::problem::{Example, Problem};
 use serde::{Deserialize, Serialize};
 use std::hash::Hasher;
 use tracesynth_grammar::Program;
@@ -170,7 +171,7 @@ pub(crate) fn measure<D: Domain>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::domain::MatchMode;
+    use crate::problem::MatchMode;
     use tracesynth_grammar::{Grammar, RuleId};
 
     /// A domain whose programs are lists of numbers to emit: `emit(n)` nodes in sequence.

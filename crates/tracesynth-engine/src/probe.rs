@@ -4,7 +4,6 @@
 //! resets; the search loop drives it through its learner, which keeps the best partial
 //! solution, the best fit per rule, and the cycle count.
 //!
-//!
 //! The thesis (Section 5.4) updates `P_d(r) ∝ P_base,d(r)^(1 - Fit_d(r))`, normalised over the
 //! rules of each left-hand side (at each depth when depth-aware), where `Fit_d(r)` is the best
 //! fit of a partial solution that uses rule `r` at node depth `d`. In cost space, as the
@@ -130,8 +129,8 @@ pub enum Schedule {
     KeepSearching,
 }
 
-/// Probe: learn rule costs from partial solutions while searching, as the thesis' code does
-/// (`src/main.jl`, `run_depth_iter_for_problem`; `../shared/thesis-data/README.md`, point 8).
+/// Probe: learn rule costs from partial solutions while searching, as the thesis describes it
+/// (Section 5.4) and its code does it (`src/main.jl`, `run_depth_iter_for_problem`).
 ///
 /// A candidate reaching at least one demonstrated state (one example's output, with IO fit)
 /// is a partial solution. Only a partial solution that *improves* on the best so far (more
@@ -316,16 +315,22 @@ impl Learner {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::testing::one_nonterminal;
     use tracesynth_grammar::Program;
 
     /// S = a | b | f(S)
     fn grammar() -> Grammar {
-        let mut g = Grammar::builder("toy", "S");
-        let s = g.nonterminal("S");
-        g.rule("a", s, &[]);
-        g.rule("b", s, &[]);
-        g.rule("f", s, &[s]);
-        g.build().unwrap()
+        one_nonterminal("S", &[("a", 0), ("b", 0), ("f", 1)])
+    }
+
+    /// The fits after one partial solution, `f(a)`, with fit `fit`.
+    fn fits_of_f_of_a(fit: f64) -> RuleFits {
+        let mut fits = RuleFits::new(3);
+        fits.record(
+            Program::new(RuleId(2), vec![Program::leaf(RuleId(0))]).nodes_with_depth(),
+            fit,
+        );
+        fits
     }
 
     fn probabilities_sum_to_one(model: &CostModel, depth: usize) -> bool {
@@ -336,12 +341,8 @@ mod tests {
     #[test]
     fn the_update_matches_the_formula() {
         let g = grammar();
-        let mut fits = RuleFits::new(3);
         // f(a) reached half the states: f at depth 0 and a at depth 1 get fit 0.5.
-        fits.record(
-            Program::new(RuleId(2), vec![Program::leaf(RuleId(0))]).nodes_with_depth(),
-            0.5,
-        );
+        let fits = fits_of_f_of_a(0.5);
         let base = CostModel::uniform();
         let m = probe_update(&base, &fits, &g, true, 3);
         // Depth 0: b = (1, 1, 0.5); depth 1: b = (0.5, 1, 1); depth 2: all 1.
@@ -379,11 +380,7 @@ mod tests {
     #[test]
     fn the_flat_update_takes_the_best_fit_anywhere() {
         let g = grammar();
-        let mut fits = RuleFits::new(3);
-        fits.record(
-            Program::new(RuleId(2), vec![Program::leaf(RuleId(0))]).nodes_with_depth(),
-            0.25,
-        );
+        let mut fits = fits_of_f_of_a(0.25);
         fits.record(Program::leaf(RuleId(0)).nodes_with_depth(), 0.75);
         assert_eq!(fits.anywhere(RuleId(0)), 0.75);
         assert_eq!(fits.at(RuleId(0), 1), 0.25);

@@ -3,257 +3,28 @@
 //!
 //! The engine knows domains only through [`Domain`]: a grammar and a way to run a program tree
 //! from a state while reporting the states it passes through. A [`Problem`] is a list of
-//! [`Example`](crate::Example)s (input, demonstrated trace, output) and a [`MatchMode`].
-//!
-//! ```
-//! use tracesynth_engine::{search, CostModel, Domain, Example, Limits, MatchMode, Problem, StopReason};
-//! use tracesynth_grammar::{Grammar, RuleId};
-//!
-//! /// Counter = inc | dbl | (Counter; Counter): programs on integers, compiled to op lists.
-//! struct Counter(Grammar);
-//! impl Domain for Counter {
-//!     type State = i64;
-//!     type Part = (usize, usize); // a range of the op buffer
-//!     type Arena = Vec<u16>; // ops: rule ids of inc and dbl
-//!     fn grammar(&self) -> &Grammar { &self.0 }
-//!     fn compose(&self, ops: &mut Vec<u16>, rule: RuleId, kids: &[(usize, usize)]) -> Option<(usize, usize)> {
-//!         let start = ops.len();
-//!         match kids {
-//!             [] => ops.push(rule.0),
-//!             _ => for &(a, b) in kids { ops.extend_from_within(a..b) },
-//!         }
-//!         Some((start, ops.len()))
-//!     }
-//!     fn run(&self, ops: &Vec<u16>, (a, b): (usize, usize), input: &i64, step: &mut dyn FnMut(&i64)) -> bool {
-//!         let mut x = *input;
-//!         for &op in &ops[a..b] {
-//!             if op == 0 { x += 1 } else { x *= 2 }
-//!             step(&x);
-//!         }
-//!         true
-//!     }
-//! }
-//! let mut b = Grammar::builder("counter", "C");
-//! let c = b.nonterminal("C");
-//! b.rule("inc", c, &[]);
-//! b.rule("dbl", c, &[]);
-//! b.rule("seq", c, &[c, c]);
-//! let domain = Counter(b.build().unwrap());
-//! let problem = Problem::new(vec![Example { input: 3, trace: vec![3, 4, 8], output: 8 }], MatchMode::Exact);
-//! let result = search(&domain, &problem, &CostModel::uniform(), &Limits::default());
-//! assert_eq!(result.stop, StopReason::Solved);
-//! assert_eq!(result.program.unwrap().display(domain.grammar()).to_string(), "seq(inc, dbl)");
-//! ```
+//! [`Example`](crate::Example)s (input, demonstrated trace, output) and a [`MatchMode`]. The
+//! [crate documentation](crate) runs a search on a tiny domain. This module is the driver; the
+//! types a search is given and returns live beside it and are re-exported here: [`Limits`]
+//! and [`Options`], [`SearchResult`] with its [`Cycle`]s and [`StageTimes`], and the
+//! [`StopReason`] that names the limit that fired.
 
-use crate::bank::{contexts, Equivalence, Halt, Keeping, Seen, MAX_STEPS};
-use crate::beam::{root_depths, ShapeBeam};
+use crate::bank::{Halt, Keeping, MAX_STEPS};
+use crate::beam::root_depths;
 use crate::candidates::{wrapped, Candidates};
 use crate::cost::CostModel;
-use crate::domain::{Domain, MatchMode, Problem};
+use crate::domain::Domain;
+use crate::equivalence::{contexts, Equivalence};
 use crate::evaluate::{Evaluator, Run};
-use crate::probe::{FitSignal, Learner, Probe};
+use crate::hash::Seen;
+pub use crate::limits::{Limits, StopReason};
+pub use crate::options::Options;
+pub use crate::outcome::{Cycle, SearchResult, StageTimes};
+use crate::probe::{FitSignal, Learner};
+use crate::problem::{MatchMode, Problem};
 use crate::signature::{Contexts, TraceSupport};
-use serde::{Deserialize, Serialize};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 use tracesynth_grammar::{NonterminalId, Program, RuleId};
-
-/// How one search runs, besides its costs and limits.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Options {
-    /// Probe cost updates, or none.
-    pub probe: Option<Probe>,
-    /// Equivalence: none, observational, or trace signatures.
-    #[serde(default)]
-    pub equivalence: Equivalence,
-    /// The thesis' shape beam, or `None` for exact cost-ordered enumeration.
-    #[serde(default)]
-    pub beam: Option<ShapeBeam>,
-}
-
-/// The limits of one search.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Limits {
-    /// At most this many candidates are enumerated and evaluated.
-    pub budget: u64,
-    /// Candidates have depth at most this, depth counted as the thesis and Herb.jl count it:
-    /// the number of nodes on the longest root-to-leaf path, so a single node has depth 1 and
-    /// the thesis' four-action sequences `Start(Block(A; Block(A; Block(A; Block(A)))))` have
-    /// depth 6. The enumerator recurses once per level, so keep it modest (the thesis: 8; the
-    /// Python API allows 64).
-    pub max_depth: usize,
-    /// Candidates have at most this many nodes.
-    pub max_size: usize,
-    /// Wall-clock limit, if any (the only limit that can make results depend on the machine).
-    pub time_limit: Option<Duration>,
-}
-
-impl Default for Limits {
-    /// The thesis' setting: 100,000 programs, max depth 8; 12 nodes as its shape pruning.
-    fn default() -> Self {
-        Limits {
-            budget: 100_000,
-            max_depth: 8,
-            max_size: 12,
-            time_limit: None,
-        }
-    }
-}
-
-/// Why a search stopped, with the limit that fired.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum StopReason {
-    /// A candidate matched every example.
-    Solved,
-    /// The budget of candidates, this many, was spent.
-    BudgetSpent(u64),
-    /// Every program within the depth and size limits, these, was tried.
-    SpaceExhausted {
-        /// The depth limit.
-        max_depth: usize,
-        /// The size limit.
-        max_size: usize,
-    },
-    /// A Probe cycle of this many programs ended without a better partial solution (the
-    /// thesis' schedule).
-    NoImprovement(u64),
-    /// The time limit, this long, passed.
-    TimeLimit(Duration),
-    /// The bank's trace signatures reached their memory bound, this many steps.
-    MemoryLimit(usize),
-    /// The bank was offered this many subprograms (a bound of 256 per candidate of the
-    /// budget) without making a new candidate.
-    SubprogramLimit(u64),
-}
-
-impl StopReason {
-    /// The reason's name without its limit: `Solved`, `BudgetSpent`, `SpaceExhausted`,
-    /// `NoImprovement`, `TimeLimit`, `MemoryLimit` or `SubprogramLimit` (how result files
-    /// record it).
-    pub fn name(&self) -> &'static str {
-        match self {
-            StopReason::Solved => "Solved",
-            StopReason::BudgetSpent(_) => "BudgetSpent",
-            StopReason::SpaceExhausted { .. } => "SpaceExhausted",
-            StopReason::NoImprovement(_) => "NoImprovement",
-            StopReason::TimeLimit(_) => "TimeLimit",
-            StopReason::MemoryLimit(_) => "MemoryLimit",
-            StopReason::SubprogramLimit(_) => "SubprogramLimit",
-        }
-    }
-}
-
-impl std::fmt::Display for StopReason {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            StopReason::Solved => write!(f, "solved"),
-            StopReason::BudgetSpent(n) => write!(f, "the budget of {n} programs was spent"),
-            StopReason::SpaceExhausted {
-                max_depth,
-                max_size,
-            } => write!(
-                f,
-                "every program of depth at most {max_depth} and at most {max_size} nodes was tried"
-            ),
-            StopReason::NoImprovement(n) => {
-                write!(f, "a Probe cycle of {n} programs ended without improvement")
-            }
-            StopReason::TimeLimit(t) => {
-                write!(f, "the time limit of {:.3} s passed", t.as_secs_f64())
-            }
-            StopReason::MemoryLimit(n) => {
-                write!(f, "the bank's signatures reached their bound of {n} steps")
-            }
-            StopReason::SubprogramLimit(n) => {
-                write!(f, "the bank was offered {n} subprograms, its bound")
-            }
-        }
-    }
-}
-
-/// One cycle of a search: the programs between two bank resets (one cycle without Probe).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Cycle {
-    /// Candidates enumerated in the cycle.
-    pub enumerated: u64,
-    /// Subprograms its bank left out as equivalent.
-    pub pruned: u64,
-    /// Probe's cost updates in the cycle.
-    pub updates: u32,
-    /// The best partial-solution fit at its end, with Probe.
-    pub best_fit: Option<f64>,
-    /// Wall time of the cycle.
-    pub seconds: f64,
-}
-
-/// Seconds spent in each stage of the loop. Resets are rare and each is timed; of the other
-/// stages only every 64th candidate's are (timing each would cost a good part of a
-/// candidate), so their counters are estimates: the sampled times, scaled to add up to the
-/// loop's wall time without resets.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct StageTimes {
-    /// Making the next candidate: the bank's enumeration, compilation and signatures.
-    pub enumerate: f64,
-    /// Running it on the examples, or reading its trace signature.
-    pub evaluate: f64,
-    /// Probe's learning from it.
-    pub learn: f64,
-    /// Bank resets.
-    pub reset: f64,
-}
-
-impl StageTimes {
-    /// The sampled stages scaled to add up to `total` seconds less the resets'.
-    fn scaled_to(self, total: f64) -> StageTimes {
-        let sampled = self.enumerate + self.evaluate + self.learn;
-        let factor = if sampled > 0.0 {
-            (total - self.reset).max(0.0) / sampled
-        } else {
-            0.0
-        };
-        StageTimes {
-            enumerate: self.enumerate * factor,
-            evaluate: self.evaluate * factor,
-            learn: self.learn * factor,
-            reset: self.reset,
-        }
-    }
-}
-
-/// What a search found and what it cost.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct SearchResult {
-    /// The solution, when one was found.
-    pub program: Option<Program>,
-    /// Its cost under the costs in force when it was found.
-    pub cost: Option<f64>,
-    /// Why the search stopped.
-    pub stop: StopReason,
-    /// Candidates enumerated and evaluated (the thesis' "steps"), the solution and those
-    /// discarded as equivalent included.
-    pub enumerated: u64,
-    /// Candidates discarded as equivalent to an earlier one ([`Equivalence`]).
-    pub equivalent: u64,
-    /// Subprograms left out of the bank as equivalent to an earlier one ([`Equivalence`]).
-    pub pruned: u64,
-    /// Candidates counted but not evaluated because they print as an earlier one (the
-    /// thesis' beam yields a program once per type that can hold it: `move` as an Action,
-    /// a Block and a Start program).
-    pub duplicates: u64,
-    /// Bank resets by Probe.
-    pub resets: u32,
-    /// The best partial-solution fit seen (in `[0, 1]`; 1 for a solved problem), with Probe.
-    pub best_fit: Option<f64>,
-    /// The equivalence in force: the one asked for, or observational equivalence where
-    /// trace signatures are not sound ([`Equivalence::Trace`]).
-    pub equivalence: Equivalence,
-    /// Every cycle, in order.
-    pub cycles: Vec<Cycle>,
-    /// Time per stage of the loop.
-    pub stages: StageTimes,
-    /// Wall time of the search.
-    pub seconds: f64,
-}
 
 /// Enumerates candidates in nondecreasing cost until one matches every example.
 pub fn search<D: Domain>(
@@ -611,61 +382,13 @@ impl<'p, D: Domain> Loop<'p, D> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::domain::{Example, MatchMode};
-    use tracesynth_grammar::{Grammar, NonterminalId, RuleId};
-
-    /// C = inc | dbl | (C; C) on integers, compiled to op lists; observes nothing, so only
-    /// whole candidates are compared.
-    struct Counter(Grammar);
-
-    impl Domain for Counter {
-        type State = i64;
-        type Part = (usize, usize);
-        type Arena = Vec<u16>;
-        fn grammar(&self) -> &Grammar {
-            &self.0
-        }
-        fn compose(
-            &self,
-            ops: &mut Vec<u16>,
-            rule: RuleId,
-            kids: &[(usize, usize)],
-        ) -> Option<(usize, usize)> {
-            let start = ops.len();
-            match kids {
-                [] => ops.push(rule.0),
-                _ => kids.iter().for_each(|&(a, b)| ops.extend_from_within(a..b)),
-            }
-            Some((start, ops.len()))
-        }
-        fn run(
-            &self,
-            ops: &Vec<u16>,
-            (a, b): (usize, usize),
-            input: &i64,
-            step: &mut dyn FnMut(&i64),
-        ) -> bool {
-            let mut x = *input;
-            for &op in &ops[a..b] {
-                x = if op == 0 { x + 1 } else { x * 2 };
-                step(&x);
-            }
-            true
-        }
-    }
-
-    fn counter() -> Counter {
-        let mut b = Grammar::builder("counter", "C");
-        let c = b.nonterminal("C");
-        b.rule("inc", c, &[]);
-        b.rule("dbl", c, &[]);
-        b.rule("seq", c, &[c, c]);
-        Counter(b.build().unwrap())
-    }
+    use crate::beam::ShapeBeam;
+    use crate::problem::Example;
+    use crate::testing::Counter;
 
     #[test]
     fn candidates_with_equal_results_are_discarded_and_counted() {
-        let d = counter();
+        let d = Counter::new();
         // Unreachable: 5 -> 1000 exactly is not in the small space, so the budget ends both.
         let problem = Problem::new(
             vec![Example {
@@ -717,47 +440,6 @@ mod tests {
         assert_eq!(all.enumerated - all.equivalent, 2 + 4 + 8 + 16);
     }
 
-    /// S = C (printing as C); C = inc | dbl | seq(C, C); counts its runs.
-    struct Wrapped(Counter, std::cell::Cell<u64>);
-
-    impl Domain for Wrapped {
-        type State = i64;
-        type Part = (usize, usize);
-        type Arena = Vec<u16>;
-        fn grammar(&self) -> &Grammar {
-            &self.0 .0
-        }
-        fn compose(
-            &self,
-            ops: &mut Vec<u16>,
-            rule: RuleId,
-            kids: &[(usize, usize)],
-        ) -> Option<(usize, usize)> {
-            self.0.compose(ops, RuleId(rule.0.saturating_sub(1)), kids)
-        }
-        fn run(
-            &self,
-            ops: &Vec<u16>,
-            part: (usize, usize),
-            input: &i64,
-            step: &mut dyn FnMut(&i64),
-        ) -> bool {
-            self.1.set(self.1.get() + 1);
-            self.0.run(ops, part, input, step)
-        }
-        fn runs(&self, _: NonterminalId) -> bool {
-            true
-        }
-        fn prints_as_child(&self, rule: RuleId) -> bool {
-            rule.0 == 0
-        }
-    }
-
-    fn wrapped() -> Wrapped {
-        let grammar = crate::testing::wrapped_grammar();
-        Wrapped(Counter(grammar), std::cell::Cell::new(0))
-    }
-
     fn unreachable_problem() -> Problem<i64> {
         let example = Example {
             input: 5,
@@ -769,7 +451,7 @@ mod tests {
 
     #[test]
     fn point_7_under_the_beam_duplicates_and_the_budgeth_program_are_counted_not_run() {
-        let d = wrapped();
+        let d = Counter::wrapped();
         let limits = Limits {
             budget: 60,
             ..Limits::default()
@@ -788,7 +470,7 @@ mod tests {
         assert_eq!((r.stop, r.enumerated), (StopReason::BudgetSpent(60), 60));
         // inc and dbl come as C programs, then again as S(inc), S(dbl): printed alike.
         assert!(r.duplicates >= 2, "{r:?}");
-        assert_eq!(d.1.get(), 60 - 1 - r.duplicates, "runs: {r:?}");
+        assert_eq!(d.runs.get(), 60 - 1 - r.duplicates, "runs: {r:?}");
         // Exact enumeration yields start programs only, each once, and runs its budget.
         let exact = search_with(
             &d,
@@ -802,7 +484,7 @@ mod tests {
 
     #[test]
     fn a_solution_of_another_type_is_returned_under_the_start_symbol() {
-        let d = wrapped();
+        let d = Counter::wrapped();
         let example = Example {
             input: 3,
             trace: vec![3, 4, 8],

@@ -37,7 +37,7 @@
 //! it stands for (it is no dearer), so a tight size limit can lose a solution; and signatures
 //! are compared by 64-bit hashes.
 
-use crate::domain::Problem;
+use crate::problem::Problem;
 use tracesynth_grammar::{Grammar, RuleId};
 
 /// The flag of a failed [`Step`]'s position.
@@ -331,7 +331,7 @@ pub fn work_bound(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::domain::{Example, MatchMode};
+    use crate::problem::{Example, MatchMode};
     use proptest::prelude::*;
 
     /// The reference meaning of a work list: a run from count `s` stays within `max` iff every
