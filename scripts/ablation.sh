@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# The README's results: the thesis' Karel ablation on the thesis' own problems (--dataset
+# The results page's tables: the thesis' Karel ablation on the thesis' own problems (--dataset
 # thesis), at its budget of 100,000 programs. Its prior-free rows and RQ3's state caps under
 # its beam of width 10, once per tie order (5 seeds), and with exact enumeration beside them;
 # then the HYSYNTH rows on the stand-in prior (not an LLM), which the report keeps apart from
 # the thesis' DeepSeek figures; then the report and, on the thesis' problems, the committed
-# results/thesis-ablation.jsonl.gz and the README's tables from it. Resumable: a rerun skips
+# results/thesis-ablation.jsonl.gz and the results page's tables from it. Resumable: a rerun skips
 # finished rows. Usage: bash scripts/ablation.sh [DIR] [DATASET]
 set -euo pipefail
 out=${1:-ablation}
@@ -28,11 +28,11 @@ run --configs "${hysynth[@]}" --prior stand-in
 echo "ablation: $((SECONDS - start)) s"
 tracesynth bench report "$rows" --out "$out"
 if [ "$dataset" = thesis ]; then
-    # The README's tables come from the committed results, so both are made here.
+    # The results page's tables come from the committed results, so both are made here.
     rows=$(realpath "$rows")
     cd "$(dirname "$0")/.."
     mkdir -p results
     gzip -9 -n -c "$rows" > results/thesis-ablation.jsonl.gz.tmp
     mv results/thesis-ablation.jsonl.gz.tmp results/thesis-ablation.jsonl.gz
-    tracesynth bench report results/thesis-ablation.jsonl.gz --readme README.md
+    tracesynth bench report results/thesis-ablation.jsonl.gz --readme docs/results.md
 fi

@@ -1,7 +1,7 @@
-"""The README's fuzz campaign block, from the summary ``tracesynth-fuzz --summary`` wrote.
+"""The results page's fuzz campaign block, from the summary ``tracesynth-fuzz --summary`` wrote.
 
 python scripts/fuzz_report.py results/fuzz-campaign.json               # print the block
-python scripts/fuzz_report.py results/fuzz-campaign.json --readme README.md  # fill it in
+python scripts/fuzz_report.py results/fuzz-campaign.json --readme docs/results.md  # fill it in
 """
 
 import argparse
@@ -9,7 +9,7 @@ import json
 import sys
 from pathlib import Path
 
-COMMAND = "python scripts/fuzz_report.py results/fuzz-campaign-*.json --readme README.md"
+COMMAND = "python scripts/fuzz_report.py results/fuzz-campaign-*.json --page docs/results.md"
 BEGIN = f"<!-- fuzz report: begin ({COMMAND}) -->"
 END = "<!-- fuzz report: end -->"
 MIB = 1 << 20
@@ -81,7 +81,7 @@ def block(summaries: list[dict]) -> str:
 
 
 def update(readme: Path, summaries: list[dict]) -> None:
-    """Replaces the README's block between the markers."""
+    """Replaces the page's block between the markers."""
     text = readme.read_text()
     head, rest = text.split(BEGIN, 1)
     _, tail = rest.split(END, 1)

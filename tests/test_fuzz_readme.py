@@ -1,5 +1,5 @@
-"""The README's reliability section: its campaign block is the report of the committed
-summary, and its short fuzz run runs."""
+"""The reliability page: the results page's campaign block is the report of the committed
+summary, and the reliability page's short fuzz run runs."""
 
 import json
 import re
@@ -9,15 +9,15 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-README = (ROOT / "README.md").read_text()
-SECTION = README.split("## Reliability\n", 1)[1].split("\n## ", 1)[0]
+SECTION = (ROOT / "docs" / "reliability.md").read_text()
+RESULTS = (ROOT / "docs" / "results.md").read_text()
 
 sys.path.insert(0, str(ROOT / "scripts"))
 import fuzz_report  # noqa: E402
 
 
 def test_the_campaign_block_is_the_report_of_the_committed_summaries():
-    block = SECTION.split(fuzz_report.BEGIN, 1)[1].split(fuzz_report.END, 1)[0]
+    block = RESULTS.split(fuzz_report.BEGIN, 1)[1].split(fuzz_report.END, 1)[0]
     paths = sorted((ROOT / "results").glob("fuzz-campaign-*.json"))
     summaries = [json.loads(p.read_text()) for p in paths]
     assert block.strip() == fuzz_report.block(summaries).strip()

@@ -1,5 +1,5 @@
 """The task suite's measurement (``tracesynth leaps run`` / ``report``): scores, resuming,
-the report, and the README's table as the report of the committed results."""
+the report, and the results page's table as the report of the committed results."""
 
 import json
 from pathlib import Path
@@ -71,7 +71,7 @@ def test_a_bad_task_or_limit_is_a_usage_error(tmp_path, capsys):
 
 
 def test_the_readme_table_is_the_report_of_the_committed_results():
-    readme = (ROOT / "README.md").read_text()
+    readme = (ROOT / "docs" / "results.md").read_text()
     section = readme.split(leaps_suite.README_BEGIN, 1)[1].split(leaps_suite.README_END, 1)[0]
     rows = leaps_suite.read_rows(RESULTS)
     assert section.strip() == leaps_suite.report(rows).strip()

@@ -1,4 +1,6 @@
-"""The README's promises: its set-up commands, and every Python example in it runs."""
+"""The documentation's promises: the README's set-up commands, every Python example of the
+README and of the pages under docs/ runs, the results page is the report of the committed
+results, and every page is linked and every relative link resolves."""
 
 import json
 import re
@@ -9,10 +11,21 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 
 README = (ROOT / "README.md").read_text()
+PAGES = {"README.md": README} | {
+    f"docs/{path.name}": path.read_text() for path in sorted((ROOT / "docs").glob("*.md"))
+}
+RESULTS = PAGES["docs/results.md"]
 
 
-def blocks(language):
-    return re.findall(rf"```{language}\n(.*?)```", README, flags=re.S)
+def blocks(language, text=README):
+    return re.findall(rf"```{language}\n(.*?)```", text, flags=re.S)
+
+
+PYTHON_BLOCKS = [
+    (page, index, code)
+    for page, text in PAGES.items()
+    for index, code in enumerate(blocks("python", text))
+]
 
 
 def test_first_two_commands_are_install_and_run_then_the_test_suite():
@@ -22,10 +35,11 @@ def test_first_two_commands_are_install_and_run_then_the_test_suite():
     assert "bash scripts/test.sh" in ci
 
 
-@pytest.mark.parametrize("index", range(len(blocks("python"))))
-def test_python_example_runs(index):
-    code = blocks("python")[index]
-    exec(compile(code, f"README.md python block {index}", "exec"), {})
+@pytest.mark.parametrize(
+    "page, index, code", PYTHON_BLOCKS, ids=[f"{p}:{i}" for p, i, _ in PYTHON_BLOCKS]
+)
+def test_python_example_runs(page, index, code):
+    exec(compile(code, f"{page} python block {index}", "exec"), {})
 
 
 def test_there_are_python_examples():
@@ -35,7 +49,7 @@ def test_there_are_python_examples():
 def test_the_results_tables_are_the_report_of_the_committed_results():
     from tracesynth.report import README_BEGIN, README_END, read_rows, readme_section
 
-    section = README.split(README_BEGIN, 1)[1].split(README_END, 1)[0]
+    section = RESULTS.split(README_BEGIN, 1)[1].split(README_END, 1)[0]
     rows = read_rows(ROOT / "results" / "thesis-ablation.jsonl.gz")
     assert section.strip() == readme_section(rows).strip()
     # The results are the thesis' problems, every prior-free row under 5 tie orders.
@@ -52,7 +66,7 @@ def test_the_search_tables_are_the_report_of_the_committed_results(name):
     from tracesynth.report import markers, read_rows, readme_section, run_label
 
     begin, end = markers(f"search-{name}")
-    section = README.split(begin, 1)[1].split(end, 1)[0]
+    section = RESULTS.split(begin, 1)[1].split(end, 1)[0]
     rows = read_rows(ROOT / "results" / f"search-{name}.jsonl.gz")
     assert section.strip() == readme_section(rows, f"search-{name}").strip()
     # Six runs on the same problems with the same limits: exact and beam, with and without
@@ -77,3 +91,70 @@ def test_the_signature_search_meets_the_issue_s_marks_on_the_committed_results()
     assert sum(r["solved"] for r in shallow) >= 0.98 * len(shallow)
     assert sum(r["solved"] for r in deep) >= 0.90 * len(deep)
     assert all(r["enumerated"] <= 1_000_000 and r["seconds"] <= 2.05 for r in shallow + deep)
+
+
+def test_the_readme_is_short_and_links_every_docs_page():
+    assert len(README.splitlines()) <= 300
+    linked = set(re.findall(r"\]\((docs/[^)#]+\.md)(?:#[^)]*)?\)", README))
+    assert linked == {page for page in PAGES if page.startswith("docs/")}
+
+
+def anchor(heading):
+    """GitHub's anchor for a heading: lower case, punctuation but hyphens dropped, spaces
+    as hyphens."""
+    text = re.sub(r"[^\w\- ]", "", heading.strip().lower())
+    return text.replace(" ", "-")
+
+
+def anchors(text):
+    """Every heading's anchor on a page (outside code blocks), a repeated one numbered as
+    GitHub numbers it."""
+    found, seen = set(), {}
+    prose = re.sub(r"```.*?```", "", text, flags=re.S)
+    for heading in re.findall(r"^#+ (.+)$", prose, flags=re.M):
+        name = anchor(heading)
+        count = seen.get(name, 0)
+        seen[name] = count + 1
+        found.add(name if count == 0 else f"{name}-{count}")
+    return found
+
+
+LINKS = [
+    (page, target)
+    for page, text in PAGES.items()
+    for target in re.findall(r"\]\(([^)\s]+)\)", re.sub(r"```.*?```", "", text, flags=re.S))
+    if not re.match(r"[a-z]+:", target)
+]
+
+
+@pytest.mark.parametrize("page, target", LINKS, ids=[f"{p}->{t}" for p, t in LINKS])
+def test_every_relative_link_resolves(page, target):
+    path, _, fragment = target.partition("#")
+    file = (ROOT / page).parent / path if path else ROOT / page
+    assert file.exists(), f"{page} links to {target}, which does not exist"
+    if fragment:
+        assert file.suffix == ".md", target
+        assert fragment in anchors(file.read_text()), f"{page}: no heading for #{fragment}"
+
+
+def test_every_page_with_rust_examples_is_a_doctest_of_the_docs_crate():
+    lib = (ROOT / "crates" / "tracesynth-docs" / "src" / "lib.rs").read_text()
+    included = set(re.findall(r'include_str!\("\.\./\.\./\.\./([^"]+)"\)', lib))
+    assert included == {page for page, text in PAGES.items() if blocks("rust", text)}
+
+
+REPOSITORY_PATHS = [
+    (page, path)
+    for page, text in PAGES.items()
+    if page.startswith("docs/")
+    for path in sorted(
+        set(re.findall(r"`((?:crates|python|envs|tests|scripts|results|docs)/[^`\s]*)`", text))
+    )
+]
+
+
+@pytest.mark.parametrize(
+    "page, path", REPOSITORY_PATHS, ids=[f"{p}:{q}" for p, q in REPOSITORY_PATHS]
+)
+def test_every_path_a_docs_page_names_exists(page, path):
+    assert list(ROOT.glob(path.rstrip("/"))), f"{page} names {path}, which does not exist"

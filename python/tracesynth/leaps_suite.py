@@ -273,7 +273,9 @@ PUBLISHED_METHODS = ("LEAPS", "HPRL", "CEBS", "HC")
 """The published reward-driven methods set beside ours (``envs/karel/leaps-published.json``;
 HPRL is its PPO row)."""
 
-README_BEGIN = "<!-- leaps report: begin (tracesynth leaps report RESULTS --readme README.md) -->"
+README_BEGIN = (
+    "<!-- leaps report: begin (tracesynth leaps report RESULTS --page docs/results.md) -->"
+)
 README_END = "<!-- leaps report: end -->"
 
 

@@ -529,7 +529,9 @@ def write_report(results: str | Path, out_dir: str | Path) -> list[Path]:
     return written
 
 
-README_BEGIN = "<!-- bench report: begin (tracesynth bench report RESULTS --readme README.md) -->"
+README_BEGIN = (
+    "<!-- bench report: begin (tracesynth bench report RESULTS --page docs/results.md) -->"
+)
 README_END = "<!-- bench report: end -->"
 
 
@@ -538,7 +540,7 @@ def markers(section: str = "bench") -> tuple[str, str]:
     tables) or any other name (a search table, :func:`search_table`)."""
     if section == "bench":
         return README_BEGIN, README_END
-    command = f"tracesynth bench report RESULTS --readme README.md --section {section}"
+    command = f"tracesynth bench report RESULTS --page docs/results.md --section {section}"
     return f"<!-- {section} report: begin ({command}) -->", f"<!-- {section} report: end -->"
 
 
