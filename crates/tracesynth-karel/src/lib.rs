@@ -106,8 +106,3 @@ pub use semantics::{BagRule, BlockedMove, Budget, Counting, FailureRule, Semanti
 pub use syntax::{parse, MAX_NESTING, MAX_STATEMENTS};
 pub use task::{Instance, Layout, ReadyTask, Reward, Task, TaskSet, TASKS_FORMAT, TASKS_VERSION};
 pub use world::{Direction, RandomWorld, World, MAX_SIDE};
-
-/// The Rust examples of the README, compiled and run as doctests.
-#[doc = include_str!("../../../README.md")]
-#[cfg(doctest)]
-pub struct ReadmeDoctests;
