@@ -2,7 +2,7 @@
 wrote (``--page FILE``; ``--readme`` is its earlier name).
 
 python scripts/fuzz_report.py results/fuzz-campaign.json                  # print the block
-python scripts/fuzz_report.py results/fuzz-campaign.json --page README.md  # fill it in
+python scripts/fuzz_report.py results/fuzz-campaign.json --page docs/results.md  # fill it in
 """
 
 import argparse
@@ -10,7 +10,7 @@ import json
 import sys
 from pathlib import Path
 
-COMMAND = "python scripts/fuzz_report.py results/fuzz-campaign-*.json --readme README.md"
+COMMAND = "python scripts/fuzz_report.py results/fuzz-campaign-*.json --page docs/results.md"
 BEGIN = f"<!-- fuzz report: begin ({COMMAND}) -->"
 END = "<!-- fuzz report: end -->"
 MIB = 1 << 20
