@@ -15,15 +15,15 @@
 //! - [`probe`]: the Probe update of rule costs from the best fits of partial solutions,
 //!   depth-aware or flat (its schedules live in the search loop);
 //! - [`config`]: the thesis' rows (baseline, HYSYNTH, Probe, Probe + traces, with and without
-//!   depth and smoothing, and their combinations) as named, serializable configurations;
-//! - [`mod@bench`]: configurations over a domain's benchmark problems into a resumable JSONL file
-//!   of [`BenchRow`]s, and the stand-in prior every domain can use.
+//!   depth and smoothing, and their combinations) as named, serializable configurations.
+//!
+//! Running configurations over a benchmark (the resumable results file, the stand-in prior)
+//! is the experiment harness's, `tracesynth-harness`, not the search's.
 
 #![deny(missing_docs)]
 
 mod bank;
 pub mod beam;
-pub mod bench;
 mod candidates;
 pub mod config;
 pub mod cost;
@@ -40,10 +40,6 @@ mod testing;
 
 pub use bank::Equivalence;
 pub use beam::{ShapeBeam, ShapeEnumerator};
-pub use bench::{
-    read_rows, run_bench, solve_in, write_atomically, BenchError, BenchPrior, BenchProblem,
-    BenchRow, PriorSource, Progress, Solved, StandInPrior,
-};
 pub use config::{run_config, Config, ConfigError, PriorUse};
 pub use cost::{CostError, CostModel, Normalisation, PriorParams, RuleCounts};
 pub use domain::{compile, Domain, Example, MatchMode, Problem};

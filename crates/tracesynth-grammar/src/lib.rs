@@ -47,9 +47,7 @@ use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
-mod episode_seeds;
 mod sample;
-pub use episode_seeds::{initial_streams, reseed, SeedStream};
 pub use sample::{check_depths, check_range, stream_seed, ProgramCounts};
 
 /// Index of a nonterminal in its [`Grammar`].

@@ -6,7 +6,7 @@
 //! the wall time, the stop reason, the program and its held-out transfer (the fraction of
 //! held-out worlds on which it ends in the reference output).
 //!
-//! The runner is the engine's, shared by every domain ([`tracesynth_engine::bench`]): rows
+//! The runner is the harness's, shared by every domain ([`tracesynth_harness::runner`]): rows
 //! are appended whole and flushed one by one, so killing a run loses at most the rows in
 //! flight. A rerun reads the file, drops a torn last line, and skips every (problem,
 //! configuration, limits) it already holds; so a finished run reruns in no time and an
@@ -17,18 +17,17 @@ use crate::dataset::{BenchmarkProblem, Dataset};
 use crate::error::KarelError;
 use crate::prior::{LlmSamples, Prior};
 use std::path::Path;
-use tracesynth_engine::{
-    solve_in, BenchError, BenchPrior, BenchProblem, Config, Limits, MatchMode, RuleCounts, Solved,
-};
-pub use tracesynth_engine::{BenchRow, Progress};
+use tracesynth_engine::{Config, Limits, MatchMode, RuleCounts};
 use tracesynth_grammar::{Grammar, Program};
+use tracesynth_harness::{solve_in, BenchError, BenchPrior, BenchProblem, Solved};
+pub use tracesynth_harness::{BenchRow, Progress};
 #[cfg(test)]
-use {std::sync::Mutex, tracesynth_engine::PriorSource};
+use {std::sync::Mutex, tracesynth_harness::PriorSource};
 
 /// Reads the rows of a results file, dropping a torn last line (a run killed mid-write);
 /// every other line must be a row.
 pub fn read_rows(path: &Path) -> Result<Vec<BenchRow>, KarelError> {
-    tracesynth_engine::read_rows(path).map_err(invalid)
+    tracesynth_harness::read_rows(path).map_err(invalid)
 }
 
 fn invalid(e: BenchError) -> KarelError {
@@ -52,7 +51,7 @@ pub fn run_bench(
         check_coverage(samples, dataset)?;
     }
     let prior = prior.map(|p| p as &dyn BenchPrior<BenchmarkProblem>);
-    tracesynth_engine::run_bench(&dataset.problems, configs, limits, prior, out, progress)
+    tracesynth_harness::run_bench(&dataset.problems, configs, limits, prior, out, progress)
         .map_err(invalid)
 }
 
@@ -125,6 +124,7 @@ impl BenchProblem for BenchmarkProblem {
 mod tests {
     use super::*;
     use crate::{Generator, StandInPrior};
+    use tracesynth_harness::fixtures::{comparable, scratch_dir};
 
     fn dataset() -> Dataset {
         crate::generate(&Generator {
@@ -135,26 +135,9 @@ mod tests {
         .unwrap()
     }
 
-    /// A fresh, empty directory for one test's files.
-    fn scratch(tag: &str) -> std::path::PathBuf {
-        let dir =
-            std::env::temp_dir().join(format!("tracesynth-bench-{tag}{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        dir
-    }
-
-    fn comparable(mut rows: Vec<BenchRow>) -> Vec<BenchRow> {
-        for r in &mut rows {
-            r.seconds = 0.0;
-        }
-        rows.sort_by_key(BenchRow::key);
-        rows
-    }
-
     #[test]
     fn rows_are_appended_and_a_rerun_resumes_without_duplicates() {
-        let dir = scratch("r-");
+        let dir = scratch_dir("bench-r-");
         let out = dir.join("results.jsonl");
         let data = dataset();
         let configs = vec![
@@ -233,7 +216,7 @@ mod tests {
 
     #[test]
     fn hysynth_rows_need_a_prior_and_name_the_stand_in() {
-        let dir = scratch("p-");
+        let dir = scratch_dir("bench-p-");
         let out = dir.join("p.jsonl");
         let data = dataset();
         let configs = vec![
@@ -287,7 +270,7 @@ mod tests {
 
     #[test]
     fn llm_samples_give_each_problem_its_own_counts_and_parse_rate() {
-        let dir = scratch("l-");
+        let dir = scratch_dir("bench-l-");
         let out = dir.join("l.jsonl");
         let data = dataset();
         let line = |id: &str, answers: &[String]| {
@@ -354,7 +337,7 @@ mod tests {
 
     #[test]
     fn rows_do_not_depend_on_the_thread_count() {
-        let dir = scratch("t-");
+        let dir = scratch_dir("bench-t-");
         let data = dataset();
         let configs = vec![Config::named("probe+traces+depth+keep").unwrap()];
         let limits = Limits {

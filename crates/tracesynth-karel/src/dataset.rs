@@ -3,7 +3,7 @@
 //! A dataset is one JSON document (schema: `envs/karel/dataset.schema.json`):
 //!
 //! ```text
-//! { "format": "tracesynth-karel-dataset", "version": 2,
+//! { "domain": "karel", "version": 2,
 //!   "generator": { ...the parameters that made it, or null... },
 //!   "source": { ...where a set made otherwise comes from (optional)... },
 //!   "problems": [ { "id": "d6-000", "grammar": "thesis", "semantics": "thesis",
@@ -11,6 +11,10 @@
 //!                   "examples": [ { "input": W, "trace": [W, ...], "output": W } ],
 //!                   "held_out": [ { "input": W, "output": W } ] } ] }
 //! ```
+//!
+//! This is the shared dataset file format of [`tracesynth_harness::dataset_file`]; files
+//! that say `"format": "tracesynth-karel-dataset"` instead of `"domain": "karel"` (as this
+//! format's files did before it was shared) read too.
 //!
 //! Every world `W` is a string in the ASCII world format ([`World::from_ascii`]), the grid the
 //! thesis shows an LLM. A trace runs from the input to the output by the thesis' snapshot rule.
@@ -52,30 +56,40 @@ use crate::syntax::parse;
 use crate::world::World;
 use crate::KarelDomain;
 use serde::{Deserialize, Serialize};
-use std::collections::HashSet;
 use std::path::Path;
 use tracesynth_engine::{Example, MatchMode, Problem};
+pub use tracesynth_harness::Source;
+use tracesynth_harness::{At, DatasetFile, ExampleText, HeldOutText, ProblemCodec, Shipped};
 
-/// The `format` field of every dataset.
+/// The `domain` field of every Karel dataset.
+pub const DATASET_DOMAIN: &str = "karel";
+
+/// The `format` field Karel datasets had before the dataset format was shared by every
+/// domain (they still read).
 pub const DATASET_FORMAT: &str = "tracesynth-karel-dataset";
 
 /// The dataset version this crate reads and writes.
 pub const DATASET_VERSION: u32 = 2;
 
 /// The standard set, as shipped in `envs/karel/benchmark.json`.
-const STANDARD: &str = include_str!("../../../envs/karel/benchmark.json");
+static STANDARD: Shipped<Dataset> =
+    Shipped::new(include_str!("../../../envs/karel/benchmark.json"));
 
 /// The thesis' own problem set, converted, as shipped in `envs/karel/thesis-benchmark.json`.
-const THESIS: &str = include_str!("../../../envs/karel/thesis-benchmark.json");
+static THESIS: Shipped<Dataset> =
+    Shipped::new(include_str!("../../../envs/karel/thesis-benchmark.json"));
 
 /// Problems drawn the way PyPI `karel` 1.3.0 draws them (`random_code(stmt_max_depth=3)`), by
 /// `tracesynth dataset karel-package --kind shallow`, shipped in
 /// `envs/karel/karel-package-shallow.json`.
-const KAREL_PACKAGE_SHALLOW: &str = include_str!("../../../envs/karel/karel-package-shallow.json");
+static KAREL_PACKAGE_SHALLOW: Shipped<Dataset> = Shipped::new(include_str!(
+    "../../../envs/karel/karel-package-shallow.json"
+));
 
 /// The same with `random_code(stmt_max_depth=5)` and at least 22 tokens, shipped in
 /// `envs/karel/karel-package-deep.json`.
-const KAREL_PACKAGE_DEEP: &str = include_str!("../../../envs/karel/karel-package-deep.json");
+static KAREL_PACKAGE_DEEP: Shipped<Dataset> =
+    Shipped::new(include_str!("../../../envs/karel/karel-package-deep.json"));
 
 /// The names of the sets shipped in the library, for [`Dataset::named`].
 pub const SHIPPED: [&str; 4] = [
@@ -94,22 +108,6 @@ pub struct Dataset {
     pub source: Option<Source>,
     /// The problems, in order.
     pub problems: Vec<BenchmarkProblem>,
-}
-
-/// The provenance of a set converted from elsewhere, and what converting it changed.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Source {
-    /// The repository the set comes from.
-    pub repository: String,
-    /// The file in that repository.
-    pub path: String,
-    /// The commit the file was taken at.
-    pub commit: String,
-    /// The tool that converted it.
-    pub converted_by: String,
-    /// What the conversion changed, problem by problem, and what it left out.
-    pub notes: Vec<String>,
 }
 
 /// One benchmark problem: demonstrations of a reference program, and held-out worlds.
@@ -172,18 +170,46 @@ impl BenchmarkProblem {
     }
 }
 
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawDataset {
-    format: String,
-    version: u32,
-    #[serde(default)]
-    generator: Option<Generator>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    source: Option<Source>,
-    problems: Vec<serde_json::Value>,
+/// Karel's problems in the shared dataset file format.
+struct KarelProblems;
+
+impl ProblemCodec for KarelProblems {
+    type Problem = BenchmarkProblem;
+    type Raw = RawProblem;
+    type Generator = Generator;
+    type Error = KarelError;
+    const DOMAIN: &'static str = DATASET_DOMAIN;
+    const LEGACY_FORMAT: Option<&'static str> = Some(DATASET_FORMAT);
+    const VERSION: u32 = DATASET_VERSION;
+    const WHAT: &'static str = "dataset";
+    const VERSION_1: &'static str =
+        "counted depth from the root at 0 and had one exact action target";
+    const HAS_SOURCE: bool = true;
+
+    fn read(raw: RawProblem, at: At<'_, KarelError>) -> Result<BenchmarkProblem, KarelError> {
+        read_problem(raw, at)
+    }
+
+    fn write(problem: &BenchmarkProblem) -> RawProblem {
+        write_problem(problem)
+    }
+
+    fn invalid(message: String) -> KarelError {
+        KarelError::invalid(message)
+    }
 }
 
+impl Dataset {
+    fn of_file(file: DatasetFile<KarelProblems>) -> Dataset {
+        Dataset {
+            generator: file.generator,
+            source: file.source,
+            problems: file.problems,
+        }
+    }
+}
+
+/// A problem as the file spells it.
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawProblem {
@@ -192,83 +218,31 @@ struct RawProblem {
     semantics: String,
     program: String,
     depth: usize,
-    examples: Vec<RawExample>,
+    examples: Vec<ExampleText>,
     #[serde(default)]
-    held_out: Vec<RawHeldOut>,
-}
-
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawExample {
-    input: String,
-    trace: Vec<String>,
-    output: String,
-}
-
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawHeldOut {
-    input: String,
-    output: String,
+    held_out: Vec<HeldOutText>,
 }
 
 impl Dataset {
     /// Reads and validates a dataset; the error names the problem and field at fault.
     pub fn from_json(text: &str) -> Result<Dataset, KarelError> {
-        let not_a_dataset =
-            |e: serde_json::Error| KarelError::invalid(format!("not a dataset: {e}"));
-        let value: serde_json::Value = serde_json::from_str(text).map_err(not_a_dataset)?;
-        // The header first: an older version's fields need not parse as this version's.
-        check_header(&value)?;
-        let raw: RawDataset = serde_json::from_value(value).map_err(not_a_dataset)?;
-        let mut ids = HashSet::new();
-        let mut problems = Vec::with_capacity(raw.problems.len());
-        for (i, value) in raw.problems.into_iter().enumerate() {
-            let id = value.get("id").and_then(|v| v.as_str()).map(str::to_string);
-            let at = |field: &str, msg: String| match &id {
-                Some(id) => KarelError::invalid(format!("problem {i} ({id:?}), {field}: {msg}")),
-                None => KarelError::invalid(format!("problem {i}, {field}: {msg}")),
-            };
-            let raw: RawProblem =
-                serde_json::from_value(value).map_err(|e| at("fields", e.to_string()))?;
-            if !ids.insert(raw.id.clone()) {
-                return Err(at("id", "another problem has this id".into()));
-            }
-            problems.push(read_problem(raw, &at)?);
-        }
-        Ok(Dataset {
-            generator: raw.generator,
-            source: raw.source,
-            problems,
-        })
+        DatasetFile::<KarelProblems>::from_json(text).map(Dataset::of_file)
     }
 
     /// The dataset as JSON (worlds in the ASCII format).
     pub fn to_json(&self) -> String {
-        let problems = self
-            .problems
-            .iter()
-            .map(|p| serde_json::to_value(write_problem(p)).expect("plain data serializes"))
-            .collect();
-        let raw = RawDataset {
-            format: DATASET_FORMAT.into(),
-            version: DATASET_VERSION,
-            generator: self.generator.clone(),
-            source: self.source.clone(),
-            problems,
-        };
-        serde_json::to_string_pretty(&raw).expect("plain data serializes") + "\n"
+        DatasetFile::<KarelProblems>::json(
+            self.generator.as_ref(),
+            self.source.as_ref(),
+            &self.problems,
+        )
     }
 
     /// The standard set shipped in `envs/karel/benchmark.json` (embedded in the library): 150
     /// problems, 50 at each of the thesis' depths 6, 7 and 8, made by [`Generator::default`]. It is read
     /// and checked once per process; later calls copy it.
     pub fn standard() -> Dataset {
-        static SET: std::sync::OnceLock<Dataset> = std::sync::OnceLock::new();
-        SET.get_or_init(|| {
-            Dataset::from_json(STANDARD).expect("the shipped set is valid (a test checks it)")
-        })
-        .clone()
+        STANDARD.get(Dataset::from_json)
     }
 
     /// The thesis' own problem set (its `karel_dataset_experiments.jls`, converted by
@@ -277,11 +251,7 @@ impl Dataset {
     /// says what converting it changed and which problems it could not represent. It is read
     /// and checked once per process; later calls copy it.
     pub fn thesis() -> Dataset {
-        static SET: std::sync::OnceLock<Dataset> = std::sync::OnceLock::new();
-        SET.get_or_init(|| {
-            Dataset::from_json(THESIS).expect("the shipped set is valid (a test checks it)")
-        })
-        .clone()
+        THESIS.get(Dataset::from_json)
     }
 
     /// A shipped set by name (one of [`SHIPPED`]): besides [`Dataset::standard`] and
@@ -291,19 +261,11 @@ impl Dataset {
     /// [`Dataset::source`] records the seed and how they were drawn). Each is read and checked
     /// once per process; later calls copy it.
     pub fn named(name: &str) -> Result<Dataset, KarelError> {
-        static SHALLOW: std::sync::OnceLock<Dataset> = std::sync::OnceLock::new();
-        static DEEP: std::sync::OnceLock<Dataset> = std::sync::OnceLock::new();
-        let shipped = |set: &std::sync::OnceLock<Dataset>, text: &str| {
-            set.get_or_init(|| {
-                Dataset::from_json(text).expect("the shipped set is valid (a test checks it)")
-            })
-            .clone()
-        };
         match name {
             "standard" => Ok(Dataset::standard()),
             "thesis" => Ok(Dataset::thesis()),
-            "karel-package-shallow" => Ok(shipped(&SHALLOW, KAREL_PACKAGE_SHALLOW)),
-            "karel-package-deep" => Ok(shipped(&DEEP, KAREL_PACKAGE_DEEP)),
+            "karel-package-shallow" => Ok(KAREL_PACKAGE_SHALLOW.get(Dataset::from_json)),
+            "karel-package-deep" => Ok(KAREL_PACKAGE_DEEP.get(Dataset::from_json)),
             _ => Err(KarelError::invalid(format!(
                 "no shipped dataset {name:?}; known: {}",
                 SHIPPED.join(", ")
@@ -313,10 +275,7 @@ impl Dataset {
 
     /// Reads a dataset file.
     pub fn load(path: &Path) -> Result<Dataset, KarelError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| KarelError::invalid(format!("cannot read {}: {e}", path.display())))?;
-        Dataset::from_json(&text)
-            .map_err(|e| KarelError::invalid(format!("{}: {e}", path.display())))
+        DatasetFile::<KarelProblems>::load(path).map(Dataset::of_file)
     }
 
     /// Writes the dataset to `path` atomically: to a temporary file beside it, then renamed.
@@ -325,37 +284,13 @@ impl Dataset {
     }
 }
 
-fn check_header(value: &serde_json::Value) -> Result<(), KarelError> {
-    let format = &value["format"];
-    if format != DATASET_FORMAT {
-        return Err(KarelError::invalid(format!(
-            "format is {format}, expected {DATASET_FORMAT:?}"
-        )));
-    }
-    match value["version"].as_u64() {
-        Some(v) if v == u64::from(DATASET_VERSION) => Ok(()),
-        Some(1) => Err(KarelError::invalid(format!(
-            "dataset version 1 counted depth from the root at 0 and had one exact action target; \
-             this tracesynth reads version {DATASET_VERSION} (depth as the thesis counts it): \
-             regenerate the set with `tracesynth dataset generate`"
-        ))),
-        _ => Err(KarelError::invalid(format!(
-            "dataset version {} is not supported (this tracesynth reads version {DATASET_VERSION})",
-            value["version"]
-        ))),
-    }
-}
-
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so
 /// that readers see the old file or the new one, never a part.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), KarelError> {
-    tracesynth_engine::write_atomically(path, bytes).map_err(|e| KarelError::invalid(e.0))
+    tracesynth_harness::write_atomically(path, bytes).map_err(|e| KarelError::invalid(e.0))
 }
 
-fn read_problem(
-    raw: RawProblem,
-    at: &dyn Fn(&str, String) -> KarelError,
-) -> Result<BenchmarkProblem, KarelError> {
+fn read_problem(raw: RawProblem, at: At<'_, KarelError>) -> Result<BenchmarkProblem, KarelError> {
     let grammar = KarelGrammar::by_name(&raw.grammar).map_err(|e| at("grammar", e.to_string()))?;
     let semantics =
         Semantics::by_name(&raw.semantics).map_err(|e| at("semantics", e.to_string()))?;
@@ -376,29 +311,15 @@ fn read_problem(
             "a problem needs at least one example".into(),
         ));
     }
-    let world =
-        |field: String, text: &str| World::from_ascii(text).map_err(|e| at(&field, e.to_string()));
+    let world = |text: &str| World::from_ascii(text).map_err(|e| e.to_string());
     let code = program.compile();
     let mut examples = Vec::with_capacity(raw.examples.len());
     for (j, e) in raw.examples.iter().enumerate() {
-        let input = world(format!("examples[{j}].input"), &e.input)?;
-        let output = world(format!("examples[{j}].output"), &e.output)?;
-        let trace = e
-            .trace
-            .iter()
-            .enumerate()
-            .map(|(k, w)| world(format!("examples[{j}].trace[{k}]"), w))
-            .collect::<Result<Vec<_>, _>>()?;
-        if trace.first() != Some(&input) || trace.last() != Some(&output) {
-            return Err(at(
-                &format!("examples[{j}].trace"),
-                "the trace must start with the input and end with the output".into(),
-            ));
-        }
+        let example = e.read(j, world, at)?;
         // Recording no more states than the file's trace bounds the run's memory by the file's.
-        let room = trace.len() * snapshot_bytes(&input);
-        let run = execute_traced(&code, &input, &semantics, room);
-        if run.outcome != Outcome::Finished || run.trace != trace {
+        let room = example.trace.len() * snapshot_bytes(&example.input);
+        let run = execute_traced(&code, &example.input, &semantics, room);
+        if run.outcome != Outcome::Finished || run.trace != example.trace {
             return Err(at(
                 &format!("examples[{j}]"),
                 format!(
@@ -407,16 +328,11 @@ fn read_problem(
                 ),
             ));
         }
-        examples.push(Example {
-            input,
-            trace,
-            output,
-        });
+        examples.push(example);
     }
     let mut held_out = Vec::with_capacity(raw.held_out.len());
     for (j, h) in raw.held_out.iter().enumerate() {
-        let input = world(format!("held_out[{j}].input"), &h.input)?;
-        let output = world(format!("held_out[{j}].output"), &h.output)?;
+        let (input, output) = h.read(j, world, at)?;
         let run = execute_code(&code, &input, &semantics, false);
         if run.outcome != Outcome::Finished || run.final_world != output {
             return Err(at(
@@ -444,26 +360,14 @@ fn write_problem(p: &BenchmarkProblem) -> RawProblem {
         semantics: p.semantics.name.clone(),
         program: p.program.to_string(),
         depth: p.depth,
-        examples: p
-            .examples
-            .iter()
-            .map(|e| RawExample {
-                input: e.input.to_ascii(),
-                trace: e.trace.iter().map(World::to_ascii).collect(),
-                output: e.output.to_ascii(),
-            })
+        examples: (p.examples.iter())
+            .map(|e| ExampleText::write(e, World::to_ascii))
             .collect(),
-        held_out: p
-            .held_out
-            .iter()
-            .map(|h| RawHeldOut {
-                input: h.input.to_ascii(),
-                output: h.output.to_ascii(),
-            })
+        held_out: (p.held_out.iter())
+            .map(|h| HeldOutText::write(&h.input, &h.output, World::to_ascii))
             .collect(),
     }
 }
-
 #[cfg(test)]
 mod tests {
     use super::*;

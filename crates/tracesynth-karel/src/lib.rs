@@ -53,6 +53,7 @@ mod generate;
 mod grammar;
 mod guard;
 mod interp;
+mod layout;
 mod leaps_eval;
 mod leaps_reward;
 mod leaps_world;
@@ -65,6 +66,7 @@ mod semantics;
 mod signature;
 mod syntax;
 mod task;
+mod vec_env;
 mod world;
 
 pub use answer::{count_answers, read_answer, AnswerCounts, Reading, PRIOR_MAX_DEPTH};
@@ -78,10 +80,7 @@ pub use dataset::{
     SHIPPED,
 };
 pub use domain::KarelDomain;
-pub use env::{
-    action, vec_action, KarelEnv, KarelVecEnv, Step, IDLE_ACTION, MAX_ENVS,
-    MAX_VEC_OBSERVATION_BYTES,
-};
+pub use env::{action, KarelEnv, Step};
 pub use error::{KarelError, ParseError, Position};
 pub use generate::{
     generate, pick_then_drop, Generator, MAX_GENERATED_SIZE, MAX_GENERATION_CELLS, MAX_MARKERS,
@@ -105,6 +104,7 @@ pub use render::{
 pub use semantics::{BagRule, BlockedMove, Budget, Counting, FailureRule, Semantics, WhileCap};
 pub use syntax::{parse, MAX_NESTING, MAX_STATEMENTS};
 pub use task::{Instance, Layout, ReadyTask, Reward, Task, TaskSet, TASKS_FORMAT, TASKS_VERSION};
+pub use vec_env::{vec_action, KarelVecEnv, IDLE_ACTION, MAX_ENVS, MAX_VEC_OBSERVATION_BYTES};
 pub use world::{Direction, RandomWorld, World, MAX_SIDE};
 
 /// The Rust examples of the README, compiled and run as doctests.

@@ -7,9 +7,9 @@ use crate::error::KarelError;
 use serde::Deserialize;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
-use tracesynth_engine::bench::fnv;
-use tracesynth_engine::{BenchError, BenchPrior, RuleCounts};
-pub use tracesynth_engine::{PriorSource, StandInPrior};
+use tracesynth_engine::RuleCounts;
+use tracesynth_harness::{fnv, BenchError, BenchPrior};
+pub use tracesynth_harness::{PriorSource, StandInPrior};
 
 /// A prior for the HYSYNTH rows: per problem, rule counts per depth.
 #[derive(Clone, Debug, PartialEq)]
@@ -198,7 +198,7 @@ mod tests {
         assert!(a.iter().any(|s| *s != tree), "edits happen at rate 0.3");
         for s in &a {
             problem.grammar.grammar().check(s).unwrap();
-            assert!(s.depth() <= tracesynth_engine::bench::STAND_IN_MAX_DEPTH);
+            assert!(s.depth() <= tracesynth_harness::STAND_IN_MAX_DEPTH);
         }
         assert!(Prior::StandIn(noisy)
             .source()

@@ -20,6 +20,8 @@ use crate::dataset::BenchmarkProblem;
 use crate::error::KarelError;
 use crate::grammar::KarelGrammar;
 use crate::interp::{execute_code, Outcome};
+use crate::layout::stairs;
+pub use crate::layout::Layout;
 use crate::leaps_reward::LeapsReward;
 use crate::leaps_world::LeapsTask;
 use crate::random_state::RandomState;
@@ -31,6 +33,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use tracesynth_harness::{NothingShared, TaskCodec, TaskFile};
 
 /// The format name of a task file.
 pub const TASKS_FORMAT: &str = "tracesynth-karel-tasks";
@@ -40,56 +43,6 @@ pub const TASKS_VERSION: u32 = 1;
 const STANDARD: &str = include_str!("../../../envs/karel/tasks.json");
 /// The LEAPS / KAREL-HARD tasks, named as prog_policies' classes; part of the standard set.
 const LEAPS: &str = include_str!("../../../envs/karel/leaps-tasks.json");
-
-/// How a task's worlds are drawn. Sizes are interior cells, as inclusive `[lo, hi]` ranges.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum Layout {
-    /// One row of `length` cells, the hero at the west end facing east.
-    Corridor {
-        /// Cells in the row.
-        length: (usize, usize),
-    },
-    /// One row of `length` cells, the hero at the west end facing east; every other cell holds
-    /// a number of markers in `markers` with probability `marker_prob`, else none.
-    Row {
-        /// Cells in the row.
-        length: (usize, usize),
-        /// The probability that a cell holds markers.
-        marker_prob: f64,
-        /// How many markers such a cell holds.
-        markers: (u8, u8),
-    },
-    /// An empty room, the hero in the south-west corner facing south.
-    Room {
-        /// Interior rows.
-        rows: (usize, usize),
-        /// Interior columns.
-        cols: (usize, usize),
-    },
-    /// A staircase of `steps` steps rising to the east (walls under it), a marker on the top
-    /// step, the hero on the bottom step facing east.
-    Stairs {
-        /// Steps to climb.
-        steps: (usize, usize),
-    },
-    /// Given worlds (ASCII), drawn uniformly: a benchmark problem's worlds, or any a user lists.
-    Worlds {
-        /// The worlds in the ASCII format.
-        worlds: Vec<String>,
-    },
-    /// A LEAPS / KAREL-HARD task of prog_policies ([`LeapsTask`]): seed `s` draws its
-    /// instance `s mod 2^32`, and the task's own reward ([`LeapsReward`]) replaces the
-    /// goal-based one.
-    ///
-    /// [`LeapsReward`]: crate::LeapsReward
-    Leaps {
-        /// The prog_policies class name, e.g. `StairClimberSparse`.
-        task: String,
-        /// `(H, W)`, border included, as prog_policies counts it.
-        size: (usize, usize),
-    },
-}
 
 /// A task's reward: `goal` when the goal is reached, `step` every step, plus `shaping` times
 /// the change in a potential: minus the hero's Manhattan distance to its goal cell, minus one
@@ -251,49 +204,6 @@ impl Task {
     }
 }
 
-impl Layout {
-    fn check(&self) -> Result<(), String> {
-        let range = |name: &str, (lo, hi): (usize, usize), min: usize| {
-            if lo < min || lo > hi || hi > crate::world::MAX_SIDE {
-                Err(format!(
-                    "{name} must be a range [lo, hi] with {min} <= lo <= hi <= {}",
-                    crate::world::MAX_SIDE
-                ))
-            } else {
-                Ok(())
-            }
-        };
-        match self {
-            Layout::Corridor { length } => range("length", *length, 2),
-            Layout::Row {
-                length,
-                marker_prob,
-                markers,
-            } => {
-                range("length", *length, 2)?;
-                if !(0.0..=1.0).contains(marker_prob) {
-                    return Err(format!("marker_prob must be in [0, 1], got {marker_prob}"));
-                }
-                if markers.0 > markers.1 || markers.0 == 0 {
-                    return Err("markers must be a range [lo, hi] with 1 <= lo <= hi".into());
-                }
-                Ok(())
-            }
-            Layout::Room { rows, cols } => range("rows", *rows, 2).and(range("cols", *cols, 2)),
-            // A staircase of n steps needs an (n + 1) x (n + 1) interior.
-            Layout::Stairs { steps } => {
-                range("steps", *steps, 1).and(range("steps + 1", (steps.0 + 1, steps.1 + 1), 2))
-            }
-            Layout::Worlds { worlds } if worlds.is_empty() => {
-                Err("worlds must list at least one world".into())
-            }
-            Layout::Worlds { .. } => Ok(()),
-            // Checked with the task's own rules in Task::ready.
-            Layout::Leaps { .. } => Ok(()),
-        }
-    }
-}
-
 impl ReadyTask {
     /// The start world of seed `seed`, deterministic on every platform.
     pub fn world(&self, seed: u64) -> World {
@@ -401,24 +311,6 @@ impl ReadyTask {
     }
 }
 
-/// A staircase of `n` steps in an `(n + 1) x (n + 1)` interior: step `k` is cell
-/// `(n - k, k)`, the cells under the stairs are walls, a marker lies on the top step.
-fn stairs(n: usize) -> World {
-    let side = n + 1;
-    let mut w = World::new(side, side).expect("checked sizes");
-    for r in 0..side {
-        for c in 0..side {
-            if r + c > n {
-                w = w.with_wall(r, c).expect("an open cell");
-            }
-        }
-    }
-    w.with_markers(0, n, 1)
-        .expect("the top step")
-        .with_hero(n, 0, Direction::E)
-        .expect("the bottom step")
-}
-
 /// A named set of tasks, read from JSON (the format of `envs/karel/tasks.json`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct TaskSet {
@@ -427,13 +319,25 @@ pub struct TaskSet {
     tasks: BTreeMap<String, ReadyTask>,
 }
 
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct TaskFile {
-    format: String,
-    version: u32,
-    default: String,
-    tasks: BTreeMap<String, Task>,
+/// Karel's tasks in the shared task file frame: nothing shared besides the tasks.
+struct KarelTasks;
+
+impl TaskCodec for KarelTasks {
+    type Task = Task;
+    type Ready = ReadyTask;
+    type Shared = NothingShared;
+    type Error = KarelError;
+    const FORMAT: &'static str = TASKS_FORMAT;
+    const VERSION: u32 = TASKS_VERSION;
+    const WHAT: &'static str = "task file";
+
+    fn ready(name: &str, task: &Task, _: &NothingShared) -> Result<ReadyTask, KarelError> {
+        task.ready(name)
+    }
+
+    fn invalid(message: String) -> KarelError {
+        KarelError::invalid(message)
+    }
 }
 
 impl TaskSet {
@@ -453,28 +357,10 @@ impl TaskSet {
 
     /// Reads a task file, checking every task ([`Task::ready`]).
     pub fn from_json(text: &str) -> Result<TaskSet, KarelError> {
-        let file: TaskFile = serde_json::from_str(text)
-            .map_err(|e| KarelError::invalid(format!("not a task file: {e}")))?;
-        if file.format != TASKS_FORMAT || file.version != TASKS_VERSION {
-            return Err(KarelError::invalid(format!(
-                "a task file has format {TASKS_FORMAT:?} version {TASKS_VERSION}, got {:?} version {}",
-                file.format, file.version
-            )));
-        }
-        let tasks = file
-            .tasks
-            .iter()
-            .map(|(name, t)| t.ready(name).map(|r| (name.clone(), r)))
-            .collect::<Result<BTreeMap<_, _>, _>>()?;
-        if !tasks.contains_key(&file.default) {
-            return Err(KarelError::invalid(format!(
-                "the default task {:?} is not in the file",
-                file.default
-            )));
-        }
+        let file = TaskFile::<KarelTasks>::from_json(text)?;
         Ok(TaskSet {
             default: file.default,
-            tasks,
+            tasks: file.tasks,
         })
     }
 

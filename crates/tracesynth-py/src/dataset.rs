@@ -5,7 +5,8 @@ use crate::{guard, only_problem, reduce_to, value_error, PyProblem, PyProgram, P
 use pyo3::exceptions::{PyIndexError, PyKeyError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
-use tracesynth_engine::{MatchMode, Progress};
+use tracesynth_engine::MatchMode;
+use tracesynth_harness::Progress;
 use tracesynth_karel::{
     BenchmarkProblem, Dataset, Generator, LlmSamples, Prior, RandomWorld, StandInPrior,
 };

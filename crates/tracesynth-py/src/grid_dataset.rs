@@ -7,7 +7,7 @@ use crate::{guard, only_problem, reduce_to};
 use pyo3::exceptions::{PyIndexError, PyKeyError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use tracesynth_engine::{BenchPrior, StandInPrior};
+use tracesynth_harness::{BenchPrior, StandInPrior};
 use tracesynth_robotball::{
     generate_grid, grid_domain, GridDataset, GridGenerator, GridProblem, GridState, RobotBallError,
 };
@@ -327,7 +327,7 @@ pub(crate) fn py_grid_bench(
     let prior = prior.as_ref().map(|p| p as &dyn BenchPrior<GridProblem>);
     let rows = py.detach(|| {
         guard(|| {
-            tracesynth_engine::run_bench(
+            tracesynth_harness::run_bench(
                 &dataset.inner.problems,
                 &configs,
                 &limits,

@@ -19,7 +19,7 @@ use crate::task::{Instance, ReadyTask, WorldParams};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-use tracesynth_grammar::{initial_streams, reseed, SeedStream};
+use tracesynth_harness::{initial_streams, reseed, SeedStream};
 
 /// Floats in an observation.
 pub const OBSERVATION_LEN: usize = 12;

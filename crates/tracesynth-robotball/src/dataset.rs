@@ -1,4 +1,6 @@
-//! Grid benchmark datasets: a versioned JSON format, validated on read, written atomically.
+//! Grid benchmark datasets: a versioned JSON format, validated on read, written atomically
+//! (the shared dataset file format of [`tracesynth_harness::dataset_file`], domain
+//! `robotball-grid`).
 //!
 //! A dataset is one JSON document (schema: `envs/robotball/grid-dataset.schema.json`):
 //!
@@ -39,14 +41,14 @@ use crate::error::RobotBallError;
 use crate::generate::GridGenerator;
 use crate::{execute, GridDomain, GridState};
 use serde::{Deserialize, Serialize};
-use std::collections::HashSet;
 use std::path::Path;
 use std::sync::OnceLock;
-use tracesynth_engine::{
-    solve_in, BenchError, BenchProblem, Config, Domain, Example, Limits, MatchMode, Problem,
-    RuleCounts, Solved,
-};
+use tracesynth_engine::{Config, Domain, Example, Limits, MatchMode, Problem, RuleCounts};
 use tracesynth_grammar::{Grammar, Program};
+use tracesynth_harness::{
+    solve_in, At, BenchError, BenchProblem, DatasetFile, ExampleText, HeldOutText, ProblemCodec,
+    Shipped, Solved,
+};
 
 /// The `domain` field of every grid dataset.
 pub const GRID_DOMAIN: &str = "robotball-grid";
@@ -55,7 +57,8 @@ pub const GRID_DOMAIN: &str = "robotball-grid";
 pub const GRID_DATASET_VERSION: u32 = 2;
 
 /// The standard set, as shipped in `envs/robotball/grid-benchmark.json`.
-const STANDARD: &str = include_str!("../../../envs/robotball/grid-benchmark.json");
+static STANDARD: Shipped<GridDataset> =
+    Shipped::new(include_str!("../../../envs/robotball/grid-benchmark.json"));
 
 /// The grid domain every problem runs in, made once.
 pub fn grid_domain() -> &'static GridDomain {
@@ -216,133 +219,86 @@ impl BenchProblem for GridProblem {
     }
 }
 
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawDataset {
-    domain: String,
-    version: u32,
-    #[serde(default)]
-    generator: Option<GridGenerator>,
-    problems: Vec<serde_json::Value>,
+/// Grid problems in the shared dataset file format.
+struct GridProblems;
+
+impl ProblemCodec for GridProblems {
+    type Problem = GridProblem;
+    type Raw = RawProblem;
+    type Generator = GridGenerator;
+    type Error = RobotBallError;
+    const DOMAIN: &'static str = GRID_DOMAIN;
+    const VERSION: u32 = GRID_DATASET_VERSION;
+    const WHAT: &'static str = "grid dataset";
+    const VERSION_1: &'static str = "counted depth from the root at 0";
+    const HAS_SOURCE: bool = false;
+
+    fn read(raw: RawProblem, at: At<'_, RobotBallError>) -> Result<GridProblem, RobotBallError> {
+        read_problem(raw, at)
+    }
+
+    fn write(problem: &GridProblem) -> RawProblem {
+        write_problem(problem)
+    }
+
+    fn invalid(message: String) -> RobotBallError {
+        RobotBallError::invalid(message)
+    }
 }
 
+/// A problem as the file spells it.
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawProblem {
     id: String,
     program: String,
     depth: usize,
-    examples: Vec<RawExample>,
+    examples: Vec<ExampleText>,
     #[serde(default)]
-    held_out: Vec<RawHeldOut>,
+    held_out: Vec<HeldOutText>,
 }
-
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawExample {
-    input: String,
-    trace: Vec<String>,
-    output: String,
-}
-
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawHeldOut {
-    input: String,
-    output: String,
-}
-
-/// An error about field `field` of problem `i` (with its id when it has one).
-type At<'a> = &'a dyn Fn(&str, String) -> RobotBallError;
 
 impl GridDataset {
     /// Reads and validates a dataset; the error names the problem and field at fault.
     pub fn from_json(text: &str) -> Result<GridDataset, RobotBallError> {
-        let raw: RawDataset = serde_json::from_str(text)
-            .map_err(|e| RobotBallError::invalid(format!("not a grid dataset: {e}")))?;
-        if raw.domain != GRID_DOMAIN {
-            return Err(RobotBallError::invalid(format!(
-                "domain is {:?}, expected {GRID_DOMAIN:?}",
-                raw.domain
-            )));
+        DatasetFile::<GridProblems>::from_json(text).map(GridDataset::of_file)
+    }
+
+    fn of_file(file: DatasetFile<GridProblems>) -> GridDataset {
+        GridDataset {
+            generator: file.generator,
+            problems: file.problems,
         }
-        if raw.version == 1 {
-            return Err(RobotBallError::invalid(format!(
-                "grid dataset version 1 counted depth from the root at 0; this tracesynth reads version {GRID_DATASET_VERSION} (depth as the thesis counts it): regenerate the set"
-            )));
-        }
-        if raw.version != GRID_DATASET_VERSION {
-            return Err(RobotBallError::invalid(format!(
-                "grid dataset version {} is not supported (this tracesynth reads version {GRID_DATASET_VERSION})",
-                raw.version
-            )));
-        }
-        let mut ids = HashSet::new();
-        let mut problems = Vec::with_capacity(raw.problems.len());
-        for (i, value) in raw.problems.into_iter().enumerate() {
-            let id = value.get("id").and_then(|v| v.as_str()).map(str::to_string);
-            let at = |field: &str, msg: String| match &id {
-                Some(id) => {
-                    RobotBallError::invalid(format!("problem {i} ({id:?}), {field}: {msg}"))
-                }
-                None => RobotBallError::invalid(format!("problem {i}, {field}: {msg}")),
-            };
-            let raw: RawProblem =
-                serde_json::from_value(value).map_err(|e| at("fields", e.to_string()))?;
-            if !ids.insert(raw.id.clone()) {
-                return Err(at("id", "another problem has this id".into()));
-            }
-            problems.push(read_problem(raw, &at)?);
-        }
-        Ok(GridDataset {
-            generator: raw.generator,
-            problems,
-        })
     }
 
     /// The dataset as JSON.
     pub fn to_json(&self) -> String {
-        let problems = self
-            .problems
-            .iter()
-            .map(|p| serde_json::to_value(write_problem(p)).expect("plain data serializes"))
-            .collect();
-        let raw = RawDataset {
-            domain: GRID_DOMAIN.into(),
-            version: GRID_DATASET_VERSION,
-            generator: self.generator.clone(),
-            problems,
-        };
-        serde_json::to_string_pretty(&raw).expect("plain data serializes") + "\n"
+        DatasetFile::<GridProblems>::json(self.generator.as_ref(), None, &self.problems)
     }
 
     /// The standard set shipped in `envs/robotball/grid-benchmark.json` (embedded in the
     /// library), made by [`GridGenerator::default`]. It is read and checked once per process;
     /// later calls copy it.
     pub fn standard() -> GridDataset {
-        static SET: OnceLock<GridDataset> = OnceLock::new();
-        SET.get_or_init(|| {
-            GridDataset::from_json(STANDARD).expect("the shipped set is valid (a test checks it)")
-        })
-        .clone()
+        STANDARD.get(GridDataset::from_json)
     }
 
     /// Reads a dataset file.
     pub fn load(path: &Path) -> Result<GridDataset, RobotBallError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| RobotBallError::invalid(format!("cannot read {}: {e}", path.display())))?;
-        GridDataset::from_json(&text)
-            .map_err(|e| RobotBallError::invalid(format!("{}: {e}", path.display())))
+        DatasetFile::<GridProblems>::load(path).map(GridDataset::of_file)
     }
 
     /// Writes the dataset to `path` atomically: to a temporary file beside it, then renamed.
     pub fn save(&self, path: &Path) -> Result<(), RobotBallError> {
-        tracesynth_engine::write_atomically(path, self.to_json().as_bytes())
+        tracesynth_harness::write_atomically(path, self.to_json().as_bytes())
             .map_err(|e| RobotBallError::invalid(e.0))
     }
 }
 
-fn read_problem(raw: RawProblem, at: At<'_>) -> Result<GridProblem, RobotBallError> {
+fn read_problem(
+    raw: RawProblem,
+    at: At<'_, RobotBallError>,
+) -> Result<GridProblem, RobotBallError> {
     let domain = grid_domain();
     let program = domain
         .parse_tree(&raw.program)
@@ -374,8 +330,7 @@ fn read_problem(raw: RawProblem, at: At<'_>) -> Result<GridProblem, RobotBallErr
         .iter()
         .enumerate()
         .map(|(j, h)| {
-            let input = state(&format!("held_out[{j}].input"), &h.input, at)?;
-            let output = state(&format!("held_out[{j}].output"), &h.output, at)?;
+            let (input, output) = h.read(j, state, at)?;
             let run = execute(domain, &program, &input);
             if !run.finished || run.trace.last() != Some(&output) {
                 return Err(at(
@@ -395,42 +350,25 @@ fn read_problem(raw: RawProblem, at: At<'_>) -> Result<GridProblem, RobotBallErr
     })
 }
 
-fn state(field: &str, text: &str, at: At<'_>) -> Result<GridState, RobotBallError> {
-    GridState::from_text(text).map_err(|e| at(field, e.0))
+fn state(text: &str) -> Result<GridState, String> {
+    GridState::from_text(text).map_err(|e| e.0)
 }
 
 fn read_example(
     program: &Program,
     j: usize,
-    e: &RawExample,
-    at: At<'_>,
+    e: &ExampleText,
+    at: At<'_, RobotBallError>,
 ) -> Result<Example<GridState>, RobotBallError> {
-    let input = state(&format!("examples[{j}].input"), &e.input, at)?;
-    let output = state(&format!("examples[{j}].output"), &e.output, at)?;
-    let trace = e
-        .trace
-        .iter()
-        .enumerate()
-        .map(|(k, s)| state(&format!("examples[{j}].trace[{k}]"), s, at))
-        .collect::<Result<Vec<_>, _>>()?;
-    if trace.first() != Some(&input) || trace.last() != Some(&output) {
-        return Err(at(
-            &format!("examples[{j}].trace"),
-            "the trace must start with the input and end with the output".into(),
-        ));
-    }
-    let run = execute(grid_domain(), program, &input);
-    if !run.finished || run.trace != trace {
+    let example = e.read(j, state, at)?;
+    let run = execute(grid_domain(), program, &example.input);
+    if !run.finished || run.trace != example.trace {
         return Err(at(
             &format!("examples[{j}]"),
             "the program does not end with this trace".into(),
         ));
     }
-    Ok(Example {
-        input,
-        trace,
-        output,
-    })
+    Ok(example)
 }
 
 fn write_problem(p: &GridProblem) -> RawProblem {
@@ -438,26 +376,14 @@ fn write_problem(p: &GridProblem) -> RawProblem {
         id: p.id.clone(),
         program: p.program_text(),
         depth: p.depth,
-        examples: p
-            .examples
-            .iter()
-            .map(|e| RawExample {
-                input: e.input.to_text(),
-                trace: e.trace.iter().map(GridState::to_text).collect(),
-                output: e.output.to_text(),
-            })
+        examples: (p.examples.iter())
+            .map(|e| ExampleText::write(e, GridState::to_text))
             .collect(),
-        held_out: p
-            .held_out
-            .iter()
-            .map(|h| RawHeldOut {
-                input: h.input.to_text(),
-                output: h.output.to_text(),
-            })
+        held_out: (p.held_out.iter())
+            .map(|h| HeldOutText::write(&h.input, &h.output, GridState::to_text))
             .collect(),
     }
 }
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -23,7 +23,8 @@
 
 use crate::{run, GridDomain, GridState, Primitive, ReadyTask, RobotBallError};
 use std::sync::Arc;
-use tracesynth_grammar::{initial_streams, reseed, Program, SeedStream};
+use tracesynth_grammar::Program;
+use tracesynth_harness::{initial_streams, reseed, SeedStream};
 
 /// One episode's start and the cell the ball must be put down on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

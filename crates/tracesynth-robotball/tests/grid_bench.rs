@@ -1,9 +1,8 @@
 //! The engine's resumable bench runner on grid problems: rows, resuming, the stand-in prior.
 
 use std::path::PathBuf;
-use tracesynth_engine::{
-    read_rows, run_bench, BenchPrior, BenchRow, Config, Limits, PriorSource, StandInPrior,
-};
+use tracesynth_engine::{Config, Limits};
+use tracesynth_harness::{read_rows, run_bench, BenchPrior, BenchRow, PriorSource, StandInPrior};
 use tracesynth_robotball::{generate_grid, grid_domain, run, GridGenerator, GridProblem};
 
 fn problems() -> Vec<GridProblem> {

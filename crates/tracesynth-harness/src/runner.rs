@@ -11,39 +11,21 @@
 //! duplicating a row. Rows do not depend on the thread count, apart from their timings.
 //!
 //! Configurations with a prior (the HYSYNTH rows) take per-problem rule counts from a
-//! [`BenchPrior`]; [`StandInPrior`] is one for every domain (random edits of the reference
+//! [`BenchPrior`]; [`StandInPrior`](crate::StandInPrior) is one for every domain (random edits of the reference
 //! program; not an LLM).
 
-use crate::config::{run_config, Config};
-use crate::cost::RuleCounts;
-use crate::search::{Limits, SearchResult};
-use rand::{RngExt, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use crate::error::{fail, BenchError};
+use crate::files::write_atomically;
+use crate::stand_in::{BenchPrior, PriorSource};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
-use std::fmt;
 use std::io::Write;
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
+use tracesynth_engine::{run_config, Config, Domain, Limits, Problem, RuleCounts, SearchResult};
 use tracesynth_grammar::{Grammar, Program};
-
-/// Why a benchmark run could not go on; the message names the file, line or problem.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct BenchError(pub String);
-
-impl fmt::Display for BenchError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for BenchError {}
-
-fn fail(message: impl Into<String>) -> BenchError {
-    BenchError(message.into())
-}
 
 /// A benchmark problem of some domain: what [`run_bench`] needs of it.
 pub trait BenchProblem: Sync {
@@ -77,9 +59,9 @@ pub struct Solved {
 }
 
 /// Runs `config` on `problem` of `domain` by [`run_config`], naming the problem in an error.
-pub fn solve_in<D: crate::Domain>(
+pub fn solve_in<D: Domain>(
     domain: &D,
-    problem: &crate::Problem<D::State>,
+    problem: &Problem<D::State>,
     id: &str,
     config: &Config,
     counts: Option<&RuleCounts>,
@@ -87,154 +69,6 @@ pub fn solve_in<D: crate::Domain>(
 ) -> Result<SearchResult, BenchError> {
     run_config(domain, problem, config, counts, limits)
         .map_err(|e| fail(format!("problem {id:?}: {e}")))
-}
-
-/// Where a problem's prior rule counts come from.
-pub trait BenchPrior<P>: Sync {
-    /// The prior as a row records it.
-    fn source(&self) -> PriorSource;
-    /// The rule counts for `problem`, and the share of its answers that parsed (LLM samples).
-    fn rule_counts(&self, problem: &P) -> Result<(RuleCounts, Option<f64>), BenchError>;
-}
-
-/// What a result row records of the prior it ran with, as data.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum PriorSource {
-    /// [`StandInPrior`] with these parameters.
-    StandIn {
-        /// Samples per problem.
-        samples: usize,
-        /// The edit rate per node.
-        rate: f64,
-        /// The seed.
-        seed: u64,
-    },
-    /// LLM samples read from a file.
-    LlmSamples {
-        /// The file's name (without its directory).
-        file: String,
-        /// FNV-1a 64 of the file's bytes, so that rows from another file never pass for these.
-        digest: String,
-        /// The models the file names, sorted.
-        models: Vec<String>,
-    },
-}
-
-impl PriorSource {
-    /// How rows and reports name the prior; the stand-in says it is not an LLM.
-    pub fn label(&self) -> String {
-        match self {
-            PriorSource::StandIn {
-                samples,
-                rate,
-                seed,
-            } => format!(
-                "stand-in prior (not an LLM): {samples} random edits of the reference at rate {rate}, seed {seed}"
-            ),
-            PriorSource::LlmSamples { file, models, .. } if models.is_empty() => {
-                format!("LLM samples from {file}")
-            }
-            PriorSource::LlmSamples { file, models, .. } => {
-                format!("LLM samples from {file} ({})", models.join(", "))
-            }
-        }
-    }
-}
-
-/// The stand-in prior: random edits of the reference program as prior samples.
-///
-/// It is **not an LLM**. It stands in for an LLM that has seen the examples, by sampling
-/// programs near the answer: each sample is the problem's reference program with every node
-/// replaced, with probability `rate`, by a random subtree of the same nonterminal (one rule
-/// drawn uniformly at each node, within [`STAND_IN_MAX_DEPTH`]). The rules of the samples are
-/// counted per node depth, as HYSYNTH counts an LLM's answers. Lower rates leak more of the
-/// answer, so a result with this prior says how much help it had, and every row and report
-/// names it.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct StandInPrior {
-    /// Samples per problem (HYSYNTH drew 100 from its LLM).
-    pub samples: usize,
-    /// The probability that a node is replaced by a random subtree.
-    pub rate: f64,
-    /// The seed; each problem's samples also depend on its id.
-    pub seed: u64,
-}
-
-/// The depth edited samples stay within: the thesis' max depth 8.
-pub const STAND_IN_MAX_DEPTH: usize = 8;
-
-impl StandInPrior {
-    /// The samples for `problem`, deterministic for the seed and the problem's id.
-    pub fn samples<P: BenchProblem + ?Sized>(&self, problem: &P) -> Vec<Program> {
-        let grammar = problem.grammar();
-        let reference = problem.reference();
-        let mut rng = ChaCha8Rng::seed_from_u64(self.seed ^ fnv(problem.id()));
-        (0..self.samples)
-            .map(|_| edit(grammar, &reference, self.rate, 0, &mut rng))
-            .collect()
-    }
-
-    /// The samples' rule counts per node depth.
-    pub fn counts<P: BenchProblem + ?Sized>(&self, problem: &P) -> RuleCounts {
-        let mut counts = RuleCounts::new(problem.grammar().len());
-        for sample in self.samples(problem) {
-            counts.add_program(&sample);
-        }
-        counts
-    }
-
-    /// The prior as a row records it.
-    pub fn source(&self) -> PriorSource {
-        PriorSource::StandIn {
-            samples: self.samples,
-            rate: self.rate,
-            seed: self.seed,
-        }
-    }
-}
-
-impl<P: BenchProblem> BenchPrior<P> for StandInPrior {
-    fn source(&self) -> PriorSource {
-        StandInPrior::source(self)
-    }
-
-    fn rule_counts(&self, problem: &P) -> Result<(RuleCounts, Option<f64>), BenchError> {
-        Ok((self.counts(problem), None))
-    }
-}
-
-/// `tree`, whose root sits `above` nodes below the sample's root, with each node replaced by
-/// a random subtree with probability `rate`.
-fn edit(
-    grammar: &Grammar,
-    tree: &Program,
-    rate: f64,
-    above: usize,
-    rng: &mut ChaCha8Rng,
-) -> Program {
-    if rng.random::<f64>() < rate {
-        let lhs = grammar.rule(tree.rule).lhs;
-        // The subtree's depth adds to the nodes above it.
-        let room = STAND_IN_MAX_DEPTH.saturating_sub(above);
-        if let Some(random) = grammar.random_program_at(rng, lhs, room) {
-            return random;
-        }
-    }
-    let children = tree
-        .children
-        .iter()
-        .map(|c| edit(grammar, c, rate, above + 1, rng))
-        .collect();
-    Program::new(tree.rule, children)
-}
-
-/// FNV-1a 64 of `text`: a stable hash for seeds and file digests.
-pub fn fnv(text: &str) -> u64 {
-    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-    })
 }
 
 /// One result: a configuration on a problem.
@@ -261,7 +95,7 @@ pub struct BenchRow {
     pub resets: u32,
     /// Wall time of the search.
     pub seconds: f64,
-    /// Why the search stopped: [`StopReason::name`](crate::StopReason::name) (the limits are in `limits`).
+    /// Why the search stopped: [`StopReason::name`](tracesynth_engine::StopReason::name) (the limits are in `limits`).
     pub stop: String,
     /// The program found, in the domain's syntax.
     pub program: Option<String>,
@@ -461,23 +295,5 @@ fn run_row<P: BenchProblem>(
         program: solved.program,
         prior: prior.map(|p| p.source()),
         prior_parse_rate: parse_rate,
-    })
-}
-
-/// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so
-/// that readers see the old file or the new one, never a part.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), BenchError> {
-    let failed = |e: std::io::Error| fail(format!("cannot write {}: {e}", path.display()));
-    let name = path
-        .file_name()
-        .ok_or_else(|| fail(format!("{} is not a file path", path.display())))?;
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(name);
-    tmp_name.push(format!(".tmp{}", std::process::id()));
-    let tmp = path.with_file_name(tmp_name);
-    std::fs::write(&tmp, bytes).map_err(failed)?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        failed(e)
     })
 }

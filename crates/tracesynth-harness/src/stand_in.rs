@@ -1,0 +1,156 @@
+//! The stand-in prior: random edits of a problem's reference program as prior samples, for
+//! any domain, and how a result row records the prior it ran with ([`PriorSource`]).
+//!
+//! HYSYNTH's rows take per-problem rule counts from an LLM's answers; [`BenchPrior`] is where
+//! they come from. [`StandInPrior`] is one every domain has offline. It is **not an LLM**, and
+//! every row and report that used it says so ([`PriorSource::label`]).
+
+use crate::error::BenchError;
+use crate::hashing::fnv;
+use crate::runner::BenchProblem;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use tracesynth_engine::RuleCounts;
+use tracesynth_grammar::{Grammar, Program};
+
+/// Where a problem's prior rule counts come from.
+pub trait BenchPrior<P>: Sync {
+    /// The prior as a row records it.
+    fn source(&self) -> PriorSource;
+    /// The rule counts for `problem`, and the share of its answers that parsed (LLM samples).
+    fn rule_counts(&self, problem: &P) -> Result<(RuleCounts, Option<f64>), BenchError>;
+}
+
+/// What a result row records of the prior it ran with, as data.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum PriorSource {
+    /// [`StandInPrior`] with these parameters.
+    StandIn {
+        /// Samples per problem.
+        samples: usize,
+        /// The edit rate per node.
+        rate: f64,
+        /// The seed.
+        seed: u64,
+    },
+    /// LLM samples read from a file.
+    LlmSamples {
+        /// The file's name (without its directory).
+        file: String,
+        /// FNV-1a 64 of the file's bytes, so that rows from another file never pass for these.
+        digest: String,
+        /// The models the file names, sorted.
+        models: Vec<String>,
+    },
+}
+
+impl PriorSource {
+    /// How rows and reports name the prior; the stand-in says it is not an LLM.
+    pub fn label(&self) -> String {
+        match self {
+            PriorSource::StandIn {
+                samples,
+                rate,
+                seed,
+            } => format!(
+                "stand-in prior (not an LLM): {samples} random edits of the reference at rate {rate}, seed {seed}"
+            ),
+            PriorSource::LlmSamples { file, models, .. } if models.is_empty() => {
+                format!("LLM samples from {file}")
+            }
+            PriorSource::LlmSamples { file, models, .. } => {
+                format!("LLM samples from {file} ({})", models.join(", "))
+            }
+        }
+    }
+}
+
+/// The stand-in prior: random edits of the reference program as prior samples.
+///
+/// It is **not an LLM**. It stands in for an LLM that has seen the examples, by sampling
+/// programs near the answer: each sample is the problem's reference program with every node
+/// replaced, with probability `rate`, by a random subtree of the same nonterminal (one rule
+/// drawn uniformly at each node, within [`STAND_IN_MAX_DEPTH`]). The rules of the samples are
+/// counted per node depth, as HYSYNTH counts an LLM's answers. Lower rates leak more of the
+/// answer, so a result with this prior says how much help it had, and every row and report
+/// names it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StandInPrior {
+    /// Samples per problem (HYSYNTH drew 100 from its LLM).
+    pub samples: usize,
+    /// The probability that a node is replaced by a random subtree.
+    pub rate: f64,
+    /// The seed; each problem's samples also depend on its id.
+    pub seed: u64,
+}
+
+/// The depth edited samples stay within: the thesis' max depth 8.
+pub const STAND_IN_MAX_DEPTH: usize = 8;
+
+impl StandInPrior {
+    /// The samples for `problem`, deterministic for the seed and the problem's id.
+    pub fn samples<P: BenchProblem + ?Sized>(&self, problem: &P) -> Vec<Program> {
+        let grammar = problem.grammar();
+        let reference = problem.reference();
+        let mut rng = ChaCha8Rng::seed_from_u64(self.seed ^ fnv(problem.id()));
+        (0..self.samples)
+            .map(|_| edit(grammar, &reference, self.rate, 0, &mut rng))
+            .collect()
+    }
+
+    /// The samples' rule counts per node depth.
+    pub fn counts<P: BenchProblem + ?Sized>(&self, problem: &P) -> RuleCounts {
+        let mut counts = RuleCounts::new(problem.grammar().len());
+        for sample in self.samples(problem) {
+            counts.add_program(&sample);
+        }
+        counts
+    }
+
+    /// The prior as a row records it.
+    pub fn source(&self) -> PriorSource {
+        PriorSource::StandIn {
+            samples: self.samples,
+            rate: self.rate,
+            seed: self.seed,
+        }
+    }
+}
+
+impl<P: BenchProblem> BenchPrior<P> for StandInPrior {
+    fn source(&self) -> PriorSource {
+        StandInPrior::source(self)
+    }
+
+    fn rule_counts(&self, problem: &P) -> Result<(RuleCounts, Option<f64>), BenchError> {
+        Ok((self.counts(problem), None))
+    }
+}
+
+/// `tree`, whose root sits `above` nodes below the sample's root, with each node replaced by
+/// a random subtree with probability `rate`.
+fn edit(
+    grammar: &Grammar,
+    tree: &Program,
+    rate: f64,
+    above: usize,
+    rng: &mut ChaCha8Rng,
+) -> Program {
+    if rng.random::<f64>() < rate {
+        let lhs = grammar.rule(tree.rule).lhs;
+        // The subtree's depth adds to the nodes above it.
+        let room = STAND_IN_MAX_DEPTH.saturating_sub(above);
+        if let Some(random) = grammar.random_program_at(rng, lhs, room) {
+            return random;
+        }
+    }
+    let children = tree
+        .children
+        .iter()
+        .map(|c| edit(grammar, c, rate, above + 1, rng))
+        .collect();
+    Program::new(tree.rule, children)
+}
