@@ -16,7 +16,7 @@
 
 use crate::error::{fail, BenchError};
 use crate::files::write_atomically;
-use crate::stand_in::{BenchPrior, PriorSource};
+use crate::prior::{BenchPrior, PriorSource};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;

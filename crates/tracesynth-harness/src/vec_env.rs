@@ -327,8 +327,11 @@ mod tests {
         }
     }
 
+    /// One batch step's outputs: observations, rewards, terminated, truncated.
+    type Outputs = (Vec<i64>, Vec<f64>, Vec<bool>, Vec<bool>);
+
     /// Plays `steps` steps of `n` counters, returning every step's outputs.
-    fn play(n: usize, steps: usize) -> Vec<(Vec<i64>, Vec<f64>, Vec<bool>, Vec<bool>)> {
+    fn play(n: usize, steps: usize) -> Vec<Outputs> {
         let mut venv = VecEnv::from_envs(vec![Counter::default(); n]);
         let mut obs = vec![0; 2 * n];
         venv.reset(&vec![Some(3); n], &mut obs).unwrap();
