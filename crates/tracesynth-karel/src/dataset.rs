@@ -187,11 +187,83 @@ impl ProblemCodec for KarelProblems {
     const HAS_SOURCE: bool = true;
 
     fn read(raw: RawProblem, at: At<'_, KarelError>) -> Result<BenchmarkProblem, KarelError> {
-        read_problem(raw, at)
+        let grammar =
+            KarelGrammar::by_name(&raw.grammar).map_err(|e| at("grammar", e.to_string()))?;
+        let semantics =
+            Semantics::by_name(&raw.semantics).map_err(|e| at("semantics", e.to_string()))?;
+        let program = parse(&raw.program, &grammar).map_err(|e| at("program", e.to_string()))?;
+        let depth = grammar
+            .to_tree(&program)
+            .map_err(|e| at("program", e.to_string()))?
+            .depth();
+        if depth != raw.depth {
+            return Err(at(
+                "depth",
+                format!("the program has depth {depth}, not {}", raw.depth),
+            ));
+        }
+        if raw.examples.is_empty() {
+            return Err(at(
+                "examples",
+                "a problem needs at least one example".into(),
+            ));
+        }
+        let world = |text: &str| World::from_ascii(text).map_err(|e| e.to_string());
+        let code = program.compile();
+        let mut examples = Vec::with_capacity(raw.examples.len());
+        for (j, e) in raw.examples.iter().enumerate() {
+            let example = e.read(j, world, at)?;
+            // Recording no more states than the file's trace bounds the run's memory by the file's.
+            let room = example.trace.len() * snapshot_bytes(&example.input);
+            let run = execute_traced(&code, &example.input, &semantics, room);
+            if run.outcome != Outcome::Finished || run.trace != example.trace {
+                return Err(at(
+                    &format!("examples[{j}]"),
+                    format!(
+                        "the program does not reproduce this trace under the {} semantics",
+                        semantics.name
+                    ),
+                ));
+            }
+            examples.push(example);
+        }
+        let mut held_out = Vec::with_capacity(raw.held_out.len());
+        for (j, h) in raw.held_out.iter().enumerate() {
+            let (input, output) = h.read(j, world, at)?;
+            let run = execute_code(&code, &input, &semantics, false);
+            if run.outcome != Outcome::Finished || run.final_world != output {
+                return Err(at(
+                    &format!("held_out[{j}]"),
+                    "the program does not produce this output".into(),
+                ));
+            }
+            held_out.push(HeldOut { input, output });
+        }
+        Ok(BenchmarkProblem {
+            id: raw.id,
+            grammar,
+            semantics,
+            program,
+            depth: raw.depth,
+            examples,
+            held_out,
+        })
     }
 
-    fn write(problem: &BenchmarkProblem) -> RawProblem {
-        write_problem(problem)
+    fn write(p: &BenchmarkProblem) -> RawProblem {
+        RawProblem {
+            id: p.id.clone(),
+            grammar: p.grammar.name().to_string(),
+            semantics: p.semantics.name.clone(),
+            program: p.program.to_string(),
+            depth: p.depth,
+            examples: (p.examples.iter())
+                .map(|e| ExampleText::write(e, World::to_ascii))
+                .collect(),
+            held_out: (p.held_out.iter())
+                .map(|h| HeldOutText::write(&h.input, &h.output, World::to_ascii))
+                .collect(),
+        }
     }
 
     fn invalid(message: String) -> KarelError {
@@ -290,84 +362,6 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), KarelError> {
     tracesynth_harness::write_atomically(path, bytes).map_err(|e| KarelError::invalid(e.0))
 }
 
-fn read_problem(raw: RawProblem, at: At<'_, KarelError>) -> Result<BenchmarkProblem, KarelError> {
-    let grammar = KarelGrammar::by_name(&raw.grammar).map_err(|e| at("grammar", e.to_string()))?;
-    let semantics =
-        Semantics::by_name(&raw.semantics).map_err(|e| at("semantics", e.to_string()))?;
-    let program = parse(&raw.program, &grammar).map_err(|e| at("program", e.to_string()))?;
-    let depth = grammar
-        .to_tree(&program)
-        .map_err(|e| at("program", e.to_string()))?
-        .depth();
-    if depth != raw.depth {
-        return Err(at(
-            "depth",
-            format!("the program has depth {depth}, not {}", raw.depth),
-        ));
-    }
-    if raw.examples.is_empty() {
-        return Err(at(
-            "examples",
-            "a problem needs at least one example".into(),
-        ));
-    }
-    let world = |text: &str| World::from_ascii(text).map_err(|e| e.to_string());
-    let code = program.compile();
-    let mut examples = Vec::with_capacity(raw.examples.len());
-    for (j, e) in raw.examples.iter().enumerate() {
-        let example = e.read(j, world, at)?;
-        // Recording no more states than the file's trace bounds the run's memory by the file's.
-        let room = example.trace.len() * snapshot_bytes(&example.input);
-        let run = execute_traced(&code, &example.input, &semantics, room);
-        if run.outcome != Outcome::Finished || run.trace != example.trace {
-            return Err(at(
-                &format!("examples[{j}]"),
-                format!(
-                    "the program does not reproduce this trace under the {} semantics",
-                    semantics.name
-                ),
-            ));
-        }
-        examples.push(example);
-    }
-    let mut held_out = Vec::with_capacity(raw.held_out.len());
-    for (j, h) in raw.held_out.iter().enumerate() {
-        let (input, output) = h.read(j, world, at)?;
-        let run = execute_code(&code, &input, &semantics, false);
-        if run.outcome != Outcome::Finished || run.final_world != output {
-            return Err(at(
-                &format!("held_out[{j}]"),
-                "the program does not produce this output".into(),
-            ));
-        }
-        held_out.push(HeldOut { input, output });
-    }
-    Ok(BenchmarkProblem {
-        id: raw.id,
-        grammar,
-        semantics,
-        program,
-        depth: raw.depth,
-        examples,
-        held_out,
-    })
-}
-
-fn write_problem(p: &BenchmarkProblem) -> RawProblem {
-    RawProblem {
-        id: p.id.clone(),
-        grammar: p.grammar.name().to_string(),
-        semantics: p.semantics.name.clone(),
-        program: p.program.to_string(),
-        depth: p.depth,
-        examples: (p.examples.iter())
-            .map(|e| ExampleText::write(e, World::to_ascii))
-            .collect(),
-        held_out: (p.held_out.iter())
-            .map(|h| HeldOutText::write(&h.input, &h.output, World::to_ascii))
-            .collect(),
-    }
-}
 #[cfg(test)]
 mod tests {
     use super::*;

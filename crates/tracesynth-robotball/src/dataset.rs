@@ -234,11 +234,69 @@ impl ProblemCodec for GridProblems {
     const HAS_SOURCE: bool = false;
 
     fn read(raw: RawProblem, at: At<'_, RobotBallError>) -> Result<GridProblem, RobotBallError> {
-        read_problem(raw, at)
+        let domain = grid_domain();
+        let program = domain
+            .parse_tree(&raw.program)
+            .map_err(|e| at("program", e))?;
+        if program.depth() != raw.depth {
+            return Err(at(
+                "depth",
+                format!(
+                    "the program has depth {}, not {}",
+                    program.depth(),
+                    raw.depth
+                ),
+            ));
+        }
+        if raw.examples.is_empty() {
+            return Err(at(
+                "examples",
+                "a problem needs at least one example".into(),
+            ));
+        }
+        let examples = raw
+            .examples
+            .iter()
+            .enumerate()
+            .map(|(j, e)| read_example(&program, j, e, at))
+            .collect::<Result<Vec<_>, _>>()?;
+        let held_out = raw
+            .held_out
+            .iter()
+            .enumerate()
+            .map(|(j, h)| {
+                let (input, output) = h.read(j, state, at)?;
+                let run = execute(domain, &program, &input);
+                if !run.finished || run.trace.last() != Some(&output) {
+                    return Err(at(
+                        &format!("held_out[{j}]"),
+                        "the program does not end in this output".into(),
+                    ));
+                }
+                Ok(GridHeldOut { input, output })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(GridProblem {
+            id: raw.id,
+            program,
+            depth: raw.depth,
+            examples,
+            held_out,
+        })
     }
 
-    fn write(problem: &GridProblem) -> RawProblem {
-        write_problem(problem)
+    fn write(p: &GridProblem) -> RawProblem {
+        RawProblem {
+            id: p.id.clone(),
+            program: p.program_text(),
+            depth: p.depth,
+            examples: (p.examples.iter())
+                .map(|e| ExampleText::write(e, GridState::to_text))
+                .collect(),
+            held_out: (p.held_out.iter())
+                .map(|h| HeldOutText::write(&h.input, &h.output, GridState::to_text))
+                .collect(),
+        }
     }
 
     fn invalid(message: String) -> RobotBallError {
@@ -295,61 +353,6 @@ impl GridDataset {
     }
 }
 
-fn read_problem(
-    raw: RawProblem,
-    at: At<'_, RobotBallError>,
-) -> Result<GridProblem, RobotBallError> {
-    let domain = grid_domain();
-    let program = domain
-        .parse_tree(&raw.program)
-        .map_err(|e| at("program", e))?;
-    if program.depth() != raw.depth {
-        return Err(at(
-            "depth",
-            format!(
-                "the program has depth {}, not {}",
-                program.depth(),
-                raw.depth
-            ),
-        ));
-    }
-    if raw.examples.is_empty() {
-        return Err(at(
-            "examples",
-            "a problem needs at least one example".into(),
-        ));
-    }
-    let examples = raw
-        .examples
-        .iter()
-        .enumerate()
-        .map(|(j, e)| read_example(&program, j, e, at))
-        .collect::<Result<Vec<_>, _>>()?;
-    let held_out = raw
-        .held_out
-        .iter()
-        .enumerate()
-        .map(|(j, h)| {
-            let (input, output) = h.read(j, state, at)?;
-            let run = execute(domain, &program, &input);
-            if !run.finished || run.trace.last() != Some(&output) {
-                return Err(at(
-                    &format!("held_out[{j}]"),
-                    "the program does not end in this output".into(),
-                ));
-            }
-            Ok(GridHeldOut { input, output })
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    Ok(GridProblem {
-        id: raw.id,
-        program,
-        depth: raw.depth,
-        examples,
-        held_out,
-    })
-}
-
 fn state(text: &str) -> Result<GridState, String> {
     GridState::from_text(text).map_err(|e| e.0)
 }
@@ -371,19 +374,6 @@ fn read_example(
     Ok(example)
 }
 
-fn write_problem(p: &GridProblem) -> RawProblem {
-    RawProblem {
-        id: p.id.clone(),
-        program: p.program_text(),
-        depth: p.depth,
-        examples: (p.examples.iter())
-            .map(|e| ExampleText::write(e, GridState::to_text))
-            .collect(),
-        held_out: (p.held_out.iter())
-            .map(|h| HeldOutText::write(&h.input, &h.output, GridState::to_text))
-            .collect(),
-    }
-}
 #[cfg(test)]
 mod tests {
     use super::*;
