@@ -1,8 +1,53 @@
-//! What every domain's tests of the runner need: a scratch directory for a results file, and
-//! rows in a form two runs can be compared in.
+//! What every domain's tests need: a scratch directory for a results file, rows in a form two
+//! runs can be compared in, and an allocator that counts, for the tests that a hot path
+//! allocates nothing.
 
 use crate::runner::BenchRow;
+use std::alloc::{GlobalAlloc, Layout, System};
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// The system allocator, counting allocations: a test binary makes it its
+/// `#[global_allocator]` and compares [`CountingAllocator::allocations`] around the code
+/// under test (in a binary of one test: a parallel test would allocate).
+pub struct CountingAllocator {
+    allocations: AtomicUsize,
+}
+
+impl CountingAllocator {
+    /// An allocator that has counted nothing.
+    pub const fn new() -> CountingAllocator {
+        CountingAllocator {
+            allocations: AtomicUsize::new(0),
+        }
+    }
+
+    /// Allocations so far.
+    pub fn allocations(&self) -> usize {
+        self.allocations.load(Ordering::SeqCst)
+    }
+}
+
+impl Default for CountingAllocator {
+    fn default() -> Self {
+        CountingAllocator::new()
+    }
+}
+
+// SAFETY: every call is passed on to the system allocator unchanged; counting touches only
+// an atomic.
+unsafe impl GlobalAlloc for CountingAllocator {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        self.allocations.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: the caller's contract for `alloc` is the system allocator's.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` came from `alloc` above, that is from the system allocator.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
 
 /// A fresh, empty directory under the system's temporary one, named by `tag` and the
 /// process, for one test's files.

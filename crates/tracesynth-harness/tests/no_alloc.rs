@@ -1,30 +1,14 @@
 //! A vector env's step allocates nothing: the checked actions and the reset seeds go to
 //! buffers the batch keeps, so only the domain's own `act` could allocate.
 //!
-//! A counting global allocator wraps the system one. (One test in this binary: a parallel
+//! A counting global allocator wraps the system one ([`CountingAllocator`]). (One test in this binary: a parallel
 //! test would allocate.)
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use tracesynth_harness::fixtures::CountingAllocator;
 use tracesynth_harness::{EnvCore, Step, VecEnv};
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator::new();
 
 /// Counts its actions up; the episode ends at 7, so batches keep resetting.
 #[derive(Clone)]
@@ -73,7 +57,7 @@ fn steps_and_resets_allocate_nothing() {
     let (mut rewards, mut terminated, mut truncated) =
         (vec![0.0; n], vec![false; n], vec![false; n]);
     envs.reset(&vec![None; n], &mut obs).unwrap();
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = GLOBAL.allocations();
     for k in 0..1000 {
         envs.step(
             &actions,
@@ -87,5 +71,5 @@ fn steps_and_resets_allocate_nothing() {
             envs.reset_ended(&mut obs);
         }
     }
-    assert_eq!(ALLOCATIONS.load(Ordering::SeqCst), before);
+    assert_eq!(GLOBAL.allocations(), before);
 }
