@@ -57,7 +57,9 @@ mod rl;
 mod bench;
 mod dataset;
 mod env;
+mod layout;
 mod task;
+mod vec_env;
 
 // The modules by their flat paths (`crate::world`, ...), as the crate named them before its
 // split into parts: the re-exports below and the files not yet moved into a part use them.
@@ -78,10 +80,7 @@ pub use dataset::{
     SHIPPED,
 };
 pub use domain::KarelDomain;
-pub use env::{
-    action, vec_action, KarelEnv, KarelVecEnv, Step, IDLE_ACTION, MAX_ENVS,
-    MAX_VEC_OBSERVATION_BYTES,
-};
+pub use env::{action, KarelEnv, Step};
 pub use error::{KarelError, ParseError, Position};
 pub use generate::{
     generate, pick_then_drop, Generator, MAX_GENERATED_SIZE, MAX_GENERATION_CELLS, MAX_MARKERS,
@@ -105,4 +104,5 @@ pub use render::{
 pub use semantics::{BagRule, BlockedMove, Budget, Counting, FailureRule, Semantics, WhileCap};
 pub use syntax::{parse, MAX_NESTING, MAX_STATEMENTS};
 pub use task::{Instance, Layout, ReadyTask, Reward, Task, TaskSet, TASKS_FORMAT, TASKS_VERSION};
+pub use vec_env::{vec_action, KarelVecEnv, IDLE_ACTION, MAX_ENVS, MAX_VEC_OBSERVATION_BYTES};
 pub use world::{Direction, RandomWorld, World, MAX_SIDE};
