@@ -530,7 +530,7 @@ fn check_grid_dataset(text: &str) -> Result<(), String> {
 }
 
 fn check_robotball_tasks(text: &str) -> Result<(), String> {
-    let set = match tracesynth_robotball::TaskSet::from_json(text) {
+    let set = match tracesynth_robotball_continuous::TaskSet::from_json(text) {
         Ok(s) => s,
         Err(e) => return short(e.to_string()),
     };

@@ -12,10 +12,11 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use tracesynth_engine::{run_config, Example, Problem};
 use tracesynth_grammar::Program;
-use tracesynth_robotball::abstraction::{trace, DEFAULT_MARGIN};
-use tracesynth_robotball::continuous::{sample_of, OBSERVATION_LEN};
-use tracesynth_robotball::controller::{Drive, Driver, Failure};
-use tracesynth_robotball::{GridDomain, GridState, TaskSet, WorldParams};
+use tracesynth_robotball::{GridDomain, GridState};
+use tracesynth_robotball_continuous::abstraction::{trace, DEFAULT_MARGIN};
+use tracesynth_robotball_continuous::controller::{Drive, Driver, Failure};
+use tracesynth_robotball_continuous::env::{sample_of, OBSERVATION_LEN};
+use tracesynth_robotball_continuous::{TaskSet, WorldParams};
 
 fn world() -> WorldParams {
     TaskSet::standard().world

@@ -10,13 +10,14 @@ use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArr
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use tracesynth_robotball::continuous::{
+use tracesynth_robotball::{Instance, ReadyTask, Task};
+use tracesynth_robotball_continuous::env::{
     check_action, observation_bounds, ContinuousEnv, ContinuousVecEnv, MAX_ENVS, OBSERVATION_LEN,
 };
-use tracesynth_robotball::render::{
+use tracesynth_robotball_continuous::render::{
     frame_size, render_rgb_into, CELL_PIXELS, MAX_CELL_PIXELS, MAX_FRAME_BYTES,
 };
-use tracesynth_robotball::{Instance, ReadyTask, Task, TaskSet};
+use tracesynth_robotball_continuous::TaskSet;
 
 /// A task from its name and its JSON (the format of a task in `envs/robotball/tasks.json`),
 /// checked as the task file's are.

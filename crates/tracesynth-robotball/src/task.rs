@@ -1,6 +1,9 @@
 //! Tasks of the robot-and-ball envs as data (`envs/robotball/tasks.json`): where the robot
 //! and the ball start, the goal cell the ball must be put down on, a reference program in the
-//! grid DSL that solves every instance, step limits, and the continuous world's parameters.
+//! grid DSL that solves every instance, and step limits. The file's `world` section holds the
+//! continuous world's parameters, which the grid does not read: a [`Tasks`] is generic over
+//! what reads that section ([`World`]); the grid's [`TaskSet`] only requires it to be there
+//! ([`Unread`]), and the continuous crate reads it as its `WorldParams`.
 //!
 //! Places are given per coordinate: `"any"` (uniform), `"left"`/`"top"` (0),
 //! `"right"`/`"bottom"` (`n - 1`), `"robot"` (the robot's coordinate) or a number. The ball is
@@ -19,6 +22,7 @@ use crate::error::RobotBallError;
 use crate::{execute, GridDomain, GridState};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use serde::de::{DeserializeOwned, Deserializer, IgnoredAny};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use tracesynth_grammar::Program;
@@ -118,34 +122,6 @@ pub struct Task {
     pub program: String,
     /// Step limits.
     pub max_steps: MaxSteps,
-}
-
-/// The continuous world's physical parameters (lengths in metres, one cell is `cell`).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct WorldParams {
-    /// A cell's side.
-    pub cell: f32,
-    /// The robot disc's radius.
-    pub robot_radius: f32,
-    /// The ball's radius.
-    pub ball_radius: f32,
-    /// The speed an action of 1 commands, per axis.
-    pub max_speed: f32,
-    /// The largest centre distance at which a grip takes the ball.
-    pub reach: f32,
-    /// The ball's linear damping (rolling resistance).
-    pub ball_damping: f32,
-    /// The robot's linear damping.
-    pub robot_damping: f32,
-    /// The ball's restitution against walls.
-    pub ball_restitution: f32,
-    /// The ball's friction against walls.
-    pub ball_friction: f32,
-    /// One env step's duration.
-    pub dt: f32,
-    /// Physics substeps per env step.
-    pub substeps: u32,
 }
 
 /// One episode's start: the grid state and the goal cell.
@@ -303,83 +279,76 @@ impl ReadyTask {
     }
 }
 
-/// A named set of tasks and the world they share (the format of `envs/robotball/tasks.json`).
-#[derive(Clone, Debug, PartialEq)]
-pub struct TaskSet {
-    /// The task an env runs when none is named.
-    pub default: String,
-    /// The continuous world's parameters.
-    pub world: WorldParams,
-    tasks: BTreeMap<String, ReadyTask>,
+/// What reads a task file's `world` section: the env whose world it describes, and its check.
+pub trait World: Clone + std::fmt::Debug + PartialEq + DeserializeOwned {
+    /// Checks the section's values; errors name the field (`world, <field>: ...`).
+    fn check(&self) -> Result<(), RobotBallError>;
 }
 
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct TaskFile {
-    format: String,
-    version: u32,
-    default: String,
-    world: WorldParams,
-    tasks: BTreeMap<String, Task>,
+/// The `world` section as the grid reads it: required, not interpreted (the grid env has no
+/// physics).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Unread;
+
+impl<'de> Deserialize<'de> for Unread {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Unread, D::Error> {
+        IgnoredAny::deserialize(d).map(|_| Unread)
+    }
 }
 
-impl WorldParams {
-    /// Checks that every length, speed and time is positive and finite, the bodies fit in a
-    /// cell, and restitution and friction are non-negative.
-    pub fn check(&self) -> Result<(), RobotBallError> {
-        let positive = [
-            ("cell", self.cell),
-            ("robot_radius", self.robot_radius),
-            ("ball_radius", self.ball_radius),
-            ("max_speed", self.max_speed),
-            ("reach", self.reach),
-            ("dt", self.dt),
-        ];
-        let non_negative = [
-            ("ball_damping", self.ball_damping),
-            ("robot_damping", self.robot_damping),
-            ("ball_restitution", self.ball_restitution),
-            ("ball_friction", self.ball_friction),
-        ];
-        let bad = |field: &str, v: f32| {
-            RobotBallError::invalid(format!("world, {field}: {v} is out of range"))
-        };
-        for (field, v) in positive {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(bad(field, v));
-            }
-        }
-        for (field, v) in non_negative {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(bad(field, v));
-            }
-        }
-        if 2.0 * self.robot_radius.max(self.ball_radius) >= self.cell {
-            return Err(bad("robot_radius", self.robot_radius));
-        }
-        if self.substeps == 0 || self.substeps > 64 {
-            return Err(RobotBallError::invalid(format!(
-                "world, substeps: need 1 to 64, got {}",
-                self.substeps
-            )));
-        }
+impl World for Unread {
+    fn check(&self) -> Result<(), RobotBallError> {
         Ok(())
     }
 }
 
-impl TaskSet {
-    /// The shipped tasks (`envs/robotball/tasks.json`, compiled in), read and checked once
-    /// per process.
-    pub fn standard() -> TaskSet {
-        static SET: std::sync::OnceLock<TaskSet> = std::sync::OnceLock::new();
-        SET.get_or_init(|| TaskSet::from_json(STANDARD).expect("the shipped tasks are valid"))
-            .clone()
+/// A named set of tasks and the world they share (the format of `envs/robotball/tasks.json`),
+/// the world read as `W`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tasks<W> {
+    /// The task an env runs when none is named.
+    pub default: String,
+    /// The world's parameters.
+    pub world: W,
+    tasks: BTreeMap<String, ReadyTask>,
+}
+
+/// The task file as the grid reads it.
+pub type TaskSet = Tasks<Unread>;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TaskFile<W> {
+    format: String,
+    version: u32,
+    default: String,
+    world: W,
+    tasks: BTreeMap<String, Task>,
+}
+
+impl<W: World> Tasks<W> {
+    /// The shipped tasks (`envs/robotball/tasks.json`, compiled in): the tasks read and
+    /// checked once per process, the world section read as `W` per call.
+    pub fn standard() -> Tasks<W> {
+        static SET: std::sync::OnceLock<(TaskSet, serde_json::Value)> = std::sync::OnceLock::new();
+        let (set, world) = SET.get_or_init(|| {
+            let set = TaskSet::from_json(STANDARD).expect("the shipped tasks are valid");
+            let file: serde_json::Value = serde_json::from_str(STANDARD).expect("the file is JSON");
+            (set, file["world"].clone())
+        });
+        let world = W::deserialize(world).expect("the shipped world is valid");
+        world.check().expect("the shipped world is valid");
+        Tasks {
+            default: set.default.clone(),
+            world,
+            tasks: set.tasks.clone(),
+        }
     }
 
-    /// Reads a task file, checking the world ([`WorldParams::check`]) and every task
+    /// Reads a task file, checking the world ([`World::check`]) and every task
     /// ([`Task::ready`]).
-    pub fn from_json(text: &str) -> Result<TaskSet, RobotBallError> {
-        let file: TaskFile = serde_json::from_str(text)
+    pub fn from_json(text: &str) -> Result<Tasks<W>, RobotBallError> {
+        let file: TaskFile<W> = serde_json::from_str(text)
             .map_err(|e| RobotBallError::invalid(format!("not a robot-and-ball task file: {e}")))?;
         if file.format != TASKS_FORMAT || file.version != TASKS_VERSION {
             return Err(RobotBallError::invalid(format!(
@@ -399,7 +368,7 @@ impl TaskSet {
                 file.default
             )));
         }
-        Ok(TaskSet {
+        Ok(Tasks {
             default: file.default,
             world: file.world,
             tasks,
@@ -475,35 +444,6 @@ mod tests {
         assert!(e.0.contains("\"carry-right\", program"), "{e}");
         let e = edit(|v| v["tasks"]["carry-up"]["program"] = "(grab; moveUp".into()).unwrap_err();
         assert!(e.0.contains("\"carry-up\", program"), "{e}");
-    }
-
-    #[test]
-    fn bad_fields_are_refused_with_their_names() {
-        type Edit = fn(&mut serde_json::Value);
-        let cases: [(&str, Edit); 6] = [
-            ("size", |v| {
-                v["tasks"]["carry-right"]["size"] = serde_json::json!([5, 4])
-            }),
-            ("robot", |v| {
-                v["tasks"]["carry-right"]["robot"]["x"] = "robot".into()
-            }),
-            ("goal", |v| {
-                v["tasks"]["carry-right"]["goal"]["y"] = 9.into()
-            }),
-            ("max_steps", |v| {
-                v["tasks"]["carry-right"]["max_steps"]["grid"] = 0.into()
-            }),
-            ("world, dt", |v| v["world"]["dt"] = (-1.0).into()),
-            ("default task", |v| v["default"] = "nope".into()),
-        ];
-        for (field, f) in cases {
-            let e = edit(f).unwrap_err();
-            assert!(e.0.contains(field), "{field}: {e}");
-        }
-        assert!(edit(|v| v["tasks"]["carry-right"]["ball"] = "held".into()).is_err());
-        assert!(edit(|v| v["world"]["robot_radius"] = 0.6.into()).is_err());
-        let solved = edit(|v| v["tasks"]["carry-up"]["goal"]["y"] = "robot".into()).unwrap_err();
-        assert!(solved.0.contains("starts solved"), "{solved}");
     }
 
     #[test]

@@ -8,14 +8,14 @@
 //! that is let go starts from the robot's cell.
 //!
 //! ```
-//! use tracesynth_robotball::abstraction::Abstraction;
+//! use tracesynth_robotball_continuous::abstraction::Abstraction;
 //! let mut a = Abstraction::new(4, 1.0, [0.5, 0.5], [0.5, 0.5]);
 //! assert_eq!(a.update([1.05, 0.5], [0.5, 0.5], false).robot, (0, 0), "just over the border");
 //! assert_eq!(a.update([1.3, 0.5], [0.5, 0.5], false).robot, (1, 0), "well inside");
 //! assert_eq!(a.update([0.95, 0.5], [0.5, 0.5], false).robot, (1, 0), "back over, not far");
 //! ```
 
-use crate::GridState;
+use tracesynth_robotball::GridState;
 
 /// One instant of a trajectory: the robot's position, the ball's, and whether it is held.
 pub type Point = ([f32; 2], [f32; 2], bool);

@@ -13,13 +13,13 @@
 //! - An episode of seed `s` is the task's instance `s`, with the robot and the ball moved
 //!   off their cell centres by up to a quarter cell, drawn from `s` too.
 
-use crate::error::RobotBallError;
 use crate::physics::{ContinuousWorld, Sample};
-use crate::task::{Instance, ReadyTask, WorldParams};
+use crate::world::WorldParams;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use tracesynth_grammar::{initial_streams, reseed, SeedStream};
+use tracesynth_robotball::{Instance, ReadyTask, RobotBallError};
 
 /// Floats in an observation.
 pub const OBSERVATION_LEN: usize = 12;
@@ -429,7 +429,8 @@ type Lane<'a> = (
 mod tests {
     use super::*;
     use crate::controller::{Drive, Driver};
-    use crate::{GridDomain, TaskSet};
+    use crate::TaskSet;
+    use tracesynth_robotball::GridDomain;
 
     fn env(task: &str) -> ContinuousEnv {
         let tasks = TaskSet::standard();

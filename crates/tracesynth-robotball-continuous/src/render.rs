@@ -18,7 +18,8 @@
 //! a caller's buffer and allocates nothing.
 //!
 //! ```
-//! use tracesynth_robotball::{physics::ContinuousWorld, render, GridState, TaskSet};
+//! use tracesynth_robotball::GridState;
+//! use tracesynth_robotball_continuous::{physics::ContinuousWorld, render, TaskSet};
 //! let params = TaskSet::standard().world;
 //! let start = GridState { robot: (0, 0), ball: (2, 1), holds: false, size: 4 };
 //! let world = ContinuousWorld::new(&params, &start, [0.0; 4]);
@@ -28,8 +29,8 @@
 //! assert_eq!(at(3 * 32 + 16, 2 * 32 + 16), render::BALL, "the ball's centre");
 //! ```
 
-use crate::error::RobotBallError;
 use crate::physics::ContinuousWorld;
+use tracesynth_robotball::RobotBallError;
 
 /// Pixels per cell by default.
 pub const CELL_PIXELS: usize = 32;
@@ -223,7 +224,8 @@ fn span(lo: f32, hi: f32, limit: usize) -> (usize, usize) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{GridState, TaskSet};
+    use crate::TaskSet;
+    use tracesynth_robotball::GridState;
 
     const S: usize = CELL_PIXELS;
 

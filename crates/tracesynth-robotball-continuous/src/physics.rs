@@ -15,7 +15,8 @@
 //! which is the cheapest reset of so small a scene.
 //!
 //! ```
-//! use tracesynth_robotball::{physics::ContinuousWorld, GridState, TaskSet};
+//! use tracesynth_robotball::GridState;
+//! use tracesynth_robotball_continuous::{physics::ContinuousWorld, TaskSet};
 //! let params = TaskSet::standard().world;
 //! let start = GridState { robot: (0, 1), ball: (0, 1), holds: false, size: 4 };
 //! let mut world = ContinuousWorld::new(&params, &start, [0.0; 4]);
@@ -27,9 +28,9 @@
 //! assert!(world.ball()[0] > 2.0, "the ball came along");
 //! ```
 
-use crate::task::WorldParams;
-use crate::GridState;
+use crate::world::WorldParams;
 use rapier2d::prelude::*;
+use tracesynth_robotball::GridState;
 
 /// One body's position and velocity, `[x, y, vx, vy]`.
 pub type BodyState = [f32; 4];

@@ -14,8 +14,9 @@
 //! controllers leave it, so the program sees the grid state its primitives reached.
 //!
 //! ```
-//! use tracesynth_robotball::controller::{Drive, Driver};
-//! use tracesynth_robotball::{physics::ContinuousWorld, GridDomain, GridState, TaskSet};
+//! use tracesynth_robotball::{GridDomain, GridState};
+//! use tracesynth_robotball_continuous::controller::{Drive, Driver};
+//! use tracesynth_robotball_continuous::{physics::ContinuousWorld, TaskSet};
 //! let params = TaskSet::standard().world;
 //! let domain = GridDomain::new();
 //! let program = domain.parse_tree("(grab; WHILE(notAtRight, moveRight); drop)").unwrap();
@@ -31,11 +32,11 @@
 //! ```
 
 use crate::abstraction::Abstraction;
-use crate::cursor::{GridCursor, Next};
 use crate::physics::Sample;
-use crate::task::WorldParams;
-use crate::{GridDomain, GridState, Primitive};
+use crate::world::WorldParams;
 use tracesynth_grammar::Program;
+use tracesynth_robotball::cursor::{GridCursor, Next};
+use tracesynth_robotball::{GridDomain, GridState, Primitive};
 
 /// How close to a cell centre a move ends, as a share of the cell's side.
 pub const ARRIVAL: f32 = 0.03;
@@ -83,7 +84,7 @@ pub enum Failure {
 fn settled(now: &Sample, params: &WorldParams) -> bool {
     let off = (now.ball[0] - now.robot[0]).hypot(now.ball[1] - now.robot[1]);
     let speed = (now.ball[2] - now.robot[2]).hypot(now.ball[3] - now.robot[3]);
-    off < SETTLED * params.cell && speed < crate::continuous::REST_SPEED
+    off < SETTLED * params.cell && speed < crate::env::REST_SPEED
 }
 
 fn grip(holding: bool) -> f32 {

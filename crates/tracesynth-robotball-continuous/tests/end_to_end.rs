@@ -4,10 +4,11 @@
 
 use tracesynth_engine::{run_config, Config, Example, Limits, MatchMode, Problem};
 use tracesynth_grammar::Program;
-use tracesynth_robotball::abstraction::{trace, Point, DEFAULT_MARGIN};
-use tracesynth_robotball::continuous::ContinuousEnv;
-use tracesynth_robotball::controller::{Drive, Driver};
-use tracesynth_robotball::{GridDomain, GridState, TaskSet};
+use tracesynth_robotball::{GridDomain, GridState};
+use tracesynth_robotball_continuous::abstraction::{trace, Point, DEFAULT_MARGIN};
+use tracesynth_robotball_continuous::controller::{Drive, Driver};
+use tracesynth_robotball_continuous::env::ContinuousEnv;
+use tracesynth_robotball_continuous::TaskSet;
 
 /// Runs `program` as the policy of an episode; the trajectory's samples and whether the
 /// episode succeeded.
