@@ -18,7 +18,7 @@ use crate::world::WorldParams;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-use tracesynth_grammar::{initial_streams, reseed, SeedStream};
+use tracesynth_harness::{initial_streams, reseed, SeedStream};
 use tracesynth_robotball::{Instance, ReadyTask, RobotBallError};
 
 /// Floats in an observation.
