@@ -17,8 +17,8 @@ use crate::physics::{ContinuousWorld, Sample};
 use crate::world::WorldParams;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
-use tracesynth_harness::{initial_streams, reseed, SeedStream};
+use std::ops::{Deref, DerefMut};
+use tracesynth_harness::{check_num_envs, EnvCore, Step as VecStep, VecEnv};
 use tracesynth_robotball::{Instance, ReadyTask, RobotBallError};
 
 /// Floats in an observation.
@@ -260,176 +260,87 @@ const PARALLEL_FROM: usize = 64;
 /// abort the process.
 pub const MAX_ENVS: usize = 1 << 14;
 
-/// `n` envs stepped together, with Gymnasium's next-step autoreset: an env whose episode
-/// ended on one step is reset by the next, which ignores its action and reports the new
-/// episode's first observation with reward 0. Env `i`'s episode seeds come from its own
-/// [`SeedStream`], as a single Gymnasium env's come from its `np_random`.
-pub struct ContinuousVecEnv {
-    envs: Vec<ContinuousEnv>,
-    streams: Vec<SeedStream>,
-    ended: Vec<bool>,
-    /// The checked actions of the step in progress, kept so a step allocates nothing.
-    actions: Vec<[f32; 3]>,
-    /// The reset seeds of the step in progress (for envs whose episode ended).
-    seeds: Vec<Option<u64>>,
-}
+/// `n` envs stepped together: the shared vector core ([`VecEnv`]) over [`ContinuousEnv`], with
+/// Gymnasium's next-step autoreset: an env whose episode ended on one step is reset by the
+/// next, which ignores its action and reports the new episode's first observation with
+/// reward 0. Env `i`'s episode seeds come from its own
+/// [`SeedStream`](tracesynth_harness::SeedStream), as a single Gymnasium env's come from its
+/// `np_random`. Its methods are [`VecEnv`]'s: `reset(seeds, obs)`, `reset_ended(obs)`,
+/// `step(actions, obs, rewards, terminated, truncated)` with 3 floats of action and
+/// [`OBSERVATION_LEN`] floats of observation per env.
+pub struct ContinuousVecEnv(VecEnv<ContinuousEnv>);
 
 impl ContinuousVecEnv {
     /// `n` envs of `task`. Errors when `n` is not in `1..=`[`MAX_ENVS`].
     pub fn new(task: &ReadyTask, params: WorldParams, n: usize) -> Result<Self, RobotBallError> {
-        if !(1..=MAX_ENVS).contains(&n) {
-            return Err(RobotBallError::invalid(format!(
-                "num_envs is {n}; it must be in 1..={MAX_ENVS} (MAX_ENVS)"
-            )));
-        }
-        Ok(ContinuousVecEnv {
-            envs: (0..n)
-                .map(|_| ContinuousEnv::new(task.clone(), params))
-                .collect(),
-            streams: initial_streams(n),
-            ended: vec![false; n],
-            actions: vec![[0.0; 3]; n],
-            seeds: vec![None; n],
-        })
-    }
-
-    /// The envs.
-    pub fn envs(&self) -> &[ContinuousEnv] {
-        &self.envs
-    }
-
-    /// Starts new episodes everywhere, env `i`'s from its stream reseeded with `seeds[i]`
-    /// (`None`: its stream goes on, see [`reseed`]); writes all observations. Errors, changing
-    /// nothing, without one seed per env.
-    pub fn reset(&mut self, seeds: &[Option<u64>], obs: &mut [f32]) -> Result<(), RobotBallError> {
-        reseed(&mut self.streams, seeds).map_err(RobotBallError::invalid)?;
-        for ((env, out), stream) in (self.envs.iter_mut())
-            .zip(obs.chunks_exact_mut(OBSERVATION_LEN))
-            .zip(self.streams.iter_mut())
-        {
-            env.reset(stream.next_seed());
-            env.write_observation(out);
-        }
-        self.ended.fill(false);
-        Ok(())
-    }
-
-    /// Resets now the envs whose episode ended on the last step, writing their first
-    /// observations (same-step autoreset, as stable-baselines3 does). Returns how many.
-    pub fn reset_ended(&mut self, obs: &mut [f32]) -> usize {
-        let mut count = 0;
-        for (((env, out), ended), stream) in (self.envs.iter_mut())
-            .zip(obs.chunks_exact_mut(OBSERVATION_LEN))
-            .zip(self.ended.iter_mut())
-            .zip(self.streams.iter_mut())
-        {
-            if std::mem::take(ended) {
-                env.reset(stream.next_seed());
-                env.write_observation(out);
-                count += 1;
-            }
-        }
-        count
-    }
-
-    /// Steps every env with its action (3 floats each), writing observations, rewards and end
-    /// flags. Errors, stepping nothing, when an action is out of range or a buffer has the
-    /// wrong size.
-    pub fn step(
-        &mut self,
-        actions: &[f32],
-        obs: &mut [f32],
-        rewards: &mut [f32],
-        terminated: &mut [bool],
-        truncated: &mut [bool],
-    ) -> Result<(), RobotBallError> {
-        let n = self.envs.len();
-        if actions.len() != 3 * n
-            || obs.len() != OBSERVATION_LEN * n
-            || [rewards.len(), terminated.len(), truncated.len()] != [n; 3]
-        {
-            return Err(RobotBallError::invalid(format!(
-                "a step of {n} envs needs {n} actions of 3 and buffers for {n}"
-            )));
-        }
-        for (slot, a) in self.actions.iter_mut().zip(actions.chunks_exact(3)) {
-            *slot = check_action(a)?;
-        }
-        for ((seed, &ended), stream) in self
-            .seeds
-            .iter_mut()
-            .zip(&self.ended)
-            .zip(&mut self.streams)
-        {
-            *seed = ended.then(|| stream.next_seed());
-        }
-        let one = |(((((((env, out), a), seed), r), te), tr), ended): Lane<'_>| {
-            let s = match seed {
-                Some(seed) => {
-                    env.reset(*seed);
-                    Step {
-                        reward: 0.0,
-                        terminated: false,
-                        truncated: false,
-                    }
-                }
-                None => env.step(*a),
-            };
-            env.write_observation(out);
-            (*r, *te, *tr) = (s.reward, s.terminated, s.truncated);
-            *ended = s.terminated || s.truncated;
-        };
-        if n >= PARALLEL_FROM {
-            self.envs
-                .par_iter_mut()
-                .zip(obs.par_chunks_exact_mut(OBSERVATION_LEN))
-                .zip(self.actions.par_iter())
-                .zip(self.seeds.par_iter())
-                .zip(rewards.par_iter_mut())
-                .zip(terminated.par_iter_mut())
-                .zip(truncated.par_iter_mut())
-                .zip(self.ended.par_iter_mut())
-                .for_each(one);
-        } else {
-            self.envs
-                .iter_mut()
-                .zip(obs.chunks_exact_mut(OBSERVATION_LEN))
-                .zip(self.actions.iter())
-                .zip(self.seeds.iter())
-                .zip(rewards.iter_mut())
-                .zip(terminated.iter_mut())
-                .zip(truncated.iter_mut())
-                .zip(self.ended.iter_mut())
-                .for_each(one);
-        }
-        Ok(())
+        check_num_envs(n, MAX_ENVS, "MAX_ENVS").map_err(RobotBallError::invalid)?;
+        let envs = (0..n)
+            .map(|_| ContinuousEnv::new(task.clone(), params))
+            .collect();
+        Ok(ContinuousVecEnv(VecEnv::from_envs(envs)))
     }
 }
 
-/// One env's part of a vector step: the env, its observation, action and reset seed, and
-/// where its reward and end flags go.
-type Lane<'a> = (
-    (
-        (
-            (
-                (
-                    ((&'a mut ContinuousEnv, &'a mut [f32]), &'a [f32; 3]),
-                    &'a Option<u64>,
-                ),
-                &'a mut f32,
-            ),
-            &'a mut bool,
-        ),
-        &'a mut bool,
-    ),
-    &'a mut bool,
-);
+impl Deref for ContinuousVecEnv {
+    type Target = VecEnv<ContinuousEnv>;
+
+    fn deref(&self) -> &VecEnv<ContinuousEnv> {
+        &self.0
+    }
+}
+
+impl DerefMut for ContinuousVecEnv {
+    fn deref_mut(&mut self) -> &mut VecEnv<ContinuousEnv> {
+        &mut self.0
+    }
+}
+
+impl EnvCore for ContinuousEnv {
+    type Obs = f32;
+    type RawAction = f32;
+    type Action = [f32; 3];
+    type Reward = f32;
+    type Error = RobotBallError;
+    const ACTION_WIDTH: usize = 3;
+    const PARALLEL_FROM: usize = PARALLEL_FROM;
+
+    fn parse_action(raw: &[f32]) -> Result<[f32; 3], RobotBallError> {
+        check_action(raw)
+    }
+
+    fn invalid(message: String) -> RobotBallError {
+        RobotBallError::invalid(message)
+    }
+
+    fn observation_len(&self) -> usize {
+        OBSERVATION_LEN
+    }
+
+    fn begin(&mut self, seed: u64) {
+        self.reset(seed);
+    }
+
+    fn observe(&self, out: &mut [f32]) {
+        self.write_observation(out);
+    }
+
+    fn act(&mut self, action: [f32; 3], obs: &mut [f32]) -> VecStep<f32> {
+        let s = self.step(action);
+        self.write_observation(obs);
+        VecStep {
+            reward: s.reward,
+            terminated: s.terminated,
+            truncated: s.truncated,
+        }
+    }
+}
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::controller::{Drive, Driver};
     use crate::TaskSet;
+    use tracesynth_harness::SeedStream;
     use tracesynth_robotball::GridDomain;
 
     fn env(task: &str) -> ContinuousEnv {

@@ -22,9 +22,10 @@
 //! ```
 
 use crate::{run, GridDomain, GridState, Primitive, ReadyTask, RobotBallError};
+use std::ops::{Deref, DerefMut};
 use std::sync::Arc;
 use tracesynth_grammar::Program;
-use tracesynth_harness::{initial_streams, reseed, SeedStream};
+use tracesynth_harness::{check_num_envs, EnvCore, Step, VecEnv};
 
 /// One episode's start and the cell the ball must be put down on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -284,113 +285,84 @@ fn primitive_between(a: &GridState, b: &GridState) -> Option<Primitive> {
 /// an error, not an allocation that can abort the process.
 pub const MAX_GRID_ENVS: usize = 1 << 16;
 
-/// `n` grid envs stepped together, with Gymnasium's next-step autoreset (as the Karel and
-/// continuous vector envs): an env whose episode ended on one step is reset by the next,
-/// which ignores its action and reports the new episode's first observation with reward 0.
-/// Env `i`'s episodes are those of the seeds [`GridVecEnv::episode_seed`] reports, drawn
-/// from its own [`SeedStream`], as a single Gymnasium env's come from its `np_random`.
+/// `n` grid envs stepped together: the shared vector core ([`VecEnv`]) over [`GridEnv`], with
+/// Gymnasium's next-step autoreset (as the Karel and continuous vector envs): an env whose
+/// episode ended on one step is reset by the next, which ignores its action and reports the
+/// new episode's first observation with reward 0. Env `i`'s episodes are those of the seeds
+/// [`VecEnv::episode_seed`] reports, drawn from its own [`SeedStream`](tracesynth_harness::SeedStream), as a single
+/// Gymnasium env's come from its `np_random`. Its methods are [`VecEnv`]'s: `reset(seeds, obs)`,
+/// `step(actions, obs, rewards, terminated, truncated)` with actions indices into
+/// [`Primitive::ALL`] and observations [`OBSERVATION_LEN`] `i64`s per env.
 #[derive(Clone)]
-pub struct GridVecEnv {
-    envs: Vec<GridEnv>,
-    streams: Vec<SeedStream>,
-    seeds: Vec<u64>,
-    ended: Vec<bool>,
-}
+pub struct GridVecEnv(VecEnv<GridEnv>);
 
 impl GridVecEnv {
     /// `n` copies of `env`. Errors when `n` is not in `1..=`[`MAX_GRID_ENVS`].
     pub fn new(env: GridEnv, n: usize) -> Result<GridVecEnv, RobotBallError> {
-        if !(1..=MAX_GRID_ENVS).contains(&n) {
-            return Err(RobotBallError::invalid(format!(
-                "num_envs is {n}; it must be in 1..={MAX_GRID_ENVS} (MAX_GRID_ENVS)"
-            )));
-        }
-        Ok(GridVecEnv {
-            envs: vec![env; n],
-            streams: initial_streams(n),
-            seeds: vec![0; n],
-            ended: vec![false; n],
+        check_num_envs(n, MAX_GRID_ENVS, "MAX_GRID_ENVS").map_err(RobotBallError::invalid)?;
+        Ok(GridVecEnv(VecEnv::from_envs(vec![env; n])))
+    }
+}
+
+impl Deref for GridVecEnv {
+    type Target = VecEnv<GridEnv>;
+
+    fn deref(&self) -> &VecEnv<GridEnv> {
+        &self.0
+    }
+}
+
+impl DerefMut for GridVecEnv {
+    fn deref_mut(&mut self) -> &mut VecEnv<GridEnv> {
+        &mut self.0
+    }
+}
+
+impl EnvCore for GridEnv {
+    type Obs = i64;
+    type RawAction = i64;
+    type Action = Primitive;
+    type Reward = f64;
+    type Error = RobotBallError;
+    /// A grid step is a few comparisons: a batch is never worth the threads.
+    const PARALLEL_FROM: usize = usize::MAX;
+
+    fn parse_action(raw: &[i64]) -> Result<Primitive, RobotBallError> {
+        primitive(raw[0]).ok_or_else(|| {
+            RobotBallError::invalid(format!(
+                "action {} is not in 0..{}",
+                raw[0],
+                Primitive::ALL.len()
+            ))
         })
     }
 
-    /// The envs.
-    pub fn envs(&self) -> &[GridEnv] {
-        &self.envs
+    fn invalid(message: String) -> RobotBallError {
+        RobotBallError::invalid(message)
     }
 
-    /// The seed of env `i`'s episode: a [`GridEnv`] reset with it plays the same episode.
-    pub fn episode_seed(&self, i: usize) -> Option<u64> {
-        self.seeds.get(i).copied()
+    fn observation_len(&self) -> usize {
+        OBSERVATION_LEN
     }
 
-    /// Starts new episodes everywhere, env `i`'s from its stream reseeded with `seeds[i]`
-    /// (`None`: its stream goes on, see [`reseed`]); writes all observations
-    /// (`OBSERVATION_LEN` per env). Errors, changing nothing, without one seed per env.
-    pub fn reset(&mut self, seeds: &[Option<u64>], obs: &mut [i64]) -> Result<(), RobotBallError> {
-        reseed(&mut self.streams, seeds).map_err(RobotBallError::invalid)?;
-        for i in 0..self.envs.len() {
-            self.restart(i);
-        }
-        self.write_observations(obs);
-        self.ended.fill(false);
-        Ok(())
+    fn begin(&mut self, seed: u64) {
+        self.reset(seed);
     }
 
-    fn restart(&mut self, i: usize) {
-        self.seeds[i] = self.streams[i].next_seed();
-        self.envs[i].reset(self.seeds[i]);
-    }
-
-    fn write_observations(&self, obs: &mut [i64]) {
-        for (env, out) in self.envs.iter().zip(obs.chunks_exact_mut(OBSERVATION_LEN)) {
-            for (o, v) in out.iter_mut().zip(env.observation()) {
-                *o = i64::from(v);
-            }
+    fn observe(&self, out: &mut [i64]) {
+        for (o, v) in out.iter_mut().zip(self.observation()) {
+            *o = i64::from(v);
         }
     }
 
-    /// Steps every env with its action (an index into [`Primitive::ALL`]), writing
-    /// observations, rewards and end flags. Errors, stepping nothing, when an action is not
-    /// in `0..6` or a buffer has the wrong size.
-    pub fn step(
-        &mut self,
-        actions: &[i64],
-        obs: &mut [i64],
-        rewards: &mut [f64],
-        terminated: &mut [bool],
-        truncated: &mut [bool],
-    ) -> Result<(), RobotBallError> {
-        let n = self.envs.len();
-        if actions.len() != n
-            || obs.len() != OBSERVATION_LEN * n
-            || [rewards.len(), terminated.len(), truncated.len()] != [n; 3]
-        {
-            return Err(RobotBallError::invalid(format!(
-                "a step of {n} envs needs {n} actions and buffers for {n}"
-            )));
+    fn act(&mut self, action: Primitive, obs: &mut [i64]) -> Step {
+        let s = GridEnv::step(self, action);
+        self.observe(obs);
+        Step {
+            reward: s.reward,
+            terminated: s.terminated,
+            truncated: s.truncated,
         }
-        if let Some(bad) = actions.iter().find(|&&a| primitive(a).is_none()) {
-            return Err(RobotBallError::invalid(format!(
-                "action {bad} is not in 0..{}",
-                Primitive::ALL.len()
-            )));
-        }
-        for i in 0..n {
-            let s = if self.ended[i] {
-                self.restart(i);
-                GridStep {
-                    reward: 0.0,
-                    terminated: false,
-                    truncated: false,
-                }
-            } else {
-                self.envs[i].step(primitive(actions[i]).expect("checked above"))
-            };
-            (rewards[i], terminated[i], truncated[i]) = (s.reward, s.terminated, s.truncated);
-            self.ended[i] = s.terminated || s.truncated;
-        }
-        self.write_observations(obs);
-        Ok(())
     }
 }
 

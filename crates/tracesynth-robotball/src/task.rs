@@ -25,7 +25,9 @@ use rand_chacha::ChaCha8Rng;
 use serde::de::{DeserializeOwned, Deserializer, IgnoredAny};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::marker::PhantomData;
 use tracesynth_grammar::Program;
+use tracesynth_harness::{TaskCodec, TaskFile};
 
 /// The format name of a task file.
 pub const TASKS_FORMAT: &str = "tracesynth-robotball-tasks";
@@ -316,14 +318,37 @@ pub struct Tasks<W> {
 /// The task file as the grid reads it.
 pub type TaskSet = Tasks<Unread>;
 
+/// The robot-and-ball frame of the shared task-file loader: tasks made ready by
+/// [`Task::ready`], the `world` section shared by them all, read as `W`.
+struct Codec<W>(PhantomData<W>);
+
+/// The top-level fields besides the frame's: the world.
 #[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct TaskFile<W> {
-    format: String,
-    version: u32,
-    default: String,
+#[serde(deny_unknown_fields, bound = "W: DeserializeOwned")]
+struct Shared<W> {
     world: W,
-    tasks: BTreeMap<String, Task>,
+}
+
+impl<W: World> TaskCodec for Codec<W> {
+    type Task = Task;
+    type Ready = ReadyTask;
+    type Shared = Shared<W>;
+    type Error = RobotBallError;
+    const FORMAT: &'static str = TASKS_FORMAT;
+    const VERSION: u32 = TASKS_VERSION;
+    const WHAT: &'static str = "robot-and-ball task file";
+
+    fn check_shared(shared: &Shared<W>) -> Result<(), RobotBallError> {
+        shared.world.check()
+    }
+
+    fn ready(name: &str, task: &Task, _shared: &Shared<W>) -> Result<ReadyTask, RobotBallError> {
+        task.ready(name)
+    }
+
+    fn invalid(message: String) -> RobotBallError {
+        RobotBallError::invalid(message)
+    }
 }
 
 impl<W: World> Tasks<W> {
@@ -348,30 +373,11 @@ impl<W: World> Tasks<W> {
     /// Reads a task file, checking the world ([`World::check`]) and every task
     /// ([`Task::ready`]).
     pub fn from_json(text: &str) -> Result<Tasks<W>, RobotBallError> {
-        let file: TaskFile<W> = serde_json::from_str(text)
-            .map_err(|e| RobotBallError::invalid(format!("not a robot-and-ball task file: {e}")))?;
-        if file.format != TASKS_FORMAT || file.version != TASKS_VERSION {
-            return Err(RobotBallError::invalid(format!(
-                "a task file has format {TASKS_FORMAT:?} version {TASKS_VERSION}, got {:?} version {}",
-                file.format, file.version
-            )));
-        }
-        file.world.check()?;
-        let tasks = file
-            .tasks
-            .iter()
-            .map(|(name, t)| t.ready(name).map(|r| (name.clone(), r)))
-            .collect::<Result<BTreeMap<_, _>, _>>()?;
-        if !tasks.contains_key(&file.default) {
-            return Err(RobotBallError::invalid(format!(
-                "the default task {:?} is not in the file",
-                file.default
-            )));
-        }
+        let file = TaskFile::<Codec<W>>::from_json(text)?;
         Ok(Tasks {
             default: file.default,
-            world: file.world,
-            tasks,
+            world: file.shared.world,
+            tasks: file.tasks,
         })
     }
 

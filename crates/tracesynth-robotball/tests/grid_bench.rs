@@ -1,8 +1,8 @@
 //! The engine's resumable bench runner on grid problems: rows, resuming, the stand-in prior.
 
-use std::path::PathBuf;
 use tracesynth_engine::{Config, Limits};
-use tracesynth_harness::{read_rows, run_bench, BenchPrior, BenchRow, PriorSource, StandInPrior};
+use tracesynth_harness::fixtures::{comparable, scratch_dir as scratch};
+use tracesynth_harness::{read_rows, run_bench, BenchPrior, PriorSource, StandInPrior};
 use tracesynth_robotball::{generate_grid, grid_domain, run, GridGenerator, GridProblem};
 
 fn problems() -> Vec<GridProblem> {
@@ -15,28 +15,12 @@ fn problems() -> Vec<GridProblem> {
     generate_grid(&params).unwrap().problems
 }
 
-fn scratch(tag: &str) -> PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("tracesynth-grid-bench-{tag}{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 fn limits(budget: u64) -> Limits {
     Limits {
         budget,
         max_size: 18,
         ..Limits::default()
     }
-}
-
-fn comparable(mut rows: Vec<BenchRow>) -> Vec<BenchRow> {
-    for r in &mut rows {
-        r.seconds = 0.0;
-    }
-    rows.sort_by_key(BenchRow::key);
-    rows
 }
 
 #[test]
