@@ -4,7 +4,7 @@
 //! symbolic abstraction of this world; this crate connects the two both ways:
 //!
 //! - [`physics`]: the world, built from a grid state ([`physics::ContinuousWorld`]);
-//! - [`env`]: the `RobotBall-v0` env core and its vector ([`ContinuousEnv`],
+//! - [`env`](mod@env): the `RobotBall-v0` env core and its vector ([`ContinuousEnv`],
 //!   [`ContinuousVecEnv`]), episodes drawn from the grid tasks' instances;
 //! - [`abstraction`]: continuous trajectories to grid traces, which the synthesizer learns
 //!   programs from (demonstrations in the world, synthesis on the grid);

@@ -18,7 +18,8 @@ pub(crate) enum Kind {
     Cond(Condition),
 }
 
-/// The grid domain: its grammar and interpreter, a [`Domain`] of the synthesis engine.
+/// The grid domain: its grammar and interpreter, a [`Domain`](tracesynth_engine::Domain) of
+/// the synthesis engine.
 #[derive(Clone, Debug)]
 pub struct GridDomain {
     pub(crate) grammar: Grammar,
