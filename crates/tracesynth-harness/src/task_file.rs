@@ -73,15 +73,25 @@ struct Frame<T> {
     version: u32,
     default: String,
     tasks: BTreeMap<String, T>,
-    #[serde(flatten)]
-    shared: serde_json::Map<String, serde_json::Value>,
 }
+
+/// The fields of [`Frame`].
+const FRAME_FIELDS: [&str; 4] = ["format", "version", "default", "tasks"];
 
 impl<C: TaskCodec> TaskFile<C> {
     /// Reads a task file, checking the shared part and every task.
     pub fn from_json(text: &str) -> Result<TaskFile<C>, C::Error> {
         let not_one = |e: serde_json::Error| C::invalid(format!("not a {}: {e}", C::WHAT));
-        let frame: Frame<C::Task> = serde_json::from_str(text).map_err(not_one)?;
+        let fields: serde_json::Map<String, serde_json::Value> =
+            serde_json::from_str(text).map_err(not_one)?;
+        let (fields, shared): (serde_json::Map<_, _>, serde_json::Map<_, _>) =
+            (fields.into_iter()).partition(|(k, _)| FRAME_FIELDS.contains(&k.as_str()));
+        // The shared part first, so that a field neither part names is the error, as a
+        // struct that denies unknown fields reports it, before any field found missing.
+        let shared: C::Shared =
+            serde_json::from_value(serde_json::Value::Object(shared)).map_err(not_one)?;
+        let frame: Frame<C::Task> =
+            serde_json::from_value(serde_json::Value::Object(fields)).map_err(not_one)?;
         if frame.format != C::FORMAT || frame.version != C::VERSION {
             return Err(C::invalid(format!(
                 "a task file has format {:?} version {}, got {:?} version {}",
@@ -91,8 +101,6 @@ impl<C: TaskCodec> TaskFile<C> {
                 frame.version
             )));
         }
-        let shared: C::Shared =
-            serde_json::from_value(serde_json::Value::Object(frame.shared)).map_err(not_one)?;
         C::check_shared(&shared)?;
         let tasks = (frame.tasks.iter())
             .map(|(name, t)| C::ready(name, t, &shared).map(|r| (name.clone(), r)))
