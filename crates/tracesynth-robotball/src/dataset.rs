@@ -38,7 +38,7 @@
 //! ```
 
 use crate::error::RobotBallError;
-use crate::generate::GridGenerator;
+use crate::generator::GridGenerator;
 use crate::{execute, GridDomain, GridState};
 use serde::{Deserialize, Serialize};
 use std::path::Path;

@@ -62,6 +62,7 @@ mod dataset;
 mod domain;
 mod error;
 mod generate;
+mod generator;
 mod grid_env;
 mod grid_render;
 mod interpreter;
@@ -78,9 +79,9 @@ pub use dataset::{
 };
 pub use error::RobotBallError;
 pub use generate::{
-    carries, generate_grid, GridGenerator, MAX_GRID_GENERATED_SIZE, MAX_GRID_PER_DEPTH,
-    MAX_GRID_WORLDS,
+    carries, generate_grid, MAX_GRID_GENERATED_SIZE, MAX_GRID_PER_DEPTH, MAX_GRID_WORLDS,
 };
+pub use generator::GridGenerator;
 pub use grid_env::{
     primitive, program_actions, Episode, GridEnv, GridReward, GridStep, GridVecEnv, Sampler,
     MAX_GRID_ENVS, OBSERVATION_LEN as GRID_OBSERVATION_LEN,
