@@ -1,7 +1,7 @@
 //! The grid world as an environment's core (`RobotBallGrid-v0` wraps it): episodes drawn by
 //! seed (a task's instances, [`GridEnv::task`]; uniformly random ones; or one fixed episode),
-//! one primitive per step, a potential-shaped reward, a compact observation, ASCII and
-//! RGB rendering.
+//! one primitive per step, a potential-shaped reward, a compact observation (its drawings
+//! are `grid_render`).
 //!
 //! The reward of a step from `s` to `s'` is `step + shaping * (phi(s') - phi(s))`, plus `goal`
 //! when `s'` has the ball lying, not held, on the goal cell. The potential `phi` is minus the
@@ -22,9 +22,10 @@
 //! ```
 
 use crate::{run, GridDomain, GridState, Primitive, ReadyTask, RobotBallError};
+use std::ops::{Deref, DerefMut};
 use std::sync::Arc;
 use tracesynth_grammar::Program;
-use tracesynth_harness::{initial_streams, reseed, SeedStream};
+use tracesynth_harness::{check_num_envs, EnvCore, Step, VecEnv};
 
 /// One episode's start and the cell the ball must be put down on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -284,113 +285,84 @@ fn primitive_between(a: &GridState, b: &GridState) -> Option<Primitive> {
 /// an error, not an allocation that can abort the process.
 pub const MAX_GRID_ENVS: usize = 1 << 16;
 
-/// `n` grid envs stepped together, with Gymnasium's next-step autoreset (as the Karel and
-/// continuous vector envs): an env whose episode ended on one step is reset by the next,
-/// which ignores its action and reports the new episode's first observation with reward 0.
-/// Env `i`'s episodes are those of the seeds [`GridVecEnv::episode_seed`] reports, drawn
-/// from its own [`SeedStream`], as a single Gymnasium env's come from its `np_random`.
+/// `n` grid envs stepped together: the shared vector core ([`VecEnv`]) over [`GridEnv`], with
+/// Gymnasium's next-step autoreset (as the Karel and continuous vector envs): an env whose
+/// episode ended on one step is reset by the next, which ignores its action and reports the
+/// new episode's first observation with reward 0. Env `i`'s episodes are those of the seeds
+/// [`VecEnv::episode_seed`] reports, drawn from its own [`SeedStream`](tracesynth_harness::SeedStream), as a single
+/// Gymnasium env's come from its `np_random`. Its methods are [`VecEnv`]'s: `reset(seeds, obs)`,
+/// `step(actions, obs, rewards, terminated, truncated)` with actions indices into
+/// [`Primitive::ALL`] and observations [`OBSERVATION_LEN`] `i64`s per env.
 #[derive(Clone)]
-pub struct GridVecEnv {
-    envs: Vec<GridEnv>,
-    streams: Vec<SeedStream>,
-    seeds: Vec<u64>,
-    ended: Vec<bool>,
-}
+pub struct GridVecEnv(VecEnv<GridEnv>);
 
 impl GridVecEnv {
     /// `n` copies of `env`. Errors when `n` is not in `1..=`[`MAX_GRID_ENVS`].
     pub fn new(env: GridEnv, n: usize) -> Result<GridVecEnv, RobotBallError> {
-        if !(1..=MAX_GRID_ENVS).contains(&n) {
-            return Err(RobotBallError::invalid(format!(
-                "num_envs is {n}; it must be in 1..={MAX_GRID_ENVS} (MAX_GRID_ENVS)"
-            )));
-        }
-        Ok(GridVecEnv {
-            envs: vec![env; n],
-            streams: initial_streams(n),
-            seeds: vec![0; n],
-            ended: vec![false; n],
+        check_num_envs(n, MAX_GRID_ENVS, "MAX_GRID_ENVS").map_err(RobotBallError::invalid)?;
+        Ok(GridVecEnv(VecEnv::from_envs(vec![env; n])))
+    }
+}
+
+impl Deref for GridVecEnv {
+    type Target = VecEnv<GridEnv>;
+
+    fn deref(&self) -> &VecEnv<GridEnv> {
+        &self.0
+    }
+}
+
+impl DerefMut for GridVecEnv {
+    fn deref_mut(&mut self) -> &mut VecEnv<GridEnv> {
+        &mut self.0
+    }
+}
+
+impl EnvCore for GridEnv {
+    type Obs = i64;
+    type RawAction = i64;
+    type Action = Primitive;
+    type Reward = f64;
+    type Error = RobotBallError;
+    /// A grid step is a few comparisons: a batch is never worth the threads.
+    const PARALLEL_FROM: usize = usize::MAX;
+
+    fn parse_action(raw: &[i64]) -> Result<Primitive, RobotBallError> {
+        primitive(raw[0]).ok_or_else(|| {
+            RobotBallError::invalid(format!(
+                "action {} is not in 0..{}",
+                raw[0],
+                Primitive::ALL.len()
+            ))
         })
     }
 
-    /// The envs.
-    pub fn envs(&self) -> &[GridEnv] {
-        &self.envs
+    fn invalid(message: String) -> RobotBallError {
+        RobotBallError::invalid(message)
     }
 
-    /// The seed of env `i`'s episode: a [`GridEnv`] reset with it plays the same episode.
-    pub fn episode_seed(&self, i: usize) -> Option<u64> {
-        self.seeds.get(i).copied()
+    fn observation_len(&self) -> usize {
+        OBSERVATION_LEN
     }
 
-    /// Starts new episodes everywhere, env `i`'s from its stream reseeded with `seeds[i]`
-    /// (`None`: its stream goes on, see [`reseed`]); writes all observations
-    /// (`OBSERVATION_LEN` per env). Errors, changing nothing, without one seed per env.
-    pub fn reset(&mut self, seeds: &[Option<u64>], obs: &mut [i64]) -> Result<(), RobotBallError> {
-        reseed(&mut self.streams, seeds).map_err(RobotBallError::invalid)?;
-        for i in 0..self.envs.len() {
-            self.restart(i);
-        }
-        self.write_observations(obs);
-        self.ended.fill(false);
-        Ok(())
+    fn begin(&mut self, seed: u64) {
+        self.reset(seed);
     }
 
-    fn restart(&mut self, i: usize) {
-        self.seeds[i] = self.streams[i].next_seed();
-        self.envs[i].reset(self.seeds[i]);
-    }
-
-    fn write_observations(&self, obs: &mut [i64]) {
-        for (env, out) in self.envs.iter().zip(obs.chunks_exact_mut(OBSERVATION_LEN)) {
-            for (o, v) in out.iter_mut().zip(env.observation()) {
-                *o = i64::from(v);
-            }
+    fn observe(&self, out: &mut [i64]) {
+        for (o, v) in out.iter_mut().zip(self.observation()) {
+            *o = i64::from(v);
         }
     }
 
-    /// Steps every env with its action (an index into [`Primitive::ALL`]), writing
-    /// observations, rewards and end flags. Errors, stepping nothing, when an action is not
-    /// in `0..6` or a buffer has the wrong size.
-    pub fn step(
-        &mut self,
-        actions: &[i64],
-        obs: &mut [i64],
-        rewards: &mut [f64],
-        terminated: &mut [bool],
-        truncated: &mut [bool],
-    ) -> Result<(), RobotBallError> {
-        let n = self.envs.len();
-        if actions.len() != n
-            || obs.len() != OBSERVATION_LEN * n
-            || [rewards.len(), terminated.len(), truncated.len()] != [n; 3]
-        {
-            return Err(RobotBallError::invalid(format!(
-                "a step of {n} envs needs {n} actions and buffers for {n}"
-            )));
+    fn act(&mut self, action: Primitive, obs: &mut [i64]) -> Step {
+        let s = GridEnv::step(self, action);
+        self.observe(obs);
+        Step {
+            reward: s.reward,
+            terminated: s.terminated,
+            truncated: s.truncated,
         }
-        if let Some(bad) = actions.iter().find(|&&a| primitive(a).is_none()) {
-            return Err(RobotBallError::invalid(format!(
-                "action {bad} is not in 0..{}",
-                Primitive::ALL.len()
-            )));
-        }
-        for i in 0..n {
-            let s = if self.ended[i] {
-                self.restart(i);
-                GridStep {
-                    reward: 0.0,
-                    terminated: false,
-                    truncated: false,
-                }
-            } else {
-                self.envs[i].step(primitive(actions[i]).expect("checked above"))
-            };
-            (rewards[i], terminated[i], truncated[i]) = (s.reward, s.terminated, s.truncated);
-            self.ended[i] = s.terminated || s.truncated;
-        }
-        self.write_observations(obs);
-        Ok(())
     }
 }
 
@@ -414,69 +386,10 @@ pub fn program_actions(
         .collect()
 }
 
-/// The state drawn in text: `.` empty, `G` the goal, `o` the ball, `R` the robot, `r` the
-/// robot on the lying ball, `H` the robot holding the ball; rows top to bottom.
-pub fn render_ascii(state: &GridState, goal: (u8, u8)) -> String {
-    let mut out = String::new();
-    for y in 0..state.size {
-        for x in 0..state.size {
-            let c = (x, y);
-            out.push(match (c == state.robot, c == state.ball, state.holds) {
-                (true, _, true) => 'H',
-                (true, true, false) => 'r',
-                (true, false, _) => 'R',
-                (false, true, false) => 'o',
-                _ if c == goal => 'G',
-                _ => '.',
-            });
-        }
-        out.push('\n');
-    }
-    out
-}
-
-/// Pixels per cell of [`render_rgb`].
-pub const GRID_CELL_PIXELS: usize = 16;
-
-/// The state drawn as RGB, `(height, width, 3)` row-major, `size x size` cells of
-/// [`GRID_CELL_PIXELS`] (the episode's grid only, whatever the largest side of the task):
-/// light cells, the goal green, the robot a blue square, the ball a red disc (small and on
-/// the robot while held).
-pub fn render_rgb(state: &GridState, goal: (u8, u8)) -> (Vec<u8>, usize, usize) {
-    // At most 255 cells of 16 pixels a side: a frame of at most 50 MB.
-    let side = usize::from(state.size) * GRID_CELL_PIXELS;
-    let mut pixels = vec![0u8; side * side * 3];
-    for (i, px) in pixels.chunks_exact_mut(3).enumerate() {
-        let (x, y) = (i % side, i / side);
-        px.copy_from_slice(&pixel(state, goal, x, y));
-    }
-    (pixels, side, side)
-}
-
-fn pixel(state: &GridState, goal: (u8, u8), x: usize, y: usize) -> [u8; 3] {
-    let c = GRID_CELL_PIXELS;
-    let cell = ((x / c) as u8, (y / c) as u8);
-    let (dx, dy) = ((x % c) as i32 - c as i32 / 2, (y % c) as i32 - c as i32 / 2);
-    let ball_radius = if state.holds { 3 } else { 5 };
-    if cell == state.ball && dx * dx + dy * dy <= ball_radius * ball_radius {
-        return [220, 40, 40];
-    }
-    if cell == state.robot && dx.abs() <= 6 && dy.abs() <= 6 {
-        return [40, 80, 220];
-    }
-    if x % c == 0 || y % c == 0 {
-        return [180, 180, 180];
-    }
-    if cell == goal {
-        [120, 210, 120]
-    } else {
-        [245, 245, 245]
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{render_ascii, render_rgb};
 
     fn episode() -> Episode {
         Episode {
