@@ -54,55 +54,44 @@ mod benchmark;
 mod language;
 mod rl;
 
-mod bench;
-mod dataset;
-mod env;
-mod layout;
-mod task;
-mod vec_env;
-
-// The modules by their flat paths (`crate::world`, ...), as the crate named them before its
-// split into parts: the re-exports below and the files not yet moved into a part use them.
-pub(crate) use benchmark::{answer, generate, prior, random};
-pub(crate) use language::{
-    ast, code, compose, domain, error, grammar, interp, semantics, syntax, world,
-};
-pub(crate) use rl::{cursor, leaps_eval, leaps_reward, leaps_world, obs, random_state, render};
-
-pub use answer::{count_answers, read_answer, AnswerCounts, Reading, PRIOR_MAX_DEPTH};
-pub use ast::{Action, Block, Cond, KarelProgram, Stmt, Test};
-pub use bench::{read_rows, run_bench, BenchRow, Progress};
-pub use code::Op;
-pub use compose::Part;
-pub use cursor::ProgramCursor;
-pub use dataset::{
+pub use benchmark::answer::{count_answers, read_answer, AnswerCounts, Reading, PRIOR_MAX_DEPTH};
+pub use benchmark::bench::{read_rows, run_bench, BenchRow, Progress};
+pub use benchmark::dataset::{
     write_atomically, BenchmarkProblem, Dataset, HeldOut, Source, DATASET_FORMAT, DATASET_VERSION,
     SHIPPED,
 };
-pub use domain::KarelDomain;
-pub use env::{action, KarelEnv, Step};
-pub use error::{KarelError, ParseError, Position};
-pub use generate::{
+pub use benchmark::generate::{
     generate, pick_then_drop, Generator, MAX_GENERATED_SIZE, MAX_GENERATION_CELLS, MAX_MARKERS,
     MAX_PER_DEPTH, MAX_WORLDS,
 };
-pub use grammar::{GrammarStyle, KarelGrammar};
-pub use interp::{
+pub use benchmark::prior::{LlmSamples, Prior, PriorSource, StandInPrior};
+pub use benchmark::random::{random_program, MAX_RANDOM_DEPTH};
+pub use language::ast::{Action, Block, Cond, KarelProgram, Stmt, Test};
+pub use language::code::Op;
+pub use language::compose::Part;
+pub use language::domain::KarelDomain;
+pub use language::error::{KarelError, ParseError, Position};
+pub use language::grammar::{GrammarStyle, KarelGrammar};
+pub use language::interp::{
     execute, execute_code, execute_traced, run_in_place, snapshot_bytes, Crash, Execution, NoTrace,
     Observer, Outcome, Recorder, RunStats, MAX_TRACE_BYTES,
 };
-pub use leaps_eval::{leaps_evaluate, leaps_mean, LeapsEpisode, LeapsSetup, MAX_LEAPS_SEEDS};
-pub use leaps_reward::LeapsReward;
-pub use leaps_world::{LeapsKind, LeapsTask, LEAPS_TASK_NAMES};
-pub use obs::channels;
-pub use prior::{LlmSamples, Prior, PriorSource, StandInPrior};
-pub use random::{random_program, MAX_RANDOM_DEPTH};
-pub use random_state::RandomState;
-pub use render::{
+pub use language::semantics::{
+    BagRule, BlockedMove, Budget, Counting, FailureRule, Semantics, WhileCap,
+};
+pub use language::syntax::{parse, MAX_NESTING, MAX_STATEMENTS};
+pub use language::world::{Direction, RandomWorld, World, MAX_SIDE};
+pub use rl::cursor::ProgramCursor;
+pub use rl::env::{action, KarelEnv, Step};
+pub use rl::leaps_eval::{leaps_evaluate, leaps_mean, LeapsEpisode, LeapsSetup, MAX_LEAPS_SEEDS};
+pub use rl::leaps_reward::LeapsReward;
+pub use rl::leaps_world::{LeapsKind, LeapsTask, LEAPS_TASK_NAMES};
+pub use rl::obs::channels;
+pub use rl::random_state::RandomState;
+pub use rl::render::{
     frame_size, render_rgb, render_rgb_into, CELL_PIXELS, MAX_CELL_PIXELS, MAX_FRAME_BYTES,
 };
-pub use semantics::{BagRule, BlockedMove, Budget, Counting, FailureRule, Semantics, WhileCap};
-pub use syntax::{parse, MAX_NESTING, MAX_STATEMENTS};
-pub use task::{Instance, Layout, ReadyTask, Reward, Task, TaskSet, TASKS_FORMAT, TASKS_VERSION};
-pub use vec_env::{vec_action, KarelVecEnv, IDLE_ACTION, MAX_ENVS, MAX_VEC_OBSERVATION_BYTES};
-pub use world::{Direction, RandomWorld, World, MAX_SIDE};
+pub use rl::task::{
+    Instance, Layout, ReadyTask, Reward, Task, TaskSet, TASKS_FORMAT, TASKS_VERSION,
+};
+pub use rl::vec_env::{vec_action, KarelVecEnv, IDLE_ACTION, MAX_ENVS, MAX_VEC_OBSERVATION_BYTES};

@@ -2,7 +2,7 @@
 //! ([`LlmSamples`]), or offline the stand-in prior ([`StandInPrior`]), which is not an LLM.
 
 use crate::benchmark::answer::{count_answers, AnswerCounts};
-use crate::dataset::BenchmarkProblem;
+use crate::benchmark::dataset::BenchmarkProblem;
 use crate::language::error::KarelError;
 use serde::Deserialize;
 use std::collections::{BTreeMap, BTreeSet};

@@ -1,7 +1,7 @@
 //! The generator's unit tests: determinism, shares among targets, bad parameters and bounds.
 
 use super::*;
-use crate::{execute, parse};
+use crate::{execute, parse, RandomWorld};
 
 fn trace(program: &str, world: &str) -> Vec<World> {
     let g = KarelGrammar::by_name("thesis").unwrap();

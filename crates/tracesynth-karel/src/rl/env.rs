@@ -21,13 +21,13 @@
 //! assert_eq!(env.world(), env.goal(), "walking east reaches the corridor's end");
 //! ```
 
-use crate::ast::Action;
-use crate::code::Op;
-use crate::interp::{execute_code, run_in_place, NoTrace, Outcome};
-use crate::leaps_reward::LeapsReward;
-use crate::semantics::BagRule;
-use crate::task::ReadyTask;
-use crate::world::{World, MAX_SIDE};
+use crate::language::ast::Action;
+use crate::language::code::Op;
+use crate::language::interp::{execute_code, run_in_place, NoTrace, Outcome};
+use crate::language::semantics::BagRule;
+use crate::language::world::{World, MAX_SIDE};
+use crate::rl::leaps_reward::LeapsReward;
+use crate::rl::task::ReadyTask;
 use crate::KarelError;
 use std::sync::Arc;
 pub use tracesynth_harness::Step;
@@ -47,7 +47,7 @@ pub struct KarelEnv {
     marker_diff: u32,
     crashed: bool,
     /// The last step ended a LEAPS task's episode as a failure (its reward was the task's
-    /// [`crate::leaps_reward::FAILURE`]: every prog_policies failure pays it, no success does).
+    /// [`crate::rl::leaps_reward::FAILURE`]: every prog_policies failure pays it, no success does).
     failed: bool,
     /// A LEAPS task's reward state, which replaces the goal-based reward.
     leaps: Option<LeapsReward>,
@@ -171,7 +171,7 @@ impl KarelEnv {
         self.steps += 1;
         if let Some(leaps) = &mut self.leaps {
             let (done, reward) = leaps.reward(&mut self.world);
-            self.failed = done && reward == crate::leaps_reward::FAILURE;
+            self.failed = done && reward == crate::rl::leaps_reward::FAILURE;
             let terminated = done || self.crashed;
             return Step {
                 reward,

@@ -13,9 +13,9 @@
 //! assert_eq!(envs.envs()[1].steps(), 1, "idling counts as a step");
 //! ```
 
-use crate::ast::Action;
-use crate::env::{action, KarelEnv, Step};
-use crate::task::ReadyTask;
+use crate::language::ast::Action;
+use crate::rl::env::{action, KarelEnv, Step};
+use crate::rl::task::ReadyTask;
 use crate::KarelError;
 use std::ops::{Deref, DerefMut};
 use std::sync::Arc;
@@ -140,7 +140,7 @@ impl EnvCore for KarelEnv {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::world::MAX_SIDE;
+    use crate::language::world::MAX_SIDE;
     use crate::TaskSet;
 
     fn task(name: &str) -> Arc<ReadyTask> {

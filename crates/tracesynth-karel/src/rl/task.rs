@@ -15,19 +15,19 @@
 //! assert_eq!(episode.goal.bag(), episode.world.total_markers());
 //! ```
 
-use crate::ast::KarelProgram;
-use crate::dataset::BenchmarkProblem;
-use crate::error::KarelError;
-use crate::grammar::KarelGrammar;
-use crate::interp::{execute_code, Outcome};
-use crate::layout::stairs;
-pub use crate::layout::Layout;
-use crate::leaps_reward::LeapsReward;
-use crate::leaps_world::LeapsTask;
-use crate::random_state::RandomState;
-use crate::semantics::Semantics;
-use crate::syntax::parse;
-use crate::world::{Direction, World};
+use crate::benchmark::dataset::BenchmarkProblem;
+use crate::language::ast::KarelProgram;
+use crate::language::error::KarelError;
+use crate::language::grammar::KarelGrammar;
+use crate::language::interp::{execute_code, Outcome};
+use crate::language::semantics::Semantics;
+use crate::language::syntax::parse;
+use crate::language::world::{Direction, World};
+use crate::rl::layout::stairs;
+pub use crate::rl::layout::Layout;
+use crate::rl::leaps_reward::LeapsReward;
+use crate::rl::leaps_world::LeapsTask;
+use crate::rl::random_state::RandomState;
 use crate::Op;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -40,9 +40,9 @@ pub const TASKS_FORMAT: &str = "tracesynth-karel-tasks";
 /// The version of the task format this library reads and writes.
 pub const TASKS_VERSION: u32 = 1;
 
-const STANDARD: &str = include_str!("../../../envs/karel/tasks.json");
+const STANDARD: &str = include_str!("../../../../envs/karel/tasks.json");
 /// The LEAPS / KAREL-HARD tasks, named as prog_policies' classes; part of the standard set.
-const LEAPS: &str = include_str!("../../../envs/karel/leaps-tasks.json");
+const LEAPS: &str = include_str!("../../../../envs/karel/leaps-tasks.json");
 
 /// A task's reward: `goal` when the goal is reached, `step` every step, plus `shaping` times
 /// the change in a potential: minus the hero's Manhattan distance to its goal cell, minus one

@@ -2,7 +2,7 @@
 //! staircases in size ranges, given worlds, or a LEAPS task's own generator. A task's
 //! reference program must work across a layout's sizes, so it needs loops or conditionals.
 
-use crate::world::{Direction, World};
+use crate::language::world::{Direction, World};
 use serde::{Deserialize, Serialize};
 
 /// How a task's worlds are drawn. Sizes are interior cells, as inclusive `[lo, hi]` ranges.
@@ -58,10 +58,10 @@ pub enum Layout {
 impl Layout {
     pub(crate) fn check(&self) -> Result<(), String> {
         let range = |name: &str, (lo, hi): (usize, usize), min: usize| {
-            if lo < min || lo > hi || hi > crate::world::MAX_SIDE {
+            if lo < min || lo > hi || hi > crate::language::world::MAX_SIDE {
                 Err(format!(
                     "{name} must be a range [lo, hi] with {min} <= lo <= hi <= {}",
-                    crate::world::MAX_SIDE
+                    crate::language::world::MAX_SIDE
                 ))
             } else {
                 Ok(())

@@ -13,9 +13,9 @@
 //! interrupted one resumes without duplicating a row. This module makes a Karel problem a
 //! [`BenchProblem`] and checks that LLM samples cover the dataset.
 
-use crate::dataset::{BenchmarkProblem, Dataset};
-use crate::error::KarelError;
-use crate::prior::{LlmSamples, Prior};
+use crate::benchmark::dataset::{BenchmarkProblem, Dataset};
+use crate::benchmark::prior::{LlmSamples, Prior};
+use crate::language::error::KarelError;
 use std::path::Path;
 use tracesynth_engine::{Config, Limits, MatchMode, RuleCounts};
 use tracesynth_grammar::{Grammar, Program};

@@ -46,14 +46,14 @@
 //! assert!(err.contains("problem 0 (\"d6-000\"), depth"), "{err}");
 //! ```
 
-use crate::ast::KarelProgram;
-use crate::error::KarelError;
-use crate::generate::Generator;
-use crate::grammar::KarelGrammar;
-use crate::interp::{execute, execute_code, execute_traced, snapshot_bytes, Outcome};
-use crate::semantics::Semantics;
-use crate::syntax::parse;
-use crate::world::World;
+use crate::benchmark::generate::Generator;
+use crate::language::ast::KarelProgram;
+use crate::language::error::KarelError;
+use crate::language::grammar::KarelGrammar;
+use crate::language::interp::{execute, execute_code, execute_traced, snapshot_bytes, Outcome};
+use crate::language::semantics::Semantics;
+use crate::language::syntax::parse;
+use crate::language::world::World;
 use crate::KarelDomain;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -73,23 +73,24 @@ pub const DATASET_VERSION: u32 = 2;
 
 /// The standard set, as shipped in `envs/karel/benchmark.json`.
 static STANDARD: Shipped<Dataset> =
-    Shipped::new(include_str!("../../../envs/karel/benchmark.json"));
+    Shipped::new(include_str!("../../../../envs/karel/benchmark.json"));
 
 /// The thesis' own problem set, converted, as shipped in `envs/karel/thesis-benchmark.json`.
 static THESIS: Shipped<Dataset> =
-    Shipped::new(include_str!("../../../envs/karel/thesis-benchmark.json"));
+    Shipped::new(include_str!("../../../../envs/karel/thesis-benchmark.json"));
 
 /// Problems drawn the way PyPI `karel` 1.3.0 draws them (`random_code(stmt_max_depth=3)`), by
 /// `tracesynth dataset karel-package --kind shallow`, shipped in
 /// `envs/karel/karel-package-shallow.json`.
 static KAREL_PACKAGE_SHALLOW: Shipped<Dataset> = Shipped::new(include_str!(
-    "../../../envs/karel/karel-package-shallow.json"
+    "../../../../envs/karel/karel-package-shallow.json"
 ));
 
 /// The same with `random_code(stmt_max_depth=5)` and at least 22 tokens, shipped in
 /// `envs/karel/karel-package-deep.json`.
-static KAREL_PACKAGE_DEEP: Shipped<Dataset> =
-    Shipped::new(include_str!("../../../envs/karel/karel-package-deep.json"));
+static KAREL_PACKAGE_DEEP: Shipped<Dataset> = Shipped::new(include_str!(
+    "../../../../envs/karel/karel-package-deep.json"
+));
 
 /// The names of the sets shipped in the library, for [`Dataset::named`].
 pub const SHIPPED: [&str; 4] = [
