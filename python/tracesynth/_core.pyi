@@ -21,12 +21,10 @@ _Path = str | os.PathLike[str]
 _State = dict[str, Any]
 _Grid = npt.ArrayLike
 _Config = str | dict[str, Any] | None
-_Equivalence = bool | Literal["off", "observational", "trace"] | None
-_Match = Literal["exact", "output", "prefix"]
+_Equivalence = bool | str | None
+_Match = str
 _Stats = dict[str, Any]
-_Buffers = tuple[
-    npt.NDArray[Any], npt.NDArray[Any], npt.NDArray[np.bool_], npt.NDArray[np.bool_]
-]
+_Buffers = tuple[npt.NDArray[Any], npt.NDArray[Any], npt.NDArray[np.bool_], npt.NDArray[np.bool_]]
 _Info = tuple[npt.NDArray[np.int64], npt.NDArray[np.bool_]]
 _Episode = tuple[float, int, bool]
 
@@ -98,7 +96,7 @@ class World:
     @property
     def markers(self) -> npt.NDArray[np.uint8]:
         """Markers per interior cell, a new `uint8` array of shape `(rows, cols)`."""
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, other: object, /) -> bool: ...
     def __hash__(self) -> int: ...
     def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
 
@@ -117,7 +115,7 @@ class Program:
     @property
     def depth(self) -> int:
         """Nodes on the longest root-to-leaf path of the program's grammar tree."""
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, other: object, /) -> bool: ...
     def __hash__(self) -> int: ...
     def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
 
@@ -145,7 +143,7 @@ class Execution:
     @property
     def condition_checks(self) -> int:
         """Conditions evaluated."""
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, other: object, /) -> bool: ...
     __hash__: ClassVar[None]  # type: ignore[assignment]
     def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
 
@@ -189,7 +187,7 @@ class Problem:
     @staticmethod
     def _from_json(grammar: str, semantics: str, problem: str) -> Problem: ...
     def __len__(self) -> int: ...
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, other: object, /) -> bool: ...
     __hash__: ClassVar[None]  # type: ignore[assignment]
     def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
 
@@ -209,7 +207,7 @@ class SynthesisResult:
         `cost` and the `config` that ran."""
     @staticmethod
     def _from_parts(program: Program | None, stats: _Stats) -> SynthesisResult: ...
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, other: object, /) -> bool: ...
     __hash__: ClassVar[None]  # type: ignore[assignment]
     def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
 
@@ -289,8 +287,8 @@ class Dataset:
     def ids(self) -> list[str]:
         """The problems' ids, in order."""
     def __len__(self) -> int: ...
-    def __getitem__(self, key: int | str) -> BenchmarkProblem: ...
-    def __eq__(self, other: object) -> bool: ...
+    def __getitem__(self, key: int | str, /) -> BenchmarkProblem: ...
+    def __eq__(self, other: object, /) -> bool: ...
     __hash__: ClassVar[None]  # type: ignore[assignment]
     def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
 
@@ -325,7 +323,7 @@ class BenchmarkProblem:
         """The fraction of held-out worlds on which `program` ends in the reference output."""
     @staticmethod
     def _from_json(text: str) -> BenchmarkProblem: ...
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, other: object, /) -> bool: ...
     __hash__: ClassVar[None]  # type: ignore[assignment]
     def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
 
@@ -343,7 +341,7 @@ def bench(
     cycle: int | None = None,
     max_states: int | None = None,
     equivalence: _Equivalence = None,
-    prior: Literal["stand-in"] | None = None,
+    prior: str | None = None,
     prior_samples: _Path | None = None,
     stand_in_samples: int = 20,
     stand_in_rate: float = 0.2,
@@ -381,7 +379,7 @@ class PriorCounts:
     def _from_parts(
         rows: Sequence[Sequence[float]], grammar: str, answers: int, parsed: int
     ) -> PriorCounts: ...
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, other: object, /) -> bool: ...
     __hash__: ClassVar[None]  # type: ignore[assignment]
     def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
 
@@ -405,6 +403,7 @@ def task_json(name: str) -> str:
 def task_names() -> tuple[list[str], str]:
     """The shipped tasks' names and the default one."""
 
+@final
 class KarelEnvCore:
     """One Karel env of a task."""
 
@@ -447,6 +446,7 @@ class KarelEnvCore:
     def render_rgb(self, cell: int = 32) -> npt.NDArray[np.uint8]:
         """The world drawn as RGB, `(height, width, 3)` uint8."""
 
+@final
 class KarelVecEnvCore:
     """`n` Karel envs stepped together in Rust, writing into arrays the core owns."""
 
@@ -475,6 +475,7 @@ class KarelVecEnvCore:
     def goal(self, i: int) -> World:
         """The goal of env `i`'s episode."""
 
+@final
 class ProgramPolicyCore:
     """A program run as a policy, one primitive per env step, for a batch of envs."""
 
@@ -501,6 +502,7 @@ def leaps_evaluate(
 def leaps_published() -> str:
     """The published per-task returns on the LEAPS / KAREL-HARD tasks, as JSON text."""
 
+@final
 class LeapsRandomState:
     """numpy's legacy `RandomState(seed)` for the calls the LEAPS tasks make."""
 
@@ -551,8 +553,8 @@ class GridDataset:
     def ids(self) -> list[str]:
         """The problems' ids, in order."""
     def __len__(self) -> int: ...
-    def __getitem__(self, key: int | str) -> GridProblem: ...
-    def __eq__(self, other: object) -> bool: ...
+    def __getitem__(self, key: int | str, /) -> GridProblem: ...
+    def __eq__(self, other: object, /) -> bool: ...
     __hash__: ClassVar[None]  # type: ignore[assignment]
     def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
 
@@ -579,7 +581,7 @@ class GridProblem:
         """The fraction of held-out worlds on which `program` ends in the reference output."""
     @staticmethod
     def _from_json(text: str) -> GridProblem: ...
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, other: object, /) -> bool: ...
     __hash__: ClassVar[None]  # type: ignore[assignment]
     def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
 
@@ -597,7 +599,7 @@ def grid_bench(
     cycle: int | None = None,
     max_states: int | None = None,
     equivalence: _Equivalence = None,
-    prior: Literal["stand-in"] | None = None,
+    prior: str | None = None,
     prior_samples: _Path | None = None,
     stand_in_samples: int = 20,
     stand_in_rate: float = 0.2,
@@ -608,6 +610,7 @@ def grid_bench(
 
 # Robot and ball: grid envs and programs
 
+@final
 class RobotBallGridCore:
     """One grid env: a task's instances, a fixed `start` and `goal`, or random episodes."""
 
@@ -646,6 +649,7 @@ class RobotBallGridCore:
     def render_rgb(self) -> npt.NDArray[np.uint8]:
         """The state drawn as RGB, `(height, width, 3)` uint8."""
 
+@final
 class RobotBallGridVecEnvCore:
     """`n` grid envs stepped together in Rust, writing into arrays the core owns."""
 
@@ -703,6 +707,7 @@ def abstract_trace(
 ) -> list[_State]:
     """The grid trace of a trajectory of `RobotBall-v0` observations (one per row)."""
 
+@final
 class RobotBallEnvCore:
     """One continuous env (`RobotBall-v0`) of a task, in the shipped world."""
 
@@ -743,6 +748,7 @@ class RobotBallEnvCore:
     def render_rgb(self, cell: int = 32) -> npt.NDArray[np.uint8]:
         """The world drawn as RGB, `(height, width, 3)` uint8."""
 
+@final
 class RobotBallVecEnvCore:
     """`n` continuous envs stepped together in Rust, writing into arrays the core owns."""
 
@@ -768,6 +774,7 @@ class RobotBallVecEnvCore:
     def succeeded(self) -> list[bool]:
         """Per env: whether its ball lies, not held, at rest inside the goal cell."""
 
+@final
 class RobotBallDriver:
     """A grid program driving the continuous robot of `RobotBall-v0`."""
 
