@@ -29,6 +29,10 @@ python -m pip install --quiet --disable-pip-version-check --root-user-action=ign
 python -m pip install --quiet --disable-pip-version-check --root-user-action=ignore --no-deps \
     karel==1.3.0 karel-for-synthesis==1.4.0
 
+step "stubs (mypy.stubtest: the installed _core.pyi against the compiled module)"
+python -m mypy.stubtest tracesynth._core --mypy-config-file scripts/stubtest/mypy.ini \
+    --allowlist scripts/stubtest/allowlist.txt
+
 step "ruff"
 python -m ruff check python tests scripts
 python -m ruff format --check python tests scripts
