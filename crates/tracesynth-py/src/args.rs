@@ -120,26 +120,23 @@ pub(crate) enum Text {
     Surrogate(usize),
 }
 
-/// The index of the first lone surrogate a failed conversion to UTF-8 met, if that is why it
-/// failed.
-fn surrogate_at(py: Python<'_>, error: &PyErr) -> PyResult<Option<usize>> {
-    if !error.is_instance_of::<PyUnicodeEncodeError>(py) {
-        return Ok(None);
+/// A conversion's value, or the index of the first lone surrogate a failed conversion to
+/// UTF-8 met (`Err(i)`) when that is why it failed; any other failure stays PyO3's error.
+fn or_surrogate<V>(py: Python<'_>, converted: PyResult<V>) -> PyResult<Result<V, usize>> {
+    match converted {
+        Ok(value) => Ok(Ok(value)),
+        Err(e) if e.is_instance_of::<PyUnicodeEncodeError>(py) => {
+            Ok(Err(e.value(py).getattr("start")?.extract()?))
+        }
+        Err(e) => Err(e),
     }
-    error.value(py).getattr("start")?.extract().map(Some)
 }
 
 impl<'a, 'py> FromPyObject<'a, 'py> for Text {
     type Error = PyErr;
 
     fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Text> {
-        match obj.extract::<String>() {
-            Ok(s) => Ok(Text::Valid(s)),
-            Err(e) => match surrogate_at(obj.py(), &e)? {
-                Some(i) => Ok(Text::Surrogate(i)),
-                None => Err(e),
-            },
-        }
+        or_surrogate(obj.py(), obj.extract()).map(|r| r.map_or_else(Text::Surrogate, Text::Valid))
     }
 }
 
@@ -189,13 +186,8 @@ impl<'a, 'py> FromPyObject<'a, 'py> for PathArg {
     type Error = PyErr;
 
     fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<PathArg> {
-        match obj.extract::<PathBuf>() {
-            Ok(p) => Ok(PathArg::Valid(p)),
-            Err(e) => match surrogate_at(obj.py(), &e)? {
-                Some(i) => Ok(PathArg::Surrogate(i)),
-                None => Err(e),
-            },
-        }
+        let converted = or_surrogate(obj.py(), obj.extract())?;
+        Ok(converted.map_or_else(PathArg::Surrogate, PathArg::Valid))
     }
 }
 

@@ -2,7 +2,7 @@
 //! instances as the paper scores it ([`tracesynth_karel::leaps_mean`]).
 
 use crate::args::{Int, Text};
-use crate::{guard, value_error};
+use crate::errors::{guard, value_error};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use tracesynth_karel::{leaps_mean, parse, LeapsSetup, TaskSet, LEAPS_TASK_NAMES, MAX_LEAPS_SEEDS};
@@ -112,4 +112,13 @@ impl PyRandomState {
 #[pyfunction]
 pub(crate) fn leaps_published() -> &'static str {
     include_str!("../../../envs/karel/leaps-published.json")
+}
+
+/// Adds the LEAPS functions, classes and task names to the module.
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(py_leaps_evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(leaps_published, m)?)?;
+    m.add("LEAPS_TASK_NAMES", LEAPS_TASK_NAMES.to_vec())?;
+    m.add_class::<PyRandomState>()?;
+    Ok(())
 }

@@ -1,7 +1,9 @@
 //! HYSYNTH priors from Python: reading LLM answers, counting their rules per depth.
 
 use crate::args::{PathArg, Text};
-use crate::{grammar, guard, reduce_to, value_error, PyProgram};
+use crate::errors::{guard, value_error};
+use crate::karel::program::{grammar, PyProgram};
+use crate::pickle::reduce_to;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
@@ -38,7 +40,7 @@ impl PyPriorCounts {
     /// Counts given as rows (row `d` for node depth `d + 1`, the root's first; one entry per
     /// rule of `grammar`).
     #[new]
-    #[pyo3(signature = (rows, grammar=Text::from("thesis")))]
+    #[pyo3(signature = (rows, grammar=Text::from("thesis")), text_signature = "(rows, grammar='thesis')")]
     fn new(rows: Vec<Vec<f64>>, grammar: Text) -> PyResult<PyPriorCounts> {
         let grammar = grammar.get("grammar")?;
         let rules = self::grammar(grammar)?.grammar().len();
@@ -141,7 +143,7 @@ impl PyPriorCounts {
 /// The program in an LLM answer (fenced or not, with prose around it, names in the wrong
 /// case...), or `None` when it holds none of the grammar.
 #[pyfunction(name = "read_answer")]
-#[pyo3(signature = (text, grammar=Text::from("thesis")))]
+#[pyo3(signature = (text, grammar=Text::from("thesis")), text_signature = "(text, grammar='thesis')")]
 pub(crate) fn py_read_answer(text: Text, grammar: Text) -> PyResult<Option<PyProgram>> {
     let text = text.get("text")?;
     let g = self::grammar(grammar.get("grammar")?)?;
@@ -156,7 +158,7 @@ pub(crate) fn py_read_answer(text: Text, grammar: Text) -> PyResult<Option<PyPro
 /// Counts the rules of LLM answers per depth: a program's nodes at their depths, and for an
 /// answer without one, the rules its words name, spread over depths 1 to 8.
 #[pyfunction(name = "count_answers")]
-#[pyo3(signature = (answers, grammar=Text::from("thesis")))]
+#[pyo3(signature = (answers, grammar=Text::from("thesis")), text_signature = "(answers, grammar='thesis')")]
 pub(crate) fn py_count_answers(answers: Vec<Text>, grammar: Text) -> PyResult<PyPriorCounts> {
     let answers = Text::get_all(&answers, "answers")?;
     let g = self::grammar(grammar.get("grammar")?)?;
@@ -220,4 +222,14 @@ pub(crate) fn counts_of(value: &Bound<'_, PyAny>, grammar: &KarelGrammar) -> PyR
     })?;
     let answers = Text::get_all(&answers, "prior")?;
     Ok(count_answers(answers, grammar).counts)
+}
+
+/// Adds the prior classes and functions to the module.
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyPriorCounts>()?;
+    m.add_function(wrap_pyfunction!(py_read_answer, m)?)?;
+    m.add_function(wrap_pyfunction!(py_count_answers, m)?)?;
+    m.add_function(wrap_pyfunction!(py_prior_counts, m)?)?;
+    m.add_function(wrap_pyfunction!(py_grammar_cfg, m)?)?;
+    Ok(())
 }

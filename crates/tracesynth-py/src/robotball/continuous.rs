@@ -1,10 +1,10 @@
-//! The continuous robot-and-ball env's Rust core from Python (`RobotBall-v0`); the Gymnasium
-//! classes in `tracesynth.robotball` wrap these.
+//! The continuous robot-and-ball env's Rust core from Python (`RobotBall-v0`), one env and a
+//! vector of them; the Gymnasium classes in `tracesynth.robotball` wrap these.
 
 use crate::args::Text;
-use crate::buffers::{Bound4, Info, VecBuffers};
-use crate::grid_dataset::{grid_error, state_dict};
-use crate::guard;
+use crate::env::vector::{vec_core, vec_env_class, VecBinding};
+use crate::errors::{guard, value_error};
+use crate::robotball::state::state_dict;
 use numpy::ndarray::Ix2;
 use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
@@ -16,7 +16,7 @@ use tracesynth_robotball::continuous::{
 use tracesynth_robotball::render::{
     frame_size, render_rgb_into, CELL_PIXELS, MAX_CELL_PIXELS, MAX_FRAME_BYTES,
 };
-use tracesynth_robotball::{Instance, ReadyTask, Task, TaskSet};
+use tracesynth_robotball::{Instance, ReadyTask, RobotBallError, Task, TaskSet};
 
 /// A task from its name and its JSON (the format of a task in `envs/robotball/tasks.json`),
 /// checked as the task file's are.
@@ -24,18 +24,18 @@ fn ready(name: &Text, json: &Text) -> PyResult<ReadyTask> {
     let (name, json) = (name.get("name")?, json.get("task_json")?);
     let task: Task = serde_json::from_str(json)
         .map_err(|e| PyValueError::new_err(format!("task {name:?}: {e}")))?;
-    task.ready(name).map_err(grid_error)
+    task.ready(name).map_err(value_error)
 }
 
 /// An action from a float32 array (the fast path) or any sequence of three numbers.
 fn action(value: &Bound<'_, PyAny>) -> PyResult<[f32; 3]> {
     if let Ok(array) = value.cast::<PyArray1<f32>>() {
         if let Ok(slice) = array.readonly().as_slice() {
-            return check_action(slice).map_err(grid_error);
+            return check_action(slice).map_err(value_error);
         }
     }
     match value.extract::<Vec<f32>>() {
-        Ok(v) => check_action(&v).map_err(grid_error),
+        Ok(v) => check_action(&v).map_err(value_error),
         Err(_) => Err(PyValueError::new_err(format!(
             "an action is [vx, vy, grip], three numbers each in [-1, 1]; got {}",
             value.repr().map_or_else(|_| "?".into(), |r| r.to_string())
@@ -96,7 +96,7 @@ impl PyContinuousEnvCore {
     #[staticmethod]
     fn task_json(name: Text) -> PyResult<String> {
         let set = TaskSet::standard();
-        let task = set.get(name.get("name")?).map_err(grid_error)?;
+        let task = set.get(name.get("name")?).map_err(value_error)?;
         serde_json::to_string(&task.task).map_err(|e| PyValueError::new_err(e.to_string()))
     }
 
@@ -183,10 +183,10 @@ impl PyContinuousEnvCore {
     /// border (not the task's largest arena), `cell` pixels per cell (drawn as at least 8; at
     /// most `MAX_CELL_PIXELS`, 256, and a frame of at most `MAX_FRAME_BYTES`, 256 MiB: a
     /// `ValueError` otherwise).
-    #[pyo3(signature = (cell=CELL_PIXELS))]
+    #[pyo3(signature = (cell=CELL_PIXELS), text_signature = "($self, cell=32)")]
     fn render_rgb<'py>(&self, py: Python<'py>, cell: usize) -> PyResult<Bound<'py, PyArray3<u8>>> {
         let canvas = self.inner.world().size();
-        let (h, w) = frame_size(canvas, cell).map_err(grid_error)?;
+        let (h, w) = frame_size(canvas, cell).map_err(value_error)?;
         let frame = PyArray3::<u8>::zeros(py, [h, w, 3], false);
         {
             let mut pixels = frame.readwrite();
@@ -194,24 +194,32 @@ impl PyContinuousEnvCore {
             let env = &self.inner;
             guard(|| {
                 render_rgb_into(env.world(), env.instance().goal, canvas, cell, out)
-                    .map_err(grid_error)
+                    .map_err(value_error)
             })?;
         }
         Ok(frame)
     }
 }
 
+vec_core!(
+    ContinuousVecEnv,
+    f32,
+    f32,
+    f32,
+    RobotBallError,
+    |env: &ContinuousEnv| (env.steps(), true),
+    reset_ended
+);
+
 /// `n` continuous envs stepped together in Rust: `RobotBallVecEnvCore(name, task_json, n)`.
 /// `reset`, `step` and `reset_ended` write into arrays the core owns (`obs` `(n, 12)`,
 /// `rewards`, `terminated`, `truncated`), overwritten by the next call.
 #[pyclass(module = "tracesynth._core", name = "RobotBallVecEnvCore")]
 pub(crate) struct PyContinuousVecEnvCore {
-    inner: ContinuousVecEnv,
-    buffers: VecBuffers<f32, Ix2, f32>,
+    core: VecBinding<ContinuousVecEnv, Ix2>,
 }
 
-#[pymethods]
-impl PyContinuousVecEnvCore {
+vec_env_class!(PyContinuousVecEnvCore, info = "the same as `terminated`", {
     /// Most envs in one vector env.
     #[classattr]
     const MAX_ENVS: usize = MAX_ENVS;
@@ -225,46 +233,24 @@ impl PyContinuousVecEnvCore {
     ) -> PyResult<PyContinuousVecEnvCore> {
         let task = ready(&name, &task_json)?;
         let inner = guard(|| {
-            ContinuousVecEnv::new(&task, TaskSet::standard().world, n).map_err(grid_error)
+            ContinuousVecEnv::new(&task, TaskSet::standard().world, n).map_err(value_error)
         })?;
         Ok(PyContinuousVecEnvCore {
-            buffers: VecBuffers::zeros(py, [n, OBSERVATION_LEN], n),
-            inner,
+            core: VecBinding::new(py, inner, [n, OBSERVATION_LEN], n),
         })
-    }
-
-    /// The buffers: `(obs, rewards, terminated, truncated)`.
-    fn buffers<'py>(&self, py: Python<'py>) -> Bound4<'py, f32, Ix2, f32> {
-        self.buffers.bound(py)
-    }
-
-    /// The info arrays, `(steps, flags)`: per env the steps of its episode; `flags[0]` whether
-    /// the last step reached the goal (the same as `terminated`), `flags[1]` whether it ended the episode.
-    fn info<'py>(&self, py: Python<'py>) -> Info<'py> {
-        self.buffers.info(py)
     }
 
     /// The observation's `(low, high)` bounds, the same for every env.
     #[getter]
     fn observation_bounds(&self) -> Bounds {
-        bounds(&self.inner.envs()[0])
-    }
-
-    /// New episodes everywhere, env `i`'s seed drawn from its stream reseeded with
-    /// `seeds[i]` (`None`: the stream goes on), as a single env's `reset(seed=seeds[i])` draws
-    /// it; writes `obs` and the info arrays.
-    fn reset(&mut self, py: Python<'_>, seeds: Vec<Option<u64>>) -> PyResult<()> {
-        let inner = &mut self.inner;
-        self.buffers.reset(py, |obs| {
-            py.detach(|| guard(|| inner.reset(&seeds, obs).map_err(grid_error)))
-        })
+        bounds(&self.core.inner.envs()[0])
     }
 
     /// Steps every env with its row of `actions`, a float32 array of shape `(n, 3)`, each
     /// number in `[-1, 1]` (checked in Rust before any env steps), with next-step autoreset;
     /// writes the buffers. The GIL is released while the envs step (in parallel from 64).
     fn step(&mut self, py: Python<'_>, actions: PyReadonlyArrayDyn<'_, f32>) -> PyResult<()> {
-        let n = self.inner.envs().len();
+        let n = self.core.inner.envs().len();
         if actions.shape() != [n, 3] {
             return Err(PyValueError::new_err(format!(
                 "actions must have shape ({n}, 3), got {:?}",
@@ -276,31 +262,13 @@ impl PyContinuousVecEnvCore {
             Ok(slice) => slice.to_vec(),
             Err(_) => actions.as_array().iter().copied().collect(),
         };
-        let actions = &actions[..];
-        let write = |inner: &mut ContinuousVecEnv,
-                     obs: &mut [f32],
-                     rewards: &mut [f32],
-                     te: &mut [bool],
-                     tr: &mut [bool]| {
-            py.detach(|| {
-                guard(|| {
-                    inner
-                        .step(actions, obs, rewards, te, tr)
-                        .map_err(grid_error)
-                })
-            })
-        };
-        self.buffers.step(py, &mut self.inner, write, |inner, i| {
-            (inner.envs()[i].steps(), true)
-        })
+        self.core.step(py, &actions)
     }
 
     /// Resets now the envs whose episode ended on the last step (same-step autoreset, as
     /// stable-baselines3 does), writing their first observations into `obs`. Returns how many.
     fn reset_ended(&mut self, py: Python<'_>) -> PyResult<usize> {
-        let inner = &mut self.inner;
-        self.buffers
-            .with_obs(py, |obs| py.detach(|| guard(|| Ok(inner.reset_ended(obs)))))
+        self.core.reset_ended(py)
     }
 
     /// The grid instance of env `i`'s episode: `{"start": state dict, "goal": (x, y)}`.
@@ -315,17 +283,19 @@ impl PyContinuousVecEnvCore {
 
     /// Per env: whether its ball lies, not held, at rest inside the goal cell.
     fn succeeded(&self) -> Vec<bool> {
-        self.inner
+        self.core
+            .inner
             .envs()
             .iter()
             .map(ContinuousEnv::succeeded)
             .collect()
     }
-}
+});
 
 impl PyContinuousVecEnvCore {
     fn env(&self, i: usize) -> PyResult<&ContinuousEnv> {
-        self.inner
+        self.core
+            .inner
             .envs()
             .get(i)
             .ok_or_else(|| PyValueError::new_err(format!("no env {i}")))

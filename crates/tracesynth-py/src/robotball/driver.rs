@@ -1,30 +1,23 @@
-//! Bindings for learning robot-and-ball programs from continuous demonstrations: the
-//! abstraction of trajectories into grid traces, synthesis over grid traces, and the driver
-//! that runs a grid program as a policy in the continuous world.
+//! Learning robot-and-ball programs from continuous demonstrations, from Python: the
+//! abstraction of trajectories into grid traces, and the driver that runs a grid program as
+//! a policy in the continuous world.
 
-use crate::args::{Int, Text};
-use crate::grid_dataset::state_dict;
-use crate::robotball_grid::state_of;
-use crate::{config, guard, limits, result_stats, Overrides};
+use crate::args::Text;
+use crate::errors::guard;
+use crate::robotball::program::parse;
+use crate::robotball::state::state_dict;
 use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
-use tracesynth_engine::{run_config, Example, Problem};
+use pyo3::types::PyDict;
 use tracesynth_grammar::Program;
 use tracesynth_robotball::abstraction::{trace, DEFAULT_MARGIN};
 use tracesynth_robotball::continuous::{sample_of, OBSERVATION_LEN};
 use tracesynth_robotball::controller::{Drive, Driver, Failure};
-use tracesynth_robotball::{GridDomain, GridState, TaskSet, WorldParams};
+use tracesynth_robotball::{GridDomain, TaskSet, WorldParams};
 
 fn world() -> WorldParams {
     TaskSet::standard().world
-}
-
-fn parse(domain: &GridDomain, text: &str) -> PyResult<Program> {
-    domain
-        .parse_tree(text)
-        .map_err(|e| PyValueError::new_err(format!("not a grid program: {e}")))
 }
 
 fn observation(obs: &[f32]) -> PyResult<&[f32]> {
@@ -83,97 +76,6 @@ pub(crate) fn py_abstract_trace<'py>(
         .iter()
         .map(|s| state_dict(py, s))
         .collect()
-}
-
-fn checked(state: GridState) -> PyResult<GridState> {
-    let inside = |c: (u8, u8)| c.0 < state.size && c.1 < state.size;
-    if state.size < 2 || !inside(state.robot) || !inside(state.ball) {
-        return Err(PyValueError::new_err(format!(
-            "a state off its grid: {state:?}"
-        )));
-    }
-    if state.holds && state.ball != state.robot {
-        return Err(PyValueError::new_err(format!(
-            "a held ball is on the robot's cell: {state:?}"
-        )));
-    }
-    Ok(state)
-}
-
-/// Searches the grid DSL for a program that reproduces grid traces (lists of state dicts,
-/// from `abstract_trace`), matched `"exact"`ly (every trace) or on their `"output"`s. The
-/// other arguments are `synthesize`'s; the GIL is released while it runs. Returns the program
-/// text, or `None`, and the search's stats.
-#[pyfunction(name = "grid_synthesize")]
-#[pyo3(signature = (traces, r#match=Text::from("exact"), config=None, budget=Int::Value(1_000_000), max_depth=Int::Value(9), max_size=Int::Value(18), time_limit=None, equivalence=None))]
-#[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
-pub(crate) fn py_grid_synthesize(
-    py: Python<'_>,
-    traces: Vec<Vec<Bound<'_, PyDict>>>,
-    r#match: Text,
-    config: Option<&Bound<'_, PyAny>>,
-    budget: Int,
-    max_depth: Int,
-    max_size: Int,
-    time_limit: Option<f64>,
-    equivalence: Option<&Bound<'_, PyAny>>,
-) -> PyResult<(Option<String>, Py<PyAny>)> {
-    let mode = crate::match_mode(&r#match)?;
-    let examples = traces
-        .iter()
-        .map(|t| {
-            let trace = t
-                .iter()
-                .map(|d| state_of(d).and_then(checked))
-                .collect::<PyResult<Vec<_>>>()?;
-            match (trace.first(), trace.last()) {
-                (Some(&input), Some(&output)) => Ok(Example {
-                    input,
-                    output,
-                    trace,
-                }),
-                _ => Err(PyValueError::new_err("a trace holds at least its start")),
-            }
-        })
-        .collect::<PyResult<Vec<_>>>()?;
-    if examples.is_empty() {
-        return Err(PyValueError::new_err("synthesis needs at least one trace"));
-    }
-    let overrides = Overrides::of(None, None, None, None, equivalence)?;
-    let config = overrides.apply(self::config(config)?)?;
-    if config.prior.is_some() {
-        return Err(PyValueError::new_err(format!(
-            "{} needs a prior, which grid traces do not come with; use a prior-free configuration",
-            config.name
-        )));
-    }
-    let limits = limits(budget, max_depth, max_size, time_limit)?;
-    let domain = GridDomain::new();
-    let problem = Problem::new(examples, mode);
-    let result = py
-        .detach(|| guard(|| Ok(run_config(&domain, &problem, &config, None, &limits))))?
-        .map_err(|e| PyValueError::new_err(e.to_string()))?;
-    let program = result.program.as_ref().map(|p| domain.print(p));
-    Ok((program, result_stats(py, &result, &config)?))
-}
-
-/// Runs a grid program from a state: the trace (state dicts) and whether it ended (`False`
-/// when a `WHILE` ran past its cap or the run past its primitive budget).
-#[pyfunction(name = "grid_execute")]
-pub(crate) fn py_grid_execute<'py>(
-    py: Python<'py>,
-    program: Text,
-    state: &Bound<'py, PyDict>,
-) -> PyResult<(Bound<'py, PyList>, bool)> {
-    let domain = GridDomain::new();
-    let program = parse(&domain, program.get("program")?)?;
-    let run = tracesynth_robotball::execute(&domain, &program, &checked(state_of(state)?)?);
-    let states = run
-        .trace
-        .iter()
-        .map(|s| state_dict(py, s))
-        .collect::<PyResult<Vec<_>>>()?;
-    Ok((PyList::new(py, states)?, run.finished))
 }
 
 /// A grid program driving the continuous robot of `RobotBall-v0`: each primitive a

@@ -1,17 +1,17 @@
-//! The Karel environment's Rust core from Python; the Gymnasium classes in
-//! `tracesynth.envs` wrap these.
+//! The Karel environment's Rust core from Python: one env, a vector of them, and the shipped
+//! tasks; the Gymnasium classes in `tracesynth.envs` wrap these.
 
 use crate::args::Text;
-use crate::buffers::{Bound4, Info, VecBuffers};
-use crate::{guard, value_error, PyWorld};
+use crate::env::vector::{vec_core, vec_env_class, VecBinding};
+use crate::errors::{guard, value_error};
+use crate::karel::world::PyWorld;
 use numpy::ndarray::Ix4;
-use numpy::{IntoPyArray, PyArray3, PyArrayMethods, PyReadonlyArray1, PyUntypedArrayMethods};
+use numpy::{IntoPyArray, PyArray3, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use std::sync::Arc;
 use tracesynth_karel::{
-    Action, Dataset, KarelEnv, KarelVecEnv, ProgramCursor, ReadyTask, Task, TaskSet, World,
-    IDLE_ACTION,
+    Dataset, KarelEnv, KarelError, KarelVecEnv, ReadyTask, Task, TaskSet, IDLE_ACTION,
 };
 
 /// What an action error adds when an env without the idle action is given it (action 5).
@@ -193,7 +193,7 @@ impl PyEnvCore {
     /// canvas its observations are padded to), with the bag's strip under a finite bag;
     /// `cell` pixels per cell (drawn as at least 14; at most `MAX_CELL_PIXELS`, 256, and a
     /// frame of at most `MAX_FRAME_BYTES`, 256 MiB: a `ValueError` otherwise).
-    #[pyo3(signature = (cell=tracesynth_karel::CELL_PIXELS))]
+    #[pyo3(signature = (cell=tracesynth_karel::CELL_PIXELS), text_signature = "($self, cell=32)")]
     fn render_rgb<'py>(&self, py: Python<'py>, cell: usize) -> PyResult<Bound<'py, PyArray3<u8>>> {
         let (world, bag) = (self.inner.world(), self.inner.task().semantics.bag);
         let (h, w) = tracesynth_karel::frame_size(world, bag, cell).map_err(value_error)?;
@@ -210,20 +210,28 @@ impl PyEnvCore {
     }
 }
 
+vec_core!(
+    KarelVecEnv,
+    u8,
+    f64,
+    u8,
+    KarelError,
+    |env: &KarelEnv| (env.steps(), env.succeeded()),
+    reset_ended
+);
+
 /// `n` Karel envs stepped together in Rust:
 /// `KarelVecEnvCore(name, task_json, n, canvas=None, idle_action=False)`. `reset` and `step`
 /// write into arrays the core owns (`obs`, `rewards`, `terminated`, `truncated`, and the info
 /// arrays `steps`, `success`), overwritten by the next call.
 #[pyclass(module = "tracesynth._core", name = "KarelVecEnvCore")]
 pub(crate) struct PyVecEnvCore {
-    inner: KarelVecEnv,
-    buffers: VecBuffers<u8, Ix4, f64>,
+    core: VecBinding<KarelVecEnv, Ix4>,
     /// The number of action indices: 5 primitives, and idle when offered.
     actions: u8,
 }
 
-#[pymethods]
-impl PyVecEnvCore {
+vec_env_class!(PyVecEnvCore, info = "terminated without a crash", {
     /// Most envs in one vector env.
     #[classattr]
     const MAX_ENVS: usize = tracesynth_karel::MAX_ENVS;
@@ -245,30 +253,8 @@ impl PyVecEnvCore {
         let inner = KarelVecEnv::new(ready(&name, &task_json)?, n, canvas).map_err(value_error)?;
         let (c, h, w) = inner.envs()[0].observation_shape();
         Ok(PyVecEnvCore {
-            buffers: VecBuffers::zeros(py, [n, c, h, w], n),
-            inner,
+            core: VecBinding::new(py, inner, [n, c, h, w], n),
             actions: 5 + u8::from(idle_action),
-        })
-    }
-
-    /// The info arrays, `(steps, flags)`: per env the steps of its episode; `flags[0]` whether
-    /// the last step reached the goal (terminated without a crash), `flags[1]` whether it ended the episode.
-    fn info<'py>(&self, py: Python<'py>) -> Info<'py> {
-        self.buffers.info(py)
-    }
-
-    /// The buffers: `(obs, rewards, terminated, truncated)`.
-    fn buffers<'py>(&self, py: Python<'py>) -> Bound4<'py, u8, Ix4, f64> {
-        self.buffers.bound(py)
-    }
-
-    /// New episodes everywhere, env `i`'s seed drawn from its stream reseeded with
-    /// `seeds[i]` (`None`: the stream goes on), as a single env's `reset(seed=seeds[i])` draws
-    /// it; writes `obs` and the info arrays.
-    fn reset(&mut self, py: Python<'_>, seeds: Vec<Option<u64>>) -> PyResult<()> {
-        let inner = &mut self.inner;
-        self.buffers.reset(py, |obs| {
-            py.detach(|| guard(|| inner.reset(&seeds, obs).map_err(value_error)))
         })
     }
 
@@ -276,7 +262,7 @@ impl PyVecEnvCore {
     /// action), next-step autoreset; writes the buffers and the info arrays. The GIL is
     /// released.
     fn step(&mut self, py: Python<'_>, actions: PyReadonlyArray1<'_, i64>) -> PyResult<()> {
-        let (n, count) = (self.inner.envs().len(), self.actions);
+        let (n, count) = (self.core.inner.envs().len(), self.actions);
         let actions: Vec<u8> = actions
             .as_array()
             .iter()
@@ -289,32 +275,13 @@ impl PyVecEnvCore {
                 let hint = if idled { IDLE_HINT } else { "" };
                 PyValueError::new_err(format!("actions must be {n} integers in 0..{count}{hint}"))
             })?;
-        let actions = &actions[..];
-        let write = |inner: &mut KarelVecEnv,
-                     obs: &mut [u8],
-                     rewards: &mut [f64],
-                     te: &mut [bool],
-                     tr: &mut [bool]| {
-            py.detach(|| {
-                guard(|| {
-                    inner
-                        .step(actions, obs, rewards, te, tr)
-                        .map_err(value_error)
-                })
-            })
-        };
-        self.buffers.step(py, &mut self.inner, write, |inner, i| {
-            let env = &inner.envs()[i];
-            (env.steps(), env.succeeded())
-        })
+        self.core.step(py, &actions)
     }
 
     /// Resets the envs whose episode ended on the last step (same-step autoreset); writes
     /// their new observations into `obs`. Returns how many.
     fn reset_ended(&mut self, py: Python<'_>) -> PyResult<usize> {
-        let inner = &mut self.inner;
-        self.buffers
-            .with_obs(py, |obs| py.detach(|| guard(|| Ok(inner.reset_ended(obs)))))
+        self.core.reset_ended(py)
     }
 
     /// The world of env `i`.
@@ -330,152 +297,14 @@ impl PyVecEnvCore {
             inner: self.env(i)?.goal().clone(),
         })
     }
-}
-
-/// The action index of a program's next step from `world`; when the program finishes, `done`
-/// is set and the program restarts (`restart`) or idles.
-fn next_index(
-    cursor: &mut ProgramCursor,
-    done: &mut bool,
-    restart: bool,
-    world: &World,
-) -> PyResult<i64> {
-    let mut action = cursor.next_action(world);
-    if action.is_none() {
-        *done = true;
-        if !restart {
-            return Ok(i64::from(IDLE_ACTION));
-        }
-        cursor.restart();
-        action = cursor.next_action(world);
-    }
-    let action = action.ok_or_else(|| {
-        PyValueError::new_err(
-            "the program performs no action from this state, even started anew; \
-             a policy must act, so the episode cannot go on under it",
-        )
-    })?;
-    Ok(Action::ALL
-        .iter()
-        .position(|&a| a == action)
-        .expect("a primitive") as i64)
-}
+});
 
 impl PyVecEnvCore {
     fn env(&self, i: usize) -> PyResult<&KarelEnv> {
-        self.inner
+        self.core
+            .inner
             .envs()
             .get(i)
             .ok_or_else(|| PyValueError::new_err(format!("no env {i}")))
-    }
-}
-
-/// A program run as a policy, one primitive per env step, for a batch of envs:
-/// `ProgramPolicyCore(program, semantics="thesis", on_end="idle")`. Each env has its own
-/// place in the program; conditions are evaluated on the world its observation shows. A
-/// program that has finished idles (action `IDLE_ACTION`, 5) until its episode ends, or, with
-/// `on_end="restart"`, starts again from the top.
-#[pyclass(module = "tracesynth._core", name = "ProgramPolicyCore")]
-pub(crate) struct PyPolicyCore {
-    code: Vec<tracesynth_karel::Op>,
-    semantics: tracesynth_karel::Semantics,
-    cursors: Vec<ProgramCursor>,
-    /// Per env: whether its program has finished at least once since its episode began.
-    finished: Vec<bool>,
-    /// What a finished program does: restart (`true`) or idle.
-    restart: bool,
-}
-
-#[pymethods]
-impl PyPolicyCore {
-    #[new]
-    #[pyo3(signature = (program, semantics=Text::from("thesis"), on_end=Text::from("idle")))]
-    fn new(program: &crate::PyProgram, semantics: Text, on_end: Text) -> PyResult<PyPolicyCore> {
-        let semantics = crate::semantics(semantics.get("semantics")?)?;
-        let restart = match on_end.get("on_end")? {
-            "idle" => false,
-            "restart" => true,
-            other => {
-                return Err(PyValueError::new_err(format!(
-                    "on_end must be 'idle' or 'restart'; got {other:?}"
-                )))
-            }
-        };
-        let code = program.inner.compile();
-        ProgramCursor::new(code.clone(), &semantics).map_err(value_error)?;
-        if code.is_empty() {
-            return Err(PyValueError::new_err("an empty program performs no action"));
-        }
-        Ok(PyPolicyCore {
-            code,
-            semantics,
-            cursors: Vec::new(),
-            finished: Vec::new(),
-            restart,
-        })
-    }
-
-    /// The action of each env for a batch of observations `(N, C, H, W)`; envs whose
-    /// `episode_start` is true begin the program anew.
-    #[pyo3(signature = (obs, episode_start=None))]
-    fn act(
-        &mut self,
-        py: Python<'_>,
-        obs: numpy::PyReadonlyArray4<'_, u8>,
-        episode_start: Option<Vec<bool>>,
-    ) -> PyResult<Vec<i64>> {
-        let shape = obs.shape().to_vec();
-        let (n, c, h, w) = (shape[0], shape[1], shape[2], shape[3]);
-        let flat = obs
-            .as_slice()
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        if self.cursors.len() != n {
-            let cursor =
-                ProgramCursor::new(self.code.clone(), &self.semantics).map_err(value_error)?;
-            self.cursors = vec![cursor; n];
-            self.finished = vec![false; n];
-        }
-        if let Some(starts) = &episode_start {
-            if starts.len() != n {
-                return Err(PyValueError::new_err(format!(
-                    "episode_start has {} flags for {n} observations",
-                    starts.len()
-                )));
-            }
-            for (i, _) in starts.iter().enumerate().filter(|(_, &s)| s) {
-                self.cursors[i].restart();
-                self.finished[i] = false;
-            }
-        }
-        let size = c * h * w;
-        let (cursors, finished, restart) = (&mut self.cursors, &mut self.finished, self.restart);
-        py.detach(|| {
-            guard(|| {
-                cursors
-                    .iter_mut()
-                    .zip(finished.iter_mut())
-                    .zip(flat.chunks_exact(size))
-                    .map(|((cursor, done), one)| {
-                        if *done && !restart {
-                            return Ok(i64::from(IDLE_ACTION));
-                        }
-                        let world = World::from_observation(one, (c, h, w)).map_err(value_error)?;
-                        next_index(cursor, done, restart, &world)
-                    })
-                    .collect()
-            })
-        })
-    }
-
-    /// Per env: whether its program has finished since its episode began.
-    #[getter]
-    fn finished(&self) -> Vec<bool> {
-        self.finished.clone()
-    }
-
-    /// Every env begins the program anew.
-    fn reset(&mut self) {
-        self.cursors.iter_mut().for_each(ProgramCursor::restart);
-        self.finished.fill(false);
     }
 }

@@ -1,18 +1,18 @@
-//! The robot-and-ball grid env's Rust core from Python; `tracesynth.grid.RobotBallGridEnv`
-//! wraps it.
+//! The robot-and-ball grid env's Rust core from Python, one env and a vector of them;
+//! `tracesynth.grid.RobotBallGridEnv` wraps it.
 
-use crate::args::Text;
-use crate::buffers::{contiguous, Bound4, Info, VecBuffers};
-use crate::grid_dataset::{grid_error, state_dict};
-use crate::guard;
+use crate::env::buffers::contiguous;
+use crate::env::vector::{vec_core, vec_env_class, VecBinding};
+use crate::errors::{guard, value_error};
+use crate::robotball::state::{cell, refused, state_dict, state_of};
 use numpy::ndarray::Ix2;
 use numpy::{IntoPyArray, PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use tracesynth_robotball::{
-    grid_domain, program_actions, render_ascii, render_rgb, Episode, GridEnv, GridReward,
-    GridState, GridVecEnv, Primitive, Task, GRID_OBSERVATION_LEN, MAX_GRID_ENVS,
+    render_ascii, render_rgb, Episode, GridEnv, GridReward, GridVecEnv, Primitive, RobotBallError,
+    Task, GRID_OBSERVATION_LEN, MAX_GRID_ENVS,
 };
 
 /// The step limit of random and fixed episodes when none is given.
@@ -20,55 +20,6 @@ const DEFAULT_MAX_STEPS: u32 = 100;
 
 /// The sides of random episodes when none are given.
 const DEFAULT_SIZES: (u8, u8) = (4, 8);
-
-/// At most this many characters of a bad value's `repr` are quoted in an error.
-const QUOTED_CHARS: usize = 40;
-
-/// A `ValueError`: `what` must be `allowed`, quoting at most [`QUOTED_CHARS`] of `value`.
-fn refused(value: &Bound<'_, PyAny>, what: &str, allowed: &str) -> PyErr {
-    let repr = value.repr().map_or_else(|_| "?".into(), |r| r.to_string());
-    let quoted: String = repr.chars().take(QUOTED_CHARS).collect();
-    let more = if quoted.len() < repr.len() { "..." } else { "" };
-    PyValueError::new_err(format!("{what} must be {allowed}; got {quoted}{more}"))
-}
-
-/// A grid coordinate or side: a whole number in `0..=255`.
-fn coordinate(value: &Bound<'_, PyAny>, what: &str) -> PyResult<u8> {
-    value
-        .extract()
-        .map_err(|_| refused(value, what, "a whole number in 0..=255"))
-}
-
-/// A cell from any sequence of two whole numbers in `0..=255`.
-fn cell(value: &Bound<'_, PyAny>, what: &str) -> PyResult<(u8, u8)> {
-    let pair: Vec<u8> = value
-        .extract()
-        .map_err(|_| refused(value, what, "a cell (x, y) of whole numbers in 0..=255"))?;
-    match pair[..] {
-        [x, y] => Ok((x, y)),
-        _ => Err(refused(value, what, "a cell (x, y)")),
-    }
-}
-
-/// A state from a dict with `robot` and `ball` as `(x, y)`, `size`, and optionally `holds`.
-pub(crate) fn state_of(d: &Bound<'_, PyDict>) -> PyResult<GridState> {
-    let get = |key: &str| {
-        d.get_item(key)?
-            .ok_or_else(|| PyValueError::new_err(format!("a state needs {key:?}")))
-    };
-    let holds = match d.get_item("holds")? {
-        Some(h) => h
-            .extract()
-            .map_err(|_| refused(&h, "holds", "True or False"))?,
-        None => false,
-    };
-    Ok(GridState {
-        robot: cell(&get("robot")?, "robot")?,
-        ball: cell(&get("ball")?, "ball")?,
-        holds,
-        size: coordinate(&get("size")?, "size")?,
-    })
-}
 
 fn primitive(action: i64) -> PyResult<Primitive> {
     tracesynth_robotball::primitive(action)
@@ -128,7 +79,7 @@ impl Config<'_, '_> {
             (None, None, Some((name, json))) => {
                 let task: Task = serde_json::from_str(&json)
                     .map_err(|e| PyValueError::new_err(format!("task {name:?}: {e}")))?;
-                let mut ready = guard(|| task.ready(&name).map_err(grid_error))?;
+                let mut ready = guard(|| task.ready(&name).map_err(value_error))?;
                 if let Some(m) = max_steps {
                     ready.task.max_steps.grid = m;
                 }
@@ -144,14 +95,14 @@ impl Config<'_, '_> {
                     start: state_of(start)?,
                     goal: cell(goal, "goal")?,
                 };
-                episode.check().map_err(grid_error)?;
+                episode.check().map_err(value_error)?;
                 let limit = max_steps.unwrap_or(DEFAULT_MAX_STEPS);
                 GridEnv::fixed(episode, limit, self.reward)
             }
             (None, None, None) => {
                 let sizes = cell(self.sizes, "sizes")?;
                 let limit = max_steps.unwrap_or(DEFAULT_MAX_STEPS);
-                GridEnv::random(sizes, limit, self.reward).map_err(grid_error)?
+                GridEnv::random(sizes, limit, self.reward).map_err(value_error)?
             }
             _ => {
                 return Err(PyValueError::new_err(
@@ -178,7 +129,7 @@ pub(crate) struct PyGridEnvCore {
 #[pymethods]
 impl PyGridEnvCore {
     #[new]
-    #[pyo3(signature = (start=None, goal=None, sizes=None, max_steps=None, goal_reward=1.0, step_reward=-0.01, shaping=0.1, task=None))]
+    #[pyo3(signature = (start=None, goal=None, sizes=None, max_steps=None, goal_reward=1.0, step_reward=-0.01, shaping=0.1, task=None), text_signature = "(start=None, goal=None, sizes=None, max_steps=None, goal_reward=1.0, step_reward=-0.01, shaping=0.1, task=None)")]
     #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
     fn new<'py>(
         py: Python<'py>,
@@ -273,23 +224,30 @@ impl PyGridEnvCore {
     }
 }
 
+vec_core!(
+    GridVecEnv,
+    i64,
+    f64,
+    i64,
+    RobotBallError,
+    |env: &GridEnv| (env.steps(), true)
+);
+
 /// `n` grid envs stepped together in Rust: `RobotBallGridVecEnvCore(n, ...)`, the other
 /// arguments those of `RobotBallGridCore`. `reset` and `step` write into arrays the core owns
 /// (`obs` `(n, 8)` int64, `rewards`, `terminated`, `truncated`), overwritten by the next call.
 #[pyclass(module = "tracesynth._core", name = "RobotBallGridVecEnvCore")]
 pub(crate) struct PyGridVecEnvCore {
-    inner: GridVecEnv,
-    buffers: VecBuffers<i64, Ix2, f64>,
+    core: VecBinding<GridVecEnv, Ix2>,
 }
 
-#[pymethods]
-impl PyGridVecEnvCore {
+vec_env_class!(PyGridVecEnvCore, info = "the same as `terminated`", {
     /// Most envs in one vector env.
     #[classattr]
     const MAX_ENVS: usize = MAX_GRID_ENVS;
 
     #[new]
-    #[pyo3(signature = (n, start=None, goal=None, sizes=None, max_steps=None, goal_reward=1.0, step_reward=-0.01, shaping=0.1, task=None))]
+    #[pyo3(signature = (n, start=None, goal=None, sizes=None, max_steps=None, goal_reward=1.0, step_reward=-0.01, shaping=0.1, task=None), text_signature = "(n, start=None, goal=None, sizes=None, max_steps=None, goal_reward=1.0, step_reward=-0.01, shaping=0.1, task=None)")]
     #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
     fn new<'py>(
         py: Python<'py>,
@@ -314,64 +272,30 @@ impl PyGridVecEnvCore {
             shaping,
             task,
         )?;
-        let inner = GridVecEnv::new(one.inner, n).map_err(grid_error)?;
+        let inner = GridVecEnv::new(one.inner, n).map_err(value_error)?;
         Ok(PyGridVecEnvCore {
-            buffers: VecBuffers::zeros(py, [n, GRID_OBSERVATION_LEN], n),
-            inner,
+            core: VecBinding::new(py, inner, [n, GRID_OBSERVATION_LEN], n),
         })
     }
 
     /// The largest grid side an episode can have.
     #[getter]
     fn max_side(&self) -> u8 {
-        self.inner.envs()[0].max_side()
-    }
-
-    /// The buffers: `(obs, rewards, terminated, truncated)`.
-    fn buffers<'py>(&self, py: Python<'py>) -> Bound4<'py, i64, Ix2, f64> {
-        self.buffers.bound(py)
-    }
-
-    /// The info arrays, `(steps, flags)`: per env the steps of its episode; `flags[0]` whether
-    /// the last step reached the goal (the same as `terminated`), `flags[1]` whether it ended the episode.
-    fn info<'py>(&self, py: Python<'py>) -> Info<'py> {
-        self.buffers.info(py)
-    }
-
-    /// New episodes everywhere, env `i`'s seed drawn from its stream reseeded with
-    /// `seeds[i]` (`None`: the stream goes on), as a single env's `reset(seed=seeds[i])` draws
-    /// it; writes `obs` and the info arrays.
-    fn reset(&mut self, py: Python<'_>, seeds: Vec<Option<u64>>) -> PyResult<()> {
-        let inner = &mut self.inner;
-        self.buffers.reset(py, |obs| {
-            guard(|| inner.reset(&seeds, obs).map_err(grid_error))
-        })
+        self.core.inner.envs()[0].max_side()
     }
 
     /// Steps every env with its action (a 1-D int64 array of `0..6`, checked before any env
     /// steps), next-step autoreset; writes the buffers.
     fn step(&mut self, py: Python<'_>, actions: PyReadonlyArray1<'_, i64>) -> PyResult<()> {
-        let actions = actions.as_slice().map_err(contiguous)?;
-        let write = |inner: &mut GridVecEnv,
-                     obs: &mut [i64],
-                     rewards: &mut [f64],
-                     te: &mut [bool],
-                     tr: &mut [bool]| {
-            guard(|| {
-                inner
-                    .step(actions, obs, rewards, te, tr)
-                    .map_err(grid_error)
-            })
-        };
-        self.buffers.step(py, &mut self.inner, write, |inner, i| {
-            (inner.envs()[i].steps(), true)
-        })
+        let actions = actions.as_slice().map_err(contiguous)?.to_vec();
+        self.core.step(py, &actions)
     }
 
     /// The seed of env `i`'s episode: a `RobotBallGridCore` reset with it plays the same
     /// episode.
     fn episode_seed(&self, i: usize) -> PyResult<u64> {
-        self.inner
+        self.core
+            .inner
             .episode_seed(i)
             .ok_or_else(|| PyValueError::new_err(format!("no env {i}")))
     }
@@ -379,36 +303,11 @@ impl PyGridVecEnvCore {
     /// The state of env `i`, as a dict.
     fn state<'py>(&self, py: Python<'py>, i: usize) -> PyResult<Bound<'py, PyDict>> {
         let env = self
+            .core
             .inner
             .envs()
             .get(i)
             .ok_or_else(|| PyValueError::new_err(format!("no env {i}")))?;
         state_dict(py, env.state())
     }
-}
-
-/// The actions (indices into the primitives) that `program`, grid DSL text, performs from
-/// `state` (a dict), leaving out those that change nothing: the program as an open-loop
-/// policy. `ValueError` when the program does not parse or the state is outside its grid.
-#[pyfunction(name = "grid_program_actions")]
-pub(crate) fn py_grid_program_actions(
-    program: Text,
-    state: &Bound<'_, PyDict>,
-) -> PyResult<Vec<usize>> {
-    let tree = grid_domain()
-        .parse_tree(program.get("program")?)
-        .map_err(PyValueError::new_err)?;
-    let start = state_of(state)?;
-    Episode {
-        start,
-        goal: start.ball,
-    }
-    .check()
-    .map_err(grid_error)?;
-    guard(|| {
-        Ok(program_actions(grid_domain(), &tree, &start)
-            .into_iter()
-            .map(|p| p as usize)
-            .collect())
-    })
-}
+});

@@ -1,0 +1,187 @@
+//! Grid benchmark datasets from Python: `GridDataset` (generate, load, save), `GridProblem`,
+//! and `grid_bench`, the engine's resumable runner over them.
+
+use crate::args::{ints, Int, PathArg, Text};
+use crate::dataset::bench::{bench_function, checked, progress_line, rows};
+use crate::dataset::{dataset_class, problem_class};
+use crate::errors::{guard, value_error};
+use crate::pickle::{only_problem, reduce_to};
+use crate::robotball::state::state_dict;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use tracesynth_engine::BenchPrior;
+use tracesynth_robotball::{generate_grid, grid_domain, GridDataset, GridGenerator, GridProblem};
+
+/// A set of robot-and-ball grid benchmark problems in the versioned JSON format
+/// (`envs/robotball/grid-dataset.schema.json`).
+#[pyclass(module = "tracesynth._core", name = "GridDataset", frozen, eq)]
+#[derive(PartialEq)]
+pub(crate) struct PyGridDataset {
+    inner: GridDataset,
+}
+
+/// One grid problem: demonstrations of a reference program, and held-out worlds. States are
+/// dicts (`robot`, `ball`, `holds`, `size`).
+#[pyclass(module = "tracesynth._core", name = "GridProblem", frozen, eq)]
+#[derive(PartialEq)]
+pub(crate) struct PyGridProblem {
+    inner: GridProblem,
+}
+
+/// The one-problem set a pickled problem is written as.
+fn one_problem(problem: GridProblem) -> GridDataset {
+    GridDataset {
+        generator: None,
+        problems: vec![problem],
+    }
+}
+
+dataset_class!(PyGridDataset(GridDataset) of PyGridProblem, "GridDataset", {
+    /// Generates a dataset; every argument is a generator parameter and the defaults make the
+    /// shipped standard set. Parallel, GIL released, deterministic for `seed` whatever the
+    /// thread count.
+    #[staticmethod]
+    #[pyo3(signature = (*, depths=ints(&[7, 8, 9]), per_depth=Int::Value(50), worlds=Int::Value(5), held_out=Int::Value(5), sizes=(Int::Value(4), Int::Value(8)), max_actions=Int::Value(20), carry=true, max_size=Int::Value(18), seed=Int::Value(0), max_attempts=Int::Value(2_000_000)), text_signature = "(*, depths=[7, 8, 9], per_depth=50, worlds=5, held_out=5, sizes=(4, 8), max_actions=20, carry=True, max_size=18, seed=0, max_attempts=2000000)")]
+    #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
+    fn generate(
+        py: Python<'_>,
+        depths: Vec<Int>,
+        per_depth: Int,
+        worlds: Int,
+        held_out: Int,
+        sizes: (Int, Int),
+        max_actions: Int,
+        carry: bool,
+        max_size: Int,
+        seed: Int,
+        max_attempts: Int,
+    ) -> PyResult<PyGridDataset> {
+        let params = GridGenerator {
+            depths: Int::get_all(&depths, "depths", 0..=usize::MAX)?,
+            per_depth: per_depth.get("per_depth")?,
+            worlds: worlds.get("worlds")?,
+            held_out: held_out.get("held_out")?,
+            sizes: (
+                sizes.0.get("sizes' minimum")?,
+                sizes.1.get("sizes' maximum")?,
+            ),
+            max_actions: max_actions.get("max_actions")?,
+            carry,
+            max_size: max_size.get("max_size")?,
+            seed: seed.get("seed")?,
+            max_attempts: max_attempts.get("max_attempts")?,
+        };
+        let inner = py.detach(|| guard(|| generate_grid(&params).map_err(value_error)))?;
+        Ok(PyGridDataset { inner })
+    }
+
+    /// The standard set shipped with tracesynth (`envs/robotball/grid-benchmark.json`): 150
+    /// problems, 50 at each of depths 7, 8 and 9, made by the generator's defaults.
+    #[staticmethod]
+    fn standard(py: Python<'_>) -> PyResult<PyGridDataset> {
+        let inner = py.detach(|| guard(|| Ok(GridDataset::standard())))?;
+        Ok(PyGridDataset { inner })
+    }
+
+});
+
+problem_class!(
+    PyGridProblem(GridDataset),
+    "GridProblem",
+    one = one_problem,
+    text = GridProblem::program_text,
+    {
+        /// The reference program's text in the grid DSL.
+        #[getter]
+        fn program(&self) -> String {
+            self.inner.program_text()
+        }
+
+        /// The demonstrations: `(input, trace, output)` triples of state dicts.
+        #[getter]
+        fn examples<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyAny>>> {
+            self.inner
+                .examples
+                .iter()
+                .map(|e| {
+                    let trace = e
+                        .trace
+                        .iter()
+                        .map(|s| state_dict(py, s))
+                        .collect::<PyResult<Vec<_>>>()?;
+                    let triple = (state_dict(py, &e.input)?, trace, state_dict(py, &e.output)?);
+                    Ok(triple.into_pyobject(py)?.into_any())
+                })
+                .collect()
+        }
+
+        /// The held-out worlds with the reference output on each: `(input, output)` pairs.
+        #[getter]
+        fn held_out<'py>(
+            &self,
+            py: Python<'py>,
+        ) -> PyResult<Vec<(Bound<'py, PyDict>, Bound<'py, PyDict>)>> {
+            self.inner
+                .held_out
+                .iter()
+                .map(|h| Ok((state_dict(py, &h.input)?, state_dict(py, &h.output)?)))
+                .collect()
+        }
+
+        /// The fraction of held-out worlds on which `program` (grid DSL text) ends in the
+        /// reference output (`None` without held-out worlds); `ValueError` if it does not parse.
+        fn transfer(&self, py: Python<'_>, program: Text) -> PyResult<Option<f64>> {
+            let tree = grid_domain()
+                .parse_tree(program.get("program")?)
+                .map_err(PyValueError::new_err)?;
+            py.detach(|| guard(|| Ok(self.inner.transfer(&tree))))
+        }
+    }
+);
+
+bench_function! {
+    /// Runs configurations over a grid dataset in parallel, appending one JSON row per (problem,
+    /// configuration) to `out` and resuming from what `out` holds; rows have the format of
+    /// `bench`'s. Arguments as `bench`'s, with the grid's limits by default (programs of depth at
+    /// most 9 and at most 18 nodes, as the shipped set has). The HYSYNTH rows take
+    /// `prior="stand-in"`; LLM samples are Karel-only. Returns every row of `out` as a dict. The
+    /// GIL is released.
+    py_grid_bench = "grid_bench"(PyGridDataset), max_depth = 9, max_size = 18,
+    text_signature = "(dataset, configs, out, *, budget=100000, max_depth=9, max_size=18, time_limit=None, beam=None, tie_seed=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, progress=True)",
+    |py, dataset, args| {
+        if args.prior_samples.is_some() {
+            return Err(PyValueError::new_err(
+                "LLM samples are Karel-only: the grid domain's HYSYNTH rows take prior=\"stand-in\"",
+            ));
+        }
+        let out = args.out.get("out")?;
+        let stand_in = args.stand_in()?;
+        let prior = match Text::get_opt(&args.prior, "prior")? {
+            None => None,
+            Some("stand-in") => Some(checked(stand_in)?),
+            Some(other) => {
+                return Err(PyValueError::new_err(format!(
+                    "prior must be \"stand-in\" on the grid domain, got {other:?}"
+                )))
+            }
+        };
+        let (configs, limits) = args.searches()?;
+        let show = progress_line(args.progress);
+        let prior = prior.as_ref().map(|p| p as &dyn BenchPrior<GridProblem>);
+        let found = py.detach(|| {
+            guard(|| {
+                tracesynth_engine::run_bench(
+                    &dataset.inner.problems,
+                    &configs,
+                    &limits,
+                    prior,
+                    out,
+                    &show,
+                )
+                .map_err(value_error)
+            })
+        })?;
+        rows(py, &found)
+    }
+}
