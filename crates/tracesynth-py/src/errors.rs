@@ -22,6 +22,14 @@ pub(crate) fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
     })
 }
 
+/// Runs `f`, which cannot fail but for a bug, under [`guard`].
+pub(crate) fn guarded(f: impl FnOnce()) -> PyResult<()> {
+    guard(|| {
+        f();
+        Ok(())
+    })
+}
+
 /// A domain's error (bad input) as `ValueError` with its message.
 pub(crate) fn value_error(e: impl Display) -> PyErr {
     PyValueError::new_err(e.to_string())

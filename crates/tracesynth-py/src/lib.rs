@@ -5,16 +5,16 @@
 //! modules follow the Python API's areas, each adding its classes to the one flat module
 //! `tracesynth._core` with a `register` function, so this file only assembles them:
 //!
-//! - [`karel`]: worlds, programs, runs; [`synthesis`]: problems, configurations, results;
-//! - [`dataset`]: the benchmark datasets of every domain and their bench runners;
-//! - [`env`]: the Karel envs and the vector-env core every domain's vector env shares;
-//! - [`robotball`]: grid states, programs and envs, the continuous world and its driver;
-//! - [`prior`]: HYSYNTH priors from LLM answers; [`leaps`]: the LEAPS tasks' evaluation.
+//! - `karel`: worlds, programs, runs; `synthesis`: problems, configurations, results;
+//! - `dataset`: the benchmark datasets of every domain and their bench runners;
+//! - `env`: the Karel envs and the vector-env core every domain's vector env shares;
+//! - `robotball`: grid states, programs and envs, the continuous world and its driver;
+//! - `prior`: HYSYNTH priors from LLM answers; `leaps`: the LEAPS tasks' evaluation.
 //!
-//! Every entry point runs under [`errors::guard`], so a Rust panic (a bug) arrives as a
+//! Every entry point runs under `errors::guard`, so a Rust panic (a bug) arrives as a
 //! `RuntimeError` naming it rather than unwinding into the interpreter; bad input arrives as
 //! `ValueError` with the Rust error's message. Integer, text and path parameters go through
-//! [`args`], so that a bad value's error names its argument. `python/tracesynth/_core.pyi`
+//! `args`, so that a bad value's error names its argument. `python/tracesynth/_core.pyi`
 //! types all of it, and `tests/test_stubs.py` keeps the stubs and the real signatures true.
 
 mod args;

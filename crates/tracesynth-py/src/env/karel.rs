@@ -3,7 +3,7 @@
 
 use crate::args::Text;
 use crate::env::vector::{vec_core, vec_env_class, VecBinding};
-use crate::errors::{guard, value_error};
+use crate::errors::{guard, guarded, value_error};
 use crate::karel::world::PyWorld;
 use numpy::ndarray::Ix4;
 use numpy::{IntoPyArray, PyArray3, PyArrayMethods, PyReadonlyArray1};
@@ -84,10 +84,7 @@ impl PyEnvCore {
 
     /// Starts the episode of `seed`; returns its first observation.
     fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray3<u8>>> {
-        guard(|| {
-            self.inner.reset(seed);
-            Ok(())
-        })?;
+        guarded(|| self.inner.reset(seed))?;
         self.observation(py)
     }
 

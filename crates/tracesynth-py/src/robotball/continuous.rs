@@ -3,7 +3,7 @@
 
 use crate::args::Text;
 use crate::env::vector::{vec_core, vec_env_class, VecBinding};
-use crate::errors::{guard, value_error};
+use crate::errors::{guard, guarded, value_error};
 use crate::robotball::state::state_dict;
 use numpy::ndarray::Ix2;
 use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
@@ -134,10 +134,7 @@ impl PyContinuousEnvCore {
 
     /// Starts the episode of `seed`; returns its first observation.
     fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray1<f32>>> {
-        guard(|| {
-            self.inner.reset(seed);
-            Ok(())
-        })?;
+        guarded(|| self.inner.reset(seed))?;
         self.observation(py)
     }
 
@@ -162,10 +159,7 @@ impl PyContinuousEnvCore {
     /// The observation now, a new float32 array of 12.
     fn observation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f32>>> {
         let mut obs = [0.0; OBSERVATION_LEN];
-        guard(|| {
-            self.inner.write_observation(&mut obs);
-            Ok(())
-        })?;
+        guarded(|| self.inner.write_observation(&mut obs))?;
         Ok(PyArray1::from_slice(py, &obs))
     }
 

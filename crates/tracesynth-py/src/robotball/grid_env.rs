@@ -3,7 +3,7 @@
 
 use crate::env::buffers::contiguous;
 use crate::env::vector::{vec_core, vec_env_class, VecBinding};
-use crate::errors::{guard, value_error};
+use crate::errors::{guard, guarded, value_error};
 use crate::robotball::state::{cell, refused, state_dict, state_of};
 use numpy::ndarray::Ix2;
 use numpy::{IntoPyArray, PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray1};
@@ -176,10 +176,7 @@ impl PyGridEnvCore {
 
     /// Starts the episode of `seed`; returns its first observation.
     fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray1<i64>>> {
-        guard(|| {
-            self.inner.reset(seed);
-            Ok(())
-        })?;
+        guarded(|| self.inner.reset(seed))?;
         Ok(self.observation(py))
     }
 
