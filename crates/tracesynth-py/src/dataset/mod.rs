@@ -7,7 +7,7 @@
 //! [`problem_class!`] the shared part of its problems (`id`, `depth`, pickling, `repr`); a
 //! domain's module adds only what is its own (the Karel generator's parameters, the shipped
 //! sets, how a program is given to `transfer`). `bench` and `grid_bench` share their
-//! arguments' reading in [`bench`].
+//! arguments' reading in [`mod@bench`].
 
 pub(crate) mod bench;
 pub(crate) mod grid;

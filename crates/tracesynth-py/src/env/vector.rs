@@ -17,7 +17,8 @@ use numpy::Element;
 use pyo3::prelude::*;
 use std::fmt::Display;
 
-/// A vector env as its binding steps it.
+/// A vector env as its binding steps it. The trait is the binding's own while each domain
+/// has its own vector env type; [`vec_core!`] implements it for each of them.
 pub(crate) trait VecCore: Send {
     /// An observation's element type.
     type Obs: Element + Send;
