@@ -18,7 +18,7 @@ PACKAGE = Path(tracesynth.__file__).parent
 
 
 def stub_names() -> tuple[set[str], dict[str, set[str]]]:
-    """The stub's top-level names, and each class's member names."""
+    """The stub's top-level names, and each class's member names, inherited ones included."""
     tree = ast.parse((PACKAGE / "_core.pyi").read_text())
 
     def names(body: list[ast.stmt]) -> set[str]:
@@ -32,8 +32,15 @@ def stub_names() -> tuple[set[str], dict[str, set[str]]]:
                 found.update(t.id for t in node.targets if isinstance(t, ast.Name))
         return found
 
-    members = {n.name: names(n.body) for n in tree.body if isinstance(n, ast.ClassDef)}
-    return names(tree.body), members
+    classes = {n.name: n for n in tree.body if isinstance(n, ast.ClassDef)}
+
+    def members(cls: ast.ClassDef) -> set[str]:
+        """A class's names, with those of its stub-only bases (`_ProblemSet[P]`, ...)."""
+        bases = (b.value if isinstance(b, ast.Subscript) else b for b in cls.bases)
+        inherited = (classes[b.id] for b in bases if isinstance(b, ast.Name) and b.id in classes)
+        return names(cls.body).union(*(members(b) for b in inherited))
+
+    return names(tree.body), {name: members(cls) for name, cls in classes.items()}
 
 
 def public(names) -> list[str]:

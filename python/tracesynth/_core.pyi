@@ -8,7 +8,7 @@ out of range is a `ValueError` naming the argument), text arguments any `str`, p
 
 import os
 from collections.abc import Sequence
-from typing import Any, ClassVar, Literal, final
+from typing import Any, ClassVar, Generic, Literal, TypeVar, final
 
 import numpy as np
 import numpy.typing as npt
@@ -228,10 +228,44 @@ def synthesize(
 def configs() -> list[str]:
     """The names of the configurations `synthesize` accepts."""
 
+# What every domain's datasets and their problems share. The bases are the stub's only: at
+# runtime each class stands alone, its shared methods written once by the binding's
+# dataset_class! and problem_class!.
+
+_P = TypeVar("_P")
+
+class _ProblemSet(Generic[_P]):
+    def to_json(self) -> str:
+        """The dataset as JSON."""
+    def save(self, path: _Path) -> None:
+        """Writes the dataset atomically (a temporary file, then a rename)."""
+    @property
+    def generator(self) -> dict[str, Any] | None:
+        """The generator parameters that made the set, or `None`."""
+    @property
+    def ids(self) -> list[str]:
+        """The problems' ids, in order."""
+    def __len__(self) -> int: ...
+    def __getitem__(self, key: int | str, /) -> _P: ...
+    def __eq__(self, other: object, /) -> bool: ...
+    __hash__: ClassVar[None]  # type: ignore[assignment]
+    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
+
+class _SetProblem:
+    @property
+    def id(self) -> str:
+        """The problem's id, unique in its dataset."""
+    @property
+    def depth(self) -> int:
+        """The reference program's depth."""
+    def __eq__(self, other: object, /) -> bool: ...
+    __hash__: ClassVar[None]  # type: ignore[assignment]
+    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
+
 # Karel benchmark datasets
 
 @final
-class Dataset:
+class Dataset(_ProblemSet[BenchmarkProblem]):
     """A set of Karel benchmark problems (`envs/karel/dataset.schema.json`)."""
 
     SHIPPED: ClassVar[list[str]]
@@ -273,35 +307,14 @@ class Dataset:
     @staticmethod
     def from_json(text: str) -> Dataset:
         """Reads and validates a dataset from its JSON text."""
-    def to_json(self) -> str:
-        """The dataset as JSON."""
-    def save(self, path: _Path) -> None:
-        """Writes the dataset atomically (a temporary file, then a rename)."""
-    @property
-    def generator(self) -> dict[str, Any] | None:
-        """The generator parameters that made the set, or `None`."""
     @property
     def source(self) -> dict[str, Any] | None:
         """Where a set converted from elsewhere comes from, or `None`."""
-    @property
-    def ids(self) -> list[str]:
-        """The problems' ids, in order."""
-    def __len__(self) -> int: ...
-    def __getitem__(self, key: int | str, /) -> BenchmarkProblem: ...
-    def __eq__(self, other: object, /) -> bool: ...
-    __hash__: ClassVar[None]  # type: ignore[assignment]
-    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
 
 @final
-class BenchmarkProblem:
+class BenchmarkProblem(_SetProblem):
     """One benchmark problem: demonstrations of a reference program, and held-out worlds."""
 
-    @property
-    def id(self) -> str:
-        """The problem's id, unique in its dataset."""
-    @property
-    def depth(self) -> int:
-        """The reference program's depth."""
     @property
     def program(self) -> Program:
         """The reference program."""
@@ -323,9 +336,6 @@ class BenchmarkProblem:
         """The fraction of held-out worlds on which `program` ends in the reference output."""
     @staticmethod
     def _from_json(text: str) -> BenchmarkProblem: ...
-    def __eq__(self, other: object, /) -> bool: ...
-    __hash__: ClassVar[None]  # type: ignore[assignment]
-    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
 
 def bench(
     dataset: Dataset,
@@ -515,7 +525,7 @@ class LeapsRandomState:
 # Robot and ball: grid datasets
 
 @final
-class GridDataset:
+class GridDataset(_ProblemSet[GridProblem]):
     """A set of robot-and-ball grid problems (`envs/robotball/grid-dataset.schema.json`)."""
 
     @staticmethod
@@ -542,32 +552,11 @@ class GridDataset:
     @staticmethod
     def from_json(text: str) -> GridDataset:
         """Reads and validates a dataset from its JSON text."""
-    def to_json(self) -> str:
-        """The dataset as JSON."""
-    def save(self, path: _Path) -> None:
-        """Writes the dataset atomically (a temporary file, then a rename)."""
-    @property
-    def generator(self) -> dict[str, Any] | None:
-        """The generator parameters that made the set, or `None`."""
-    @property
-    def ids(self) -> list[str]:
-        """The problems' ids, in order."""
-    def __len__(self) -> int: ...
-    def __getitem__(self, key: int | str, /) -> GridProblem: ...
-    def __eq__(self, other: object, /) -> bool: ...
-    __hash__: ClassVar[None]  # type: ignore[assignment]
-    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
 
 @final
-class GridProblem:
+class GridProblem(_SetProblem):
     """One grid problem: demonstrations of a reference program, and held-out worlds."""
 
-    @property
-    def id(self) -> str:
-        """The problem's id, unique in its dataset."""
-    @property
-    def depth(self) -> int:
-        """The reference program's depth."""
     @property
     def program(self) -> str:
         """The reference program's text in the grid DSL."""
@@ -581,9 +570,6 @@ class GridProblem:
         """The fraction of held-out worlds on which `program` ends in the reference output."""
     @staticmethod
     def _from_json(text: str) -> GridProblem: ...
-    def __eq__(self, other: object, /) -> bool: ...
-    __hash__: ClassVar[None]  # type: ignore[assignment]
-    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
 
 def grid_bench(
     dataset: GridDataset,
