@@ -39,7 +39,7 @@ from importlib import resources
 from pathlib import Path
 
 from tracesynth._core import PriorCounts, grammar_cfg, prior_counts
-from tracesynth.report import write_atomically
+from tracesynth.results import write_atomically
 
 TEMPLATES = ("karel", "sygus")
 """The shipped prompt templates (Appendix A of the thesis): ``karel`` (with traces) and
@@ -206,6 +206,7 @@ def complete(prompt: str, config: LLMConfig, client=None) -> list[str]:
 
     key = getattr(client, "api_key", None)
     answers: list[str] = []
+    error: Exception | None = None
     malformed = 0
     while len(answers) < config.n:
         try:
