@@ -174,7 +174,7 @@ pub(crate) fn py_count_answers(answers: Vec<Text>, grammar: Text) -> PyResult<Py
 #[pyfunction(name = "prior_counts")]
 pub(crate) fn py_prior_counts(
     py: Python<'_>,
-    dataset: &crate::dataset::PyDataset,
+    dataset: &crate::dataset::karel::PyDataset,
     samples: PathArg,
 ) -> PyResult<Vec<(String, PyPriorCounts)>> {
     let samples = samples.get("samples")?;

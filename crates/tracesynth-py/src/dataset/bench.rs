@@ -3,7 +3,7 @@
 
 use crate::args::{Int, PathArg, Text};
 use crate::pickle::to_python;
-use crate::synthesis::{config, limits, Overrides};
+use crate::synthesis::config::{config, limits, Overrides};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use tracesynth_engine::{Config, Limits, Progress, StandInPrior};

@@ -3,7 +3,7 @@
 
 use crate::args::{ints, Int, PathArg, Text};
 use crate::dataset::bench::{bench_function, checked, progress_line, rows};
-use crate::dataset::{dataset_class, problem_class};
+use crate::dataset::wrapper::{dataset_class, problem_class};
 use crate::errors::{guard, value_error};
 use crate::pickle::{only_problem, reduce_to};
 use crate::robotball::state::state_dict;

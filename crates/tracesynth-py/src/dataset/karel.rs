@@ -3,12 +3,12 @@
 
 use crate::args::{ints, Int, PathArg, Text};
 use crate::dataset::bench::{bench_function, checked, progress_line, rows};
-use crate::dataset::{dataset_class, problem_class};
+use crate::dataset::wrapper::{dataset_class, problem_class};
 use crate::errors::{guard, value_error};
 use crate::karel::program::PyProgram;
 use crate::karel::world::{marker_range, side_lengths, PyWorld};
 use crate::pickle::{only_problem, reduce_to};
-use crate::synthesis::{match_mode, PyProblem};
+use crate::synthesis::problem::{match_mode, PyProblem};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;

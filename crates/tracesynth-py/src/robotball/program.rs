@@ -4,7 +4,9 @@
 use crate::args::{Int, Text};
 use crate::errors::{guard, value_error};
 use crate::robotball::state::{checked, state_dict, state_of};
-use crate::synthesis::{config, limits, match_mode, result_stats, Overrides};
+use crate::synthesis::config::{config, limits, Overrides};
+use crate::synthesis::problem::match_mode;
+use crate::synthesis::result::result_stats;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};

@@ -1,18 +1,19 @@
 //! Synthesis from Python: `synthesize` over a Karel problem, its configuration and limits,
 //! its result. The grid domain's search (`grid_synthesize`) shares all but the problem.
 
-mod config;
-mod problem;
-mod result;
+pub(crate) mod config;
+pub(crate) mod problem;
+pub(crate) mod result;
 
-pub(crate) use config::{config, limits, Overrides};
-pub(crate) use problem::{match_mode, PyProblem};
-pub(crate) use result::{result_stats, PySynthesisResult};
+use config::{config, limits, Overrides};
+use problem::PyProblem;
+use result::{result_stats, PySynthesisResult};
 
 use crate::args::Int;
+use crate::dataset::karel::problem_of;
 use crate::errors::{guard, value_error};
 use crate::karel::program::PyProgram;
-use crate::{dataset, prior};
+use crate::prior::counts_of;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use tracesynth_engine::{run_config, Config};
@@ -42,9 +43,9 @@ pub(crate) fn py_synthesize(
     equivalence: Option<&Bound<'_, PyAny>>,
     prior: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PySynthesisResult> {
-    let problem = &dataset::problem_of(problem)?;
+    let problem = &problem_of(problem)?;
     let counts = prior
-        .map(|p| prior::counts_of(p, &problem.domain.grammar))
+        .map(|p| counts_of(p, &problem.domain.grammar))
         .transpose()?;
     let overrides = Overrides::of(beam, tie_seed, None, None, equivalence)?;
     let config = overrides.apply(self::config(config)?)?;
