@@ -1,0 +1,28 @@
+//! Benchmark datasets from Python, one wrapper for every domain.
+//!
+//! A domain's dataset type (Karel's `Dataset`, the grid's `GridDataset`) reads, writes and
+//! validates its versioned JSON file; what Python sees of it is the same for every domain:
+//! `load`, `from_json`, `to_json`, `save`, `generator`, `ids`, `len`, indexing by position
+//! or id, pickling. [`wrapper::dataset_class!`] writes those methods once for any such type and
+//! `problem_class!` the shared part of its problems (`id`, `depth`, pickling, `repr`); a
+//! domain's module adds only what is its own (the Karel generator's parameters, the shipped
+//! sets, how a program is given to `transfer`). `bench` and `grid_bench` share their
+//! arguments' reading in [`mod@bench`].
+
+pub(crate) mod bench;
+pub(crate) mod grid;
+pub(crate) mod karel;
+pub(crate) mod wrapper;
+
+use pyo3::prelude::*;
+
+/// Adds the dataset classes and the bench runners to the module.
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<karel::PyDataset>()?;
+    m.add_class::<karel::PyBenchmarkProblem>()?;
+    m.add_function(wrap_pyfunction!(karel::py_bench, m)?)?;
+    m.add_class::<grid::PyGridDataset>()?;
+    m.add_class::<grid::PyGridProblem>()?;
+    m.add_function(wrap_pyfunction!(grid::py_grid_bench, m)?)?;
+    Ok(())
+}
