@@ -65,6 +65,38 @@ pub struct TaskFile<C: TaskCodec> {
     pub tasks: BTreeMap<String, C::Ready>,
 }
 
+/// A domain's ready tasks by name, in name order, as an env looks them up: a name not in
+/// the table is an error that lists every name the table has.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TaskTable<R>(BTreeMap<String, R>);
+
+impl<R> TaskTable<R> {
+    /// The task named `name`; otherwise the error `unknown task "name"; known: a, b` followed
+    /// by `besides` (the names a domain makes up on the fly, `""` when there are none).
+    pub fn find(&self, name: &str, besides: &str) -> Result<&R, String> {
+        self.0.get(name).ok_or_else(|| {
+            let known = self.names().collect::<Vec<_>>().join(", ");
+            format!("unknown task {name:?}; known: {known}{besides}")
+        })
+    }
+
+    /// The tasks' names, sorted.
+    pub fn names(&self) -> impl Iterator<Item = &str> {
+        self.0.keys().map(String::as_str)
+    }
+
+    /// Adds `other`'s tasks; a name in both takes `other`'s task.
+    pub fn extend(&mut self, other: TaskTable<R>) {
+        self.0.extend(other.0);
+    }
+}
+
+impl<R> From<BTreeMap<String, R>> for TaskTable<R> {
+    fn from(tasks: BTreeMap<String, R>) -> TaskTable<R> {
+        TaskTable(tasks)
+    }
+}
+
 /// The frame as the file spells it; the fields it does not name are the shared part's.
 #[derive(Deserialize)]
 #[serde(bound = "T: DeserializeOwned")]

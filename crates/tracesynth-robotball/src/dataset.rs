@@ -91,13 +91,7 @@ pub struct GridProblem {
 }
 
 /// A held-out world and the reference program's output on it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct GridHeldOut {
-    /// The input state.
-    pub input: GridState,
-    /// The reference program's final state.
-    pub output: GridState,
-}
+pub type GridHeldOut = tracesynth_harness::HeldOut<GridState>;
 
 impl GridState {
     /// The state as dataset text: `"n=5 robot=0,2 ball=3,2"`, or `ball=held` while held.
@@ -169,19 +163,10 @@ impl GridProblem {
     /// The fraction of held-out worlds on which `program` ends in the reference output;
     /// `None` when the problem has no held-out worlds.
     pub fn transfer(&self, program: &Program) -> Option<f64> {
-        if self.held_out.is_empty() {
-            return None;
-        }
-        let domain = grid_domain();
-        let hits = self
-            .held_out
-            .iter()
-            .filter(|h| {
-                let run = execute(domain, program, &h.input);
-                run.finished && run.trace.last() == Some(&h.output)
-            })
-            .count();
-        Some(hits as f64 / self.held_out.len() as f64)
+        tracesynth_harness::transfer(&self.held_out, |h| {
+            let run = execute(grid_domain(), program, &h.input);
+            run.finished && run.trace.last() == Some(&h.output)
+        })
     }
 }
 

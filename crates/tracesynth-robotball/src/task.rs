@@ -24,10 +24,9 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::de::{DeserializeOwned, Deserializer, IgnoredAny};
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
 use std::marker::PhantomData;
 use tracesynth_grammar::Program;
-use tracesynth_harness::{TaskCodec, TaskFile};
+use tracesynth_harness::{TaskCodec, TaskFile, TaskTable};
 
 /// The format name of a task file.
 pub const TASKS_FORMAT: &str = "tracesynth-robotball-tasks";
@@ -312,7 +311,7 @@ pub struct Tasks<W> {
     pub default: String,
     /// The world's parameters.
     pub world: W,
-    tasks: BTreeMap<String, ReadyTask>,
+    tasks: TaskTable<ReadyTask>,
 }
 
 /// The task file as the grid reads it.
@@ -377,23 +376,18 @@ impl<W: World> Tasks<W> {
         Ok(Tasks {
             default: file.default,
             world: file.shared.world,
-            tasks: file.tasks,
+            tasks: file.tasks.into(),
         })
     }
 
     /// The task named `name`.
     pub fn get(&self, name: &str) -> Result<&ReadyTask, RobotBallError> {
-        self.tasks.get(name).ok_or_else(|| {
-            RobotBallError::invalid(format!(
-                "unknown task {name:?}; known: {}",
-                self.names().collect::<Vec<_>>().join(", ")
-            ))
-        })
+        (self.tasks.find(name, "")).map_err(RobotBallError::invalid)
     }
 
     /// The tasks' names, sorted.
     pub fn names(&self) -> impl Iterator<Item = &str> {
-        self.tasks.keys().map(String::as_str)
+        self.tasks.names()
     }
 }
 

@@ -131,13 +131,7 @@ pub struct BenchmarkProblem {
 }
 
 /// A held-out world and the reference program's output on it.
-#[derive(Clone, Debug, PartialEq)]
-pub struct HeldOut {
-    /// The input world.
-    pub input: World,
-    /// The reference program's output.
-    pub output: World,
-}
+pub type HeldOut = tracesynth_harness::HeldOut<World>;
 
 impl BenchmarkProblem {
     /// The grammar and semantics a search runs in.
@@ -156,18 +150,10 @@ impl BenchmarkProblem {
     /// The fraction of held-out worlds on which `program` finishes in the reference output;
     /// `None` when the problem has no held-out worlds.
     pub fn transfer(&self, program: &KarelProgram) -> Option<f64> {
-        if self.held_out.is_empty() {
-            return None;
-        }
-        let hits = self
-            .held_out
-            .iter()
-            .filter(|h| {
-                let run = execute(program, &h.input, &self.semantics, false);
-                run.outcome == Outcome::Finished && run.final_world == h.output
-            })
-            .count();
-        Some(hits as f64 / self.held_out.len() as f64)
+        tracesynth_harness::transfer(&self.held_out, |h| {
+            let run = execute(program, &h.input, &self.semantics, false);
+            run.outcome == Outcome::Finished && run.final_world == h.output
+        })
     }
 }
 

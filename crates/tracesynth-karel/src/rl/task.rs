@@ -32,8 +32,7 @@ use crate::Op;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
-use tracesynth_harness::{NothingShared, TaskCodec, TaskFile};
+use tracesynth_harness::{NothingShared, TaskCodec, TaskFile, TaskTable};
 
 /// The format name of a task file.
 pub const TASKS_FORMAT: &str = "tracesynth-karel-tasks";
@@ -316,7 +315,7 @@ impl ReadyTask {
 pub struct TaskSet {
     /// The task an env runs when none is named.
     pub default: String,
-    tasks: BTreeMap<String, ReadyTask>,
+    tasks: TaskTable<ReadyTask>,
 }
 
 /// Karel's tasks in the shared task file frame: nothing shared besides the tasks.
@@ -360,23 +359,18 @@ impl TaskSet {
         let file = TaskFile::<KarelTasks>::from_json(text)?;
         Ok(TaskSet {
             default: file.default,
-            tasks: file.tasks,
+            tasks: file.tasks.into(),
         })
     }
 
     /// The task named `name`.
     pub fn get(&self, name: &str) -> Result<&ReadyTask, KarelError> {
-        self.tasks.get(name).ok_or_else(|| {
-            KarelError::invalid(format!(
-                "unknown task {name:?}; known: {}, or bench:<problem id>",
-                self.names().collect::<Vec<_>>().join(", ")
-            ))
-        })
+        (self.tasks.find(name, ", or bench:<problem id>")).map_err(KarelError::invalid)
     }
 
     /// The tasks' names, sorted.
     pub fn names(&self) -> impl Iterator<Item = &str> {
-        self.tasks.keys().map(String::as_str)
+        self.tasks.names()
     }
 }
 
