@@ -4,6 +4,7 @@
 
 use crate::runner::BenchRow;
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::fmt;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -66,4 +67,18 @@ pub fn comparable(mut rows: Vec<BenchRow>) -> Vec<BenchRow> {
     }
     rows.sort_by_key(BenchRow::key);
     rows
+}
+
+/// `make()` on rayon's pool, then on a pool of one thread, asserted equal: a parallel
+/// generator or runner must not depend on how many threads share its work. Returns the
+/// first result, for the test's further checks.
+pub fn same_on_one_thread<T: PartialEq + fmt::Debug + Send>(make: impl Fn() -> T + Sync) -> T {
+    let parallel = make();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a pool of one thread can be built");
+    let alone = pool.install(&make);
+    assert_eq!(parallel, alone, "one thread gives another result");
+    parallel
 }

@@ -78,6 +78,7 @@ mod episode_seeds;
 mod error;
 mod files;
 pub mod fixtures;
+mod generation;
 mod hashing;
 mod held_out;
 pub mod prior;
@@ -90,6 +91,7 @@ pub use dataset_file::{At, DatasetFile, ExampleText, HeldOutText, ProblemCodec, 
 pub use episode_seeds::{initial_streams, reseed, SeedStream};
 pub use error::BenchError;
 pub use files::write_atomically;
+pub use generation::enough_programs;
 pub use hashing::fnv;
 pub use held_out::{transfer, HeldOut};
 pub use prior::{BenchPrior, PriorSource};

@@ -34,6 +34,7 @@ use rayon::prelude::*;
 use std::collections::HashSet;
 use tracesynth_engine::{Domain, Example};
 use tracesynth_grammar::{check_depths, check_range, stream_seed, Program, ProgramCounts};
+use tracesynth_harness::enough_programs;
 
 /// Attempts run together before accepting in order.
 const BATCH: u64 = 1024;
@@ -57,17 +58,8 @@ pub fn generate_grid(params: &GridGenerator) -> Result<GridDataset, RobotBallErr
     let mut problems = Vec::new();
     for &depth in &params.depths {
         let programs = counts.exact(grammar.start(), depth);
-        if programs < params.per_depth as f64 {
-            let some = if programs == 0.0 {
-                "no program".to_string()
-            } else {
-                format!("only {programs} programs")
-            };
-            return Err(RobotBallError::invalid(format!(
-                "the grid grammar has {some} of depth {depth} with at most {} nodes, fewer than per_depth ({})",
-                params.max_size, params.per_depth
-            )));
-        }
+        enough_programs("grid", programs, depth, params.max_size, params.per_depth)
+            .map_err(RobotBallError::invalid)?;
         let found = accept_in_order(params, depth, |k| attempt(params, &counts, depth, k))?;
         problems.extend(found.into_iter().enumerate().map(|(i, a)| GridProblem {
             id: format!("d{depth}-{i:03}"),
@@ -228,6 +220,7 @@ pub fn carries(trace: &[GridState]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use tracesynth_harness::fixtures::same_on_one_thread;
 
     fn trace(program: &str, start: GridState) -> Vec<GridState> {
         let d = grid_domain();
@@ -296,13 +289,7 @@ mod tests {
             seed: 5,
             ..GridGenerator::default()
         };
-        let a = generate_grid(&params).unwrap();
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(1)
-            .build()
-            .unwrap();
-        let b = pool.install(|| generate_grid(&params).unwrap());
-        assert_eq!(a, b);
+        let a = same_on_one_thread(|| generate_grid(&params).unwrap());
         assert_eq!(a.problems.len(), 8);
         let d = grid_domain();
         let mut texts = HashSet::new();

@@ -54,6 +54,7 @@ use rayon::prelude::*;
 use std::collections::HashSet;
 use tracesynth_engine::Example;
 use tracesynth_grammar::{check_depths, check_range, stream_seed, ProgramCounts};
+use tracesynth_harness::enough_programs;
 
 /// Attempts run together before accepting in order.
 const BATCH: u64 = 1024;
@@ -82,19 +83,14 @@ pub fn generate(params: &Generator) -> Result<Dataset, KarelError> {
     let mut problems = Vec::new();
     for &depth in &params.depths {
         let programs = ctx.counts.exact(grammar.grammar().start(), depth);
-        if programs < params.per_depth as f64 {
-            let some = if programs == 0.0 {
-                "no program".to_string()
-            } else {
-                format!("only {programs} programs")
-            };
-            return Err(KarelError::invalid(format!(
-                "the {} grammar has {some} of depth {depth} with at most {} nodes, fewer than per_depth ({})",
-                grammar.name(),
-                params.max_size,
-                params.per_depth
-            )));
-        }
+        enough_programs(
+            grammar.name(),
+            programs,
+            depth,
+            params.max_size,
+            params.per_depth,
+        )
+        .map_err(KarelError::invalid)?;
         let found = at_depth(&ctx, depth)?;
         problems.extend(
             found

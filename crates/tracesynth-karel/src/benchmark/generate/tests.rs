@@ -2,6 +2,7 @@
 
 use super::*;
 use crate::{execute, parse, RandomWorld};
+use tracesynth_harness::fixtures::same_on_one_thread;
 
 fn trace(program: &str, world: &str) -> Vec<World> {
     let g = KarelGrammar::by_name("thesis").unwrap();
@@ -50,13 +51,7 @@ fn generation_is_deterministic_filtered_and_thread_independent() {
         seed: 11,
         ..Generator::default()
     };
-    let a = generate(&params).unwrap();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap();
-    let b = pool.install(|| generate(&params).unwrap());
-    assert_eq!(a, b);
+    let a = same_on_one_thread(|| generate(&params).unwrap());
     assert_eq!(a.problems.len(), 8);
     let grammar = KarelGrammar::by_name("thesis").unwrap();
     let mut texts = HashSet::new();
