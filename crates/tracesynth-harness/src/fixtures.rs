@@ -7,6 +7,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::fmt;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use tracesynth_engine::Config;
 
 /// The system allocator, counting allocations: a test binary makes it its
 /// `#[global_allocator]` and compares [`CountingAllocator::allocations`] around the code
@@ -69,16 +70,28 @@ pub fn comparable(mut rows: Vec<BenchRow>) -> Vec<BenchRow> {
     rows
 }
 
+/// The configurations named `names` ([`Config::named`]), for a bench test's runs.
+pub fn configs(names: &[&str]) -> Vec<Config> {
+    (names.iter())
+        .map(|name| Config::named(name).expect("a test names known configurations"))
+        .collect()
+}
+
+/// `work()` on a rayon pool of one thread, for comparing a parallel run with a serial one.
+pub fn on_one_thread<T: Send>(work: impl FnOnce() -> T + Send) -> T {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a pool of one thread can be built");
+    pool.install(work)
+}
+
 /// `make()` on rayon's pool, then on a pool of one thread, asserted equal: a parallel
 /// generator or runner must not depend on how many threads share its work. Returns the
 /// first result, for the test's further checks.
 pub fn same_on_one_thread<T: PartialEq + fmt::Debug + Send>(make: impl Fn() -> T + Sync) -> T {
     let parallel = make();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .expect("a pool of one thread can be built");
-    let alone = pool.install(&make);
+    let alone = on_one_thread(&make);
     assert_eq!(parallel, alone, "one thread gives another result");
     parallel
 }

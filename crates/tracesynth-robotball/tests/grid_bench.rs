@@ -1,7 +1,7 @@
 //! The engine's resumable bench runner on grid problems: rows, resuming, the stand-in prior.
 
 use tracesynth_engine::{Config, Limits};
-use tracesynth_harness::fixtures::{comparable, scratch_dir as scratch};
+use tracesynth_harness::fixtures::{comparable, configs, on_one_thread, scratch_dir as scratch};
 use tracesynth_harness::{read_rows, run_bench, BenchPrior, PriorSource, StandInPrior};
 use tracesynth_robotball::{generate_grid, grid_domain, run, GridGenerator, GridProblem};
 
@@ -28,10 +28,7 @@ fn grid_rows_resume_without_duplicates_and_their_programs_solve() {
     let dir = scratch("r-");
     let out = dir.join("grid.jsonl");
     let data = problems();
-    let configs = vec![
-        Config::named("baseline").unwrap(),
-        Config::named("probe+traces+depth+keep").unwrap(),
-    ];
+    let configs = configs(&["baseline", "probe+traces+depth+keep"]);
     let first = run_bench(&data, &configs, &limits(50_000), None, &out, &|_| {}).unwrap();
     assert_eq!(first.len(), 8);
     let domain = grid_domain();
@@ -63,11 +60,7 @@ fn grid_rows_resume_without_duplicates_and_their_programs_solve() {
     let resumed = run_bench(&data, &configs, &limits(50_000), None, &out, &|_| {}).unwrap();
     assert_eq!(comparable(resumed), comparable(first.clone()));
     assert_eq!(read_rows(&out).unwrap().len(), 8, "no duplicates");
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap();
-    let one = pool.install(|| {
+    let one = on_one_thread(|| {
         run_bench(
             &data,
             &configs,

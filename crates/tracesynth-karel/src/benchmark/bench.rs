@@ -124,7 +124,7 @@ impl BenchProblem for BenchmarkProblem {
 mod tests {
     use super::*;
     use crate::{Generator, StandInPrior};
-    use tracesynth_harness::fixtures::{comparable, scratch_dir};
+    use tracesynth_harness::fixtures::{comparable, configs, on_one_thread, scratch_dir};
 
     fn dataset() -> Dataset {
         crate::generate(&Generator {
@@ -140,10 +140,7 @@ mod tests {
         let dir = scratch_dir("bench-r-");
         let out = dir.join("results.jsonl");
         let data = dataset();
-        let configs = vec![
-            Config::named("baseline").unwrap(),
-            Config::named("probe+traces+depth").unwrap(),
-        ];
+        let configs = configs(&["baseline", "probe+traces+depth"]);
         let limits = Limits {
             budget: 5_000,
             ..Limits::default()
@@ -346,11 +343,7 @@ mod tests {
         };
         let (a, b) = (dir.join("a.jsonl"), dir.join("b.jsonl"));
         let many = run_bench(&data, &configs, &limits, None, &a, &|_| {}).unwrap();
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(1)
-            .build()
-            .unwrap();
-        let one = pool.install(|| run_bench(&data, &configs, &limits, None, &b, &|_| {}).unwrap());
+        let one = on_one_thread(|| run_bench(&data, &configs, &limits, None, &b, &|_| {}).unwrap());
         assert_eq!(comparable(many), comparable(one));
         std::fs::remove_dir_all(&dir).unwrap();
     }
