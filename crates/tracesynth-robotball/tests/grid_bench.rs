@@ -1,6 +1,6 @@
 //! The engine's resumable bench runner on grid problems: rows, resuming, the stand-in prior.
 
-use tracesynth_engine::{Config, Limits};
+use tracesynth_engine::Limits;
 use tracesynth_harness::fixtures::{comparable, configs, on_one_thread, scratch_dir as scratch};
 use tracesynth_harness::{read_rows, run_bench, BenchPrior, PriorSource, StandInPrior};
 use tracesynth_robotball::{generate_grid, grid_domain, run, GridGenerator, GridProblem};
@@ -80,7 +80,7 @@ fn hysynth_rows_on_the_grid_take_the_stand_in_prior() {
     let dir = scratch("p-");
     let out = dir.join("p.jsonl");
     let data = problems();
-    let configs = vec![Config::named("hysynth+depth").unwrap()];
+    let configs = configs(&["hysynth+depth"]);
     let e = run_bench(&data, &configs, &limits(20_000), None, &out, &|_| {})
         .unwrap_err()
         .to_string();

@@ -216,10 +216,7 @@ mod tests {
         let dir = scratch_dir("bench-p-");
         let out = dir.join("p.jsonl");
         let data = dataset();
-        let configs = vec![
-            Config::named("hysynth+traces+probe+depth").unwrap(),
-            Config::named("baseline").unwrap(),
-        ];
+        let configs = configs(&["hysynth+traces+probe+depth", "baseline"]);
         let limits = Limits {
             budget: 3_000,
             ..Limits::default()
@@ -287,7 +284,7 @@ mod tests {
         }
         let samples = LlmSamples::from_jsonl(&text, "s.jsonl").unwrap();
         let prior = Prior::Llm(samples);
-        let configs = vec![Config::named("hysynth").unwrap()];
+        let configs = configs(&["hysynth"]);
         let limits = Limits {
             budget: 20_000,
             ..Limits::default()
@@ -336,7 +333,7 @@ mod tests {
     fn rows_do_not_depend_on_the_thread_count() {
         let dir = scratch_dir("bench-t-");
         let data = dataset();
-        let configs = vec![Config::named("probe+traces+depth+keep").unwrap()];
+        let configs = configs(&["probe+traces+depth+keep"]);
         let limits = Limits {
             budget: 3_000,
             ..Limits::default()
