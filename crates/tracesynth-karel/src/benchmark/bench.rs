@@ -124,7 +124,7 @@ impl BenchProblem for BenchmarkProblem {
 mod tests {
     use super::*;
     use crate::{Generator, StandInPrior};
-    use tracesynth_harness::fixtures::{comparable, scratch_dir};
+    use tracesynth_harness::fixtures::{comparable, configs, on_one_thread, scratch_dir};
 
     fn dataset() -> Dataset {
         crate::generate(&Generator {
@@ -140,10 +140,7 @@ mod tests {
         let dir = scratch_dir("bench-r-");
         let out = dir.join("results.jsonl");
         let data = dataset();
-        let configs = vec![
-            Config::named("baseline").unwrap(),
-            Config::named("probe+traces+depth").unwrap(),
-        ];
+        let configs = configs(&["baseline", "probe+traces+depth"]);
         let limits = Limits {
             budget: 5_000,
             ..Limits::default()
@@ -219,10 +216,7 @@ mod tests {
         let dir = scratch_dir("bench-p-");
         let out = dir.join("p.jsonl");
         let data = dataset();
-        let configs = vec![
-            Config::named("hysynth+traces+probe+depth").unwrap(),
-            Config::named("baseline").unwrap(),
-        ];
+        let configs = configs(&["hysynth+traces+probe+depth", "baseline"]);
         let limits = Limits {
             budget: 3_000,
             ..Limits::default()
@@ -290,7 +284,7 @@ mod tests {
         }
         let samples = LlmSamples::from_jsonl(&text, "s.jsonl").unwrap();
         let prior = Prior::Llm(samples);
-        let configs = vec![Config::named("hysynth").unwrap()];
+        let configs = configs(&["hysynth"]);
         let limits = Limits {
             budget: 20_000,
             ..Limits::default()
@@ -339,18 +333,14 @@ mod tests {
     fn rows_do_not_depend_on_the_thread_count() {
         let dir = scratch_dir("bench-t-");
         let data = dataset();
-        let configs = vec![Config::named("probe+traces+depth+keep").unwrap()];
+        let configs = configs(&["probe+traces+depth+keep"]);
         let limits = Limits {
             budget: 3_000,
             ..Limits::default()
         };
         let (a, b) = (dir.join("a.jsonl"), dir.join("b.jsonl"));
         let many = run_bench(&data, &configs, &limits, None, &a, &|_| {}).unwrap();
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(1)
-            .build()
-            .unwrap();
-        let one = pool.install(|| run_bench(&data, &configs, &limits, None, &b, &|_| {}).unwrap());
+        let one = on_one_thread(|| run_bench(&data, &configs, &limits, None, &b, &|_| {}).unwrap());
         assert_eq!(comparable(many), comparable(one));
         std::fs::remove_dir_all(&dir).unwrap();
     }
