@@ -4,29 +4,34 @@
 
 use crate::runner::BenchRow;
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::fmt;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use tracesynth_engine::Config;
 
-/// The system allocator, counting allocations: a test binary makes it its
+/// The system allocator, counting each thread's allocations: a test binary makes it its
 /// `#[global_allocator]` and compares [`CountingAllocator::allocations`] around the code
-/// under test (in a binary of one test: a parallel test would allocate).
+/// under test. The count is the calling thread's, since the test harness's own threads may
+/// allocate while a test runs (seen on a loaded machine), and code that runs on one thread
+/// is what such a test measures.
 pub struct CountingAllocator {
-    allocations: AtomicUsize,
+    _private: (),
+}
+
+thread_local! {
+    /// This thread's allocations (a `const` initializer, so reading it never allocates).
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
 }
 
 impl CountingAllocator {
     /// An allocator that has counted nothing.
     pub const fn new() -> CountingAllocator {
-        CountingAllocator {
-            allocations: AtomicUsize::new(0),
-        }
+        CountingAllocator { _private: () }
     }
 
-    /// Allocations so far.
+    /// The calling thread's allocations so far.
     pub fn allocations(&self) -> usize {
-        self.allocations.load(Ordering::SeqCst)
+        ALLOCATIONS.with(Cell::get)
     }
 }
 
@@ -37,10 +42,11 @@ impl Default for CountingAllocator {
 }
 
 // SAFETY: every call is passed on to the system allocator unchanged; counting touches only
-// an atomic.
+// a thread-local cell, which needs no allocation (a `const` initializer and no destructor),
+// and is skipped once the thread's locals are gone.
 unsafe impl GlobalAlloc for CountingAllocator {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        self.allocations.fetch_add(1, Ordering::SeqCst);
+        let _ = ALLOCATIONS.try_with(|count| count.set(count.get() + 1));
         // SAFETY: the caller's contract for `alloc` is the system allocator's.
         unsafe { System.alloc(layout) }
     }

@@ -1,8 +1,8 @@
 //! A vector env's step allocates nothing: the checked actions and the reset seeds go to
 //! buffers the batch keeps, so only the domain's own `act` could allocate.
 //!
-//! A counting global allocator wraps the system one ([`CountingAllocator`]). (One test in this binary: a parallel
-//! test would allocate.)
+//! A counting global allocator wraps the system one ([`CountingAllocator`]) and counts the
+//! test thread's allocations.
 
 use tracesynth_harness::fixtures::CountingAllocator;
 use tracesynth_harness::{EnvCore, Step, VecEnv};
