@@ -73,6 +73,7 @@
 
 #![deny(missing_docs)]
 
+pub mod canvas;
 pub mod dataset_file;
 mod episode_seeds;
 mod error;

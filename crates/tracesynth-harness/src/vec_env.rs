@@ -87,6 +87,83 @@ pub fn check_num_envs(n: usize, max: usize, name: &str) -> Result<(), String> {
     }
 }
 
+/// Declares a domain's vector env: a newtype over [`VecEnv`] of one env core, so that the
+/// domain gives it its own name and constructor (its limits, its observation budget) while
+/// every batch method stays [`VecEnv`]'s, reached through `Deref`/`DerefMut`.
+///
+/// ```
+/// use tracesynth_harness::{vec_env_newtype, EnvCore, Step, VecEnv};
+///
+/// #[derive(Clone)]
+/// struct Coin(u64);
+///
+/// impl EnvCore for Coin {
+///     type Obs = u64;
+///     type RawAction = u64;
+///     type Action = u64;
+///     type Reward = f64;
+///     type Error = String;
+///     const PARALLEL_FROM: usize = usize::MAX;
+///
+///     fn parse_action(raw: &[u64]) -> Result<u64, String> {
+///         Ok(raw[0])
+///     }
+///     fn invalid(message: String) -> String {
+///         message
+///     }
+///     fn observation_len(&self) -> usize {
+///         1
+///     }
+///     fn begin(&mut self, seed: u64) {
+///         self.0 = seed % 2;
+///     }
+///     fn observe(&self, out: &mut [u64]) {
+///         out[0] = self.0;
+///     }
+///     fn act(&mut self, action: u64, obs: &mut [u64]) -> Step {
+///         obs[0] = action;
+///         Step { reward: 1.0, terminated: true, truncated: false }
+///     }
+/// }
+///
+/// vec_env_newtype! {
+///     /// Coins flipped together.
+///     #[derive(Clone)]
+///     struct Coins(Coin);
+/// }
+///
+/// impl Coins {
+///     fn new(n: usize) -> Coins {
+///         Coins(VecEnv::from_envs(vec![Coin(0); n]))
+///     }
+/// }
+///
+/// let coins = Coins::new(3);
+/// assert_eq!(coins.envs().len(), 3, "a VecEnv method, through Deref");
+/// ```
+#[macro_export]
+macro_rules! vec_env_newtype {
+    ($(#[$meta:meta])* $vis:vis struct $name:ident($env:ty);) => {
+        $(#[$meta])*
+        $vis struct $name($crate::VecEnv<$env>);
+
+        /// The shared core does the batch; this vector env adds the domain's constructor.
+        impl ::std::ops::Deref for $name {
+            type Target = $crate::VecEnv<$env>;
+
+            fn deref(&self) -> &$crate::VecEnv<$env> {
+                &self.0
+            }
+        }
+
+        impl ::std::ops::DerefMut for $name {
+            fn deref_mut(&mut self) -> &mut $crate::VecEnv<$env> {
+                &mut self.0
+            }
+        }
+    };
+}
+
 /// `n` envs stepped together (see the module docs).
 #[derive(Clone, Debug)]
 pub struct VecEnv<E: EnvCore> {

@@ -17,8 +17,7 @@ use crate::physics::{ContinuousWorld, Sample};
 use crate::world::WorldParams;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use std::ops::{Deref, DerefMut};
-use tracesynth_harness::{check_num_envs, EnvCore, Step as VecStep, VecEnv};
+use tracesynth_harness::{check_num_envs, vec_env_newtype, EnvCore, Step as VecStep, VecEnv};
 use tracesynth_robotball::{Instance, ReadyTask, RobotBallError};
 
 /// Floats in an observation.
@@ -260,15 +259,17 @@ const PARALLEL_FROM: usize = 64;
 /// abort the process.
 pub const MAX_ENVS: usize = 1 << 14;
 
-/// `n` envs stepped together: the shared vector core ([`VecEnv`]) over [`ContinuousEnv`], with
-/// Gymnasium's next-step autoreset: an env whose episode ended on one step is reset by the
-/// next, which ignores its action and reports the new episode's first observation with
-/// reward 0. Env `i`'s episode seeds come from its own
-/// [`SeedStream`](tracesynth_harness::SeedStream), as a single Gymnasium env's come from its
-/// `np_random`. Its methods are [`VecEnv`]'s: `reset(seeds, obs)`, `reset_ended(obs)`,
-/// `step(actions, obs, rewards, terminated, truncated)` with 3 floats of action and
-/// [`OBSERVATION_LEN`] floats of observation per env.
-pub struct ContinuousVecEnv(VecEnv<ContinuousEnv>);
+vec_env_newtype! {
+    /// `n` envs stepped together: the shared vector core ([`VecEnv`]) over [`ContinuousEnv`], with
+    /// Gymnasium's next-step autoreset: an env whose episode ended on one step is reset by the
+    /// next, which ignores its action and reports the new episode's first observation with
+    /// reward 0. Env `i`'s episode seeds come from its own
+    /// [`SeedStream`](tracesynth_harness::SeedStream), as a single Gymnasium env's come from its
+    /// `np_random`. Its methods are [`VecEnv`]'s: `reset(seeds, obs)`, `reset_ended(obs)`,
+    /// `step(actions, obs, rewards, terminated, truncated)` with 3 floats of action and
+    /// [`OBSERVATION_LEN`] floats of observation per env.
+    pub struct ContinuousVecEnv(ContinuousEnv);
+}
 
 impl ContinuousVecEnv {
     /// `n` envs of `task`. Errors when `n` is not in `1..=`[`MAX_ENVS`].
@@ -278,20 +279,6 @@ impl ContinuousVecEnv {
             .map(|_| ContinuousEnv::new(task.clone(), params))
             .collect();
         Ok(ContinuousVecEnv(VecEnv::from_envs(envs)))
-    }
-}
-
-impl Deref for ContinuousVecEnv {
-    type Target = VecEnv<ContinuousEnv>;
-
-    fn deref(&self) -> &VecEnv<ContinuousEnv> {
-        &self.0
-    }
-}
-
-impl DerefMut for ContinuousVecEnv {
-    fn deref_mut(&mut self) -> &mut VecEnv<ContinuousEnv> {
-        &mut self.0
     }
 }
 

@@ -30,6 +30,7 @@
 //! ```
 
 use crate::physics::ContinuousWorld;
+use tracesynth_harness::canvas::{check_frame_buffer, Canvas};
 use tracesynth_robotball::RobotBallError;
 
 /// Pixels per cell by default.
@@ -39,7 +40,7 @@ pub const CELL_PIXELS: usize = 32;
 const MIN_CELL: usize = 8;
 
 /// An RGB colour.
-pub type Rgb = [u8; 3];
+pub use tracesynth_harness::canvas::Rgb;
 
 /// The floor.
 pub const FLOOR: Rgb = [240, 240, 240];
@@ -109,13 +110,7 @@ pub fn render_rgb_into(
     out: &mut [u8],
 ) -> Result<(), RobotBallError> {
     let (height, width) = checked_size(world, canvas, cell)?;
-    if out.len() != height * width * 3 {
-        return Err(RobotBallError::invalid(format!(
-            "a {height}x{width} frame needs {} bytes, got a buffer of {}",
-            height * width * 3,
-            out.len()
-        )));
-    }
+    check_frame_buffer(height, width, out.len()).map_err(RobotBallError::invalid)?;
     draw(world, goal, cell.max(MIN_CELL), out, width);
     Ok(())
 }
@@ -168,57 +163,6 @@ fn draw(world: &ContinuousWorld, goal: (u8, u8), cell: usize, out: &mut [u8], wi
         ROBOT
     };
     canvas.fill_ring(rx, ry, outer - thickness, outer, colour);
-}
-
-/// Row-major RGB pixels `width` wide. A pixel belongs to a shape when its centre
-/// `(x + 0.5, y + 0.5)` does.
-struct Canvas<'a> {
-    pixels: &'a mut [u8],
-    width: usize,
-}
-
-impl Canvas<'_> {
-    fn height(&self) -> usize {
-        self.pixels.len() / 3 / self.width
-    }
-
-    /// Pixels `x0..x1` by `y0..y1`, clipped to the canvas.
-    fn fill_rect(&mut self, x0: usize, y0: usize, x1: usize, y1: usize, color: Rgb) {
-        let (x1, y1) = (x1.min(self.width), y1.min(self.height()));
-        let x0 = x0.min(x1);
-        for y in y0..y1 {
-            let row = y * self.width;
-            for px in self.pixels[(row + x0) * 3..(row + x1) * 3].chunks_exact_mut(3) {
-                px.copy_from_slice(&color);
-            }
-        }
-    }
-
-    /// The pixels whose centres lie at a distance in `[inner, outer]` from `(cx, cy)` (a disc
-    /// when `inner <= 0`).
-    fn fill_ring(&mut self, cx: f32, cy: f32, inner: f32, outer: f32, color: Rgb) {
-        let xs = span(cx - outer, cx + outer, self.width);
-        let ys = span(cy - outer, cy + outer, self.height());
-        let (lo, hi) = (inner.max(0.0).powi(2), outer * outer);
-        for y in ys.0..ys.1 {
-            let dy = y as f32 + 0.5 - cy;
-            for x in xs.0..xs.1 {
-                let dx = x as f32 + 0.5 - cx;
-                let d = dx * dx + dy * dy;
-                if d <= hi && (inner <= 0.0 || d >= lo) {
-                    let i = (y * self.width + x) * 3;
-                    self.pixels[i..i + 3].copy_from_slice(&color);
-                }
-            }
-        }
-    }
-}
-
-/// Pixel indices whose centres may lie in `[lo, hi]`, clipped to `0..limit`.
-fn span(lo: f32, hi: f32, limit: usize) -> (usize, usize) {
-    let start = lo.floor().max(0.0) as usize;
-    let end = (hi.ceil().max(0.0) as usize).min(limit);
-    (start.min(end), end)
 }
 
 #[cfg(test)]

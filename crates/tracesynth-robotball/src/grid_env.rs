@@ -22,10 +22,9 @@
 //! ```
 
 use crate::{run, GridDomain, GridState, Primitive, ReadyTask, RobotBallError};
-use std::ops::{Deref, DerefMut};
 use std::sync::Arc;
 use tracesynth_grammar::Program;
-use tracesynth_harness::{check_num_envs, EnvCore, Step, VecEnv};
+use tracesynth_harness::{check_num_envs, vec_env_newtype, EnvCore, Step, VecEnv};
 
 /// One episode's start and the cell the ball must be put down on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -285,36 +284,24 @@ fn primitive_between(a: &GridState, b: &GridState) -> Option<Primitive> {
 /// an error, not an allocation that can abort the process.
 pub const MAX_GRID_ENVS: usize = 1 << 16;
 
-/// `n` grid envs stepped together: the shared vector core ([`VecEnv`]) over [`GridEnv`], with
-/// Gymnasium's next-step autoreset (as the Karel and continuous vector envs): an env whose
-/// episode ended on one step is reset by the next, which ignores its action and reports the
-/// new episode's first observation with reward 0. Env `i`'s episodes are those of the seeds
-/// [`VecEnv::episode_seed`] reports, drawn from its own [`SeedStream`](tracesynth_harness::SeedStream), as a single
-/// Gymnasium env's come from its `np_random`. Its methods are [`VecEnv`]'s: `reset(seeds, obs)`,
-/// `step(actions, obs, rewards, terminated, truncated)` with actions indices into
-/// [`Primitive::ALL`] and observations [`OBSERVATION_LEN`] `i64`s per env.
-#[derive(Clone)]
-pub struct GridVecEnv(VecEnv<GridEnv>);
+vec_env_newtype! {
+    /// `n` grid envs stepped together: the shared vector core ([`VecEnv`]) over [`GridEnv`], with
+    /// Gymnasium's next-step autoreset (as the Karel and continuous vector envs): an env whose
+    /// episode ended on one step is reset by the next, which ignores its action and reports the
+    /// new episode's first observation with reward 0. Env `i`'s episodes are those of the seeds
+    /// [`VecEnv::episode_seed`] reports, drawn from its own [`SeedStream`](tracesynth_harness::SeedStream), as a single
+    /// Gymnasium env's come from its `np_random`. Its methods are [`VecEnv`]'s: `reset(seeds, obs)`,
+    /// `step(actions, obs, rewards, terminated, truncated)` with actions indices into
+    /// [`Primitive::ALL`] and observations [`OBSERVATION_LEN`] `i64`s per env.
+    #[derive(Clone)]
+    pub struct GridVecEnv(GridEnv);
+}
 
 impl GridVecEnv {
     /// `n` copies of `env`. Errors when `n` is not in `1..=`[`MAX_GRID_ENVS`].
     pub fn new(env: GridEnv, n: usize) -> Result<GridVecEnv, RobotBallError> {
         check_num_envs(n, MAX_GRID_ENVS, "MAX_GRID_ENVS").map_err(RobotBallError::invalid)?;
         Ok(GridVecEnv(VecEnv::from_envs(vec![env; n])))
-    }
-}
-
-impl Deref for GridVecEnv {
-    type Target = VecEnv<GridEnv>;
-
-    fn deref(&self) -> &VecEnv<GridEnv> {
-        &self.0
-    }
-}
-
-impl DerefMut for GridVecEnv {
-    fn deref_mut(&mut self) -> &mut VecEnv<GridEnv> {
-        &mut self.0
     }
 }
 

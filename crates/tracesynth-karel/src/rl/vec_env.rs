@@ -17,9 +17,8 @@ use crate::language::ast::Action;
 use crate::rl::env::{action, KarelEnv, Step};
 use crate::rl::task::ReadyTask;
 use crate::KarelError;
-use std::ops::{Deref, DerefMut};
 use std::sync::Arc;
-use tracesynth_harness::{check_num_envs, EnvCore, VecEnv};
+use tracesynth_harness::{check_num_envs, vec_env_newtype, EnvCore, VecEnv};
 
 /// The action index of idling ([`KarelEnv::idle`]) in a [`KarelVecEnv`] step, after the five
 /// primitives.
@@ -51,14 +50,16 @@ pub const MAX_ENVS: usize = 1 << 16;
 /// bounds the batch's memory too.
 pub const MAX_VEC_OBSERVATION_BYTES: usize = 1 << 30;
 
-/// `n` Karel envs stepped together, with Gymnasium's next-step autoreset: an env whose
-/// episode ended on one step is reset by the next, which ignores its action and reports the
-/// new episode's first observation with reward 0. Env `i`'s episode seeds come from its own
-/// seed stream, as a single Gymnasium env's come from its `np_random`. Its methods are
-/// [`VecEnv`]'s: `reset(seeds, obs)`, `reset_ended(obs)`, `step(actions, obs, rewards,
-/// terminated, truncated)` with action indices `0..5` a primitive and [`IDLE_ACTION`] idle.
-#[derive(Clone, Debug)]
-pub struct KarelVecEnv(VecEnv<KarelEnv>);
+vec_env_newtype! {
+    /// `n` Karel envs stepped together, with Gymnasium's next-step autoreset: an env whose
+    /// episode ended on one step is reset by the next, which ignores its action and reports the
+    /// new episode's first observation with reward 0. Env `i`'s episode seeds come from its own
+    /// seed stream, as a single Gymnasium env's come from its `np_random`. Its methods are
+    /// [`VecEnv`]'s: `reset(seeds, obs)`, `reset_ended(obs)`, `step(actions, obs, rewards,
+    /// terminated, truncated)` with action indices `0..5` a primitive and [`IDLE_ACTION`] idle.
+    #[derive(Clone, Debug)]
+    pub struct KarelVecEnv(KarelEnv);
+}
 
 impl KarelVecEnv {
     /// `n` envs of `task` on one canvas (see [`KarelEnv::new`]). Errors when `n` is not in
@@ -79,21 +80,6 @@ impl KarelVecEnv {
             )));
         }
         Ok(KarelVecEnv(VecEnv::from_envs(vec![env; n])))
-    }
-}
-
-/// The shared core does the batch; a Karel vector env is one with Karel's constructor.
-impl Deref for KarelVecEnv {
-    type Target = VecEnv<KarelEnv>;
-
-    fn deref(&self) -> &VecEnv<KarelEnv> {
-        &self.0
-    }
-}
-
-impl DerefMut for KarelVecEnv {
-    fn deref_mut(&mut self) -> &mut VecEnv<KarelEnv> {
-        &mut self.0
     }
 }
 

@@ -32,7 +32,8 @@ mod font;
 use crate::language::error::KarelError;
 use crate::language::semantics::BagRule;
 use crate::language::world::{Direction, World};
-use canvas::{Canvas, Rgb, ADVANCE};
+use canvas::{Text, ADVANCE};
+use tracesynth_harness::canvas::{check_frame_buffer, Canvas, Rgb};
 
 /// Pixels per cell of [`render_rgb`] by default.
 pub const CELL_PIXELS: usize = 32;
@@ -119,13 +120,7 @@ pub fn render_rgb_into(
     out: &mut [u8],
 ) -> Result<(), KarelError> {
     let (height, width) = frame_size(world, bag, cell)?;
-    if out.len() != height * width * 3 {
-        return Err(KarelError::invalid(format!(
-            "a {height} x {width} frame needs {} bytes, got a buffer of {}",
-            height * width * 3,
-            out.len()
-        )));
-    }
+    check_frame_buffer(height, width, out.len()).map_err(KarelError::invalid)?;
     draw(world, bag, cell.max(MIN_CELL), out);
     Ok(())
 }
@@ -171,7 +166,7 @@ fn draw_cell(canvas: &mut Canvas<'_>, world: &World, cell: usize, gr: usize, gc:
     canvas.fill_rect(x0, y0, x0 + 1, y0 + cell, GRID);
     if world.markers_at(r as usize, c as usize) > 0 {
         let (s, half) = (cell as f32, cell as f32 / 2.0);
-        canvas.fill_disc(x0 as f32 + half, y0 as f32 + half, 0.42 * s, MARKER);
+        canvas.fill_ring(x0 as f32 + half, y0 as f32 + half, 0.0, 0.42 * s, MARKER);
     }
 }
 

@@ -1,0 +1,124 @@
+//! The pixels a domain's frame is drawn on, for an env's `render_mode="rgb_array"`: a
+//! row-major `(height, width, 3)` `u8` image, ready for a NumPy array, with the shapes every
+//! domain's renderer draws (rectangles, rings and discs, triangles), each clipped to the image.
+//!
+//! A pixel belongs to a shape when its centre `(x + 0.5, y + 0.5)` does, so shapes given in
+//! fractional pixels (a world's metres times a scale) are drawn without gaps or overlaps
+//! between neighbours. A renderer draws into a caller's buffer, reused across steps: it checks
+//! the buffer once ([`check_frame_buffer`]), and drawing allocates nothing.
+//!
+//! ```
+//! use tracesynth_harness::canvas::{check_frame_buffer, Canvas};
+//! let mut pixels = vec![0; 4 * 6 * 3];
+//! check_frame_buffer(4, 6, pixels.len()).unwrap();
+//! let mut canvas = Canvas { pixels: &mut pixels, width: 6 };
+//! canvas.fill_rect(1, 1, 100, 2, [255, 0, 0]);
+//! assert_eq!(canvas.get(5, 1), [255, 0, 0], "clipped to the image, not dropped");
+//! assert_eq!(canvas.get(0, 1), [0, 0, 0]);
+//! assert!(check_frame_buffer(4, 6, 71).is_err());
+//! ```
+
+/// One pixel's colour.
+pub type Rgb = [u8; 3];
+
+/// Refuses a frame buffer that is not exactly `height * width * 3` bytes, saying both sizes.
+pub fn check_frame_buffer(height: usize, width: usize, len: usize) -> Result<(), String> {
+    let needed = height * width * 3;
+    if len == needed {
+        Ok(())
+    } else {
+        Err(format!(
+            "a {height}x{width} frame needs {needed} bytes, got a buffer of {len}"
+        ))
+    }
+}
+
+/// A row-major RGB image `width` pixels wide being drawn on (see the module docs).
+pub struct Canvas<'a> {
+    /// The image, `height * width * 3` bytes.
+    pub pixels: &'a mut [u8],
+    /// Pixels per row.
+    pub width: usize,
+}
+
+impl Canvas<'_> {
+    /// Pixels per column.
+    pub fn height(&self) -> usize {
+        self.pixels.len() / 3 / self.width
+    }
+
+    /// Sets pixel `(x, y)`, which must lie in the image.
+    pub fn put(&mut self, x: usize, y: usize, color: Rgb) {
+        let i = (y * self.width + x) * 3;
+        self.pixels[i..i + 3].copy_from_slice(&color);
+    }
+
+    /// Pixel `(x, y)`, which must lie in the image.
+    pub fn get(&self, x: usize, y: usize) -> Rgb {
+        let i = (y * self.width + x) * 3;
+        [self.pixels[i], self.pixels[i + 1], self.pixels[i + 2]]
+    }
+
+    /// Pixels `x0..x1` by `y0..y1`, clipped to the image.
+    pub fn fill_rect(&mut self, x0: usize, y0: usize, x1: usize, y1: usize, color: Rgb) {
+        let (x1, y1) = (x1.min(self.width), y1.min(self.height()));
+        let x0 = x0.min(x1);
+        for y in y0..y1 {
+            let row = y * self.width;
+            for px in self.pixels[(row + x0) * 3..(row + x1) * 3].chunks_exact_mut(3) {
+                px.copy_from_slice(&color);
+            }
+        }
+    }
+
+    /// The pixels whose centres lie at a distance in `[inner, outer]` from `(cx, cy)`: a disc
+    /// of radius `outer` when `inner <= 0`.
+    pub fn fill_ring(&mut self, cx: f32, cy: f32, inner: f32, outer: f32, color: Rgb) {
+        let xs = span(cx - outer, cx + outer, self.width);
+        let ys = span(cy - outer, cy + outer, self.height());
+        let (lo, hi) = (inner.max(0.0).powi(2), outer * outer);
+        for y in ys.0..ys.1 {
+            let dy = y as f32 + 0.5 - cy;
+            for x in xs.0..xs.1 {
+                let dx = x as f32 + 0.5 - cx;
+                let d = dx * dx + dy * dy;
+                if d <= hi && (inner <= 0.0 || d >= lo) {
+                    self.put(x, y, color);
+                }
+            }
+        }
+    }
+
+    /// The pixels whose centres lie in the triangle `a b c` (either winding), by edge functions.
+    pub fn fill_triangle(&mut self, a: (f32, f32), b: (f32, f32), c: (f32, f32), color: Rgb) {
+        // Twice the signed area of p q r: positive when r is left of p -> q (y down).
+        let edge = |p: (f32, f32), q: (f32, f32), r: (f32, f32)| {
+            (q.0 - p.0) * (r.1 - p.1) - (q.1 - p.1) * (r.0 - p.0)
+        };
+        let area = edge(a, b, c);
+        if area == 0.0 {
+            return;
+        }
+        let sign = area.signum();
+        let xs = span(a.0.min(b.0).min(c.0), a.0.max(b.0).max(c.0), self.width);
+        let ys = span(a.1.min(b.1).min(c.1), a.1.max(b.1).max(c.1), self.height());
+        for y in ys.0..ys.1 {
+            for x in xs.0..xs.1 {
+                let p = (x as f32 + 0.5, y as f32 + 0.5);
+                let inside = [edge(a, b, p), edge(b, c, p), edge(c, a, p)]
+                    .iter()
+                    .all(|&e| e * sign >= 0.0);
+                if inside {
+                    self.put(x, y, color);
+                }
+            }
+        }
+    }
+}
+
+/// Pixel indices whose centres may lie in `[lo, hi]`, clipped to `0..limit`.
+fn span(lo: f32, hi: f32, limit: usize) -> (usize, usize) {
+    let start = lo.floor().max(0.0) as usize;
+    let end = (hi.ceil().max(0.0) as usize).min(limit);
+    (start.min(end), end)
+}
