@@ -1,7 +1,7 @@
 //! The bank's compiled side: every program the enumerator admits, compiled at once from its
 //! children's parts, and the equivalence that keeps some out.
 
-use crate::domain::Domain;
+use crate::domain::{Domain, MeaningRequest};
 use crate::enumerate::Admit;
 use crate::hash::{Prehashed, ResultHasher, Seen};
 use crate::limits::Limits;
@@ -300,7 +300,16 @@ fn sign<D: Domain>(
         }
         let kids = &kids[..rhs.len()];
         let track_work = t.work_limit.is_some();
-        domain.meaning(arena, rule, part, kids, t.contexts, at, track_work, out)
+        let ask = MeaningRequest {
+            arena,
+            rule,
+            part,
+            children: kids,
+            contexts: t.contexts,
+            at,
+            track_work,
+        };
+        domain.meaning(&ask, out)
     } else {
         false
     };

@@ -104,27 +104,33 @@ pub trait Domain {
         None
     }
 
-    /// For trace signatures: what `part`, just made by `rule` from children whose signatures
-    /// are `children` (`None` for a child without one; each indexed by context), does from
-    /// each context of `at`, written to `out` (as long as `at`); or `false` when parts of this
-    /// kind have no signature (they are never left out, and neither is a parent that needs
-    /// theirs). Work is tracked only when [`Domain::trace_support`] gave a work limit
-    /// (`track_work`). See [`crate::signature`] for how steps compose.
-    #[allow(clippy::too_many_arguments)]
-    fn meaning(
-        &self,
-        arena: &Self::Arena,
-        rule: RuleId,
-        part: Self::Part,
-        children: &[Option<&[Step]>],
-        contexts: &Contexts<'_, Self::State>,
-        at: &[u32],
-        track_work: bool,
-        out: &mut [Step],
-    ) -> bool {
-        let _ = (arena, rule, part, children, contexts, at, track_work, out);
+    /// For trace signatures: what `ask.part` does from each context of `ask.at` (see
+    /// [`MeaningRequest`]), written to `out` (as long as `ask.at`); or `false` when parts of
+    /// this kind have no signature (they are never left out, and neither is a parent that
+    /// needs theirs). See [`crate::signature`] for how steps compose.
+    fn meaning(&self, ask: &MeaningRequest<'_, '_, Self>, out: &mut [Step]) -> bool {
+        let _ = (ask, out);
         false
     }
+}
+
+/// What [`Domain::meaning`] is asked about one part the bank just made. It only borrows, so
+/// the bank makes one per signed part without allocating.
+pub struct MeaningRequest<'a, 'p, D: Domain + ?Sized> {
+    /// Where the part's code lives.
+    pub arena: &'a D::Arena,
+    /// The rule that made the part.
+    pub rule: RuleId,
+    /// The part.
+    pub part: D::Part,
+    /// The children's signatures (`None` for a child without one), each indexed by context.
+    pub children: &'a [Option<&'a [Step]>],
+    /// Every context of the problem's traces.
+    pub contexts: &'a Contexts<'p, D::State>,
+    /// The contexts to sign from.
+    pub at: &'a [u32],
+    /// Whether steps carry their work: only when [`Domain::trace_support`] gave a work limit.
+    pub track_work: bool,
 }
 
 /// Compiles a whole tree into `arena`, bottom-up through [`Domain::compose`].

@@ -151,7 +151,7 @@ mod testing;
 pub use beam::{ShapeBeam, ShapeEnumerator};
 pub use config::{run_config, Config, ConfigError, PriorUse};
 pub use cost::{CostError, CostModel, Normalisation, PriorParams, RuleCounts};
-pub use domain::{compile, Domain, Example, MatchMode, Problem};
+pub use domain::{compile, Domain, Example, MatchMode, MeaningRequest, Problem};
 pub use enumerate::{Admit, AdmitAll, Enumerator};
 pub use equivalence::Equivalence;
 pub use evaluate::solves;

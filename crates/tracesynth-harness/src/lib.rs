@@ -22,6 +22,8 @@
 //!   next step or the same one, buffers checked before anything moves, no allocation per
 //!   step, and rayon past a batch size.
 //!
+//! Beside them, the [`canvas`] every domain's renderer draws its `rgb_array` frames on.
+//!
 //! A domain's env core is a handful of methods; the batch comes free:
 //!
 //! ```

@@ -13,8 +13,8 @@
 use proptest::prelude::*;
 use std::ops::ControlFlow;
 use tracesynth_engine::{
-    run_config, solves, Config, Contexts, Domain, Equivalence, Example, Limits, MatchMode, Problem,
-    Step,
+    run_config, solves, Config, Contexts, Domain, Equivalence, Example, Limits, MatchMode,
+    MeaningRequest, Problem, Step,
 };
 use tracesynth_grammar::Program;
 use tracesynth_karel::{
@@ -79,9 +79,16 @@ fn sign(
         kids.iter().map(|&k| out[k].signature.as_deref()).collect();
     let all: Vec<u32> = (0..contexts.len() as u32).collect();
     let mut steps = vec![Step::default(); all.len()];
-    let signed = domain.meaning(
-        code, tree.rule, part, &children, contexts, &all, true, &mut steps,
-    );
+    let ask = MeaningRequest {
+        arena: code,
+        rule: tree.rule,
+        part,
+        children: &children,
+        contexts,
+        at: &all,
+        track_work: true,
+    };
+    let signed = domain.meaning(&ask, &mut steps);
     out.push(Signed {
         part,
         signature: signed.then_some(steps),

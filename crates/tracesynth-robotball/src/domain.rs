@@ -5,7 +5,7 @@
 use crate::interpreter::Run;
 use crate::rules::{Arena, Kind, Node};
 use crate::{GridDomain, GridState, PRIMITIVES_PER_CELL};
-use tracesynth_engine::{Contexts, Domain, Problem, Step, TraceSupport};
+use tracesynth_engine::{Domain, MeaningRequest, Problem, Step, TraceSupport};
 use tracesynth_grammar::{Grammar, NonterminalId, RuleId};
 
 impl Domain for GridDomain {
@@ -65,17 +65,7 @@ impl Domain for GridDomain {
         self.support(problem, max_depth)
     }
 
-    fn meaning(
-        &self,
-        _arena: &Arena,
-        rule: RuleId,
-        _part: u32,
-        children: &[Option<&[Step]>],
-        contexts: &Contexts<'_, GridState>,
-        at: &[u32],
-        track_work: bool,
-        out: &mut [Step],
-    ) -> bool {
-        self.meaning_of(rule, children, contexts, at, track_work, out)
+    fn meaning(&self, ask: &MeaningRequest<'_, '_, Self>, out: &mut [Step]) -> bool {
+        self.meaning_of(ask, out)
     }
 }

@@ -16,21 +16,19 @@
 
 use crate::work_units::{unit, while_cap, work_limit};
 use crate::{Condition, GridDomain, GridState, Kind, Primitive};
-use tracesynth_engine::{fill, Contexts, Step, Work};
-use tracesynth_grammar::RuleId;
+use tracesynth_engine::{fill, Contexts, MeaningRequest, Step, Work};
 
 impl GridDomain {
     /// See [`tracesynth_engine::Domain::meaning`].
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn meaning_of(
-        &self,
-        rule: RuleId,
-        children: &[Option<&[Step]>],
-        contexts: &Contexts<'_, GridState>,
-        at: &[u32],
-        track_work: bool,
-        out: &mut [Step],
-    ) -> bool {
+    pub(crate) fn meaning_of(&self, ask: &MeaningRequest<'_, '_, Self>, out: &mut [Step]) -> bool {
+        let &MeaningRequest {
+            rule,
+            children,
+            contexts,
+            at,
+            track_work,
+            ..
+        } = ask;
         let kid = |i: usize| children.get(i).copied().flatten();
         match self.kind(rule) {
             Kind::Pass => {
@@ -214,7 +212,16 @@ mod tests {
         let all: Vec<u32> = (0..contexts.len() as u32).collect();
         let kids: Vec<Option<&[Step]>> = sigs.iter().map(|s| Some(&s[..])).collect();
         let mut out = vec![Step::default(); all.len()];
-        assert!(d.meaning(arena, tree.rule, part, &kids, contexts, &all, track, &mut out));
+        let ask = MeaningRequest {
+            arena,
+            rule: tree.rule,
+            part,
+            children: &kids,
+            contexts,
+            at: &all,
+            track_work: track,
+        };
+        assert!(d.meaning(&ask, &mut out));
         subtrees.push((part, out.clone(), tree.clone()));
         Signed {
             part,

@@ -10,7 +10,7 @@ use crate::language::world::World;
 use std::cell::RefCell;
 use std::hash::Hasher;
 use std::ops::ControlFlow;
-use tracesynth_engine::{Contexts, Domain, Problem, Step, TraceSupport};
+use tracesynth_engine::{Domain, MeaningRequest, Problem, Step, TraceSupport};
 use tracesynth_grammar::{Grammar, NonterminalId, RuleId};
 
 /// A Karel grammar and the semantics its candidates run under.
@@ -116,18 +116,8 @@ impl Domain for KarelDomain {
         self.support(problem, max_depth)
     }
 
-    fn meaning(
-        &self,
-        code: &Vec<Op>,
-        rule: RuleId,
-        part: Part,
-        children: &[Option<&[Step]>],
-        contexts: &Contexts<'_, World>,
-        at: &[u32],
-        track_work: bool,
-        out: &mut [Step],
-    ) -> bool {
-        self.meaning_of(code, rule, part, children, contexts, at, track_work, out)
+    fn meaning(&self, ask: &MeaningRequest<'_, '_, Self>, out: &mut [Step]) -> bool {
+        self.meaning_of(ask, out)
     }
 
     fn observe(

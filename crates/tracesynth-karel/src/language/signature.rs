@@ -22,8 +22,9 @@ use crate::language::rules::Kind;
 use crate::language::semantics::{Counting, FailureRule};
 use crate::language::world::World;
 use std::cell::RefCell;
-use tracesynth_engine::{fill, work_bound, Contexts, Problem, Step, TraceSupport, Work};
-use tracesynth_grammar::RuleId;
+use tracesynth_engine::{
+    fill, work_bound, Contexts, MeaningRequest, Problem, Step, TraceSupport, Work,
+};
 
 /// The work the interpreter counts, per construct, when it is tracked.
 #[derive(Clone, Copy)]
@@ -127,18 +128,16 @@ impl KarelDomain {
     }
 
     /// See [`tracesynth_engine::Domain::meaning`].
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn meaning_of(
-        &self,
-        code: &[Op],
-        rule: RuleId,
-        part: Part,
-        children: &[Option<&[Step]>],
-        contexts: &Contexts<'_, World>,
-        at: &[u32],
-        track_work: bool,
-        out: &mut [Step],
-    ) -> bool {
+    pub(crate) fn meaning_of(&self, ask: &MeaningRequest<'_, '_, Self>, out: &mut [Step]) -> bool {
+        let &MeaningRequest {
+            arena: code,
+            rule,
+            part,
+            children,
+            contexts,
+            at,
+            track_work,
+        } = ask;
         let counts = Counts {
             calls: track_work
                 && self
