@@ -2,8 +2,9 @@
 //! tasks; the Gymnasium classes in `tracesynth.envs` wrap these.
 
 use crate::args::Text;
+use crate::env::single::env_class;
 use crate::env::vector::{vec_core, vec_env_class, VecBinding};
-use crate::errors::{guard, guarded, value_error};
+use crate::errors::{guard, value_error};
 use crate::karel::world::PyWorld;
 use numpy::ndarray::Ix4;
 use numpy::{IntoPyArray, PyArray3, PyArrayMethods, PyReadonlyArray1};
@@ -59,8 +60,7 @@ pub(crate) struct PyEnvCore {
     inner: KarelEnv,
 }
 
-#[pymethods]
-impl PyEnvCore {
+env_class!(PyEnvCore, obs = PyArray3<u8>, {
     #[new]
     #[pyo3(signature = (name, task_json, canvas=None))]
     fn new(name: Text, task_json: Text, canvas: Option<(usize, usize)>) -> PyResult<PyEnvCore> {
@@ -80,12 +80,6 @@ impl PyEnvCore {
     #[getter]
     fn max_steps(&self) -> u32 {
         self.inner.task().task.max_steps
-    }
-
-    /// Starts the episode of `seed`; returns its first observation.
-    fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray3<u8>>> {
-        guarded(|| self.inner.reset(seed))?;
-        self.observation(py)
     }
 
     /// Starts an episode in `world`, a `World` that fits the canvas (a LEAPS task derives its
@@ -168,12 +162,6 @@ impl PyEnvCore {
         }
     }
 
-    /// Steps taken in the episode.
-    #[getter]
-    fn steps(&self) -> u32 {
-        self.inner.steps()
-    }
-
     /// Largest `cell` of `render_rgb`, in pixels.
     #[classattr]
     const MAX_CELL_PIXELS: usize = tracesynth_karel::MAX_CELL_PIXELS;
@@ -205,7 +193,7 @@ impl PyEnvCore {
         }
         Ok(frame)
     }
-}
+});
 
 vec_core!(
     KarelVecEnv,

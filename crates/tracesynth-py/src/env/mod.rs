@@ -1,9 +1,11 @@
-//! The Karel envs' Rust cores from Python, and what every domain's vector env binding shares
-//! (the buffers it writes, the generic core that steps it).
+//! The Karel envs' Rust cores from Python, and what every domain's env bindings share: a
+//! single env's `reset` and `steps` (`single`), a vector env's buffers and the generic core
+//! that steps it (`buffers`, `vector`).
 
 pub(crate) mod buffers;
 pub(crate) mod karel;
 pub(crate) mod policy;
+pub(crate) mod single;
 pub(crate) mod vector;
 
 use pyo3::prelude::*;

@@ -2,6 +2,7 @@
 //! vector of them; the Gymnasium classes in `tracesynth.robotball` wrap these.
 
 use crate::args::Text;
+use crate::env::single::env_class;
 use crate::env::vector::{vec_core, vec_env_class, VecBinding};
 use crate::errors::{guard, guarded, value_error};
 use crate::robotball::state::state_dict;
@@ -67,8 +68,7 @@ pub(crate) struct PyContinuousEnvCore {
     inner: ContinuousEnv,
 }
 
-#[pymethods]
-impl PyContinuousEnvCore {
+env_class!(PyContinuousEnvCore, obs = PyArray1<f32>, {
     /// Largest `cell` of `render_rgb`, in pixels.
     #[classattr]
     const MAX_CELL_PIXELS: usize = MAX_CELL_PIXELS;
@@ -128,18 +128,6 @@ impl PyContinuousEnvCore {
         self.inner.task().task.max_steps.continuous
     }
 
-    /// Steps taken in the episode.
-    #[getter]
-    fn steps(&self) -> u32 {
-        self.inner.steps()
-    }
-
-    /// Starts the episode of `seed`; returns its first observation.
-    fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray1<f32>>> {
-        guarded(|| self.inner.reset(seed))?;
-        self.observation(py)
-    }
-
     /// Performs `action` (`[vx, vy, grip]`, each in `[-1, 1]`: a float32 array or any sequence
     /// of three numbers; anything else is a `ValueError`); returns `(observation, reward,
     /// terminated, truncated)`.
@@ -195,7 +183,7 @@ impl PyContinuousEnvCore {
         }
         Ok(frame)
     }
-}
+});
 
 vec_core!(
     ContinuousVecEnv,

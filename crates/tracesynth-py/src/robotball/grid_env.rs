@@ -2,8 +2,9 @@
 //! `tracesynth.grid.RobotBallGridEnv` wraps it.
 
 use crate::env::buffers::contiguous;
+use crate::env::single::env_class;
 use crate::env::vector::{vec_core, vec_env_class, VecBinding};
-use crate::errors::{guard, guarded, value_error};
+use crate::errors::{guard, value_error};
 use crate::robotball::state::{cell, refused, state_dict, state_of};
 use numpy::ndarray::Ix2;
 use numpy::{IntoPyArray, PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray1};
@@ -126,8 +127,7 @@ pub(crate) struct PyGridEnvCore {
     inner: GridEnv,
 }
 
-#[pymethods]
-impl PyGridEnvCore {
+env_class!(PyGridEnvCore, obs = PyArray1<i64>, {
     #[new]
     #[pyo3(signature = (start=None, goal=None, sizes=None, max_steps=None, goal_reward=1.0, step_reward=-0.01, shaping=0.1, task=None), text_signature = "(start=None, goal=None, sizes=None, max_steps=None, goal_reward=1.0, step_reward=-0.01, shaping=0.1, task=None)")]
     #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
@@ -168,18 +168,6 @@ impl PyGridEnvCore {
         self.inner.max_steps()
     }
 
-    /// Steps taken in the episode.
-    #[getter]
-    fn steps(&self) -> u32 {
-        self.inner.steps()
-    }
-
-    /// Starts the episode of `seed`; returns its first observation.
-    fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray1<i64>>> {
-        guarded(|| self.inner.reset(seed))?;
-        Ok(self.observation(py))
-    }
-
     /// Performs action `0..6` (the primitives in `Primitive::ALL`'s order); returns
     /// `(observation, reward, terminated, truncated)`.
     fn step<'py>(
@@ -189,13 +177,13 @@ impl PyGridEnvCore {
     ) -> PyResult<(Bound<'py, PyArray1<i64>>, f64, bool, bool)> {
         let a = primitive(action)?;
         let s = guard(|| Ok(self.inner.step(a)))?;
-        Ok((self.observation(py), s.reward, s.terminated, s.truncated))
+        Ok((self.observation(py)?, s.reward, s.terminated, s.truncated))
     }
 
     /// `[robot x, robot y, ball x, ball y, holds, size, goal x, goal y]`, a new array.
-    fn observation<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+    fn observation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<i64>>> {
         let obs: Vec<i64> = self.inner.observation().map(i64::from).to_vec();
-        obs.into_pyarray(py)
+        Ok(obs.into_pyarray(py))
     }
 
     /// The state now, as a dict.
@@ -219,7 +207,7 @@ impl PyGridEnvCore {
             guard(|| Ok(render_rgb(self.inner.state(), self.inner.episode().goal)))?;
         pixels.into_pyarray(py).reshape([h, w, 3])
     }
-}
+});
 
 vec_core!(
     GridVecEnv,
