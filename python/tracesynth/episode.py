@@ -43,3 +43,15 @@ class EndedEpisode:
 def ended(obs, terminated: bool, truncated: bool, info: dict) -> EndedEpisode | None:
     """The :class:`EndedEpisode` of a step that ended its episode, else ``None``."""
     return EndedEpisode(obs, terminated, truncated, info) if terminated or truncated else None
+
+
+def finish_step(
+    obs, reward, terminated: bool, truncated: bool, info: dict, succeeded: bool = True
+) -> tuple[tuple, EndedEpisode | None]:
+    """A core's step as Gymnasium's ``step()`` returns it, ``(obs, reward, terminated,
+    truncated, info)`` with ``info`` marked by :func:`success_info`, and the step's
+    :class:`EndedEpisode` (see :func:`ended`), which the env keeps for a ``step()`` after the
+    end. ``succeeded`` says whether a termination is a success (under a crashing semantics a
+    crash is not)."""
+    success_info(info, terminated, truncated, terminated and succeeded)
+    return (obs, reward, terminated, truncated, info), ended(obs, terminated, truncated, info)

@@ -33,6 +33,13 @@ def vector_seeds(seed, num_envs: int) -> list:
     return [first + i for i in range(num_envs)]
 
 
+def refuse_render(render_mode, single: str) -> None:
+    """A vector env does not render: a ``ValueError`` for any ``render_mode`` but ``None``,
+    naming ``single``, the single env that does."""
+    if render_mode is not None:
+        raise ValueError(f"the vector env does not render; render a single {single}")
+
+
 def discrete_actions(actions, num_envs: int, n: int) -> np.ndarray:
     """A vector env's ``actions`` as an int64 array if they are an integer array of shape
     ``(num_envs,)`` (the core checks the range ``0..n``); otherwise a ``ValueError``."""

@@ -19,9 +19,9 @@ from gymnasium import spaces
 
 from tracesynth import _core
 from tracesynth.checks import discrete_action, quoted, task_json, whole_number
-from tracesynth.episode import EndedEpisode, ended, success_info
+from tracesynth.episode import EndedEpisode, finish_step
 from tracesynth.task import named_task
-from tracesynth.vector import RustVectorEnv, discrete_actions
+from tracesynth.vector import RustVectorEnv, discrete_actions, refuse_render
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -301,11 +301,11 @@ class KarelDemoEnv(gym.Env):
             return self._ended.step()
         obs, reward, terminated, truncated = self.core.step(action)
         info = {"world": self.core.world(), "steps": self.core.steps}
-        success_info(info, terminated, truncated, terminated and self.core.succeeded)
-        self._ended = ended(obs, terminated, truncated, info)
+        succeeded = self.core.succeeded
+        result, self._ended = finish_step(obs, reward, terminated, truncated, info, succeeded)
         if self.render_mode == "human":
             self.render()
-        return obs, reward, terminated, truncated, info
+        return result
 
     def render(self):
         if self.render_mode == "ansi":
@@ -357,8 +357,7 @@ class KarelDemoVecEnv(RustVectorEnv):
         render_mode=None,
         idle_action: bool = False,
     ) -> None:
-        if render_mode is not None:
-            raise ValueError("the vector env does not render; render a single KarelDemo-v0")
+        refuse_render(render_mode, "KarelDemo-v0")
         self.task, spec = task_spec(task, layout=layout, max_steps=max_episode_steps or max_steps)
         num_envs = whole_number(num_envs, "num_envs", 1, MAX_ENVS)
         core = _core.KarelVecEnvCore(

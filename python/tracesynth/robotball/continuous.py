@@ -16,9 +16,9 @@ from gymnasium import spaces
 
 from tracesynth import _core
 from tracesynth.checks import task_json, whole_number
-from tracesynth.episode import EndedEpisode, ended, success_info
+from tracesynth.episode import EndedEpisode, finish_step
 from tracesynth.robotball.task import task_spec
-from tracesynth.vector import RustVectorEnv
+from tracesynth.vector import RustVectorEnv, refuse_render
 
 _Core = _core.RobotBallEnvCore
 
@@ -165,9 +165,8 @@ class RobotBallEnv(gym.Env):
             return self._ended.step()
         obs, reward, terminated, truncated = self.core.step(action)
         info = {"success": terminated, "instance": self._instance, "steps": self.core.steps}
-        success_info(info, terminated, truncated, terminated)
-        self._ended = ended(obs, terminated, truncated, info)
-        return obs, reward, terminated, truncated, info
+        result, self._ended = finish_step(obs, reward, terminated, truncated, info)
+        return result
 
     def render(self):
         if self.render_mode == "rgb_array":
@@ -197,8 +196,7 @@ class RobotBallVecEnv(RustVectorEnv):
         copy: bool = True,
         render_mode=None,
     ) -> None:
-        if render_mode is not None:
-            raise ValueError("the vector env does not render; render a single RobotBall-v0")
+        refuse_render(render_mode, "RobotBall-v0")
         limit = max_episode_steps or max_steps
         self.task, self.task_definition = task_spec(task, max_steps=limit)
         num_envs = whole_number(num_envs, "num_envs", 1, MAX_ENVS)

@@ -14,9 +14,9 @@ from gymnasium import spaces
 
 from tracesynth import _core
 from tracesynth.checks import discrete_action, task_json, whole_number
-from tracesynth.episode import EndedEpisode, ended, success_info
+from tracesynth.episode import EndedEpisode, finish_step
 from tracesynth.robotball.task import task_spec
-from tracesynth.vector import RustVectorEnv, discrete_actions
+from tracesynth.vector import RustVectorEnv, discrete_actions, refuse_render
 
 ACTIONS = ("moveRight", "moveDown", "moveLeft", "moveUp", "drop", "grab")
 """The action indices' primitives (the grid DSL's, in its grammar's order)."""
@@ -193,9 +193,8 @@ class RobotBallGridEnv(gym.Env):
             return self._ended.step()
         obs, reward, terminated, truncated = self.core.step(action)
         info = {"state": self.core.state(), "steps": self.core.steps}
-        success_info(info, terminated, truncated, terminated)
-        self._ended = ended(obs, terminated, truncated, info)
-        return obs, reward, terminated, truncated, info
+        result, self._ended = finish_step(obs, reward, terminated, truncated, info)
+        return result
 
     def render(self):
         if self.render_mode == "ansi":
@@ -234,8 +233,7 @@ class RobotBallGridVecEnv(RustVectorEnv):
         copy: bool = True,
         render_mode=None,
     ) -> None:
-        if render_mode is not None:
-            raise ValueError("the vector env does not render; render a single RobotBallGrid-v0")
+        refuse_render(render_mode, "RobotBallGrid-v0")
         num_envs = whole_number(num_envs, "num_envs", 1, MAX_ENVS)
         self.task, self.task_definition, episodes = _episodes(sizes, start, goal, task)
         core = _core.RobotBallGridVecEnvCore(
