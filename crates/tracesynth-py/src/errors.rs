@@ -30,6 +30,16 @@ pub(crate) fn guarded(f: impl FnOnce()) -> PyResult<()> {
     })
 }
 
+/// Env `i` of a vector env's `envs`; a `ValueError` for an `i` past them.
+pub(crate) fn env_at<E>(envs: &[E], i: usize) -> PyResult<&E> {
+    envs.get(i).ok_or_else(|| no_env(i))
+}
+
+/// The error for an env index past a vector env's envs.
+pub(crate) fn no_env(i: usize) -> PyErr {
+    PyValueError::new_err(format!("no env {i}"))
+}
+
 /// A domain's error (bad input) as `ValueError` with its message.
 pub(crate) fn value_error(e: impl Display) -> PyErr {
     PyValueError::new_err(e.to_string())

@@ -4,7 +4,7 @@
 use crate::args::Text;
 use crate::env::single::env_class;
 use crate::env::vector::{vec_core, vec_env_class, VecBinding};
-use crate::errors::{guard, value_error};
+use crate::errors::{env_at, guard, value_error};
 use crate::karel::world::PyWorld;
 use numpy::ndarray::Ix4;
 use numpy::{IntoPyArray, PyArray3, PyArrayMethods, PyReadonlyArray1};
@@ -272,24 +272,14 @@ vec_env_class!(PyVecEnvCore, info = "terminated without a crash", {
     /// The world of env `i`.
     fn world(&self, i: usize) -> PyResult<PyWorld> {
         Ok(PyWorld {
-            inner: self.env(i)?.world().clone(),
+            inner: env_at(self.core.inner.envs(), i)?.world().clone(),
         })
     }
 
     /// The goal of env `i`'s episode.
     fn goal(&self, i: usize) -> PyResult<PyWorld> {
         Ok(PyWorld {
-            inner: self.env(i)?.goal().clone(),
+            inner: env_at(self.core.inner.envs(), i)?.goal().clone(),
         })
     }
 });
-
-impl PyVecEnvCore {
-    fn env(&self, i: usize) -> PyResult<&KarelEnv> {
-        self.core
-            .inner
-            .envs()
-            .get(i)
-            .ok_or_else(|| PyValueError::new_err(format!("no env {i}")))
-    }
-}

@@ -4,7 +4,7 @@
 use crate::args::Text;
 use crate::env::single::env_class;
 use crate::env::vector::{vec_core, vec_env_class, VecBinding};
-use crate::errors::{guard, guarded, value_error};
+use crate::errors::{env_at, guard, guarded, value_error};
 use crate::robotball::state::state_dict;
 use numpy::ndarray::Ix2;
 use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
@@ -257,12 +257,12 @@ vec_env_class!(PyContinuousVecEnvCore, info = "the same as `terminated`", {
 
     /// The grid instance of env `i`'s episode: `{"start": state dict, "goal": (x, y)}`.
     fn instance<'py>(&self, py: Python<'py>, i: usize) -> PyResult<Bound<'py, PyDict>> {
-        instance_dict(py, &self.env(i)?.instance())
+        instance_dict(py, &env_at(self.core.inner.envs(), i)?.instance())
     }
 
     /// The seed of env `i`'s episode: a single core reset with it plays the same episode.
     fn episode_seed(&self, i: usize) -> PyResult<u64> {
-        Ok(self.env(i)?.seed())
+        Ok(env_at(self.core.inner.envs(), i)?.seed())
     }
 
     /// Per env: whether its ball lies, not held, at rest inside the goal cell.
@@ -275,13 +275,3 @@ vec_env_class!(PyContinuousVecEnvCore, info = "the same as `terminated`", {
             .collect()
     }
 });
-
-impl PyContinuousVecEnvCore {
-    fn env(&self, i: usize) -> PyResult<&ContinuousEnv> {
-        self.core
-            .inner
-            .envs()
-            .get(i)
-            .ok_or_else(|| PyValueError::new_err(format!("no env {i}")))
-    }
-}

@@ -4,7 +4,7 @@
 use crate::env::buffers::contiguous;
 use crate::env::single::env_class;
 use crate::env::vector::{vec_core, vec_env_class, VecBinding};
-use crate::errors::{guard, value_error};
+use crate::errors::{env_at, guard, no_env, value_error};
 use crate::robotball::state::{cell, refused, state_dict, state_of};
 use numpy::ndarray::Ix2;
 use numpy::{IntoPyArray, PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray1};
@@ -279,20 +279,11 @@ vec_env_class!(PyGridVecEnvCore, info = "the same as `terminated`", {
     /// The seed of env `i`'s episode: a `RobotBallGridCore` reset with it plays the same
     /// episode.
     fn episode_seed(&self, i: usize) -> PyResult<u64> {
-        self.core
-            .inner
-            .episode_seed(i)
-            .ok_or_else(|| PyValueError::new_err(format!("no env {i}")))
+        self.core.inner.episode_seed(i).ok_or_else(|| no_env(i))
     }
 
     /// The state of env `i`, as a dict.
     fn state<'py>(&self, py: Python<'py>, i: usize) -> PyResult<Bound<'py, PyDict>> {
-        let env = self
-            .core
-            .inner
-            .envs()
-            .get(i)
-            .ok_or_else(|| PyValueError::new_err(format!("no env {i}")))?;
-        state_dict(py, env.state())
+        state_dict(py, env_at(self.core.inner.envs(), i)?.state())
     }
 });
