@@ -2,8 +2,9 @@
 //! vector of them; the Gymnasium classes in `tracesynth.robotball` wrap these.
 
 use crate::args::Text;
+use crate::env::single::env_class;
 use crate::env::vector::{vec_core, vec_env_class, VecBinding};
-use crate::errors::{guard, guarded, value_error};
+use crate::errors::{env_at, guard, guarded, value_error};
 use crate::robotball::state::state_dict;
 use numpy::ndarray::Ix2;
 use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
@@ -67,8 +68,7 @@ pub(crate) struct PyContinuousEnvCore {
     inner: ContinuousEnv,
 }
 
-#[pymethods]
-impl PyContinuousEnvCore {
+env_class!(PyContinuousEnvCore, obs = PyArray1<f32>, {
     /// Largest `cell` of `render_rgb`, in pixels.
     #[classattr]
     const MAX_CELL_PIXELS: usize = MAX_CELL_PIXELS;
@@ -128,18 +128,6 @@ impl PyContinuousEnvCore {
         self.inner.task().task.max_steps.continuous
     }
 
-    /// Steps taken in the episode.
-    #[getter]
-    fn steps(&self) -> u32 {
-        self.inner.steps()
-    }
-
-    /// Starts the episode of `seed`; returns its first observation.
-    fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray1<f32>>> {
-        guarded(|| self.inner.reset(seed))?;
-        self.observation(py)
-    }
-
     /// Performs `action` (`[vx, vy, grip]`, each in `[-1, 1]`: a float32 array or any sequence
     /// of three numbers; anything else is a `ValueError`); returns `(observation, reward,
     /// terminated, truncated)`.
@@ -195,7 +183,7 @@ impl PyContinuousEnvCore {
         }
         Ok(frame)
     }
-}
+});
 
 vec_core!(
     ContinuousVecEnv,
@@ -269,12 +257,12 @@ vec_env_class!(PyContinuousVecEnvCore, info = "the same as `terminated`", {
 
     /// The grid instance of env `i`'s episode: `{"start": state dict, "goal": (x, y)}`.
     fn instance<'py>(&self, py: Python<'py>, i: usize) -> PyResult<Bound<'py, PyDict>> {
-        instance_dict(py, &self.env(i)?.instance())
+        instance_dict(py, &env_at(self.core.inner.envs(), i)?.instance())
     }
 
     /// The seed of env `i`'s episode: a single core reset with it plays the same episode.
     fn episode_seed(&self, i: usize) -> PyResult<u64> {
-        Ok(self.env(i)?.seed())
+        Ok(env_at(self.core.inner.envs(), i)?.seed())
     }
 
     /// Per env: whether its ball lies, not held, at rest inside the goal cell.
@@ -287,13 +275,3 @@ vec_env_class!(PyContinuousVecEnvCore, info = "the same as `terminated`", {
             .collect()
     }
 });
-
-impl PyContinuousVecEnvCore {
-    fn env(&self, i: usize) -> PyResult<&ContinuousEnv> {
-        self.core
-            .inner
-            .envs()
-            .get(i)
-            .ok_or_else(|| PyValueError::new_err(format!("no env {i}")))
-    }
-}
