@@ -196,7 +196,7 @@ impl<D: Domain> Admit for Bank<'_, D> {
             self.halt = Some(Halt::Tried(self.max_tried));
             return false;
         }
-        if self.tried % 1024 == 0 && self.deadline.is_some_and(|d| Instant::now() >= d) {
+        if self.tried.is_multiple_of(1024) && self.deadline.is_some_and(|d| Instant::now() >= d) {
             self.halt = Some(Halt::Time);
             return false;
         }

@@ -226,7 +226,7 @@ impl<'p, D: Domain> Loop<'p, D> {
             return Some(StopReason::BudgetSpent(self.limits.budget));
         }
         if let Some(t) = self.limits.time_limit {
-            if self.enumerated % 256 == 0 && started.elapsed() >= t {
+            if self.enumerated.is_multiple_of(256) && started.elapsed() >= t {
                 return Some(StopReason::TimeLimit(t));
             }
         }

@@ -92,9 +92,12 @@ mod generation;
 mod hashing;
 mod held_out;
 pub mod llm_samples;
+pub mod merge;
 pub mod prior;
 pub mod prior_choice;
+pub mod results_file;
 pub mod runner;
+pub mod selection;
 pub mod stand_in;
 pub mod task_file;
 pub mod vec_env;
@@ -113,9 +116,15 @@ pub use generation::enough_programs;
 pub use hashing::fnv;
 pub use held_out::{transfer, HeldOut};
 pub use llm_samples::LlmSamples;
+pub use merge::{merge, Merged};
 pub use prior::{BenchPrior, PriorSource};
 pub use prior_choice::Prior;
-pub use runner::{read_rows, run_bench, solve_in, BenchProblem, BenchRow, Progress, Solved};
+pub use results_file::{read_rows, ResultsFile};
+pub use runner::{
+    pending, run_bench, run_selected, run_unit, solve_in, unit_key, BenchProblem, BenchRow,
+    Progress, Solved, UnitPrior,
+};
+pub use selection::{Selection, Shard};
 pub use stand_in::{StandInPrior, STAND_IN_MAX_DEPTH};
 pub use task_file::{NothingShared, TaskCodec, TaskFile, TaskTable};
 pub use vec_env::{check_num_envs, EnvCore, Step, VecEnv};

@@ -15,12 +15,11 @@
 //! program; not an LLM).
 
 use crate::error::{fail, BenchError};
-use crate::files::write_atomically;
 use crate::prior::{BenchPrior, PriorSource};
+use crate::results_file::ResultsFile;
+use crate::selection::Selection;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::collections::HashSet;
-use std::io::Write;
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -112,10 +111,10 @@ pub struct BenchRow {
 }
 
 impl BenchRow {
-    /// What identifies a row for resuming: the problem, the configuration, the limits and the
-    /// prior.
+    /// What identifies a row's unit, for resuming and merging: the problem, the
+    /// configuration, the limits and the prior.
     pub fn key(&self) -> String {
-        key(
+        unit_key(
             &self.problem,
             &self.config,
             &self.limits,
@@ -124,7 +123,13 @@ impl BenchRow {
     }
 }
 
-fn key(problem: &str, config: &Config, limits: &Limits, prior: Option<&PriorSource>) -> String {
+/// The resume key of the unit `problem` (an id), `config`, `limits` and `prior`.
+pub fn unit_key(
+    problem: &str,
+    config: &Config,
+    limits: &Limits,
+    prior: Option<&PriorSource>,
+) -> String {
     let config = serde_json::to_string(config).expect("configurations serialize");
     let limits = serde_json::to_string(limits).expect("limits serialize");
     let prior = serde_json::to_string(&prior).expect("priors serialize");
@@ -142,44 +147,8 @@ pub struct Progress {
     pub solved: usize,
 }
 
-/// Reads the rows of a results file, dropping a torn last line (a run killed mid-write);
-/// every other line must be a row.
-pub fn read_rows(path: &Path) -> Result<Vec<BenchRow>, BenchError> {
-    read_file(path).map(|(rows, _)| rows)
-}
-
-/// The rows of a results file, and whether its end needs mending before rows can be appended
-/// (a torn last line, or a last row without its newline).
-fn read_file(path: &Path) -> Result<(Vec<BenchRow>, bool), BenchError> {
-    let text = match std::fs::read_to_string(path) {
-        Ok(text) => text,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok((Vec::new(), false)),
-        Err(e) => return Err(fail(format!("cannot read {}: {e}", path.display()))),
-    };
-    let lines: Vec<&str> = text.lines().collect();
-    let mut rows = Vec::with_capacity(lines.len());
-    let mut torn = false;
-    for (i, line) in lines.iter().enumerate() {
-        match serde_json::from_str::<BenchRow>(line) {
-            Ok(row) => rows.push(row),
-            Err(_) if i + 1 == lines.len() => torn = true,
-            Err(e) => {
-                return Err(fail(format!(
-                    "{}, line {}: not a result row: {e}",
-                    path.display(),
-                    i + 1
-                )))
-            }
-        }
-    }
-    Ok((rows, torn || !(text.is_empty() || text.ends_with('\n'))))
-}
-
-/// Runs every configuration on every problem under `limits` that `out` does not hold yet, in
-/// parallel over (problem, configuration) pairs, appending each row to `out` as it finishes
-/// and calling `progress` after each. Configurations with a prior (the HYSYNTH rows) take
-/// their rule counts from `prior`; without one they are refused before anything runs. Returns
-/// all rows of the file.
+/// Runs every configuration on every problem under `limits` that `out` does not hold yet:
+/// [`run_selected`] with every unit selected.
 pub fn run_bench<P: BenchProblem>(
     problems: &[P],
     configs: &[Config],
@@ -188,98 +157,133 @@ pub fn run_bench<P: BenchProblem>(
     out: &Path,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Vec<BenchRow>, BenchError> {
-    if let (Some(c), None) = (configs.iter().find(|c| c.prior.is_some()), prior) {
+    let all = Selection::default();
+    run_selected(problems, configs, limits, prior, &all, out, progress)
+}
+
+/// Runs the units of `selection` that `out` does not hold yet, in parallel over (problem,
+/// configuration) pairs, appending each row to `out` as it finishes and calling `progress`
+/// after each. `out` is locked against other writers for the run ([`ResultsFile`]).
+/// Configurations with a prior (the HYSYNTH rows) take their rule counts from `prior`;
+/// without one they are refused before anything runs. Returns all rows of the file.
+pub fn run_selected<P: BenchProblem>(
+    problems: &[P],
+    configs: &[Config],
+    limits: &Limits,
+    prior: Option<&dyn BenchPrior<P>>,
+    selection: &Selection,
+    out: &Path,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Vec<BenchRow>, BenchError> {
+    let file = ResultsFile::open(out)?;
+    let units = pending(
+        problems,
+        configs,
+        limits,
+        prior.map(|p| p.source()),
+        selection,
+        &file,
+    )?;
+    let held = file.rows().len();
+    let total = held + units.len();
+    let solved = AtomicUsize::new(file.rows().iter().filter(|r| r.solved).count());
+    let finished = AtomicUsize::new(held);
+    let writer = Mutex::new(file);
+    progress(Progress {
+        done: held,
+        total,
+        solved: solved.load(Ordering::SeqCst),
+    });
+    units.par_iter().try_for_each(|(problem, config)| {
+        let unit_prior = match prior.filter(|_| config.prior.is_some()) {
+            Some(p) => Some(UnitPrior::of(p, *problem)?),
+            None => None,
+        };
+        let row = run_unit(*problem, config, limits, unit_prior.as_ref())?;
+        let won = usize::from(row.solved);
+        writer
+            .lock()
+            .expect("a writer never panics holding the lock")
+            .append(row)?;
+        progress(Progress {
+            done: finished.fetch_add(1, Ordering::SeqCst) + 1,
+            total,
+            solved: solved.fetch_add(won, Ordering::SeqCst) + won,
+        });
+        Ok::<(), BenchError>(())
+    })?;
+    let file = writer
+        .into_inner()
+        .expect("a writer never panics holding the lock");
+    Ok(file.into_rows())
+}
+
+/// The units of `selection` that `file` does not hold, problem by problem, in the set's
+/// order. `prior` is the source the prior configurations' rows record; when one of `configs`
+/// needs a prior and there is none, the sweep is refused before anything runs.
+pub fn pending<'a, P: BenchProblem>(
+    problems: &'a [P],
+    configs: &'a [Config],
+    limits: &Limits,
+    prior: Option<PriorSource>,
+    selection: &Selection,
+    file: &ResultsFile,
+) -> Result<Vec<(&'a P, &'a Config)>, BenchError> {
+    if let (Some(c), None) = (configs.iter().find(|c| c.prior.is_some()), &prior) {
         return Err(fail(format!(
             "configuration {:?} needs prior rule counts: give LLM samples or the stand-in prior",
             c.name
         )));
     }
-    let (existing, mend) = read_file(out)?;
-    if mend {
-        rewrite(out, &existing)?;
-    }
-    let source = |c: &Config| c.prior.and(prior.map(|p| p.source()));
-    let done: HashSet<String> = existing.iter().map(BenchRow::key).collect();
-    let pending: Vec<(&P, &Config)> = problems
+    let wanted = selection.problems(problems.iter().map(BenchProblem::id))?;
+    let key = |p: &P, c: &Config| {
+        let source = c.prior.and(prior.as_ref());
+        unit_key(p.id(), c, limits, source)
+    };
+    Ok(problems
         .iter()
+        .filter(|p| wanted.as_ref().is_none_or(|w| w.contains(p.id())))
         .flat_map(|p| configs.iter().map(move |c| (p, c)))
-        .filter(|(p, c)| !done.contains(&key(p.id(), c, limits, source(c).as_ref())))
-        .collect();
-    let total = existing.len() + pending.len();
-    let solved = AtomicUsize::new(existing.iter().filter(|r| r.solved).count());
-    let finished = AtomicUsize::new(existing.len());
-    let file = std::fs::OpenOptions::new()
-        .append(true)
-        .create(true)
-        .open(out)
-        .map_err(|e| fail(format!("cannot write {}: {e}", out.display())))?;
-    let writer = Mutex::new(file);
-    progress(Progress {
-        done: existing.len(),
-        total,
-        solved: solved.load(Ordering::SeqCst),
-    });
-    let new_rows = pending
-        .par_iter()
-        .map(|(problem, config)| {
-            let row = run_row(
-                *problem,
-                config,
-                limits,
-                prior.filter(|_| config.prior.is_some()),
-            )?;
-            append(&writer, &row, out)?;
-            let solved = solved.fetch_add(usize::from(row.solved), Ordering::SeqCst)
-                + usize::from(row.solved);
-            let done = finished.fetch_add(1, Ordering::SeqCst) + 1;
-            progress(Progress {
-                done,
-                total,
-                solved,
-            });
-            Ok(row)
+        .filter(|(p, c)| {
+            let key = key(p, c);
+            !file.holds(&key) && selection.shard.is_none_or(|s| s.takes(&key))
         })
-        .collect::<Result<Vec<_>, BenchError>>()?;
-    Ok(existing.into_iter().chain(new_rows).collect())
+        .collect())
 }
 
-/// Appends one row and its newline, flushed, under the writer's lock.
-fn append(writer: &Mutex<std::fs::File>, row: &BenchRow, out: &Path) -> Result<(), BenchError> {
-    let line = serde_json::to_string(row).expect("rows serialize") + "\n";
-    let mut file = writer
-        .lock()
-        .expect("a writer never panics holding the lock");
-    file.write_all(line.as_bytes())
-        .and_then(|()| file.flush())
-        .map_err(|e| fail(format!("cannot write {}: {e}", out.display())))
+/// A prior's rule counts for one problem, with the source its row records.
+#[derive(Clone, Debug)]
+pub struct UnitPrior {
+    /// The rule counts.
+    pub counts: RuleCounts,
+    /// With LLM samples, the share of the problem's answers that held a program.
+    pub parse_rate: Option<f64>,
+    /// Where the counts came from.
+    pub source: PriorSource,
 }
 
-/// Rewrites `out` with exactly `rows` (dropping a torn last line) before appending, written
-/// atomically.
-fn rewrite(out: &Path, rows: &[BenchRow]) -> Result<(), BenchError> {
-    let text: String = rows
-        .iter()
-        .map(|r| serde_json::to_string(r).expect("rows serialize") + "\n")
-        .collect();
-    write_atomically(out, text.as_bytes())
+impl UnitPrior {
+    /// `prior`'s counts for `problem`.
+    pub fn of<P>(prior: &dyn BenchPrior<P>, problem: &P) -> Result<UnitPrior, BenchError> {
+        let (counts, parse_rate) = prior.rule_counts(problem)?;
+        Ok(UnitPrior {
+            counts,
+            parse_rate,
+            source: prior.source(),
+        })
+    }
 }
 
-/// Runs one configuration on one problem; `prior` is given exactly when the configuration
-/// uses one.
-fn run_row<P: BenchProblem>(
+/// Runs one configuration on one problem into its row; `prior` is given exactly when the
+/// configuration uses one. Every executor runs a unit by this, so their rows are identical
+/// but for the wall time.
+pub fn run_unit<P: BenchProblem>(
     problem: &P,
     config: &Config,
     limits: &Limits,
-    prior: Option<&dyn BenchPrior<P>>,
+    prior: Option<&UnitPrior>,
 ) -> Result<BenchRow, BenchError> {
-    let (counts, parse_rate) = match prior {
-        Some(p) => {
-            let (counts, rate) = p.rule_counts(problem)?;
-            (Some(counts), rate)
-        }
-        None => (None, None),
-    };
-    let solved = problem.solve(config, counts.as_ref(), limits)?;
+    let solved = problem.solve(config, prior.map(|p| &p.counts), limits)?;
     let result = solved.result;
     Ok(BenchRow {
         problem: problem.id().to_string(),
@@ -295,7 +299,7 @@ fn run_row<P: BenchProblem>(
         stop: result.stop.name().to_string(),
         transfer: solved.transfer,
         program: solved.program,
-        prior: prior.map(|p| p.source()),
-        prior_parse_rate: parse_rate,
+        prior: prior.map(|p| p.source.clone()),
+        prior_parse_rate: prior.and_then(|p| p.parse_rate),
     })
 }

@@ -54,7 +54,7 @@ fn pixel(state: &GridState, goal: (u8, u8), x: usize, y: usize) -> [u8; 3] {
     if cell == state.robot && dx.abs() <= 6 && dy.abs() <= 6 {
         return [40, 80, 220];
     }
-    if x % c == 0 || y % c == 0 {
+    if x.is_multiple_of(c) || y.is_multiple_of(c) {
         return [180, 180, 180];
     }
     if cell == goal {

@@ -129,7 +129,7 @@ pub(crate) fn checked(stand_in: StandInPrior) -> PyResult<StandInPrior> {
 pub(crate) fn progress_line(on: bool) -> impl Fn(Progress) + Sync {
     move |p: Progress| {
         let step = (p.total / 100).max(1);
-        if on && (p.done % step == 0 || p.done == p.total) {
+        if on && (p.done.is_multiple_of(step) || p.done == p.total) {
             eprint!("\rbench: {}/{} rows, {} solved", p.done, p.total, p.solved);
             if p.done == p.total {
                 eprintln!();
