@@ -1,6 +1,7 @@
 """tracesynth.bench and `tracesynth bench run`: rows, resuming, overrides."""
 
 import json
+import re
 
 import pytest
 import tracesynth
@@ -67,7 +68,10 @@ def test_command_line(small, tmp_path, capfd):
     argv = ["bench", "run", "--dataset", str(data), "--out", str(out), "--budget", "3000"]
     assert main(argv + ["--configs", "baseline", "probe"]) == 0
     captured = capfd.readouterr()
-    assert "8 rows in" in captured.out and "bench: 8/8 rows" in captured.err
+    assert "8 rows in" in captured.out
+    solved = sum(json.loads(line)["solved"] for line in out.read_text().splitlines())
+    # The progress bar (tqdm's) ends at every row done, with the file's solved count.
+    assert re.search(rf"bench: 100%.* 8/8 .*solved={solved}\]", captured.err), captured.err
     assert main(argv + ["--configs", "prior-free", "--quiet"]) == 0
     rows = [json.loads(line) for line in out.read_text().splitlines()]
     assert len(rows) == 4 * 5, "the prior-free rows, the first two reused"

@@ -71,6 +71,7 @@ from tracesynth._core import bench as _bench
 from tracesynth._core import grid_bench as _grid_bench
 from tracesynth._core import sygus_bench as _sygus_bench
 from tracesynth._core import synthesize as _synthesize
+from tracesynth.executors import executor_of
 from tracesynth.karel import leaps
 from tracesynth.karel.demos import Demo, collect_demos, demo_problem, evaluate_transfer
 from tracesynth.karel.policy import ProgramPolicy
@@ -98,7 +99,7 @@ def synthesize(problem, config=None, *, match="exact", cut_loops=False, **kwargs
     return _synthesize(problem, config, **kwargs)
 
 
-def bench(dataset, configs, out, **kwargs):
+def bench(dataset, configs, out, *, executor=None, address=None, **kwargs):
     """Runs configurations over a dataset into a resumable JSONL file of result rows.
 
     ``dataset`` is a Karel :class:`Dataset`, a :class:`GridDataset` or a :class:`SygusSet`;
@@ -106,8 +107,11 @@ def bench(dataset, configs, out, **kwargs):
     ``tracesynth._core.grid_bench`` (the grid, whose default ``max_size`` is 18 and whose
     HYSYNTH rows take only ``prior="stand-in"``) or ``tracesynth._core.sygus_bench`` (SyGuS,
     whose rows name their problem ``SEMANTICS/ID`` and whose runs are prior-free). All write
-    rows of the same format, which ``tracesynth bench report`` reads.
+    rows of the same format, which ``tracesynth bench report`` reads. ``executor`` is
+    ``"local"`` (rayon here, the default), ``"ray"`` (a :class:`~tracesynth.executors.RayExecutor`
+    on the cluster at ``address``, or a local one) or a callable ``executor(units, writer)``.
     """
+    kwargs["executor"] = executor_of(executor, address)
     if isinstance(dataset, SygusSet):
         return _sygus_bench(dataset, configs, out, **kwargs)
     run = _grid_bench if isinstance(dataset, GridDataset) else _bench

@@ -7,7 +7,7 @@ out of range is a `ValueError` naming the argument), text arguments any `str`, p
 """
 
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, ClassVar, Generic, Literal, TypeVar, final
 
 import numpy as np
@@ -18,6 +18,10 @@ MAX_TRACE_BYTES: int
 LEAPS_TASK_NAMES: list[str]
 
 _Path = str | os.PathLike[str]
+# A bench run's progress display, called with (done, total, solved), and an executor,
+# called with the units a results file lacks and its writer.
+_Progress = Callable[[int, int, int], object]
+_Executor = Callable[[list[BenchUnit], ResultsWriter], object]
 _State = dict[str, Any]
 _Grid = npt.ArrayLike
 _Config = str | dict[str, Any] | None
@@ -356,7 +360,10 @@ def bench(
     stand_in_samples: int = 20,
     stand_in_rate: float = 0.2,
     seed: int = 0,
-    progress: bool = True,
+    shard: str | None = None,
+    problems: Sequence[str] | None = None,
+    executor: _Executor | None = None,
+    progress: bool | _Progress = True,
 ) -> list[dict[str, Any]]:
     """Runs configurations over a dataset, resuming from `out`; returns every row of `out`."""
 
@@ -590,7 +597,10 @@ def grid_bench(
     stand_in_samples: int = 20,
     stand_in_rate: float = 0.2,
     seed: int = 0,
-    progress: bool = True,
+    shard: str | None = None,
+    problems: Sequence[str] | None = None,
+    executor: _Executor | None = None,
+    progress: bool | _Progress = True,
 ) -> list[dict[str, Any]]:
     """Runs configurations over a grid dataset, resuming from `out`; returns every row."""
 
@@ -686,7 +696,10 @@ def sygus_bench(
     stand_in_samples: int = 20,
     stand_in_rate: float = 0.2,
     seed: int = 0,
-    progress: bool = True,
+    shard: str | None = None,
+    problems: Sequence[str] | None = None,
+    executor: _Executor | None = None,
+    progress: bool | _Progress = True,
 ) -> list[dict[str, Any]]:
     """Runs configurations over a SyGuS set, resuming from `out`; returns every row."""
 
@@ -877,3 +890,41 @@ class RobotBallDriver:
         """The primitive in progress, if any."""
     def restart(self) -> None:
         """Back to the start; the next `act` starts the program afresh."""
+
+# Sweeps beyond one process
+
+@final
+class BenchUnit:
+    """One (problem, configuration) of a sweep with its limits and prior; it pickles."""
+    @property
+    def key(self) -> str: ...
+    @property
+    def problem_id(self) -> str: ...
+    @property
+    def config_name(self) -> str: ...
+    def run(self) -> dict[str, Any]: ...
+    @staticmethod
+    def _from_parts(
+        problem: BenchmarkProblem | GridProblem | SygusProblem,
+        id: str,
+        config: str,
+        limits: str,
+        prior: str,
+    ) -> BenchUnit: ...
+    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
+
+@final
+class ResultsWriter:
+    """The one writer of a results file, locked against others until closed."""
+    def __new__(cls, out: _Path, *, progress: _Progress | None = None) -> ResultsWriter: ...
+    def append(self, row: dict[str, Any]) -> bool: ...
+    def holds(self, key: str) -> bool: ...
+    def rows(self) -> list[dict[str, Any]]: ...
+    def close(self) -> None: ...
+    def __enter__(self) -> ResultsWriter: ...
+    def __exit__(self, kind: object, value: object, traceback: object) -> None: ...
+
+def merge_results(
+    inputs: Sequence[_Path], out: _Path | None = None
+) -> tuple[list[dict[str, Any]], int]:
+    """Merges results files, each unit once; returns the rows and the duplicates dropped."""

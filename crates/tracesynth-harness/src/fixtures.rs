@@ -4,7 +4,8 @@
 //! named after an edit, the problems per depth, saving and loading).
 
 use crate::dataset_file::{DatasetFile, ProblemCodec};
-use crate::runner::{BenchProblem, BenchRow};
+use crate::row::BenchRow;
+use crate::runner::BenchProblem;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::collections::BTreeMap;

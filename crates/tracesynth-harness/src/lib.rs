@@ -96,6 +96,7 @@ pub mod merge;
 pub mod prior;
 pub mod prior_choice;
 pub mod results_file;
+pub mod row;
 pub mod runner;
 pub mod selection;
 pub mod stand_in;
@@ -120,9 +121,9 @@ pub use merge::{merge, Merged};
 pub use prior::{BenchPrior, PriorSource};
 pub use prior_choice::Prior;
 pub use results_file::{read_rows, ResultsFile};
+pub use row::{unit_key, BenchRow};
 pub use runner::{
-    pending, run_bench, run_selected, run_unit, solve_in, unit_key, BenchProblem, BenchRow,
-    Progress, Solved, UnitPrior,
+    pending, run_bench, run_selected, run_unit, solve_in, BenchProblem, Progress, Solved, UnitPrior,
 };
 pub use selection::{Selection, Shard};
 pub use stand_in::{StandInPrior, STAND_IN_MAX_DEPTH};

@@ -9,7 +9,7 @@
 //! code or data, and no choice between them is safe, so merging refuses and names the unit.
 
 use crate::error::{fail, BenchError};
-use crate::runner::BenchRow;
+use crate::row::BenchRow;
 use std::collections::HashMap;
 
 /// Rows with each unit once, and how many duplicates were dropped.

@@ -16,7 +16,7 @@
 
 use crate::error::{fail, BenchError};
 use crate::files::write_atomically;
-use crate::runner::BenchRow;
+use crate::row::BenchRow;
 use std::collections::HashSet;
 use std::fs::{File, OpenOptions, TryLockError};
 use std::io::{Read, Seek, SeekFrom, Write};

@@ -17,6 +17,7 @@
 use crate::error::{fail, BenchError};
 use crate::prior::{BenchPrior, PriorSource};
 use crate::results_file::ResultsFile;
+use crate::row::{unit_key, BenchRow};
 use crate::selection::Selection;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -69,71 +70,6 @@ pub fn solve_in<D: Domain>(
 ) -> Result<SearchResult, BenchError> {
     run_config(domain, problem, config, counts, limits)
         .map_err(|e| fail(format!("problem {id:?}: {e}")))
-}
-
-/// One result: a configuration on a problem.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BenchRow {
-    /// The problem's id.
-    pub problem: String,
-    /// The reference program's depth (a leaf has depth 1; see [`BenchProblem::depth`]); `null`
-    /// for a problem without a reference program.
-    pub depth: Option<usize>,
-    /// The configuration that ran.
-    pub config: Config,
-    /// The limits it ran under.
-    pub limits: Limits,
-    /// Whether a program matched every example.
-    pub solved: bool,
-    /// Candidates enumerated (the thesis' steps).
-    pub enumerated: u64,
-    /// Candidates discarded as equivalent.
-    pub equivalent: u64,
-    /// Subprograms left out of the bank as equivalent.
-    pub pruned: u64,
-    /// Probe's bank resets.
-    pub resets: u32,
-    /// Wall time of the search.
-    pub seconds: f64,
-    /// Why the search stopped: [`StopReason::name`](tracesynth_engine::StopReason::name) (the limits are in `limits`).
-    pub stop: String,
-    /// The program found, in the domain's syntax.
-    pub program: Option<String>,
-    /// The found program's held-out transfer (`None` unsolved or without held-out worlds).
-    pub transfer: Option<f64>,
-    /// The prior, when the configuration used one.
-    #[serde(default)]
-    pub prior: Option<PriorSource>,
-    /// With LLM samples, the share of the problem's answers that held a program.
-    #[serde(default)]
-    pub prior_parse_rate: Option<f64>,
-}
-
-impl BenchRow {
-    /// What identifies a row's unit, for resuming and merging: the problem, the
-    /// configuration, the limits and the prior.
-    pub fn key(&self) -> String {
-        unit_key(
-            &self.problem,
-            &self.config,
-            &self.limits,
-            self.prior.as_ref(),
-        )
-    }
-}
-
-/// The resume key of the unit `problem` (an id), `config`, `limits` and `prior`.
-pub fn unit_key(
-    problem: &str,
-    config: &Config,
-    limits: &Limits,
-    prior: Option<&PriorSource>,
-) -> String {
-    let config = serde_json::to_string(config).expect("configurations serialize");
-    let limits = serde_json::to_string(limits).expect("limits serialize");
-    let prior = serde_json::to_string(&prior).expect("priors serialize");
-    format!("{problem}\u{0}{config}\u{0}{limits}\u{0}{prior}")
 }
 
 /// How far a run has got, for a progress display.
@@ -252,7 +188,7 @@ pub fn pending<'a, P: BenchProblem>(
 }
 
 /// A prior's rule counts for one problem, with the source its row records.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct UnitPrior {
     /// The rule counts.
     pub counts: RuleCounts,

@@ -10,7 +10,8 @@
 //! - `env`: the Karel envs and the vector-env core every domain's vector env shares;
 //! - `robotball`: grid states, programs and envs, the continuous world and its driver;
 //! - `prior`: HYSYNTH priors from LLM answers; `leaps`: the LEAPS tasks' evaluation;
-//! - `sygus`: the SyGuS string problems, their sets, their terms' evaluation and bench runner.
+//! - `sygus`: the SyGuS string problems, their sets, their terms' evaluation and bench runner;
+//! - `sweep`: a bench run's units for other executors (Ray), its results writer, merging.
 //!
 //! Every entry point runs under `errors::guard`, so a Rust panic (a bug) arrives as a
 //! `RuntimeError` naming it rather than unwinding into the interpreter; bad input arrives as
@@ -27,6 +28,7 @@ mod leaps;
 mod pickle;
 mod prior;
 mod robotball;
+mod sweep;
 mod sygus;
 mod synthesis;
 
@@ -42,6 +44,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     prior::register(m)?;
     leaps::register(m)?;
     sygus::register(m)?;
+    sweep::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

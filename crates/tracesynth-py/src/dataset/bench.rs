@@ -1,13 +1,14 @@
-//! What `bench` and `grid_bench` read alike from their arguments: the configurations with
-//! their overrides, the limits, the stand-in prior, the progress line, and the rows back.
+//! What every domain's bench function reads alike from its arguments: the configurations
+//! with their overrides, the limits, the stand-in prior, the selection (`shard`,
+//! `problems`), the executor and the progress display.
 
 use crate::args::{Int, PathArg, Text};
-use crate::pickle::to_python;
+use crate::errors::value_error;
 use crate::synthesis::config::{config, limits, Overrides};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use tracesynth_engine::{Config, Limits};
-use tracesynth_harness::{Progress, StandInPrior};
+use tracesynth_harness::{Selection, Shard, StandInPrior};
 
 /// The arguments every bench function takes, whatever its domain.
 pub(crate) struct BenchArgs<'py> {
@@ -23,7 +24,10 @@ pub(crate) struct BenchArgs<'py> {
     pub(crate) prior: Option<Text>,
     pub(crate) prior_samples: Option<PathArg>,
     pub(crate) stand_in: (Int, f64, Int),
-    pub(crate) progress: bool,
+    pub(crate) shard: Option<Text>,
+    pub(crate) problems: Option<Vec<String>>,
+    pub(crate) executor: Option<Bound<'py, PyAny>>,
+    pub(crate) progress: Bound<'py, PyAny>,
 }
 
 impl BenchArgs<'_> {
@@ -42,6 +46,41 @@ impl BenchArgs<'_> {
         let (budget, max_depth, max_size) = self.limits;
         let limits = limits(budget, max_depth, max_size, self.time_limit)?;
         Ok((configs, limits))
+    }
+
+    /// The units to run: `problems` (ids) and `shard` (`"I/N"`).
+    pub(crate) fn selection(&self) -> PyResult<Selection> {
+        let shard = match Text::get_opt(&self.shard, "shard")? {
+            Some(text) => Some(text.parse::<Shard>().map_err(value_error)?),
+            None => None,
+        };
+        Ok(Selection {
+            shard,
+            problems: self.problems.clone(),
+        })
+    }
+
+    /// What shows progress: `progress=True` the package's display
+    /// (`tracesynth.progress.BenchProgress`, a tqdm bar), `False` none, or a callable taking
+    /// `(done, total, solved)`.
+    pub(crate) fn progress_display(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
+        if let Ok(on) = self.progress.extract::<bool>() {
+            return match on {
+                true => Ok(Some(
+                    (py.import("tracesynth.progress")?
+                        .getattr("BenchProgress")?
+                        .call0()?)
+                    .unbind(),
+                )),
+                false => Ok(None),
+            };
+        }
+        if self.progress.is_callable() {
+            return Ok(Some(self.progress.clone().unbind()));
+        }
+        Err(PyTypeError::new_err(
+            "progress must be True, False or a callable taking (done, total, solved)",
+        ))
     }
 
     /// The stand-in prior of `stand_in_samples`, `stand_in_rate` and `seed`.
@@ -67,7 +106,7 @@ macro_rules! bench_function {
     ) => {
         $(#[$doc])*
         #[pyfunction(name = $pyname)]
-        #[pyo3(signature = (dataset, configs, out, *, budget=Int::Value(100_000), max_depth=Int::Value($depth), max_size=Int::Value($size), time_limit=None, beam=None, tie_seed=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=Int::Value(20), stand_in_rate=0.2, seed=Int::Value(0), progress=true), text_signature = $text)]
+        #[pyo3(signature = (dataset, configs, out, *, budget=Int::Value(100_000), max_depth=Int::Value($depth), max_size=Int::Value($size), time_limit=None, beam=None, tie_seed=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=Int::Value(20), stand_in_rate=0.2, seed=Int::Value(0), shard=None, problems=None, executor=None, progress=None), text_signature = $text)]
         #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
         pub(crate) fn $name<'py>(
             $py: Python<'py>,
@@ -88,7 +127,10 @@ macro_rules! bench_function {
             stand_in_samples: Int,
             stand_in_rate: f64,
             seed: Int,
-            progress: bool,
+            shard: Option<Text>,
+            problems: Option<Vec<String>>,
+            executor: Option<Bound<'py, PyAny>>,
+            progress: Option<Bound<'py, PyAny>>,
         ) -> PyResult<Py<PyAny>> {
             let $args = $crate::dataset::bench::BenchArgs {
                 configs,
@@ -103,7 +145,10 @@ macro_rules! bench_function {
                 prior,
                 prior_samples,
                 stand_in: (stand_in_samples, stand_in_rate, seed),
-                progress,
+                shard,
+                problems,
+                executor,
+                progress: progress.unwrap_or_else(|| pyo3::types::PyBool::new($py, true).to_owned().into_any()),
             };
             $body
         }
@@ -122,23 +167,4 @@ pub(crate) fn checked(stand_in: StandInPrior) -> PyResult<StandInPrior> {
             stand_in.rate
         )))
     }
-}
-
-/// With `on`, a bench progress line on stderr, updated about a hundred times per run so that
-/// a log of it stays short.
-pub(crate) fn progress_line(on: bool) -> impl Fn(Progress) + Sync {
-    move |p: Progress| {
-        let step = (p.total / 100).max(1);
-        if on && (p.done.is_multiple_of(step) || p.done == p.total) {
-            eprint!("\rbench: {}/{} rows, {} solved", p.done, p.total, p.solved);
-            if p.done == p.total {
-                eprintln!();
-            }
-        }
-    }
-}
-
-/// The rows a bench returns, as a list of dicts.
-pub(crate) fn rows(py: Python<'_>, rows: &impl serde::Serialize) -> PyResult<Py<PyAny>> {
-    to_python(py, rows)
 }

@@ -2,7 +2,6 @@
 //! and `grid_bench`, the engine's resumable runner over them.
 
 use crate::args::{ints, Int, PathArg, Text};
-use crate::dataset::bench::{bench_function, checked, progress_line, rows};
 use crate::dataset::wrapper::{dataset_class, problem_class};
 use crate::errors::{guard, value_error};
 use crate::pickle::{only_problem, reduce_to};
@@ -10,7 +9,6 @@ use crate::robotball::state::state_dict;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use tracesynth_harness::BenchPrior;
 use tracesynth_robotball::{generate_grid, grid_domain, GridDataset, GridGenerator, GridProblem};
 
 /// A set of robot-and-ball grid benchmark problems in the versioned JSON format
@@ -18,7 +16,7 @@ use tracesynth_robotball::{generate_grid, grid_domain, GridDataset, GridGenerato
 #[pyclass(module = "tracesynth._core", name = "GridDataset", frozen, eq)]
 #[derive(PartialEq)]
 pub(crate) struct PyGridDataset {
-    inner: GridDataset,
+    pub(crate) inner: GridDataset,
 }
 
 /// One grid problem: demonstrations of a reference program, and held-out worlds. States are
@@ -26,7 +24,7 @@ pub(crate) struct PyGridDataset {
 #[pyclass(module = "tracesynth._core", name = "GridProblem", frozen, eq)]
 #[derive(PartialEq)]
 pub(crate) struct PyGridProblem {
-    inner: GridProblem,
+    pub(crate) inner: GridProblem,
 }
 
 dataset_class!(PyGridDataset(GridDataset) of PyGridProblem, "GridDataset", {
@@ -125,49 +123,3 @@ problem_class!(PyGridProblem(GridDataset), "GridProblem", {
         py.detach(|| guard(|| Ok(self.inner.transfer(&tree))))
     }
 });
-
-bench_function! {
-    /// Runs configurations over a grid dataset in parallel, appending one JSON row per (problem,
-    /// configuration) to `out` and resuming from what `out` holds; rows have the format of
-    /// `bench`'s. Arguments as `bench`'s, with the grid's limits by default (programs of depth at
-    /// most 9 and at most 18 nodes, as the shipped set has). The HYSYNTH rows take
-    /// `prior="stand-in"`; LLM samples are Karel-only. Returns every row of `out` as a dict. The
-    /// GIL is released.
-    py_grid_bench = "grid_bench"(PyGridDataset), max_depth = 9, max_size = 18,
-    text_signature = "(dataset, configs, out, *, budget=100000, max_depth=9, max_size=18, time_limit=None, beam=None, tie_seed=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, progress=True)",
-    |py, dataset, args| {
-        if args.prior_samples.is_some() {
-            return Err(PyValueError::new_err(
-                "LLM samples are Karel-only: the grid domain's HYSYNTH rows take prior=\"stand-in\"",
-            ));
-        }
-        let out = args.out.get("out")?;
-        let stand_in = args.stand_in()?;
-        let prior = match Text::get_opt(&args.prior, "prior")? {
-            None => None,
-            Some("stand-in") => Some(checked(stand_in)?),
-            Some(other) => {
-                return Err(PyValueError::new_err(format!(
-                    "prior must be \"stand-in\" on the grid domain, got {other:?}"
-                )))
-            }
-        };
-        let (configs, limits) = args.searches()?;
-        let show = progress_line(args.progress);
-        let prior = prior.as_ref().map(|p| p as &dyn BenchPrior<GridProblem>);
-        let found = py.detach(|| {
-            guard(|| {
-                tracesynth_harness::run_bench(
-                    &dataset.inner.problems,
-                    &configs,
-                    &limits,
-                    prior,
-                    out,
-                    &show,
-                )
-                .map_err(value_error)
-            })
-        })?;
-        rows(py, &found)
-    }
-}

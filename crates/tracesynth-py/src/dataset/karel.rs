@@ -2,18 +2,16 @@
 //! `BenchmarkProblem`, and `bench`, the resumable runner over them.
 
 use crate::args::{ints, Int, PathArg, Text};
-use crate::dataset::bench::{bench_function, checked, progress_line, rows};
 use crate::dataset::wrapper::{dataset_class, problem_class};
 use crate::errors::{guard, value_error};
 use crate::karel::program::PyProgram;
 use crate::karel::world::{marker_range, side_lengths, PyWorld};
 use crate::pickle::{only_problem, reduce_to};
 use crate::synthesis::problem::{match_mode, PyProblem};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use tracesynth_engine::MatchMode;
-use tracesynth_karel::{BenchmarkProblem, Dataset, Generator, LlmSamples, Prior, RandomWorld};
+use tracesynth_karel::{BenchmarkProblem, Dataset, Generator, RandomWorld};
 
 /// A set of Karel benchmark problems in the versioned JSON format
 /// (`envs/karel/dataset.schema.json`).
@@ -224,60 +222,4 @@ pub(crate) fn problem_of(value: &Bound<'_, PyAny>) -> PyResult<PyProblem> {
     Err(pyo3::exceptions::PyTypeError::new_err(
         "synthesize takes a Problem or a BenchmarkProblem",
     ))
-}
-
-bench_function! {
-    /// Runs configurations over a dataset in parallel, appending one JSON row per (problem,
-    /// configuration) to `out` and resuming from what `out` holds. `configs` are configuration
-    /// names or dicts. Each row's limits are `budget`, `max_depth`, `max_size` and `time_limit`
-    /// (seconds per search, or none); `beam` (a
-    /// width), `cycle` (Probe's cycle length), `max_states` (RQ3's cap on intermediate states)
-    /// and `equivalence` override the configurations. The HYSYNTH rows need a prior: either
-    /// `prior_samples`, a samples file of LLM answers (JSONL of `problem` and `completions`, as
-    /// `tracesynth prior sample` writes), or `prior="stand-in"`, where `stand_in_samples` random
-    /// edits of each reference program at rate `stand_in_rate` (seeded by `seed`) stand in for an
-    /// LLM's answers; every such row records which prior it had. With `progress`, a line
-    /// on stderr shows the rows done and solved so far. Returns every row of `out` as a dict. The
-    /// GIL is released.
-    py_bench = "bench"(PyDataset), max_depth = 8, max_size = 12,
-    text_signature = "(dataset, configs, out, *, budget=100000, max_depth=8, max_size=12, time_limit=None, beam=None, tie_seed=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, progress=True)",
-    |py, dataset, args| {
-        let out = args.out.get("out")?;
-        let prior_samples = args.prior_samples
-            .as_ref()
-            .map(|p| p.get("prior_samples"))
-            .transpose()?;
-        let stand_in = args.stand_in()?;
-        let prior = match (Text::get_opt(&args.prior, "prior")?, prior_samples) {
-            (None, None) => None,
-            (None, Some(path)) => Some(Prior::Llm(LlmSamples::load(path).map_err(value_error)?)),
-            (Some("stand-in"), None) => Some(Prior::StandIn(checked(stand_in)?)),
-            (Some("stand-in"), Some(_)) => {
-                return Err(PyValueError::new_err(
-                    "give one prior: prior=\"stand-in\" or prior_samples=FILE, not both",
-                ))
-            }
-            (Some(other), _) => {
-                return Err(PyValueError::new_err(format!(
-                "prior must be \"stand-in\" (or give LLM answers as prior_samples=FILE), got {other:?}"
-            )))
-            }
-        };
-        let (configs, limits) = args.searches()?;
-        let show = progress_line(args.progress);
-        let found = py.detach(|| {
-            guard(|| {
-                tracesynth_karel::run_bench(
-                    &dataset.inner,
-                    &configs,
-                    &limits,
-                    prior.as_ref(),
-                    out,
-                    &show,
-                )
-                .map_err(value_error)
-            })
-        })?;
-        rows(py, &found)
-    }
 }

@@ -11,7 +11,9 @@
 
 pub(crate) mod bench;
 pub(crate) mod grid;
+pub(crate) mod grid_bench;
 pub(crate) mod karel;
+pub(crate) mod karel_bench;
 pub(crate) mod wrapper;
 
 use pyo3::prelude::*;
@@ -20,9 +22,9 @@ use pyo3::prelude::*;
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<karel::PyDataset>()?;
     m.add_class::<karel::PyBenchmarkProblem>()?;
-    m.add_function(wrap_pyfunction!(karel::py_bench, m)?)?;
+    m.add_function(wrap_pyfunction!(karel_bench::py_bench, m)?)?;
     m.add_class::<grid::PyGridDataset>()?;
     m.add_class::<grid::PyGridProblem>()?;
-    m.add_function(wrap_pyfunction!(grid::py_grid_bench, m)?)?;
+    m.add_function(wrap_pyfunction!(grid_bench::py_grid_bench, m)?)?;
     Ok(())
 }

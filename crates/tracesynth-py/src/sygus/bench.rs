@@ -6,19 +6,17 @@
 //! configuration, limits and prior), and a report can tell which semantics a row ran under.
 
 use crate::args::{Int, PathArg, Text};
-use crate::dataset::bench::{bench_function, progress_line, rows};
-use crate::errors::{guard, value_error};
+use crate::dataset::bench::{bench_function, BenchArgs};
+use crate::errors::value_error;
+use crate::sweep::run::Sweep;
+use crate::sygus::problem::{row_id, PySygusProblem};
 use crate::sygus::set::PySygusSet;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use std::collections::HashMap;
 use tracesynth_engine::RuleCounts;
 use tracesynth_harness::{BenchError, BenchPrior, LlmSamples, Prior, PriorSource};
 use tracesynth_sygus::SygusProblem;
-
-/// `problem`'s id as the bench rows name it: qualified by its semantics.
-pub(crate) fn row_id(problem: &SygusProblem) -> String {
-    format!("{}/{}", problem.semantics.name(), problem.id)
-}
 
 bench_function! {
     /// Runs configurations over a SyGuS set in parallel, appending one JSON row per (problem,
@@ -29,9 +27,10 @@ bench_function! {
     /// HYSYNTH rows need LLM answers, `prior_samples` (JSONL of `problem`, the bare id, and
     /// `completions`, each answer read as an s-expression in the problem's grammar); the
     /// stand-in prior edits a reference program, which SyGuS problems do not have. Returns
-    /// every row of `out` as a dict. The GIL is released.
+    /// every row of `out` as a dict. `problems` takes bare or qualified ids; `shard`,
+    /// `executor` and `progress` as `bench`'s.
     py_sygus_bench = "sygus_bench"(PySygusSet), max_depth = 8, max_size = 10_000,
-    text_signature = "(dataset, configs, out, *, budget=100000, max_depth=8, max_size=10000, time_limit=None, beam=None, tie_seed=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, progress=True)",
+    text_signature = "(dataset, configs, out, *, budget=100000, max_depth=8, max_size=10000, time_limit=None, beam=None, tie_seed=None, cycle=None, max_states=None, equivalence=None, prior=None, prior_samples=None, stand_in_samples=20, stand_in_rate=0.2, seed=0, shard=None, problems=None, executor=None, progress=True)",
     |py, dataset, args| {
         if Text::get_opt(&args.prior, "prior")?.is_some() {
             return Err(PyValueError::new_err(
@@ -50,29 +49,32 @@ bench_function! {
                 .map_err(value_error)?;
         }
         let prior = samples.as_ref().map(BareIds);
-        let out = args.out.get("out")?;
-        let (configs, limits) = args.searches()?;
+        let semantics = dataset.semantics.name();
+        let args = BenchArgs {
+            problems: (args.problems.clone()).map(|ids| {
+                ids.into_iter()
+                    .map(|id| if id.contains('/') { id } else { format!("{semantics}/{id}") })
+                    .collect()
+            }),
+            ..args
+        };
         let problems: Vec<SygusProblem> = (dataset.problems.iter())
             .map(|p| SygusProblem {
                 id: row_id(&p.inner),
                 ..p.inner.clone()
             })
             .collect();
-        let show = progress_line(args.progress);
-        let found = py.detach(|| {
-            guard(|| {
-                tracesynth_harness::run_bench(
-                    &problems,
-                    &configs,
-                    &limits,
-                    prior.as_ref().map(|p| p as &dyn BenchPrior<SygusProblem>),
-                    out,
-                    &show,
-                )
-                    .map_err(value_error)
-            })
-        })?;
-        rows(py, &found)
+        let by_row_id: HashMap<String, &PySygusProblem> =
+            dataset.problems.iter().map(|p| (row_id(&p.inner), p)).collect();
+        let py_problem = |py: Python<'_>, p: &SygusProblem| {
+            Ok(Py::new(py, by_row_id[&p.id].clone())?.into_any())
+        };
+        Sweep {
+            problems: &problems,
+            prior: prior.as_ref().map(|p| p as &dyn BenchPrior<SygusProblem>),
+            py_problem: &py_problem,
+        }
+        .run(py, &args)
     }
 }
 

@@ -171,3 +171,8 @@ fn synth_fun(text: &str) -> &str {
     }
     &text[start..]
 }
+
+/// `problem`'s id as the bench rows name it: qualified by its semantics.
+pub(crate) fn row_id(problem: &SygusProblem) -> String {
+    format!("{}/{}", problem.semantics.name(), problem.id)
+}

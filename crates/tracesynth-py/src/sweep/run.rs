@@ -1,0 +1,171 @@
+//! A bench run of any domain, after its arguments are read: the units of the selection that
+//! the results file lacks, run by rayon here (the local executor) or handed to an executor
+//! given from Python (`tracesynth.scale.RayExecutor`, or a user's own), with one progress
+//! display for both.
+
+use crate::dataset::bench::BenchArgs;
+use crate::errors::{guard, value_error};
+use crate::pickle::to_python;
+use crate::sweep::unit::PyBenchUnit;
+use crate::sweep::writer::PyResultsWriter;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use std::collections::HashMap;
+use std::sync::Mutex;
+use tracesynth_engine::{Config, Limits};
+use tracesynth_harness::{
+    pending, run_selected, BenchPrior, BenchProblem, Progress, ResultsFile, Selection, UnitPrior,
+};
+
+/// A domain's problems and the prior of their HYSYNTH rows, ready to run as `args` say;
+/// `py_problem` gives a problem's Python object, which an executor's units carry.
+pub(crate) struct Sweep<'a, P> {
+    pub(crate) problems: &'a [P],
+    pub(crate) prior: Option<&'a dyn BenchPrior<P>>,
+    pub(crate) py_problem: &'a (dyn Fn(Python<'_>, &P) -> PyResult<Py<PyAny>> + Sync),
+}
+
+impl<P: BenchProblem> Sweep<'_, P> {
+    /// Runs the sweep as `args` say and returns every row of the results file as dicts.
+    pub(crate) fn run(&self, py: Python<'_>, args: &BenchArgs<'_>) -> PyResult<Py<PyAny>> {
+        let (configs, limits) = args.searches()?;
+        let selection = args.selection()?;
+        let out = args.out.get("out")?;
+        let progress = args.progress_display(py)?;
+        let rows = match &args.executor {
+            None => self.run_here(py, &configs, &limits, &selection, out, progress)?,
+            Some(executor) => {
+                self.hand_to(py, executor, &configs, &limits, &selection, out, progress)?
+            }
+        };
+        to_python(py, &rows)
+    }
+
+    /// Runs the units by rayon, the GIL released; progress reaches Python from the workers.
+    fn run_here(
+        &self,
+        py: Python<'_>,
+        configs: &[Config],
+        limits: &Limits,
+        selection: &Selection,
+        out: &std::path::Path,
+        progress: Option<Py<PyAny>>,
+    ) -> PyResult<Vec<tracesynth_harness::BenchRow>> {
+        let failed: Mutex<Option<PyErr>> = Mutex::new(None);
+        let report = |p: Progress| {
+            if let Some(display) = &progress {
+                Python::attach(|py| {
+                    if let Err(e) = display.call1(py, (p.done, p.total, p.solved)) {
+                        failed
+                            .lock()
+                            .expect("no panic under this lock")
+                            .get_or_insert(e);
+                    }
+                });
+            }
+        };
+        let rows = py.detach(|| {
+            guard(|| {
+                run_selected(
+                    self.problems,
+                    configs,
+                    limits,
+                    self.prior,
+                    selection,
+                    out,
+                    &report,
+                )
+                .map_err(value_error)
+            })
+        })?;
+        match failed.into_inner().expect("no panic under this lock") {
+            Some(e) => Err(e),
+            None => Ok(rows),
+        }
+    }
+
+    /// Hands the units the file lacks to `executor`, called as `executor(units, writer)`,
+    /// and checks that it wrote every one.
+    #[allow(clippy::too_many_arguments)] // a run's parts, each used once
+    fn hand_to(
+        &self,
+        py: Python<'_>,
+        executor: &Bound<'_, PyAny>,
+        configs: &[Config],
+        limits: &Limits,
+        selection: &Selection,
+        out: &std::path::Path,
+        progress: Option<Py<PyAny>>,
+    ) -> PyResult<Vec<tracesynth_harness::BenchRow>> {
+        let file = ResultsFile::open(out).map_err(value_error)?;
+        let source = self.prior.map(|p| p.source());
+        let units = pending(self.problems, configs, limits, source, selection, &file)
+            .map_err(value_error)?;
+        let priors = self.unit_priors(py, &units)?;
+        let mut objects: HashMap<&str, Py<PyAny>> = HashMap::new();
+        let mut py_units = Vec::with_capacity(units.len());
+        for ((problem, config), prior) in units.iter().zip(priors) {
+            let object = match objects.get(problem.id()) {
+                Some(o) => o.clone_ref(py),
+                None => {
+                    let o = (self.py_problem)(py, problem)?;
+                    objects.insert(problem.id(), o.clone_ref(py));
+                    o
+                }
+            };
+            let unit = PyBenchUnit::new(
+                object,
+                problem.id().to_string(),
+                (*config).clone(),
+                *limits,
+                prior,
+            );
+            py_units.push(Py::new(py, unit)?);
+        }
+        let wanted: Vec<String> = py_units.iter().map(|u| u.get().key().to_string()).collect();
+        let total = file.rows().len() + py_units.len();
+        let writer = Py::new(py, PyResultsWriter::new(py, file, total, progress)?)?;
+        let called = executor.call1((py_units, writer.clone_ref(py)));
+        let rows = writer.get().finish()?;
+        called?;
+        let written: std::collections::HashSet<String> = rows.iter().map(|r| r.key()).collect();
+        let missing = wanted.iter().filter(|k| !written.contains(*k)).count();
+        if missing > 0 {
+            return Err(PyValueError::new_err(format!(
+                "the executor returned with {missing} of {} units not written; a rerun runs them",
+                wanted.len()
+            )));
+        }
+        Ok(rows)
+    }
+
+    /// Each unit's prior (for the configurations that use one), computed here, once per
+    /// problem, so units carry their rule counts and workers need no samples file.
+    fn unit_priors(
+        &self,
+        py: Python<'_>,
+        units: &[(&P, &Config)],
+    ) -> PyResult<Vec<Option<UnitPrior>>> {
+        let Some(prior) = self.prior else {
+            return Ok(vec![None; units.len()]);
+        };
+        py.detach(|| {
+            guard(|| {
+                let mut by_problem: HashMap<&str, UnitPrior> = HashMap::new();
+                let mut out = Vec::with_capacity(units.len());
+                for (problem, config) in units {
+                    if config.prior.is_none() {
+                        out.push(None);
+                        continue;
+                    }
+                    if !by_problem.contains_key(problem.id()) {
+                        let counts = UnitPrior::of(prior, *problem).map_err(value_error)?;
+                        by_problem.insert(problem.id(), counts);
+                    }
+                    out.push(by_problem.get(problem.id()).cloned());
+                }
+                Ok(out)
+            })
+        })
+    }
+}

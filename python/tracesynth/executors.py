@@ -1,0 +1,129 @@
+"""Executors: what runs a bench sweep's units when not rayon in this process.
+
+``tracesynth.bench`` (and ``tracesynth bench run``) finds the units its results file lacks,
+each a :class:`~tracesynth._core.BenchUnit` (a problem, a configuration, the limits and the
+prior's rule counts, picklable), and calls ``executor(units, writer)``. The executor runs the
+units anywhere and hands each row (``unit.run()``'s dict) to ``writer.append``: the writer is
+the one process that writes the file, under its lock, skips a unit it holds already and shows
+progress. A unit's row is the local runner's row for it, timings aside, since both run it by
+the same function. When the executor returns, every unit must have been written, or the run
+says how many are missing; a rerun then runs only those.
+
+:class:`RayExecutor` runs units as Ray tasks, on the cluster at ``address`` or on one it
+starts on this machine. Units travel in batches of ``batch`` (Ray's per-task overhead is
+about a millisecond, more than many Karel searches take), with at most ``in_flight`` batches
+submitted at once so a sweep of any size keeps the driver's memory flat. A task whose worker
+dies (killed, out of memory, node lost) is retried by Ray up to ``max_retries`` times; a row
+reaches the writer only from a finished task's result, so no unit is lost or written twice.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+RAY_MISSING = "executor 'ray' needs Ray: pip install 'tracesynth[ray]'"
+
+
+def _run_batch(units: Sequence[Any]) -> list[dict]:
+    """The rows of a batch of units, run in order (in a Ray worker)."""
+    return [unit.run() for unit in units]
+
+
+class RayExecutor:
+    """Runs a sweep's units as Ray tasks.
+
+    ``address`` is a running cluster's (``"auto"``, ``"ray://host:10001"``, ``"host:6379"``);
+    without one, Ray starts a local cluster for the run and stops it after. ``batch`` units
+    per task (default 1), at most ``in_flight`` tasks submitted at once (default four per
+    CPU of the cluster), each retried up to ``max_retries`` times when its worker dies.
+    """
+
+    def __init__(
+        self,
+        address: str | None = None,
+        *,
+        batch: int = 1,
+        in_flight: int | None = None,
+        max_retries: int = 3,
+    ) -> None:
+        if batch < 1:
+            raise ValueError(f"batch must be at least 1, got {batch}")
+        if in_flight is not None and in_flight < 1:
+            raise ValueError(f"in_flight must be at least 1, got {in_flight}")
+        if max_retries < 0:
+            raise ValueError(f"max_retries must be at least 0, got {max_retries}")
+        self.address = address
+        self.batch = batch
+        self.in_flight = in_flight
+        self.max_retries = max_retries
+
+    def __call__(self, units: Sequence[Any], writer: Any) -> None:
+        ray = _ray()
+        started = not ray.is_initialized()
+        if started:
+            ray.init(address=self.address, include_dashboard=False, log_to_driver=False)
+        try:
+            self._run(ray, units, writer)
+        finally:
+            if started:
+                ray.shutdown()
+
+    def _run(self, ray: Any, units: Sequence[Any], writer: Any) -> None:
+        task = ray.remote(max_retries=self.max_retries, retry_exceptions=False)(_run_batch)
+        batches = [list(units[i : i + self.batch]) for i in range(0, len(units), self.batch)]
+        window = self.in_flight or 4 * max(1, int(ray.cluster_resources().get("CPU", 1)))
+        waiting = iter(batches)
+        running: dict[Any, list] = {}
+        failed: list[tuple[list, Exception]] = []
+
+        def submit() -> None:
+            batch = next(waiting, None)
+            if batch is not None:
+                running[task.remote(batch)] = batch
+
+        for _ in range(window):
+            submit()
+        while running:
+            ready, _ = ray.wait(list(running), num_returns=1)
+            for ref in ready:
+                batch = running.pop(ref)
+                try:
+                    rows = ray.get(ref)
+                except ray.exceptions.RayError as e:
+                    failed.append((batch, e))
+                else:
+                    for row in rows:
+                        writer.append(row)
+                submit()
+        if failed:
+            lost = sum(len(batch) for batch, _ in failed)
+            first = failed[0][1]
+            raise RuntimeError(
+                f"{lost} units failed on Ray after {self.max_retries} retries (first: "
+                f"{type(first).__name__}: {first}); the other rows are written, and a rerun "
+                "runs the failed units"
+            )
+
+
+def _ray() -> Any:
+    try:
+        import ray
+    except ImportError:
+        raise ImportError(RAY_MISSING) from None
+    return ray
+
+
+def executor_of(executor: str | Any | None, address: str | None = None) -> Any:
+    """The executor ``bench`` takes: ``None``/``"local"`` for rayon here, ``"ray"`` for a
+    :class:`RayExecutor` on ``address``, or any callable ``executor(units, writer)``."""
+    if executor is None or executor == "local":
+        if address is not None:
+            raise ValueError("address is a Ray cluster's: give executor='ray' too")
+        return None
+    if executor == "ray":
+        _ray()
+        return RayExecutor(address)
+    if callable(executor):
+        return executor
+    raise ValueError(f"executor must be 'local', 'ray' or a callable, got {executor!r}")
