@@ -394,7 +394,11 @@ class PriorCounts:
         """`parsed / answers` (0 without answers)."""
     @staticmethod
     def _from_parts(
-        rows: Sequence[Sequence[float]], grammar: str, answers: int, parsed: int
+        rows: Sequence[Sequence[float]],
+        grammar: str,
+        rules: Sequence[str],
+        answers: int,
+        parsed: int,
     ) -> PriorCounts: ...
     def __eq__(self, other: object, /) -> bool: ...
     __hash__: ClassVar[None]  # type: ignore[assignment]
@@ -406,7 +410,9 @@ def read_answer(text: str, grammar: str = "thesis") -> Program | None:
 def count_answers(answers: Sequence[str], grammar: str = "thesis") -> PriorCounts:
     """Counts the rules of LLM answers per depth."""
 
-def prior_counts(dataset: Dataset, samples: _Path) -> list[tuple[str, PriorCounts]]:
+def prior_counts(
+    dataset: Dataset | SygusSet, samples: _Path
+) -> list[tuple[str, PriorCounts]]:
     """The counts of every problem of `dataset` that a samples file has answers for."""
 
 def grammar_cfg(grammar: str) -> str:

@@ -32,11 +32,14 @@ import re
 import sys
 import threading
 import time
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
+from typing import Any
+
+from tqdm.auto import tqdm
 
 from tracesynth._core import PriorCounts, grammar_cfg, prior_counts
 from tracesynth.results import write_atomically
@@ -293,9 +296,12 @@ def sample(
     template: str | os.PathLike = "karel",
     max_states: int | None = None,
     progress: bool = True,
+    prompt: Callable[[Any], str] | None = None,
 ) -> SampleRun:
     """Asks the LLM for ``config.n`` answers to each problem's prompt and appends them to the
-    samples file ``out``, skipping problems whose key the file already holds. Requests run
+    samples file ``out``, skipping problems whose key the file already holds. A problem's
+    prompt is ``prompt(problem)`` when given (``tracesynth.sygus.prompt`` for SyGuS problems,
+    Appendix A.2), else :func:`karel_prompt` with ``template`` and ``max_states``. Requests run
     ``config.concurrency`` at a time; each line is written and flushed as it arrives, so a
     killed run loses only the requests in flight. Problems that fail are reported together at
     the end (:class:`LLMError`) after the others are written; a rerun asks only for those."""
@@ -308,11 +314,11 @@ def sample(
     run = SampleRun(out)
     todo = []
     for problem in problems:
-        prompt = karel_prompt(problem, template, max_states)
-        key = cache_key(prompt, config)
+        text = prompt(problem) if prompt else karel_prompt(problem, template, max_states)
+        key = cache_key(text, config)
         row = held.get(problem.id)
         if row is None:
-            todo.append((problem.id, prompt, key))
+            todo.append((problem.id, text, key))
         elif row.get("key") == key:
             run.cached += 1
         else:
@@ -325,13 +331,15 @@ def sample(
         return run
     client = _client(config)
     lock = threading.Lock()
-    with out.open("a") as file, ThreadPoolExecutor(config.concurrency) as pool:
+    bar = tqdm(
+        total=len(todo), desc="prior sample", unit="problem", disable=not progress, file=sys.stderr
+    )
+    with bar, out.open("a") as file, ThreadPoolExecutor(config.concurrency) as pool:
         jobs = {
-            pool.submit(complete, prompt, config, client): (pid, prompt, key)
-            for pid, prompt, key in todo
+            pool.submit(complete, text, config, client): (pid, text, key) for pid, text, key in todo
         }
-        for done, job in enumerate(as_completed(jobs), 1):
-            pid, prompt, key = jobs[job]
+        for job in as_completed(jobs):
+            pid, text, key = jobs[job]
             try:
                 answers = job.result()
             except LLMError as e:
@@ -341,7 +349,7 @@ def sample(
                     "problem": pid,
                     "model": config.model,
                     "params": config.params(),
-                    "prompt_sha256": _sha256(prompt),
+                    "prompt_sha256": _sha256(text),
                     "key": key,
                     "completions": [valid_unicode(a) for a in answers],
                 }
@@ -349,15 +357,8 @@ def sample(
                     file.write(json.dumps(line) + "\n")
                     file.flush()
                 run.asked += 1
-            if progress:
-                end = "\n" if done == len(todo) else ""
-                print(
-                    f"\rprior sample: {done}/{len(todo)} problems asked, {run.cached} cached, "
-                    f"{len(run.failed)} failed",
-                    end=end,
-                    file=sys.stderr,
-                    flush=True,
-                )
+            bar.set_postfix(cached=run.cached, failed=len(run.failed), refresh=False)
+            bar.update()
     if run.failed:
         first = "; ".join(f"{p}: {e}" for p, e in list(run.failed.items())[:3])
         raise LLMError(
@@ -389,34 +390,36 @@ def summary(counts: dict[str, PriorCounts], top: int = 3) -> str:
     per_problem = [f"{pid} {c.parsed}/{c.answers}" for pid, c in counts.items()]
     lines.append("parsed per problem:")
     lines += ["  " + ", ".join(per_problem[i : i + 6]) for i in range(0, len(per_problem), 6)]
-    names = next(iter(counts.values())).rules
-    for d, total in enumerate(_uses_per_depth(counts, len(names))):
-        uses = sum(total)
+    for d, total in enumerate(_uses_per_depth(counts)):
+        uses = sum(total.values())
         if uses == 0:
             continue
-        best = sorted(range(len(names)), key=lambda r: -total[r])[:top]
-        favoured = ", ".join(f"{names[r]} {total[r] / uses:.2f}" for r in best if total[r] > 0)
+        best = sorted(total, key=lambda name: -total[name])[:top]
+        favoured = ", ".join(f"{n} {total[n] / uses:.2f}" for n in best if total[n] > 0)
         lines.append(f"depth {d + 1}: {favoured}")
     return "\n".join(lines)
 
 
-def _uses_per_depth(counts: dict[str, PriorCounts], rules: int) -> list[list[float]]:
-    """Per depth row, each rule's uses summed over all problems. Each problem's rows are read
-    once: ``PriorCounts.rows`` converts all of them from Rust, so reading it per depth made
-    this quadratic in the depth of the answers."""
-    totals: list[list[float]] = []
+def _uses_per_depth(counts: dict[str, PriorCounts]) -> list[dict[str, float]]:
+    """Per depth row, each rule's uses summed over all problems, by rule name (a SyGuS
+    problem's grammar is its own, so rules line up by name, not by position). Each problem's
+    rows are read once: ``PriorCounts.rows`` converts all of them from Rust, so reading it
+    per depth made this quadratic in the depth of the answers."""
+    totals: list[dict[str, float]] = []
     for c in counts.values():
-        rows = c.rows
-        totals += [[0.0] * rules for _ in range(len(rows) - len(totals))]
+        rows, names = c.rows, c.rules
+        totals += [{} for _ in range(len(rows) - len(totals))]
         for total, row in zip(totals, rows, strict=False):
-            total[:] = [t + x for t, x in zip(total, row, strict=True)]
+            for name, uses in zip(names, row, strict=True):
+                total[name] = total.get(name, 0.0) + uses
     return totals
 
 
 def save(counts: dict[str, PriorCounts], path: str | os.PathLike, samples: str = "") -> None:
     """Writes counts as JSON (atomically): per problem its rows (row ``d`` counts the nodes at
-    depth ``d + 1``, the root's row first), answers, parsed answers and parse rate.
-    :func:`load` reads them back."""
+    depth ``d + 1``, the root's row first), answers, parsed answers and parse rate, and its
+    grammar and rule names where they differ from the file's (each SyGuS problem has its own
+    grammar). :func:`load` reads them back."""
     first = next(iter(counts.values()), None)
     data = {
         "format": "tracesynth-prior-counts",
@@ -426,17 +429,17 @@ def save(counts: dict[str, PriorCounts], path: str | os.PathLike, samples: str =
         "rules": first.rules if first else [],
         # Depth as the thesis counts it: the first row holds the root's uses.
         "first_row_depth": 1,
-        "problems": {
-            pid: {
-                "answers": c.answers,
-                "parsed": c.parsed,
-                "parse_rate": c.parse_rate,
-                "rows": c.rows,
-            }
-            for pid, c in counts.items()
-        },
+        "problems": {pid: _entry(c, first) for pid, c in counts.items()},
     }
     write_atomically(Path(path), json.dumps(data, indent=1) + "\n")
+
+
+def _entry(c: PriorCounts, first: PriorCounts | None) -> dict:
+    """A problem's entry in a counts file: its grammar and rules only where not the file's."""
+    entry = {"answers": c.answers, "parsed": c.parsed, "parse_rate": c.parse_rate, "rows": c.rows}
+    if first is not None and (c.grammar, c.rules) != (first.grammar, first.rules):
+        entry |= {"grammar": c.grammar, "rules": c.rules}
+    return entry
 
 
 def load(path: str | os.PathLike) -> dict[str, PriorCounts]:
@@ -445,5 +448,12 @@ def load(path: str | os.PathLike) -> dict[str, PriorCounts]:
     if data.get("format") != "tracesynth-prior-counts":
         raise ValueError(f"{path} is not a prior-counts file (tracesynth prior build --out)")
     return {
-        pid: PriorCounts(entry["rows"], data["grammar"]) for pid, entry in data["problems"].items()
+        pid: PriorCounts._from_parts(
+            e["rows"],
+            e.get("grammar", data["grammar"]),
+            e.get("rules", data["rules"]),
+            e.get("answers", 0),
+            e.get("parsed", 0),
+        )
+        for pid, e in data["problems"].items()
     }

@@ -1,16 +1,20 @@
 //! HYSYNTH priors from Python: reading LLM answers, counting their rules per depth.
 
 use crate::args::{PathArg, Text};
+use crate::dataset::karel::PyDataset;
 use crate::errors::{guard, value_error};
 use crate::karel::program::{grammar, PyProgram};
 use crate::pickle::reduce_to;
-use pyo3::exceptions::PyValueError;
+use crate::sygus::set::PySygusSet;
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use std::path::Path;
 use tracesynth_engine::RuleCounts;
+use tracesynth_grammar::Grammar;
 use tracesynth_harness::{AnswerCounts, LlmSamples, ReadsAnswers};
 use tracesynth_karel::{count_answers, read_answer, KarelGrammar, Reading};
+use tracesynth_sygus::SygusProblem;
 
 /// Rule counts per node depth for the HYSYNTH rows, from LLM answers (`count_answers`) or
 /// given directly: `rows[d][r]` is how often rule `r` (named by `rules[r]`) was used at nodes
@@ -19,15 +23,48 @@ use tracesynth_karel::{count_answers, read_answer, KarelGrammar, Reading};
 #[derive(Clone, PartialEq)]
 pub(crate) struct PyPriorCounts {
     grammar: String,
+    /// The grammar's rule names, in count order: kept, since a SyGuS problem's grammar is
+    /// its own and cannot be looked up by name as Karel's are.
+    rules: Vec<String>,
     counts: AnswerCounts,
 }
 
 impl PyPriorCounts {
-    fn of(grammar: &str, counts: AnswerCounts) -> PyPriorCounts {
+    fn of(grammar: &Grammar, counts: AnswerCounts) -> PyPriorCounts {
         PyPriorCounts {
-            grammar: grammar.to_string(),
+            grammar: grammar.name().to_string(),
+            rules: grammar.rules().iter().map(|r| r.name.clone()).collect(),
             counts,
         }
+    }
+}
+
+impl PyPriorCounts {
+    /// Counts given as rows over the rules `rules` of the grammar named `grammar`.
+    fn given(rows: Vec<Vec<f64>>, grammar: String, rules: Vec<String>) -> PyResult<Self> {
+        if let Some((d, row)) = rows
+            .iter()
+            .enumerate()
+            .find(|(_, r)| r.len() != rules.len())
+        {
+            return Err(PyValueError::new_err(format!(
+                "row {d} has {} counts; the {grammar} grammar has {} rules",
+                row.len(),
+                rules.len()
+            )));
+        }
+        let counts =
+            RuleCounts::from_rows(rows).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let counts = AnswerCounts {
+            counts,
+            answers: 0,
+            parsed: 0,
+        };
+        Ok(PyPriorCounts {
+            grammar,
+            rules,
+            counts,
+        })
     }
 }
 
@@ -38,24 +75,9 @@ impl PyPriorCounts {
     #[new]
     #[pyo3(signature = (rows, grammar=Text::from("thesis")), text_signature = "(rows, grammar='thesis')")]
     fn new(rows: Vec<Vec<f64>>, grammar: Text) -> PyResult<PyPriorCounts> {
-        let grammar = grammar.get("grammar")?;
-        let rules = self::grammar(grammar)?.grammar().len();
-        if let Some((d, row)) = rows.iter().enumerate().find(|(_, r)| r.len() != rules) {
-            return Err(PyValueError::new_err(format!(
-                "row {d} has {} counts; the {grammar} grammar has {rules} rules",
-                row.len()
-            )));
-        }
-        let counts =
-            RuleCounts::from_rows(rows).map_err(|e| PyValueError::new_err(e.to_string()))?;
-        Ok(PyPriorCounts::of(
-            grammar,
-            AnswerCounts {
-                counts,
-                answers: 0,
-                parsed: 0,
-            },
-        ))
+        let g = self::grammar(grammar.get("grammar")?)?;
+        let names = g.grammar().rules().iter().map(|r| r.name.clone()).collect();
+        PyPriorCounts::given(rows, g.name().to_string(), names)
     }
 
     /// The grammar the counts are over.
@@ -66,13 +88,8 @@ impl PyPriorCounts {
 
     /// The names of the grammar's rules, in count order.
     #[getter]
-    fn rules(&self) -> PyResult<Vec<String>> {
-        Ok(self::grammar(&self.grammar)?
-            .grammar()
-            .rules()
-            .iter()
-            .map(|r| r.name.clone())
-            .collect())
+    fn rules(&self) -> Vec<String> {
+        self.rules.clone()
     }
 
     /// The counts, row `d` for node depth `d + 1` (the root's row first).
@@ -104,17 +121,18 @@ impl PyPriorCounts {
     #[pyo3(name = "_from_parts")]
     fn from_parts(
         rows: Vec<Vec<f64>>,
-        grammar: Text,
+        grammar: String,
+        rules: Vec<String>,
         answers: usize,
         parsed: usize,
     ) -> PyResult<PyPriorCounts> {
-        let given = PyPriorCounts::new(rows, grammar)?;
+        let given = PyPriorCounts::given(rows, grammar, rules)?;
         let counts = AnswerCounts {
             answers,
             parsed,
             ..given.counts
         };
-        Ok(PyPriorCounts::of(&given.grammar, counts))
+        Ok(PyPriorCounts { counts, ..given })
     }
 
     fn __reduce__<'py>(
@@ -124,6 +142,7 @@ impl PyPriorCounts {
         let parts = (
             self.rows(),
             self.grammar.clone(),
+            self.rules.clone(),
             self.answers(),
             self.parsed(),
         );
@@ -165,31 +184,39 @@ pub(crate) fn py_count_answers(answers: Vec<Text>, grammar: Text) -> PyResult<Py
     let g = self::grammar(grammar.get("grammar")?)?;
     guard(|| {
         let counts = count_answers(answers, &g);
-        Ok(PyPriorCounts::of(g.name(), counts))
+        Ok(PyPriorCounts::of(g.grammar(), counts))
     })
 }
 
-/// The counts of every problem of `dataset` that a samples file (JSONL of `problem` and
-/// `completions`) has answers for, by problem id, read in each problem's grammar; the same
-/// counts `bench(prior_samples=...)` uses.
+/// The counts of every problem of `dataset` (a Karel `Dataset` or a `SygusSet`) that a
+/// samples file (JSONL of `problem` and `completions`) has answers for, by problem id (a
+/// SyGuS problem's bare id), read in each problem's grammar; the same counts
+/// `bench(prior_samples=...)` uses.
 #[pyfunction(name = "prior_counts")]
 pub(crate) fn py_prior_counts(
     py: Python<'_>,
-    dataset: &crate::dataset::karel::PyDataset,
+    dataset: &Bound<'_, PyAny>,
     samples: PathArg,
 ) -> PyResult<Vec<(String, PyPriorCounts)>> {
     let samples = samples.get("samples")?;
-    let problems = &dataset.inner.problems;
-    py.detach(|| guard(|| counts_by_problem(problems, samples, |p| p.setting.grammar.name())))
+    if let Ok(set) = dataset.cast::<PySygusSet>() {
+        let problems: Vec<SygusProblem> =
+            set.get().problems.iter().map(|p| p.inner.clone()).collect();
+        return py.detach(|| guard(|| counts_by_problem(&problems, samples)));
+    }
+    let dataset = dataset
+        .cast::<PyDataset>()
+        .map_err(|_| PyTypeError::new_err("prior_counts takes a Dataset (Karel) or a SygusSet"))?;
+    let problems = &dataset.get().inner.problems;
+    py.detach(|| guard(|| counts_by_problem(problems, samples)))
 }
 
 /// The counts of every one of `problems` that the samples file at `samples` has answers for,
-/// by problem id, each read by its domain's reader in its grammar, named `grammar_of` it: the
+/// by problem id, each read by its domain's reader in its grammar: the
 /// core of `prior_counts` for any domain.
 pub(crate) fn counts_by_problem<P: ReadsAnswers>(
     problems: &[P],
     samples: &Path,
-    grammar_of: impl Fn(&P) -> &str,
 ) -> PyResult<Vec<(String, PyPriorCounts)>> {
     let samples = LlmSamples::load(samples).map_err(value_error)?;
     problems
@@ -197,7 +224,7 @@ pub(crate) fn counts_by_problem<P: ReadsAnswers>(
         .filter(|p| samples.answers(p.id()).is_some())
         .map(|p| {
             let counts = samples.counts(p).map_err(value_error)?;
-            Ok((p.id().to_string(), PyPriorCounts::of(grammar_of(p), counts)))
+            Ok((p.id().to_string(), PyPriorCounts::of(p.grammar(), counts)))
         })
         .collect()
 }

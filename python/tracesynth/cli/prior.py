@@ -18,12 +18,25 @@ from tracesynth.cli.common import (
 )
 
 
-def _sygus_prompt(args: argparse.Namespace) -> str:
-    """A shipped SyGuS problem's prompt (Appendix A.2; the template 'sygus' unless given)."""
+def _sygus_template(args: argparse.Namespace) -> str:
+    """The SyGuS prompt's template: Appendix A.2's ('sygus') unless one is given."""
+    return "sygus" if args.template == "karel" else args.template
+
+
+def _sygus_problems(ids: list[str] | None) -> list:
+    """The shipped SyGuS problems with these ids (all without ids); the prompts and answers
+    are the same under either semantics, so the set is read under SMT-LIB's."""
     data = sygus_set(SYGUS, "smtlib")
-    if args.problem not in data.ids:
-        raise ValueError(f"no SyGuS problem {args.problem!r} (the first is {data.ids[0]!r})")
-    return sygus.prompt(data[args.problem], "sygus" if args.template == "karel" else args.template)
+    for pid in ids or []:
+        if pid not in data.ids:
+            raise ValueError(f"no SyGuS problem {pid!r} (the first is {data.ids[0]!r})")
+    return [data[pid] for pid in ids] if ids else [data[pid] for pid in data.ids]
+
+
+def _sygus_prompt(args: argparse.Namespace) -> str:
+    """A shipped SyGuS problem's prompt (Appendix A.2)."""
+    [problem] = _sygus_problems([args.problem])
+    return sygus.prompt(problem, _sygus_template(args))
 
 
 def _cmd_prior_prompt(args: argparse.Namespace) -> int:
@@ -47,7 +60,13 @@ def _cmd_prior_sample(args: argparse.Namespace) -> int:
         concurrency=args.concurrency,
         api_key_env=args.api_key_env,
     )
-    problems = problems_by_id(shipped_or_file(args.dataset), args.problems)
+    if args.dataset == SYGUS:
+        problems = _sygus_problems(args.problems)
+        template = _sygus_template(args)
+        prompt = lambda problem: sygus.prompt(problem, template)  # noqa: E731
+    else:
+        problems = problems_by_id(shipped_or_file(args.dataset), args.problems)
+        prompt = None
     try:
         run = prior.sample(
             problems,
@@ -56,6 +75,7 @@ def _cmd_prior_sample(args: argparse.Namespace) -> int:
             template=args.template,
             max_states=args.max_states,
             progress=not args.quiet,
+            prompt=prompt,
         )
     except prior.LLMError as error:
         print(f"tracesynth: error: {error}", file=sys.stderr)
@@ -65,7 +85,8 @@ def _cmd_prior_sample(args: argparse.Namespace) -> int:
 
 
 def _cmd_prior_build(args: argparse.Namespace) -> int:
-    counts = prior.build(args.samples, shipped_or_file(args.dataset))
+    data = sygus_set(SYGUS, "smtlib") if args.dataset == SYGUS else shipped_or_file(args.dataset)
+    counts = prior.build(args.samples, data)
     print(prior.summary(counts, args.top))
     if args.out:
         prior.save(counts, args.out, samples=str(args.samples))
@@ -115,12 +136,13 @@ def add_commands(commands) -> None:
         help="the environment variable holding the API key (OPENAI_API_KEY)",
     )
     sample.add_argument("--problems", nargs="+", metavar="ID", help="only these problems")
-    sample.add_argument("--quiet", action="store_true", help="no progress line")
+    sample.add_argument("--quiet", action="store_true", help="no progress bar")
     for p in (prompt, sample):
         p.add_argument(
             "--dataset",
             default="standard",
-            help=f"a dataset file, or a shipped set: {SHIPPED} (prompt only: 'sygus')",
+            help=f"a dataset file, or a shipped set: {SHIPPED}, or 'sygus' (the 100 SyGuS "
+            "problems, prompted as Appendix A.2 does)",
         )
         p.add_argument(
             "--template", default="karel", help="'karel' (default), 'sygus' or a template file"
@@ -139,7 +161,9 @@ def add_commands(commands) -> None:
     )
     build.add_argument("samples", type=Path, help="a samples file (JSONL)")
     build.add_argument(
-        "--dataset", default="standard", help=f"a dataset file, or a shipped set: {SHIPPED}"
+        "--dataset",
+        default="standard",
+        help=f"a dataset file, or a shipped set: {SHIPPED}, or 'sygus'",
     )
     build.add_argument("--out", type=Path, help="write the counts here (JSON)")
     build.add_argument("--top", type=natural, default=3, help="rules shown per depth (3)")

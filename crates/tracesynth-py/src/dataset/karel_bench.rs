@@ -53,7 +53,11 @@ bench_function! {
         };
         let (configs, _) = args.searches()?;
         if let Some(prior) = prior.as_ref().filter(|_| configs.iter().any(|c| c.prior.is_some())) {
-            prior.check_coverage(&dataset.inner.problems).map_err(value_error)?;
+            let chosen: Vec<BenchmarkProblem> = (dataset.inner.problems.iter())
+                .filter(|p| args.selects(&p.id))
+                .cloned()
+                .collect();
+            prior.check_coverage(&chosen).map_err(value_error)?;
         }
         let py_problem = |py: Python<'_>, p: &BenchmarkProblem| {
             Ok(Py::new(py, PyBenchmarkProblem { inner: p.clone() })?.into_any())

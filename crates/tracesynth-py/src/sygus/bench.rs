@@ -44,10 +44,6 @@ bench_function! {
             )),
             None => None,
         };
-        if let Some(prior) = &samples {
-            prior.check_coverage(&dataset.problems.iter().map(|p| p.inner.clone()).collect::<Vec<_>>())
-                .map_err(value_error)?;
-        }
         let prior = samples.as_ref().map(BareIds);
         let semantics = dataset.semantics.name();
         let args = BenchArgs {
@@ -58,6 +54,13 @@ bench_function! {
             }),
             ..args
         };
+        if let Some(prior) = &samples {
+            let chosen: Vec<SygusProblem> = (dataset.problems.iter())
+                .filter(|p| args.selects(&row_id(&p.inner)))
+                .map(|p| p.inner.clone())
+                .collect();
+            prior.check_coverage(&chosen).map_err(value_error)?;
+        }
         let problems: Vec<SygusProblem> = (dataset.problems.iter())
             .map(|p| SygusProblem {
                 id: row_id(&p.inner),
