@@ -10,13 +10,19 @@ thesis' Tables 6.1-6.12, and the mean held-out transfer of the programs found. A
 shows, per run, how many problems are solved within a number of enumerated programs (log x),
 like the thesis' Figures 6.1-6.8.
 Plots need matplotlib (``pip install tracesynth[report]``).
+
+A report reads one results file or several (:func:`tracesynth.merge.read_results`): a unit's
+row seen twice counts once (a warning says how many were dropped), and rows of one unit that
+disagree are an error, so a file that a unit reached twice never claims a problem twice.
 """
 
 from __future__ import annotations
 
 from collections import defaultdict
+from collections.abc import Iterable
 from pathlib import Path
 
+from tracesynth.merge import read_results
 from tracesynth.report_sygus import is_sygus, sygus_tables
 from tracesynth.results import read_jsonl, replace_section, write_atomically
 from tracesynth.runs import (
@@ -381,10 +387,10 @@ def _plots(rows: list[dict]):
             )
 
 
-def write_report(results: str | Path, out_dir: str | Path) -> list[Path]:
-    """Writes ``report.md`` and the cactus plots (one per thesis figure and setting); returns
-    the files."""
-    rows = read_rows(results)
+def write_report(results: str | Path | Iterable[str | Path], out_dir: str | Path) -> list[Path]:
+    """Writes ``report.md`` and the cactus plots (one per thesis figure and setting) of one
+    results file or several; returns the files."""
+    rows = read_results(results)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     written = [out / "report.md"]
@@ -428,11 +434,13 @@ def readme_section(rows: list[dict], section: str = "bench") -> str:
     return side_by_side(rows) if section == "bench" else search_table(rows)
 
 
-def update_readme(results: str | Path, readme: str | Path, section: str = "bench") -> Path:
+def update_readme(
+    results: str | Path | Iterable[str | Path], readme: str | Path, section: str = "bench"
+) -> Path:
     """Replaces the text between the README's markers of ``section`` by
-    :func:`readme_section` of the results."""
+    :func:`readme_section` of the results (one file or several)."""
     begin, end = markers(section)
-    return replace_section(readme, begin, end, readme_section(read_rows(results), section))
+    return replace_section(readme, begin, end, readme_section(read_results(results), section))
 
 
 def search_table(rows: list[dict]) -> str:

@@ -1,14 +1,21 @@
-"""``tracesynth bench run | report``: configurations over a dataset of either domain into a
-resumable JSONL file, and the report of one (``--page FILE`` fills a results page between its
+"""``tracesynth bench run | merge | report``: configurations over a dataset of any domain into
+a resumable JSONL file (all of a sweep's units, or a slice of them for one job of many: a
+shard, some problems), here or on a Ray cluster; the files of several such jobs merged into
+one; and the report of one file or several (``--page FILE`` fills a results page between its
 markers)."""
 
 from __future__ import annotations
 
 import argparse
+import importlib.util
+import sys
+import warnings
+from collections.abc import Callable
 from pathlib import Path
 
 import tracesynth
 from tracesynth._core import configs
+from tracesynth.executors import RAY_MISSING, RayExecutor
 from tracesynth.cli.common import (
     BENCH_DOMAINS,
     GRID,
@@ -53,8 +60,32 @@ def _dataset(args: argparse.Namespace):
     return bench_dataset(args.dataset, args.domain)
 
 
+def _executor(args: argparse.Namespace) -> RayExecutor | None:
+    """``--executor``, ``--address`` and ``--batch``: rayon here (``None``) or Ray."""
+    if args.executor == "local":
+        for flag, value in (("--address", args.address), ("--batch", args.batch)):
+            if value is not None:
+                raise ValueError(f"{flag} is Ray's: give --executor ray too")
+        return None
+    if importlib.util.find_spec("ray") is None:
+        raise ValueError(RAY_MISSING)
+    return RayExecutor(args.address, batch=1 if args.batch is None else args.batch)
+
+
+def _warning_lines(run: Callable[[], int]) -> int:
+    """Runs ``run`` and prints its warnings (a report's or merge's dropped duplicates) as the
+    command line's own, ``tracesynth: warning: ...`` on stderr."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        status = run()
+    for warning in caught:
+        print(f"tracesynth: warning: {warning.message}", file=sys.stderr)
+    return status
+
+
 def _cmd_bench_run(args: argparse.Namespace) -> int:
     domain, data = _dataset(args)
+    executor = _executor(args)
     if domain == GRID and args.prior_samples:
         raise ValueError(
             "LLM samples (--prior-samples) are Karel-only; on robotball-grid use --prior stand-in"
@@ -80,6 +111,9 @@ def _cmd_bench_run(args: argparse.Namespace) -> int:
             stand_in_samples=args.stand_in_samples,
             stand_in_rate=args.stand_in_rate,
             seed=args.seed,
+            shard=args.shard,
+            problems=args.problems,
+            executor=executor,
             progress=not args.quiet,
         )
     solved = sum(r["solved"] for r in rows)
@@ -87,15 +121,29 @@ def _cmd_bench_run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench_merge(args: argparse.Namespace) -> int:
+    from tracesynth.merge import merge_files
+
+    def run() -> int:
+        held, written = merge_files(args.inputs, args.out)
+        print(f"{held} rows in {args.out}, {written} of them written now")
+        return 0
+
+    return _warning_lines(run)
+
+
 def _cmd_bench_report(args: argparse.Namespace) -> int:
     from tracesynth.report import update_readme, write_report
 
-    if args.page:
-        print(f"wrote {update_readme(args.results, args.page, args.section)}")
+    def run() -> int:
+        if args.page:
+            print(f"wrote {update_readme(args.results, args.page, args.section)}")
+            return 0
+        for path in write_report(args.results, args.out):
+            print(f"wrote {path}")
         return 0
-    for path in write_report(args.results, args.out):
-        print(f"wrote {path}")
-    return 0
+
+    return _warning_lines(run)
 
 
 def add_commands(commands) -> None:
@@ -188,8 +236,10 @@ def add_commands(commands) -> None:
         "--stand-in-rate", type=float, default=0.2, help="stand-in edit rate per node (0.2)"
     )
     run_bench.add_argument("--seed", type=natural, default=0, help="the stand-in prior's seed (0)")
-    run_bench.add_argument("--quiet", action="store_true", help="no progress line")
+    _slice_flags(run_bench)
+    run_bench.add_argument("--quiet", action="store_true", help="no progress bar")
     run_bench.set_defaults(func=_cmd_bench_run)
+    _add_merge(bench_sub)
     report = bench_sub.add_parser(
         "report",
         help="the thesis' tables and cactus plots from a results file",
@@ -197,7 +247,13 @@ def add_commands(commands) -> None:
         "they name, and its SyGuS Tables 6.5, 6.6 and 6.11 for SyGuS rows) and cactus plots "
         "(PNG, needs matplotlib) from a results file.",
     )
-    report.add_argument("results", type=Path, help="a results file of tracesynth bench run")
+    report.add_argument(
+        "results",
+        type=Path,
+        nargs="+",
+        help="results files of tracesynth bench run (plain or .gz), read as one: a unit's "
+        "row seen twice counts once, with a warning; rows of a unit that disagree are refused",
+    )
     report.add_argument("--out", type=Path, default=Path("report"), help="directory (report)")
     report.add_argument(
         "--page",
@@ -217,3 +273,63 @@ def add_commands(commands) -> None:
         "beam baselines)",
     )
     report.set_defaults(func=_cmd_bench_report)
+
+
+def _slice_flags(run_bench: argparse.ArgumentParser) -> None:
+    """``bench run``'s flags for running part of a sweep, or running it elsewhere."""
+    run_bench.add_argument(
+        "--shard",
+        metavar="I/N",
+        help="only shard I of N (such as 2/3) of the units, by a stable hash of each unit: "
+        "N jobs with shards 1/N to N/N run the whole sweep once, to be merged with bench merge",
+    )
+    run_bench.add_argument(
+        "--problems",
+        nargs="+",
+        metavar="ID",
+        help="only these problems (ids as the dataset names them; SyGuS ids bare or "
+        "SEMANTICS/ID); an unknown id is an error",
+    )
+    run_bench.add_argument(
+        "--executor",
+        choices=("local", "ray"),
+        default="local",
+        help="where units run: 'local' (threads here, default) or 'ray' (Ray tasks; rows "
+        "come back to this process, the file's one writer; needs tracesynth[ray])",
+    )
+    run_bench.add_argument(
+        "--address",
+        metavar="ADDR",
+        help="with --executor ray: the cluster's address ('auto', 'host:6379', "
+        "'ray://host:10001'); default a local cluster started for the run",
+    )
+    run_bench.add_argument(
+        "--batch",
+        type=_positive,
+        metavar="K",
+        help="with --executor ray: units per Ray task (default 1; more spreads Ray's "
+        "per-task overhead over fast units)",
+    )
+
+
+def _positive(text: str) -> int:
+    """An argparse type: a whole number of at least 1."""
+    value = natural(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value} is not at least 1")
+    return value
+
+
+def _add_merge(bench_sub) -> None:
+    merge = bench_sub.add_parser(
+        "merge",
+        help="combine results files (the shards of a sweep) into one",
+        description="Combine results files (plain or .gz) into --out, each unit once: rows "
+        "of one unit that differ only in wall time are duplicates, dropped with a warning; "
+        "rows of one unit that differ in anything else are refused, naming the unit and both "
+        "files. --out is written row by row under its lock, like a run's file, and may be "
+        "one of the inputs (its rows count first); a rerun of an interrupted merge completes it.",
+    )
+    merge.add_argument("inputs", type=Path, nargs="+", metavar="FILE", help="results files")
+    merge.add_argument("--out", type=Path, required=True, help="the merged file (plain JSONL)")
+    merge.set_defaults(func=_cmd_bench_merge)

@@ -1,6 +1,6 @@
 //! Sweeps beyond one process: the units of a bench run as objects an executor can ship
 //! (`BenchUnit`), the one writer of their results file (`ResultsWriter`), and merging
-//! results files (`merge_results`). `run` is the part of every domain's bench function after
+//! results files or rows (`merge_results`, `merge_rows`). `run` is the part of every domain's bench function after
 //! its arguments are read.
 
 pub(crate) mod merge;
@@ -10,10 +10,11 @@ pub(crate) mod writer;
 
 use pyo3::prelude::*;
 
-/// Adds the sweep classes and `merge_results` to the module.
+/// Adds the sweep classes, `merge_results` and `merge_rows` to the module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<unit::PyBenchUnit>()?;
     m.add_class::<writer::PyResultsWriter>()?;
     m.add_function(wrap_pyfunction!(merge::py_merge_results, m)?)?;
+    m.add_function(wrap_pyfunction!(merge::py_merge_rows, m)?)?;
     Ok(())
 }

@@ -5,6 +5,7 @@
 //! ([`ResultsFile`]), appends each row whole and flushed, skips a row whose unit the file
 //! holds already (a retried task that finished twice) and reports progress after each.
 
+use super::merge::row_of;
 use crate::errors::value_error;
 use crate::pickle::to_python;
 use pyo3::exceptions::PyValueError;
@@ -99,12 +100,7 @@ impl PyResultsWriter {
     /// Appends `row` (a dict, as `BenchUnit.run` returns) unless the file holds its unit
     /// already; returns whether it was written.
     fn append(&self, py: Python<'_>, row: &Bound<'_, PyAny>) -> PyResult<bool> {
-        let text: String = py
-            .import("json")?
-            .call_method1("dumps", (row,))?
-            .extract()?;
-        let row: BenchRow = serde_json::from_str(&text)
-            .map_err(|e| PyValueError::new_err(format!("not a result row: {e}")))?;
+        let row = row_of(py, row)?;
         // The progress callback runs after the lock is let go: it may release the GIL, and
         // another thread that holds the GIL and waits on the lock would then never get it.
         let report = {
