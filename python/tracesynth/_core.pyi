@@ -928,6 +928,7 @@ def merge_results(
     inputs: Sequence[_Path], out: _Path | None = None
 ) -> tuple[list[dict[str, Any]], int]:
     """Merges results files, each unit once; returns the rows and the duplicates dropped."""
+
 def merge_rows(
     rows: Sequence[dict[str, Any]], sources: Sequence[str] | None = None
 ) -> tuple[list[dict[str, Any]], int]:

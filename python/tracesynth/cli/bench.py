@@ -15,7 +15,6 @@ from pathlib import Path
 
 import tracesynth
 from tracesynth._core import configs
-from tracesynth.executors import RAY_MISSING, RayExecutor
 from tracesynth.cli.common import (
     BENCH_DOMAINS,
     GRID,
@@ -26,6 +25,7 @@ from tracesynth.cli.common import (
     natural,
     sygus_set,
 )
+from tracesynth.executors import RAY_MISSING, RayExecutor
 
 # The thesis' rows, and those without a prior ('all' and 'prior-free'; the rows keyed by trace
 # signatures are named one by one).

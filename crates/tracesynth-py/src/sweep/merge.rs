@@ -44,8 +44,9 @@ pub(crate) fn py_merge_rows(
     }
     let read = (rows.iter().enumerate())
         .map(|(i, row)| {
-            row_of(py, row)
-                .map_err(|e| PyValueError::new_err(format!("{}: {e}", name(&sources, i))))
+            row_of(py, row).map_err(|e| {
+                PyValueError::new_err(format!("{}: {}", name(&sources, i), e.value(py)))
+            })
         })
         .collect::<PyResult<Vec<_>>>()?;
     let keys: Vec<String> = read.iter().map(BenchRow::key).collect();
