@@ -23,6 +23,7 @@ from tracesynth.cli.common import (
     bench_dataset,
     max_size,
     natural,
+    positive,
     sygus_set,
 )
 from tracesynth.executors import RAY_MISSING, RayExecutor
@@ -305,19 +306,11 @@ def _slice_flags(run_bench: argparse.ArgumentParser) -> None:
     )
     run_bench.add_argument(
         "--batch",
-        type=_positive,
+        type=positive,
         metavar="K",
         help="with --executor ray: units per Ray task (default 1; more spreads Ray's "
         "per-task overhead over fast units)",
     )
-
-
-def _positive(text: str) -> int:
-    """An argparse type: a whole number of at least 1."""
-    value = natural(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{value} is not at least 1")
-    return value
 
 
 def _add_merge(bench_sub) -> None:

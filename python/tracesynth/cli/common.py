@@ -101,6 +101,14 @@ def natural(text: str) -> int:
     return value
 
 
+def positive(text: str) -> int:
+    """An argparse type: a whole number of at least 1 (a count that must be some)."""
+    value = natural(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value} is not at least 1")
+    return value
+
+
 def problem_by_id(data: Dataset, problem_id: str):
     """A dataset's problem by id, or a ValueError naming the ids it has."""
     try:
