@@ -932,4 +932,5 @@ def merge_results(
 def merge_rows(
     rows: Sequence[dict[str, Any]], sources: Sequence[str] | None = None
 ) -> tuple[list[dict[str, Any]], int]:
-    """Merges result rows by merge_results' rule; returns the rows and the duplicates dropped."""
+    """Merges result rows by merge_results' rule; returns the rows kept (the dicts given) and
+    the duplicates dropped."""

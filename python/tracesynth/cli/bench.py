@@ -243,10 +243,10 @@ def add_commands(commands) -> None:
     _add_merge(bench_sub)
     report = bench_sub.add_parser(
         "report",
-        help="the thesis' tables and cactus plots from a results file",
+        help="the thesis' tables and cactus plots from results files",
         description="Write report.md (every run, then the thesis' Tables 6.1-6.12 for the runs "
         "they name, and its SyGuS Tables 6.5, 6.6 and 6.11 for SyGuS rows) and cactus plots "
-        "(PNG, needs matplotlib) from a results file.",
+        "(PNG, needs matplotlib) from one results file or several, read as one.",
     )
     report.add_argument(
         "results",

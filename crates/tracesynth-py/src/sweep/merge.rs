@@ -22,8 +22,9 @@ pub(crate) fn row_of(py: Python<'_>, row: &Bound<'_, PyAny>) -> PyResult<BenchRo
 }
 
 /// Merges `rows` (dicts, the rows of several files one after another) and returns
-/// `(rows, duplicates)`: every unit's first row, and how many rows were dropped as duplicates
-/// of an earlier one (same unit, same outcome, only the wall time differing). Rows of one
+/// `(rows, duplicates)`: every unit's first row, the very dict given (a row read back through
+/// Rust's float parser may differ in a last digit), and how many rows were dropped as
+/// duplicates of an earlier one (same unit, same outcome, only the wall time differing). Rows of one
 /// unit that disagree on anything else are a `ValueError` naming the unit and, from
 /// `sources` (one name per row, such as the file it came from), where both came from.
 #[pyfunction(name = "merge_rows")]
