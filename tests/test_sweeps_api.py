@@ -10,7 +10,9 @@ import sys
 
 import pytest
 import tracesynth
-from sweeps import outcome, outcomes
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from sweeps import outcome, outcomes, unit
 from tracesynth._core import ResultsWriter, merge_results, merge_rows
 
 KAREL = ["d6-000", "d6-001", "d7-000", "d8-000"]
@@ -92,7 +94,10 @@ def test_progress_is_monotone_from_the_held_rows_to_the_total(tmp_path):
     names = ["baseline", "probe"]
     held = sweep(names, out, problems=KAREL[:2])
     calls = []
-    rows = sweep(names, out, progress=lambda *a: calls.append(a))
+    # The whole set, 300 units on every core: workers finish together, and their reports must
+    # still arrive in order.
+    every = [STANDARD[i].id for i in range(len(STANDARD))]
+    rows = sweep(names, out, problems=every, progress=lambda *a: calls.append(a))
     total = len(rows)
     assert calls[0] == (len(held), total, sum(r["solved"] for r in held))
     assert calls[-1] == (total, total, sum(r["solved"] for r in rows))
@@ -179,3 +184,44 @@ def test_merge_rows_names_where_conflicting_rows_came_from(tmp_path):
         merge_rows([rows[0], other], ["here"])
     with pytest.raises(ValueError, match="there: not a result row"):
         merge_rows([rows[0], {"problem": "x"}], ["here", "there"])
+
+
+@pytest.fixture(scope="module")
+def real_rows(tmp_path_factory):
+    """Real rows of two configurations on the standard set's first problems."""
+    out = tmp_path_factory.mktemp("rows") / "r.jsonl"
+    return sweep(["baseline", "probe"], out, problems=KAREL)
+
+
+def reference_merge(rows: list[dict]) -> tuple[list[dict], int] | str:
+    """The merging rule written again from its statement, in Python: each unit's first row,
+    later rows of the unit equal to it but for ``seconds`` counted as duplicates, any other
+    later row of the unit a conflict (returned as the problem it names)."""
+    first: dict[tuple, dict] = {}
+    duplicates = 0
+    for row in rows:
+        kept = first.setdefault(unit(row), row)
+        if kept is row:
+            continue
+        if outcome(kept) != outcome(row):
+            return row["problem"]
+        duplicates += 1
+    return list(first.values()), duplicates
+
+
+@settings(max_examples=200, deadline=None)
+@given(data=st.data())
+def test_merge_rows_agrees_with_the_rule_written_again(real_rows, data):
+    picks = data.draw(st.lists(st.integers(0, len(real_rows) - 1), max_size=24))
+    rows = []
+    for i in picks:
+        row = dict(real_rows[i], seconds=data.draw(st.floats(0, 10)))
+        if data.draw(st.integers(0, 9)) == 0:  # now and then, a row from other code
+            row["enumerated"] += 1
+        rows.append(row)
+    expected = reference_merge(rows)
+    if isinstance(expected, str):
+        with pytest.raises(ValueError, match=f'conflicting rows for problem "{expected}"'):
+            merge_rows(rows)
+    else:
+        assert merge_rows(rows) == expected

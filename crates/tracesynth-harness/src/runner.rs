@@ -137,10 +137,12 @@ pub fn run_selected<P: BenchProblem>(
         };
         let row = run_unit(*problem, config, limits, unit_prior.as_ref())?;
         let won = usize::from(row.solved);
-        writer
+        let mut file = writer
             .lock()
-            .expect("a writer never panics holding the lock")
-            .append(row)?;
+            .expect("a writer never panics holding the lock");
+        file.append(row)?;
+        // Reported under the writer's lock: a display then sees the rows done in order, each
+        // with the problems solved as of that row, whichever worker finished first.
         progress(Progress {
             done: finished.fetch_add(1, Ordering::SeqCst) + 1,
             total,
