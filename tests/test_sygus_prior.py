@@ -63,7 +63,9 @@ def test_sample_build_and_the_hysynth_rows(tmp_path, capfd):
     )
     for row in got:
         if row["config"]["name"] == "hysynth":
-            assert row["prior"]["kind"] == "llm" and row["prior_parse_rate"] == pytest.approx(2 / 3)
+            assert row["prior"]["kind"] == "llm-samples" and row[
+                "prior_parse_rate"
+            ] == pytest.approx(2 / 3)
         else:
             assert row["prior"] is None
 
