@@ -15,10 +15,13 @@ about a millisecond, more than many Karel searches take), with at most ``in_flig
 submitted at once so a sweep of any size keeps the driver's memory flat. A task whose worker
 dies (killed, out of memory, node lost) is retried by Ray up to ``max_retries`` times; a row
 reaches the writer only from a finished task's result, so no unit is lost or written twice.
+A task that still fails is reported once every other row is written; a driver that stops
+(an error, ``KeyboardInterrupt``) cancels its tasks and leaves a file a rerun resumes.
 """
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from typing import Any
 
@@ -33,10 +36,13 @@ def _run_batch(units: Sequence[Any]) -> list[dict]:
 class RayExecutor:
     """Runs a sweep's units as Ray tasks.
 
-    ``address`` is a running cluster's (``"auto"``, ``"ray://host:10001"``, ``"host:6379"``);
-    without one, Ray starts a local cluster for the run and stops it after. ``batch`` units
-    per task (default 1), at most ``in_flight`` tasks submitted at once (default four per
-    CPU of the cluster), each retried up to ``max_retries`` times when its worker dies.
+    ``address`` is a running cluster's (``"host:6379"``, ``"ray://host:10001"``, or ``"auto"``
+    for the one last started on this machine); without one, the cluster ``RAY_ADDRESS`` names,
+    else a new local cluster of ``num_cpus`` worker processes (default: one per core), started
+    for the run and stopped after. ``batch`` units per task (default 1), at most ``in_flight``
+    tasks submitted at once (default four per CPU of the cluster), each retried up to
+    ``max_retries`` times when its worker dies. A driver already connected (``ray.init``
+    called) runs on that connection.
     """
 
     def __init__(
@@ -46,6 +52,7 @@ class RayExecutor:
         batch: int = 1,
         in_flight: int | None = None,
         max_retries: int = 3,
+        num_cpus: int | None = None,
     ) -> None:
         if batch < 1:
             raise ValueError(f"batch must be at least 1, got {batch}")
@@ -53,16 +60,25 @@ class RayExecutor:
             raise ValueError(f"in_flight must be at least 1, got {in_flight}")
         if max_retries < 0:
             raise ValueError(f"max_retries must be at least 0, got {max_retries}")
+        if num_cpus is not None and (num_cpus < 1 or address is not None):
+            raise ValueError(f"num_cpus is a new local cluster's, at least 1, got {num_cpus}")
         self.address = address
         self.batch = batch
         self.in_flight = in_flight
         self.max_retries = max_retries
+        self.num_cpus = num_cpus
 
     def __call__(self, units: Sequence[Any], writer: Any) -> None:
         ray = _ray()
+        if not units:
+            return
         started = not ray.is_initialized()
         if started:
-            ray.init(address=self.address, include_dashboard=False, log_to_driver=False)
+            # "local" rather than None: Ray's None joins whichever cluster was started last on
+            # this machine (its address file in /tmp), which may be another user's.
+            address = self.address or os.environ.get("RAY_ADDRESS") or "local"
+            local = {"num_cpus": self.num_cpus} if address == "local" else {}
+            ray.init(address=address, include_dashboard=False, log_to_driver=False, **local)
         try:
             self._run(ray, units, writer)
         finally:
@@ -71,9 +87,8 @@ class RayExecutor:
 
     def _run(self, ray: Any, units: Sequence[Any], writer: Any) -> None:
         task = ray.remote(max_retries=self.max_retries, retry_exceptions=False)(_run_batch)
-        batches = [list(units[i : i + self.batch]) for i in range(0, len(units), self.batch)]
         window = self.in_flight or 4 * max(1, int(ray.cluster_resources().get("CPU", 1)))
-        waiting = iter(batches)
+        waiting = (list(units[i : i + self.batch]) for i in range(0, len(units), self.batch))
         running: dict[Any, list] = {}
         failed: list[tuple[list, Exception]] = []
 
@@ -82,8 +97,28 @@ class RayExecutor:
             if batch is not None:
                 running[task.remote(batch)] = batch
 
-        for _ in range(window):
-            submit()
+        try:
+            for _ in range(window):
+                submit()
+            self._collect(ray, running, submit, writer, failed)
+        except BaseException:
+            for ref in running:
+                ray.cancel(ref)
+            raise
+        if failed:
+            lost = sum(len(batch) for batch, _ in failed)
+            # A task's own exception, not Ray's wrapping of it with the worker's traceback.
+            first = getattr(failed[0][1], "cause", None) or failed[0][1]
+            raise RuntimeError(
+                f"{lost} units failed on Ray, by raising or by losing their worker more than "
+                f"{self.max_retries} times (first: {type(first).__name__}: {first}); the other "
+                "rows are written, and a rerun runs the failed units"
+            )
+
+    @staticmethod
+    def _collect(ray: Any, running: dict, submit: Any, writer: Any, failed: list) -> None:
+        """Hands each finished task's rows to the writer and submits the next batch in its
+        place, until no task runs; a task that failed for good joins ``failed``."""
         while running:
             ready, _ = ray.wait(list(running), num_returns=1)
             for ref in ready:
@@ -96,14 +131,6 @@ class RayExecutor:
                     for row in rows:
                         writer.append(row)
                 submit()
-        if failed:
-            lost = sum(len(batch) for batch, _ in failed)
-            first = failed[0][1]
-            raise RuntimeError(
-                f"{lost} units failed on Ray after {self.max_retries} retries (first: "
-                f"{type(first).__name__}: {first}); the other rows are written, and a rerun "
-                "runs the failed units"
-            )
 
 
 def _ray() -> Any:

@@ -1,0 +1,251 @@
+"""Sweeps on a real Ray cluster: a head and one more node, each of one worker process, on
+loopback, started here and stopped at the end. Their rows are the local executor's (timings
+aside) for every domain; a worker killed in the middle of a task costs no row and writes none
+twice; a resumed run hands Ray only the units its file lacks; a unit that fails is reported
+after every other row is written; a driver interrupted leaves a file the next run finishes.
+Without Ray, ``executor="ray"`` says how to get it."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+import ray
+
+import tracesynth
+from tracesynth._core import BenchUnit, ResultsWriter
+from tracesynth.executors import RayExecutor
+
+KAREL = ["d6-000", "d7-000", "d8-012", "d8-027"]
+HEAVY = ["d8-012", "d8-027", "d8-010", "d8-045"]
+CONFIGS = ["baseline", "probe", "hysynth"]
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    from ray._private import ray_constants
+    from ray.cluster_utils import Cluster
+
+    with pytest.MonkeyPatch.context() as patch:
+        # Ray turns 127.0.0.1 in an address to connect to into the machine's outward address,
+        # where a loopback cluster does not listen; this is its switch for "loopback only".
+        patch.setattr(ray_constants, "ENABLE_RAY_CLUSTER", False)
+        patch.delenv("RAY_ADDRESS", raising=False)
+        loopback = {"num_cpus": 1, "node_ip_address": "127.0.0.1"}
+        nodes = Cluster(
+            initialize_head=True,
+            head_node_args={**loopback, "include_dashboard": False},
+            enable_token_auth=False,
+        )
+        try:
+            nodes.add_node(**loopback)
+            yield nodes
+        finally:
+            nodes.shutdown()
+
+
+def karel(out, executor, problems=KAREL, **kwargs):
+    kwargs = {"progress": False, "budget": 3000} | kwargs
+    return tracesynth.bench(
+        tracesynth.Dataset.standard(),
+        CONFIGS,
+        out,
+        prior="stand-in",
+        problems=problems,
+        executor=executor,
+        **kwargs,
+    )
+
+
+def comparable(rows):
+    """Rows without their timings, in one order."""
+    return sorted(json.dumps({k: v for k, v in r.items() if k != "seconds"}) for r in rows)
+
+
+def units_of(rows):
+    return [(r["problem"], r["config"]["name"]) for r in rows]
+
+
+def file_rows(out: Path):
+    return [json.loads(line) for line in out.read_text().splitlines()]
+
+
+class Counting:
+    """An executor that records the keys of the units it is handed, then hands them on."""
+
+    def __init__(self, inner=None):
+        self.inner = inner
+        self.handed: list[list[str]] = []
+
+    def __call__(self, units, writer):
+        self.handed.append([u.key for u in units])
+        if self.inner is not None:
+            self.inner(units, writer)
+
+
+class Connected:
+    """A progress display that records the cluster the driver is connected to."""
+
+    def __init__(self):
+        self.addresses = set()
+
+    def __call__(self, done, total, solved):
+        if ray.is_initialized():
+            self.addresses.add(ray.get_runtime_context().gcs_address)
+
+
+def test_karel_rows_on_a_cluster_at_an_address_are_the_local_rows(cluster, tmp_path):
+    local = karel(tmp_path / "local.jsonl", None)
+    seen = Connected()
+    on_ray = karel(tmp_path / "ray.jsonl", RayExecutor(cluster.address), progress=seen)
+    assert len(local) == len(KAREL) * len(CONFIGS)
+    assert comparable(on_ray) == comparable(local)
+    assert seen.addresses == {cluster.address}
+    assert not ray.is_initialized(), "a connection the executor made is closed after"
+
+
+@pytest.mark.parametrize("domain", ["grid", "sygus"])
+def test_grid_and_sygus_rows_on_ray_are_the_local_rows(cluster, domain, tmp_path):
+    if domain == "grid":
+        data, configs = tracesynth.GridDataset.standard(), CONFIGS
+        kwargs = {"prior": "stand-in", "budget": 3000}
+    else:
+        data, configs = tracesynth.SygusSet.euphony(), ["baseline", "probe"]
+        kwargs = {"budget": 2000}
+    ids = [p.id for p in list(data)[:3]]
+
+    def run(out, executor):
+        return tracesynth.bench(
+            data, configs, out, problems=ids, executor=executor, progress=False, **kwargs
+        )
+
+    local = run(tmp_path / "local.jsonl", None)
+    assert len(local) == len(ids) * len(configs)
+    assert comparable(run(tmp_path / "ray.jsonl", RayExecutor(cluster.address))) == comparable(
+        local
+    )
+
+
+def running_tasks() -> list[int]:
+    """The pids of Ray workers running a batch now (Ray titles such a process by its task)."""
+    pids = []
+    for entry in Path("/proc").iterdir():
+        try:
+            if entry.name.isdigit() and (entry / "cmdline").read_bytes().startswith(
+                b"ray::_run_batch"
+            ):
+                pids.append(int(entry.name))
+        except OSError:
+            continue
+    return pids
+
+
+def test_a_worker_killed_mid_task_loses_no_row_and_writes_none_twice(cluster, tmp_path):
+    local = karel(tmp_path / "local.jsonl", None, problems=HEAVY, budget=200000)
+    killed: list[int] = []
+    stop = threading.Event()
+
+    def kill_one():
+        while not (stop.is_set() or killed):
+            for pid in running_tasks()[:1]:
+                os.kill(pid, signal.SIGKILL)
+                killed.append(pid)
+            time.sleep(0.01)
+
+    killer = threading.Thread(target=kill_one)
+    killer.start()
+    out = tmp_path / "ray.jsonl"
+    try:
+        karel(out, RayExecutor(cluster.address, batch=2), problems=HEAVY, budget=200000)
+    finally:
+        stop.set()
+        killer.join()
+    assert killed, "no task was seen running, so none was killed"
+    rows = file_rows(out)
+    assert len(rows) == len(set(units_of(rows))) == len(HEAVY) * len(CONFIGS)
+    assert comparable(rows) == comparable(local)
+
+
+def test_a_resumed_run_hands_ray_only_the_units_its_file_lacks(cluster, tmp_path):
+    out = tmp_path / "ray.jsonl"
+    first = Counting(RayExecutor(cluster.address, batch=3))
+    half = karel(out, first, shard="1/2")
+    assert 0 < len(first.handed[0]) < len(KAREL) * len(CONFIGS)
+    rest = Counting(RayExecutor(cluster.address, batch=3))
+    rows = karel(out, rest)
+    assert len(rows) == len(KAREL) * len(CONFIGS)
+    assert len(rest.handed[0]) == len(rows) - len(half)
+    assert not set(rest.handed[0]) & set(first.handed[0])
+    again = Counting(RayExecutor(cluster.address))
+    assert comparable(karel(out, again)) == comparable(rows)
+    assert again.handed == [[]]
+
+
+def test_a_failing_unit_is_reported_after_every_other_row_is_written(cluster, tmp_path):
+    held = []
+
+    def keep(us, writer):
+        held.extend(us)
+
+    with pytest.raises(ValueError, match="not written"):
+        karel(tmp_path / "kept.jsonl", keep)
+    rebuild, (_, _, config, limits, prior) = held[0].__reduce__()
+    broken = rebuild("not a problem", "broken", config, limits, prior)
+    assert isinstance(broken, BenchUnit)
+    with ResultsWriter(tmp_path / "ray.jsonl") as writer:
+        with pytest.raises(
+            RuntimeError, match=r"1 units failed on Ray, .*\(first: TypeError: a unit.s problem"
+        ):
+            RayExecutor(cluster.address)([*held[:5], broken, *held[5:]], writer)
+        assert all(writer.holds(u.key) for u in held)
+        assert not writer.holds(broken.key)
+
+
+def test_an_interrupted_driver_leaves_a_file_the_next_run_finishes(cluster, tmp_path):
+    out = tmp_path / "ray.jsonl"
+
+    def interrupt(done, total, solved):
+        if done >= 3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        karel(out, RayExecutor(cluster.address), progress=interrupt)
+    assert not ray.is_initialized()
+    written = file_rows(out)
+    assert 3 <= len(written) < len(KAREL) * len(CONFIGS)
+    rest = Counting(RayExecutor(cluster.address))
+    rows = karel(out, rest)
+    assert len(rest.handed[0]) == len(rows) - len(written)
+    assert comparable(rows) == comparable(karel(tmp_path / "local.jsonl", None))
+
+
+def test_without_an_address_a_local_cluster_runs_and_is_stopped(cluster, tmp_path):
+    seen = Connected()
+    rows = karel(tmp_path / "ray.jsonl", RayExecutor(num_cpus=1), progress=seen)
+    assert comparable(rows) == comparable(karel(tmp_path / "local.jsonl", None))
+    assert len(seen.addresses) == 1 and cluster.address not in seen.addresses
+    assert not ray.is_initialized()
+
+
+def test_without_ray_the_ray_executor_says_how_to_install_it(tmp_path):
+    script = (
+        "import sys; sys.modules['ray'] = None\n"
+        "import tracesynth\n"
+        "try:\n"
+        "    tracesynth.bench(tracesynth.Dataset.standard(), ['baseline'], sys.argv[1],\n"
+        "                     executor='ray', problems=['d6-000'])\n"
+        "except ImportError as e:\n"
+        "    print(e)\n"
+    )
+    out = tmp_path / "rows.jsonl"
+    done = subprocess.run(
+        [sys.executable, "-c", script, str(out)], capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr
+    assert "pip install 'tracesynth[ray]'" in done.stdout
+    assert not out.exists() or not out.read_text()
