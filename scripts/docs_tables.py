@@ -171,6 +171,71 @@ def _rate(success: float | None) -> str:
     return "-" if success is None else f"{success:.2f}"
 
 
+# The sweep the Ray page projects to, from the rates measured here (docs/ray.md).
+SWEEP_UNITS, SWEEP_NODES, CORES_PER_NODE = 100_000, 100, 2
+
+
+def ray_table(results: dict) -> str:
+    """The same sweep run locally and on Ray: units per second, per worker process, and Ray's
+    cost per unit over the local run with as many workers; then the null-task and writer
+    rates, and the projection of a large sweep that follows from them."""
+    units, rows = results["units"], results["rows"]
+    local = {r["workers"]: r["seconds"] for r in rows if r["executor"] == "local"}
+    lines = [
+        provenance(results["machine"]),
+        "",
+        f"{units} units: the first {units // len(results['configs'])} problems of the standard "
+        f"Karel set under {', '.join(f'`{c}`' for c in results['configs'])}, budget "
+        f"{results['budget']:,}.",
+        "",
+        "| executor | worker processes | batch | seconds | units/s | units/s per worker "
+        "| overhead per unit per worker |",
+        "|---|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in rows:
+        rate = units / r["seconds"]
+        over = "-" if r["batch"] is None else f"{_overhead(r, local, units) * 1e3:.2f} ms"
+        lines.append(
+            f"| {r['executor']} | {r['workers']} | {r['batch'] or '-'} | {r['seconds']:.2f} "
+            f"| {rate:,.0f} | {rate / r['workers']:,.0f} | {over} |"
+        )
+    return "\n".join(lines + ["", *_projection(results, local)]) + "\n"
+
+
+def _overhead(row: dict, local: dict, units: int) -> float:
+    """Ray's worker-seconds per unit over the local run's with as many workers."""
+    return (row["seconds"] - local[row["workers"]]) * row["workers"] / units
+
+
+def _projection(results: dict, local: dict) -> list[str]:
+    """The wall time of a sweep of SWEEP_UNITS on SWEEP_NODES, term by term."""
+    units, rows = results["units"], results["rows"]
+    most = max(r["workers"] for r in rows if r["executor"] == "ray")
+    ray_rows = [r for r in rows if r["executor"] == "ray" and r["workers"] == most]
+    best = min(ray_rows, key=lambda r: r["seconds"])
+    unit = local[1] / units
+    over = max(0.0, _overhead(best, local, units))
+    tasks = results["null_tasks_per_s"][str(most)]
+    writer = results["writer_rows_per_s"]
+    workers = SWEEP_NODES * CORES_PER_NODE
+    compute = SWEEP_UNITS * (unit + over) / workers
+    driver = SWEEP_UNITS / (best["batch"] * tasks)
+    written = SWEEP_UNITS / writer
+    terms = {"the workers": compute, "the driver's task loop": driver, "the one writer": written}
+    bound = max(terms, key=lambda k: terms[k])
+    return [
+        f"Fastest batch with {most} worker process(es): {best['batch']}. Tasks that do nothing "
+        f"run at {tasks:,.0f}/s through one driver; the writer appends {writer:,.0f} rows/s.",
+        "",
+        f"Projection: {SWEEP_UNITS:,} such units on {SWEEP_NODES} nodes of {CORES_PER_NODE} "
+        f"cores ({workers} worker processes), batch {best['batch']}: the workers need "
+        f"N·(t + o)/P = {SWEEP_UNITS:,}·({unit * 1e3:.2f} + {over * 1e3:.2f} ms)/{workers} "
+        f"= {compute:.1f} s, the driver's loop N/(b·r) = {SWEEP_UNITS:,}/({best['batch']}·"
+        f"{tasks:,.0f}/s) = {driver:.1f} s, the writer N/w = {written:.1f} s; the wall time "
+        f"is about the largest, {terms[bound]:.1f} s, bound by {bound}.",
+    ]
+
+
 # Results file stem -> (the page its table is on, the function that renders it).
 SECTIONS: dict[str, tuple[str, Callable]] = {
     "karel-interpreter": ("docs/performance.md", interpreter_table),
@@ -179,6 +244,7 @@ SECTIONS: dict[str, tuple[str, Callable]] = {
     "karel-demos": ("docs/envs.md", demo_table),
     "robotball-env": ("docs/robotball.md", env_tables),
     "robotball-demos": ("docs/robotball.md", demo_table),
+    "ray-throughput": ("docs/ray.md", ray_table),
 }
 
 

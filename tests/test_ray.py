@@ -16,7 +16,6 @@ from pathlib import Path
 
 import pytest
 import ray
-
 import tracesynth
 from tracesynth._core import BenchUnit, ResultsWriter
 from tracesynth.executors import RayExecutor
