@@ -20,6 +20,8 @@ import tracesynth
 from tracesynth._core import BenchUnit, ResultsWriter
 from tracesynth.executors import RayExecutor
 
+ROOT = Path(__file__).resolve().parent.parent
+
 KAREL = ["d6-000", "d7-000", "d8-012", "d8-027"]
 HEAVY = ["d8-012", "d8-027", "d8-010", "d8-045"]
 CONFIGS = ["baseline", "probe", "hysynth"]
@@ -248,3 +250,23 @@ def test_without_ray_the_ray_executor_says_how_to_install_it(tmp_path):
     assert done.returncode == 0, done.stderr
     assert "pip install 'tracesynth[ray]'" in done.stdout
     assert not out.exists() or not out.read_text()
+
+
+def test_the_throughput_bench_writes_a_file_its_docs_table_renders_row_for_row(tmp_path):
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import docs_tables
+
+    out = tmp_path / "ray-throughput.json"
+    words = [sys.executable, "scripts/bench_ray.py", "--quick", "--json", str(out)]
+    done = subprocess.run(words, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-3000:]
+    data = json.loads(out.read_text())
+    assert data["machine"]["command"] == f"python scripts/bench_ray.py --quick --json {out}"
+    assert len(data["machine"]["load_average_end"]) == 3
+    kinds = [(r["executor"], r["workers"], r["batch"]) for r in data["rows"]]
+    assert kinds == [("local", 1, None), ("ray", 1, 1), ("ray", 1, 8)]
+    table = docs_tables.render(out)
+    assert table.strip() in done.stdout
+    for r in data["rows"]:
+        assert f"| {data['units'] / r['seconds']:,.0f} |" in table
+    assert f"the writer N/w = {100_000 / data['writer_rows_per_s']:.1f} s" in table

@@ -10,8 +10,9 @@ the same function. When the executor returns, every unit must have been written,
 says how many are missing; a rerun then runs only those.
 
 :class:`RayExecutor` runs units as Ray tasks, on the cluster at ``address`` or on one it
-starts on this machine. Units travel in batches of ``batch`` (Ray's per-task overhead is
-about a millisecond, more than many Karel searches take), with at most ``in_flight`` batches
+starts on this machine. Units travel in batches of ``batch`` (Ray's cost per task, a few
+milliseconds through one driver, is more than many Karel searches take; docs/ray.md measures
+it), with at most ``in_flight`` batches
 submitted at once so a sweep of any size keeps the driver's memory flat. A task whose worker
 dies (killed, out of memory, node lost) is retried by Ray up to ``max_retries`` times; a row
 reaches the writer only from a finished task's result, so no unit is lost or written twice.
@@ -39,7 +40,7 @@ class RayExecutor:
     ``address`` is a running cluster's (``"host:6379"``, ``"ray://host:10001"``, or ``"auto"``
     for the one last started on this machine); without one, the cluster ``RAY_ADDRESS`` names,
     else a new local cluster of ``num_cpus`` worker processes (default: one per core), started
-    for the run and stopped after. ``batch`` units per task (default 1), at most ``in_flight``
+    for the run and stopped after. ``batch`` units per task (default 8), at most ``in_flight``
     tasks submitted at once (default four per CPU of the cluster), each retried up to
     ``max_retries`` times when its worker dies. A driver already connected (``ray.init``
     called) runs on that connection.
@@ -49,7 +50,7 @@ class RayExecutor:
         self,
         address: str | None = None,
         *,
-        batch: int = 1,
+        batch: int = 8,
         in_flight: int | None = None,
         max_retries: int = 3,
         num_cpus: int | None = None,
