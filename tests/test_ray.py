@@ -200,8 +200,11 @@ def test_a_failing_unit_is_reported_after_every_other_row_is_written(cluster, tm
     assert isinstance(broken, BenchUnit)
     with ResultsWriter(tmp_path / "ray.jsonl") as writer:
         with pytest.raises(
-            RuntimeError, match=r"1 units failed on Ray, .*\(first: TypeError: a unit.s problem"
+            RuntimeError,
+            match=r"1 units failed on Ray, .*\(first: BenchUnit\(.broken., .baseline.\): "
+            r"TypeError: a unit.s problem",
         ):
+            # In the first batch of 8, whose other units must still be written.
             RayExecutor(cluster.address)([*held[:5], broken, *held[5:]], writer)
         assert all(writer.holds(u.key) for u in held)
         assert not writer.holds(broken.key)

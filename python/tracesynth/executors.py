@@ -29,9 +29,16 @@ from typing import Any
 RAY_MISSING = "executor 'ray' needs Ray: pip install 'tracesynth[ray]'"
 
 
-def _run_batch(units: Sequence[Any]) -> list[dict]:
-    """The rows of a batch of units, run in order (in a Ray worker)."""
-    return [unit.run() for unit in units]
+def _run_batch(units: Sequence[Any]) -> tuple[list[dict], list[str]]:
+    """The rows of a batch of units, run in order (in a Ray worker), and what each unit that
+    raised raised: one unit's error does not cost its batch the others' rows."""
+    rows, errors = [], []
+    for unit in units:
+        try:
+            rows.append(unit.run())
+        except Exception as e:
+            errors.append(f"{unit!r}: {type(e).__name__}: {e}")
+    return rows, errors
 
 
 class RayExecutor:
@@ -91,7 +98,7 @@ class RayExecutor:
         window = self.in_flight or 4 * max(1, int(ray.cluster_resources().get("CPU", 1)))
         waiting = (list(units[i : i + self.batch]) for i in range(0, len(units), self.batch))
         running: dict[Any, list] = {}
-        failed: list[tuple[list, Exception]] = []
+        failed: list[tuple[int, str]] = []
 
         def submit() -> None:
             batch = next(waiting, None)
@@ -107,30 +114,30 @@ class RayExecutor:
                 ray.cancel(ref)
             raise
         if failed:
-            lost = sum(len(batch) for batch, _ in failed)
-            # A task's own exception, not Ray's wrapping of it with the worker's traceback.
-            first = getattr(failed[0][1], "cause", None) or failed[0][1]
+            lost = sum(count for count, _ in failed)
             raise RuntimeError(
                 f"{lost} units failed on Ray, by raising or by losing their worker more than "
-                f"{self.max_retries} times (first: {type(first).__name__}: {first}); the other "
-                "rows are written, and a rerun runs the failed units"
+                f"{self.max_retries} times (first: {failed[0][1]}); the other rows are "
+                "written, and a rerun runs the failed units"
             )
 
     @staticmethod
     def _collect(ray: Any, running: dict, submit: Any, writer: Any, failed: list) -> None:
         """Hands each finished task's rows to the writer and submits the next batch in its
-        place, until no task runs; a task that failed for good joins ``failed``."""
+        place, until no task runs; each unit that raised, and each batch whose task failed
+        for good, joins ``failed``."""
         while running:
             ready, _ = ray.wait(list(running), num_returns=1)
             for ref in ready:
                 batch = running.pop(ref)
                 try:
-                    rows = ray.get(ref)
+                    rows, errors = ray.get(ref)
                 except ray.exceptions.RayError as e:
-                    failed.append((batch, e))
+                    failed.append((len(batch), f"{type(e).__name__}: {e}"))
                 else:
                     for row in rows:
                         writer.append(row)
+                    failed.extend((1, error) for error in errors)
                 submit()
 
 
