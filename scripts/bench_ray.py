@@ -9,7 +9,8 @@ Usage: ``python scripts/bench_ray.py [--quick] [--json results/ray-throughput.js
 
 Each measurement runs in a process of its own (rayon's thread count is fixed when its pool
 starts, and each Ray cluster is started fresh), timed around the sweep alone, after the
-workers have imported tracesynth, so it counts the run and not the start-up.
+workers have imported tracesynth, so it counts the run and not the start-up; each sweep's time
+is the best of a few runs.
 """
 
 from __future__ import annotations
@@ -31,21 +32,27 @@ from tracesynth._core import ResultsWriter
 from tracesynth.results import load_average, machine
 
 CONFIGS = ["baseline", "probe"]
-FULL = {"problems": 150, "budget": 3000, "workers": [1, 2], "batches": [1, 8, 32]}
-QUICK = {"problems": 12, "budget": 3000, "workers": [1], "batches": [1, 8]}
+FULL = {"problems": 150, "budget": 3000, "workers": [1, 2], "batches": [1, 8, 32], "repeats": 3}
+QUICK = {"problems": 12, "budget": 3000, "workers": [1], "batches": [1, 8], "repeats": 1}
 NULL_TASKS = 2000
 WRITER_ROWS = 5000
 
 
-def sweep(out: Path, problems: int, budget: int, executor=None) -> float:
-    """Seconds to run the sweep into the fresh file ``out``."""
+def sweep(problems: int, budget: int, repeats: int, executor=None) -> float:
+    """Seconds to run the sweep into a fresh file, the best of ``repeats`` runs (other jobs on
+    a shared machine only ever slow a run down)."""
     data = tracesynth.Dataset.standard()
     ids = [p.id for p in list(data)[:problems]]
-    start = time.perf_counter()
-    tracesynth.bench(
-        data, CONFIGS, out, budget=budget, problems=ids, executor=executor, progress=False
-    )
-    return time.perf_counter() - start
+    best = float("inf")
+    with tempfile.TemporaryDirectory() as tmp:
+        for i in range(repeats):
+            out = Path(tmp) / f"run{i}.jsonl"
+            start = time.perf_counter()
+            tracesynth.bench(
+                data, CONFIGS, out, budget=budget, problems=ids, executor=executor, progress=False
+            )
+            best = min(best, time.perf_counter() - start)
+    return best
 
 
 def _warm(workers: int) -> None:
@@ -81,7 +88,7 @@ def _null_tasks(count: int) -> float:
     return count / (time.perf_counter() - start)
 
 
-def measure_ray(workers: int, batches: list[int], problems: int, budget: int) -> dict:
+def measure_ray(workers: int, batches: list[int], problems: int, budget: int, repeats: int) -> dict:
     """On a fresh local cluster of ``workers`` processes: the sweep's seconds per batch size
     and the null-task rate."""
     from tracesynth.executors import RayExecutor
@@ -89,11 +96,7 @@ def measure_ray(workers: int, batches: list[int], problems: int, budget: int) ->
     ray.init(address="local", num_cpus=workers, include_dashboard=False, log_to_driver=False)
     try:
         _warm(workers)
-        seconds = {}
-        with tempfile.TemporaryDirectory() as tmp:
-            for batch in batches:
-                out = Path(tmp) / f"batch{batch}.jsonl"
-                seconds[batch] = sweep(out, problems, budget, RayExecutor(batch=batch))
+        seconds = {b: sweep(problems, budget, repeats, RayExecutor(batch=b)) for b in batches}
         return {"seconds": seconds, "null_tasks_per_s": _null_tasks(NULL_TASKS)}
     finally:
         ray.shutdown()
@@ -137,18 +140,17 @@ def in_child(words: list[str], threads: int | None = None) -> dict:
 
 
 def child(words: list[str]) -> dict:
-    kind, problems, budget = words[0], int(words[1]), int(words[2])
+    kind, problems, budget, repeats = words[0], int(words[1]), int(words[2]), int(words[3])
     if kind == "local":
-        with tempfile.TemporaryDirectory() as tmp:
-            return {"seconds": sweep(Path(tmp) / "rows.jsonl", problems, budget)}
-    workers, batches = int(words[3]), [int(b) for b in words[4].split(",")]
-    return measure_ray(workers, batches, problems, budget)
+        return {"seconds": sweep(problems, budget, repeats)}
+    workers, batches = int(words[4]), [int(b) for b in words[5].split(",")]
+    return measure_ray(workers, batches, problems, budget, repeats)
 
 
 def measure(plan: dict) -> dict:
     """Every measurement of ``plan``, as the results file records them."""
     problems, budget = plan["problems"], plan["budget"]
-    sizes = [str(problems), str(budget)]
+    sizes = [str(problems), str(budget), str(plan["repeats"])]
     rows = []
     for workers in plan["workers"]:
         local = in_child(["local", *sizes], threads=workers)
@@ -166,6 +168,7 @@ def measure(plan: dict) -> dict:
         "units": problems * len(CONFIGS),
         "configs": CONFIGS,
         "budget": budget,
+        "repeats": plan["repeats"],
         "rows": rows,
         "null_tasks_per_s": null_tasks,
         "writer_rows_per_s": measure_writer(WRITER_ROWS),

@@ -186,7 +186,7 @@ def ray_table(results: dict) -> str:
         "",
         f"{units} units: the first {units // len(results['configs'])} problems of the standard "
         f"Karel set under {', '.join(f'`{c}`' for c in results['configs'])}, budget "
-        f"{results['budget']:,}.",
+        f"{results['budget']:,}; each time the best of {results['repeats']} runs.",
         "",
         "| executor | worker processes | batch | seconds | units/s | units/s per worker "
         "| overhead per unit per worker |",
