@@ -12,12 +12,13 @@ says how many are missing; a rerun then runs only those.
 :class:`RayExecutor` runs units as Ray tasks, on the cluster at ``address`` or on one it
 starts on this machine. Units travel in batches of ``batch`` (Ray's cost per task, a few
 milliseconds through one driver, is more than many Karel searches take; docs/ray.md measures
-it), with at most ``in_flight`` batches
-submitted at once so a sweep of any size keeps the driver's memory flat. A task whose worker
-dies (killed, out of memory, node lost) is retried by Ray up to ``max_retries`` times; a row
-reaches the writer only from a finished task's result, so no unit is lost or written twice.
-A task that still fails is reported once every other row is written; a driver that stops
-(an error, ``KeyboardInterrupt``) cancels its tasks and leaves a file a rerun resumes.
+it), with at most ``in_flight`` batches submitted at once so a sweep of any size keeps the
+driver's memory flat. A task whose worker dies (killed, out of memory, node lost) is retried
+by Ray up to ``max_retries`` times; a row reaches the writer only from a finished task's
+result, so no unit is lost or written twice. A unit that raises costs only its own row; it,
+and a batch that lost its worker too often, are reported once every other row is written. A
+driver that stops (an error, ``KeyboardInterrupt``) cancels its tasks and leaves a file a
+rerun resumes.
 """
 
 from __future__ import annotations
