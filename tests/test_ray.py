@@ -1,7 +1,8 @@
 """Sweeps on a real Ray cluster: a head and one more node, each of one worker process, on
 loopback, started here and stopped at the end. Their rows are the local executor's (timings
 aside) for every domain; a worker killed in the middle of a task costs no row and writes none
-twice; a resumed run hands Ray only the units its file lacks; a unit that fails is reported
+twice; a resumed run hands Ray only the units its file lacks; no more tasks run at once than
+the executor's window allows; a unit that fails is reported
 after every other row is written; a driver interrupted leaves a file the next run finishes.
 Without Ray, ``executor="ray"`` says how to get it."""
 
@@ -146,30 +147,51 @@ def running_tasks() -> list[int]:
     return pids
 
 
-def test_a_worker_killed_mid_task_loses_no_row_and_writes_none_twice(cluster, tmp_path):
-    local = karel(tmp_path / "local.jsonl", None, problems=HEAVY, budget=200000)
-    killed: list[int] = []
-    stop = threading.Event()
+class Watching:
+    """Watches the running tasks from a thread while a run lasts: the most seen at once, and
+    with ``kill``, the pid of the first one, killed with SIGKILL as soon as it is seen."""
 
-    def kill_one():
-        while not (stop.is_set() or killed):
-            for pid in running_tasks()[:1]:
-                os.kill(pid, signal.SIGKILL)
-                killed.append(pid)
+    def __init__(self, kill=False):
+        self.kill, self.most, self.killed = kill, 0, []
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._watch)
+
+    def _watch(self):
+        while not self._stop.is_set():
+            pids = running_tasks()
+            self.most = max(self.most, len(pids))
+            if self.kill and pids and not self.killed:
+                os.kill(pids[0], signal.SIGKILL)
+                self.killed.append(pids[0])
             time.sleep(0.01)
 
-    killer = threading.Thread(target=kill_one)
-    killer.start()
+    def __enter__(self):
+        self._thread.start()
+        return self
+
+    def __exit__(self, *_):
+        self._stop.set()
+        self._thread.join()
+
+
+def test_a_worker_killed_mid_task_loses_no_row_and_writes_none_twice(cluster, tmp_path):
+    local = karel(tmp_path / "local.jsonl", None, problems=HEAVY, budget=200000)
     out = tmp_path / "ray.jsonl"
-    try:
+    with Watching(kill=True) as watch:
         karel(out, RayExecutor(cluster.address, batch=2), problems=HEAVY, budget=200000)
-    finally:
-        stop.set()
-        killer.join()
-    assert killed, "no task was seen running, so none was killed"
+    assert watch.killed, "no task was seen running, so none was killed"
     rows = file_rows(out)
     assert len(rows) == len(set(units_of(rows))) == len(HEAVY) * len(CONFIGS)
     assert comparable(rows) == comparable(local)
+
+
+@pytest.mark.parametrize("in_flight, most", [(1, 1), (None, 2)])
+def test_no_more_tasks_run_at_once_than_the_window_allows(cluster, in_flight, most, tmp_path):
+    executor = RayExecutor(cluster.address, batch=1, in_flight=in_flight)
+    with Watching() as watch:
+        karel(tmp_path / "ray.jsonl", executor, problems=HEAVY[:2], budget=200000)
+    # Two worker processes: the default window fills both, a window of one only one.
+    assert watch.most == most
 
 
 def test_a_resumed_run_hands_ray_only_the_units_its_file_lacks(cluster, tmp_path):
