@@ -2,9 +2,9 @@
 loopback, started here and stopped at the end. Their rows are the local executor's (timings
 aside) for every domain; a worker killed in the middle of a task costs no row and writes none
 twice; a resumed run hands Ray only the units its file lacks; no more tasks run at once than
-the executor's window allows; a unit that fails is reported
-after every other row is written; a driver interrupted leaves a file the next run finishes.
-Without Ray, ``executor="ray"`` says how to get it."""
+the executor's window allows; a unit that fails is reported after every other row is
+written; a driver interrupted leaves a file the next run finishes. Without Ray,
+``executor="ray"`` says how to get it."""
 
 import json
 import os
