@@ -10,42 +10,58 @@ the same function. When the executor returns, every unit must have been written,
 says how many are missing; a rerun then runs only those.
 
 :class:`RayExecutor` runs units as Ray tasks, on the cluster at ``address`` or on one it
-starts on this machine. Units travel in batches of ``batch`` (Ray's per-task overhead is
-about a millisecond, more than many Karel searches take), with at most ``in_flight`` batches
-submitted at once so a sweep of any size keeps the driver's memory flat. A task whose worker
-dies (killed, out of memory, node lost) is retried by Ray up to ``max_retries`` times; a row
-reaches the writer only from a finished task's result, so no unit is lost or written twice.
+starts on this machine. Units travel in batches of ``batch`` (Ray's cost per task, a few
+milliseconds through one driver, is more than many Karel searches take; docs/ray.md measures
+it), with at most ``in_flight`` batches submitted at once so a sweep of any size keeps the
+driver's memory flat. A task whose worker dies (killed, out of memory, node lost) is retried
+by Ray up to ``max_retries`` times; a row reaches the writer only from a finished task's
+result, so no unit is lost or written twice. A unit that raises costs only its own row; it,
+and a batch that lost its worker too often, are reported once every other row is written. A
+driver that stops (an error, ``KeyboardInterrupt``) cancels its tasks and leaves a file a
+rerun resumes.
 """
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from typing import Any
 
 RAY_MISSING = "executor 'ray' needs Ray: pip install 'tracesynth[ray]'"
 
 
-def _run_batch(units: Sequence[Any]) -> list[dict]:
-    """The rows of a batch of units, run in order (in a Ray worker)."""
-    return [unit.run() for unit in units]
+def _run_batch(units: Sequence[Any]) -> tuple[list[dict], list[str]]:
+    """The rows of a batch of units, run in order (in a Ray worker), and what each unit that
+    raised raised: one unit's error does not cost its batch the others' rows."""
+    rows, errors = [], []
+    for unit in units:
+        try:
+            rows.append(unit.run())
+        except Exception as e:
+            errors.append(f"{unit!r}: {type(e).__name__}: {e}")
+    return rows, errors
 
 
 class RayExecutor:
     """Runs a sweep's units as Ray tasks.
 
-    ``address`` is a running cluster's (``"auto"``, ``"ray://host:10001"``, ``"host:6379"``);
-    without one, Ray starts a local cluster for the run and stops it after. ``batch`` units
-    per task (default 1), at most ``in_flight`` tasks submitted at once (default four per
-    CPU of the cluster), each retried up to ``max_retries`` times when its worker dies.
+    ``address`` is a running cluster's (``"host:6379"``, ``"ray://host:10001"``, or ``"auto"``
+    for the one last started on this machine); without one, the cluster ``RAY_ADDRESS`` names,
+    else a new local cluster of ``num_cpus`` worker processes (default: one per core), started
+    for the run and stopped after. ``batch`` units per task (default 8), at most ``in_flight``
+    tasks submitted at once (default four per CPU of the cluster), each retried up to
+    ``max_retries`` times when its worker dies. A driver already connected (``ray.init``
+    called) runs on that connection.
     """
 
     def __init__(
         self,
         address: str | None = None,
         *,
-        batch: int = 1,
+        batch: int = 8,
         in_flight: int | None = None,
         max_retries: int = 3,
+        num_cpus: int | None = None,
     ) -> None:
         if batch < 1:
             raise ValueError(f"batch must be at least 1, got {batch}")
@@ -53,16 +69,25 @@ class RayExecutor:
             raise ValueError(f"in_flight must be at least 1, got {in_flight}")
         if max_retries < 0:
             raise ValueError(f"max_retries must be at least 0, got {max_retries}")
+        if num_cpus is not None and (num_cpus < 1 or address is not None):
+            raise ValueError(f"num_cpus is a new local cluster's, at least 1, got {num_cpus}")
         self.address = address
         self.batch = batch
         self.in_flight = in_flight
         self.max_retries = max_retries
+        self.num_cpus = num_cpus
 
     def __call__(self, units: Sequence[Any], writer: Any) -> None:
         ray = _ray()
+        if not units:
+            return
         started = not ray.is_initialized()
         if started:
-            ray.init(address=self.address, include_dashboard=False, log_to_driver=False)
+            # "local" rather than None: Ray's None joins whichever cluster was started last on
+            # this machine (its address file in /tmp), which may be another user's.
+            address = self.address or os.environ.get("RAY_ADDRESS") or "local"
+            local = {"num_cpus": self.num_cpus} if address == "local" else {}
+            ray.init(address=address, include_dashboard=False, log_to_driver=False, **local)
         try:
             self._run(ray, units, writer)
         finally:
@@ -71,39 +96,50 @@ class RayExecutor:
 
     def _run(self, ray: Any, units: Sequence[Any], writer: Any) -> None:
         task = ray.remote(max_retries=self.max_retries, retry_exceptions=False)(_run_batch)
-        batches = [list(units[i : i + self.batch]) for i in range(0, len(units), self.batch)]
         window = self.in_flight or 4 * max(1, int(ray.cluster_resources().get("CPU", 1)))
-        waiting = iter(batches)
+        waiting = (list(units[i : i + self.batch]) for i in range(0, len(units), self.batch))
         running: dict[Any, list] = {}
-        failed: list[tuple[list, Exception]] = []
+        failed: list[tuple[int, str]] = []
 
         def submit() -> None:
             batch = next(waiting, None)
             if batch is not None:
                 running[task.remote(batch)] = batch
 
-        for _ in range(window):
-            submit()
+        try:
+            for _ in range(window):
+                submit()
+            self._collect(ray, running, submit, writer, failed)
+        except BaseException:
+            for ref in running:
+                ray.cancel(ref)
+            raise
+        if failed:
+            lost = sum(count for count, _ in failed)
+            raise RuntimeError(
+                f"{lost} units failed on Ray, by raising or by losing their worker more than "
+                f"{self.max_retries} times (first: {failed[0][1]}); the other rows are "
+                "written, and a rerun runs the failed units"
+            )
+
+    @staticmethod
+    def _collect(ray: Any, running: dict, submit: Any, writer: Any, failed: list) -> None:
+        """Hands each finished task's rows to the writer and submits the next batch in its
+        place, until no task runs; each unit that raised, and each batch whose task failed
+        for good, joins ``failed``."""
         while running:
             ready, _ = ray.wait(list(running), num_returns=1)
             for ref in ready:
                 batch = running.pop(ref)
                 try:
-                    rows = ray.get(ref)
+                    rows, errors = ray.get(ref)
                 except ray.exceptions.RayError as e:
-                    failed.append((batch, e))
+                    failed.append((len(batch), f"{type(e).__name__}: {e}"))
                 else:
                     for row in rows:
                         writer.append(row)
+                    failed.extend((1, error) for error in errors)
                 submit()
-        if failed:
-            lost = sum(len(batch) for batch, _ in failed)
-            first = failed[0][1]
-            raise RuntimeError(
-                f"{lost} units failed on Ray after {self.max_retries} retries (first: "
-                f"{type(first).__name__}: {first}); the other rows are written, and a rerun "
-                "runs the failed units"
-            )
 
 
 def _ray() -> Any:
