@@ -3,6 +3,7 @@
 
 use crate::args::{Int, Text};
 use crate::errors::{guard, value_error};
+use crate::module::register;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use tracesynth_karel::{leaps_mean, parse, LeapsSetup, TaskSet, LEAPS_TASK_NAMES, MAX_LEAPS_SEEDS};
@@ -114,11 +115,9 @@ pub(crate) fn leaps_published() -> &'static str {
     include_str!("../../../envs/karel/leaps-published.json")
 }
 
-/// Adds the LEAPS functions, classes and task names to the module.
-pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(py_leaps_evaluate, m)?)?;
-    m.add_function(wrap_pyfunction!(leaps_published, m)?)?;
-    m.add("LEAPS_TASK_NAMES", LEAPS_TASK_NAMES.to_vec())?;
-    m.add_class::<PyRandomState>()?;
-    Ok(())
-}
+register!(
+    /// Adds the LEAPS functions, classes and task names to the module.
+    classes: [PyRandomState],
+    functions: [py_leaps_evaluate, leaps_published],
+    constants: [("LEAPS_TASK_NAMES", LEAPS_TASK_NAMES.to_vec())],
+);

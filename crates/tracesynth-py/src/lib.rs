@@ -25,6 +25,7 @@ mod env;
 mod errors;
 mod karel;
 mod leaps;
+mod module;
 mod pickle;
 mod prior;
 mod robotball;

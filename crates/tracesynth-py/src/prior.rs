@@ -3,6 +3,7 @@
 use crate::args::{PathArg, Text};
 use crate::errors::{guard, value_error};
 use crate::karel::program::{grammar, PyProgram};
+use crate::module::register;
 use crate::pickle::reduce_to;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -231,12 +232,8 @@ pub(crate) fn counts_of(value: &Bound<'_, PyAny>, grammar: &KarelGrammar) -> PyR
     Ok(count_answers(answers, grammar).counts)
 }
 
-/// Adds the prior classes and functions to the module.
-pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyPriorCounts>()?;
-    m.add_function(wrap_pyfunction!(py_read_answer, m)?)?;
-    m.add_function(wrap_pyfunction!(py_count_answers, m)?)?;
-    m.add_function(wrap_pyfunction!(py_prior_counts, m)?)?;
-    m.add_function(wrap_pyfunction!(py_grammar_cfg, m)?)?;
-    Ok(())
-}
+register!(
+    /// Adds the prior classes and functions to the module.
+    classes: [PyPriorCounts],
+    functions: [py_read_answer, py_count_answers, py_prior_counts, py_grammar_cfg],
+);

@@ -16,15 +16,15 @@ pub(crate) mod karel;
 pub(crate) mod karel_bench;
 pub(crate) mod wrapper;
 
-use pyo3::prelude::*;
+use crate::module::register;
 
-/// Adds the dataset classes and the bench runners to the module.
-pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<karel::PyDataset>()?;
-    m.add_class::<karel::PyBenchmarkProblem>()?;
-    m.add_function(wrap_pyfunction!(karel_bench::py_bench, m)?)?;
-    m.add_class::<grid::PyGridDataset>()?;
-    m.add_class::<grid::PyGridProblem>()?;
-    m.add_function(wrap_pyfunction!(grid_bench::py_grid_bench, m)?)?;
-    Ok(())
-}
+register!(
+    /// Adds the dataset classes and the bench runners to the module.
+    classes: [
+        karel::PyDataset,
+        karel::PyBenchmarkProblem,
+        grid::PyGridDataset,
+        grid::PyGridProblem,
+    ],
+    functions: [karel_bench::py_bench, grid_bench::py_grid_bench],
+);

@@ -8,14 +8,10 @@ pub(crate) mod policy;
 pub(crate) mod single;
 pub(crate) mod vector;
 
-use pyo3::prelude::*;
+use crate::module::register;
 
-/// Adds the Karel env classes and the task functions to the module.
-pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<karel::PyEnvCore>()?;
-    m.add_class::<karel::PyVecEnvCore>()?;
-    m.add_class::<policy::PyPolicyCore>()?;
-    m.add_function(wrap_pyfunction!(karel::py_task_json, m)?)?;
-    m.add_function(wrap_pyfunction!(karel::py_task_names, m)?)?;
-    Ok(())
-}
+register!(
+    /// Adds the Karel env classes and the task functions to the module.
+    classes: [karel::PyEnvCore, karel::PyVecEnvCore, policy::PyPolicyCore],
+    functions: [karel::py_task_json, karel::py_task_names],
+);

@@ -8,18 +8,21 @@ pub(crate) mod grid_env;
 pub(crate) mod program;
 pub(crate) mod state;
 
-use pyo3::prelude::*;
+use crate::module::register;
 
-/// Adds the robot-and-ball classes and functions to the module.
-pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<grid_env::PyGridEnvCore>()?;
-    m.add_class::<grid_env::PyGridVecEnvCore>()?;
-    m.add_class::<continuous::PyContinuousEnvCore>()?;
-    m.add_class::<continuous::PyContinuousVecEnvCore>()?;
-    m.add_function(wrap_pyfunction!(program::py_grid_program_actions, m)?)?;
-    m.add_function(wrap_pyfunction!(driver::py_abstract_trace, m)?)?;
-    m.add_function(wrap_pyfunction!(program::py_grid_synthesize, m)?)?;
-    m.add_function(wrap_pyfunction!(program::py_grid_execute, m)?)?;
-    m.add_class::<driver::PyDriver>()?;
-    Ok(())
-}
+register!(
+    /// Adds the robot-and-ball classes and functions to the module.
+    classes: [
+        grid_env::PyGridEnvCore,
+        grid_env::PyGridVecEnvCore,
+        continuous::PyContinuousEnvCore,
+        continuous::PyContinuousVecEnvCore,
+        driver::PyDriver,
+    ],
+    functions: [
+        program::py_grid_program_actions,
+        driver::py_abstract_trace,
+        program::py_grid_synthesize,
+        program::py_grid_execute,
+    ],
+);

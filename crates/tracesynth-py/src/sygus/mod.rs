@@ -17,13 +17,10 @@ pub(crate) mod problem;
 pub(crate) mod set;
 pub(crate) mod value;
 
-use pyo3::prelude::*;
+use crate::module::register;
 
-/// Adds the SyGuS classes and functions to the module.
-pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<set::PySygusSet>()?;
-    m.add_class::<problem::PySygusProblem>()?;
-    m.add_function(wrap_pyfunction!(value::py_sygus_evaluate, m)?)?;
-    m.add_function(wrap_pyfunction!(bench::py_sygus_bench, m)?)?;
-    Ok(())
-}
+register!(
+    /// Adds the SyGuS classes and functions to the module.
+    classes: [set::PySygusSet, problem::PySygusProblem],
+    functions: [value::py_sygus_evaluate, bench::py_sygus_bench],
+);

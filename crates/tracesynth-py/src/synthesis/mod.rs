@@ -13,6 +13,7 @@ use crate::args::Int;
 use crate::dataset::karel::problem_of;
 use crate::errors::{guard, value_error};
 use crate::karel::program::PyProgram;
+use crate::module::register;
 use crate::prior::counts_of;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -93,11 +94,8 @@ pub(crate) fn py_configs() -> Vec<&'static str> {
     [Config::names(), Config::signature_rows()].concat()
 }
 
-/// Adds the synthesis classes and functions to the module.
-pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyProblem>()?;
-    m.add_class::<PySynthesisResult>()?;
-    m.add_function(wrap_pyfunction!(py_synthesize, m)?)?;
-    m.add_function(wrap_pyfunction!(py_configs, m)?)?;
-    Ok(())
-}
+register!(
+    /// Adds the synthesis classes and functions to the module.
+    classes: [PyProblem, PySynthesisResult],
+    functions: [py_synthesize, py_configs],
+);
