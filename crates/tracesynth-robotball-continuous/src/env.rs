@@ -147,7 +147,7 @@ impl ContinuousEnv {
         Step {
             reward,
             terminated,
-            truncated: !terminated && self.steps >= self.task.task.max_steps.continuous,
+            truncated: !terminated && self.steps >= self.max_steps(),
         }
     }
 
@@ -219,6 +219,12 @@ impl ContinuousEnv {
     /// Steps taken in this episode.
     pub fn steps(&self) -> u32 {
         self.steps
+    }
+
+    /// The task's step limit in the continuous world: an episode is truncated when it has
+    /// taken this many steps.
+    pub fn max_steps(&self) -> u32 {
+        self.task.task.max_steps.continuous
     }
 
     /// The task.

@@ -176,7 +176,7 @@ impl KarelEnv {
             return Step {
                 reward,
                 terminated,
-                truncated: !terminated && self.steps >= self.task.task.max_steps,
+                truncated: !terminated && self.steps >= self.max_steps(),
             };
         }
         let goal = self.goal.markers()[cell];
@@ -211,7 +211,7 @@ impl KarelEnv {
                 + reward.shaping * (self.potential - before)
                 + if reached { reward.goal } else { 0.0 },
             terminated: reached || self.crashed,
-            truncated: !reached && !self.crashed && self.steps >= self.task.task.max_steps,
+            truncated: !reached && !self.crashed && self.steps >= self.max_steps(),
         }
     }
 
@@ -283,6 +283,11 @@ impl KarelEnv {
     /// Steps taken in this episode.
     pub fn steps(&self) -> u32 {
         self.steps
+    }
+
+    /// The task's step limit: an episode is truncated when it has taken this many steps.
+    pub fn max_steps(&self) -> u32 {
+        self.task.task.max_steps
     }
 
     /// Whether the last action crashed (only under a crashing semantics).

@@ -60,7 +60,15 @@ pub(crate) struct PyEnvCore {
     inner: KarelEnv,
 }
 
-env_class!(PyEnvCore, obs = PyArray3<u8>, {
+env_class!(PyEnvCore, obs = PyArray3<u8>, getters = {
+    /// `(channels, rows + 2, cols + 2)` of the canvas.
+    observation_shape: (usize, usize, usize),
+    /// Whether the last action crashed (only under a crashing semantics).
+    crashed: bool,
+    /// Whether the last step, if it terminated the episode, did so by success: the goal
+    /// reached, or a LEAPS task's own success (not one of its failures, nor a crash).
+    succeeded: bool,
+}, {
     #[new]
     #[pyo3(signature = (name, task_json, canvas=None))]
     fn new(name: Text, task_json: Text, canvas: Option<(usize, usize)>) -> PyResult<PyEnvCore> {
@@ -68,18 +76,6 @@ env_class!(PyEnvCore, obs = PyArray3<u8>, {
         Ok(PyEnvCore {
             inner: KarelEnv::new(task, canvas).map_err(value_error)?,
         })
-    }
-
-    /// `(channels, rows + 2, cols + 2)` of the canvas.
-    #[getter]
-    fn observation_shape(&self) -> (usize, usize, usize) {
-        self.inner.observation_shape()
-    }
-
-    /// The task's step limit.
-    #[getter]
-    fn max_steps(&self) -> u32 {
-        self.inner.task().task.max_steps
     }
 
     /// Starts an episode in `world`, a `World` that fits the canvas (a LEAPS task derives its
@@ -117,19 +113,6 @@ env_class!(PyEnvCore, obs = PyArray3<u8>, {
             })
         })?;
         Ok((self.observation(py)?, s.reward, s.terminated, s.truncated))
-    }
-
-    /// Whether the last action crashed (only under a crashing semantics).
-    #[getter]
-    fn crashed(&self) -> bool {
-        self.inner.crashed()
-    }
-
-    /// Whether the last step, if it terminated the episode, did so by success: the goal
-    /// reached, or a LEAPS task's own success (not one of its failures, nor a crash).
-    #[getter]
-    fn succeeded(&self) -> bool {
-        self.inner.succeeded()
     }
 
     /// The action index of idling.

@@ -122,12 +122,6 @@ env_class!(PyContinuousEnvCore, obs = PyArray1<f32>, {
         bounds(&self.inner)
     }
 
-    /// The task's step limit.
-    #[getter]
-    fn max_steps(&self) -> u32 {
-        self.inner.task().task.max_steps.continuous
-    }
-
     /// Performs `action` (`[vx, vy, grip]`, each in `[-1, 1]`: a float32 array or any sequence
     /// of three numbers; anything else is a `ValueError`); returns `(observation, reward,
     /// terminated, truncated)`.

@@ -127,7 +127,10 @@ pub(crate) struct PyGridEnvCore {
     inner: GridEnv,
 }
 
-env_class!(PyGridEnvCore, obs = PyArray1<i64>, {
+env_class!(PyGridEnvCore, obs = PyArray1<i64>, getters = {
+    /// The largest grid side an episode can have.
+    max_side: u8,
+}, {
     #[new]
     #[pyo3(signature = (start=None, goal=None, sizes=None, max_steps=None, goal_reward=1.0, step_reward=-0.01, shaping=0.1, task=None), text_signature = "(start=None, goal=None, sizes=None, max_steps=None, goal_reward=1.0, step_reward=-0.01, shaping=0.1, task=None)")]
     #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
@@ -154,18 +157,6 @@ env_class!(PyGridEnvCore, obs = PyArray1<i64>, {
         Ok(PyGridEnvCore {
             inner: config.env()?,
         })
-    }
-
-    /// The largest grid side an episode can have.
-    #[getter]
-    fn max_side(&self) -> u8 {
-        self.inner.max_side()
-    }
-
-    /// The step limit.
-    #[getter]
-    fn max_steps(&self) -> u32 {
-        self.inner.max_steps()
     }
 
     /// Performs action `0..6` (the primitives in `Primitive::ALL`'s order); returns
