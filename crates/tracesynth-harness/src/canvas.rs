@@ -6,7 +6,9 @@
 //! fractional pixels (a world's metres times a scale) are drawn without gaps or overlaps
 //! between neighbours. A renderer draws a frame of its own ([`frame`]) or into a caller's
 //! buffer reused across steps ([`frame_into`]), which is checked once ([`check_frame_buffer`])
-//! and written only when it fits; drawing allocates nothing.
+//! and written only when it fits; drawing allocates nothing. A renderer whose frame's size is
+//! known, or refused, before it draws is a [`Drawing`]: those two steps and both entry points
+//! come with it.
 //!
 //! ```
 //! use tracesynth_harness::canvas::{check_frame_buffer, frame, frame_into, Canvas};
@@ -64,6 +66,65 @@ pub fn frame_into(
     check_frame_buffer(height, width, out.len())?;
     draw(out);
     Ok(())
+}
+
+/// What a domain draws: a frame whose size is checked first, then the pixels. Its renderer's
+/// `render_rgb` and `render_rgb_into` are the provided methods, so every domain sizes, checks
+/// and fills a frame the same way.
+///
+/// ```
+/// use tracesynth_harness::canvas::{Canvas, Drawing};
+/// /// A red square of `side` pixels, refused above 64.
+/// struct Square(usize);
+/// impl Drawing for Square {
+///     type Error = String;
+///     fn frame_size(&self) -> Result<(usize, usize), String> {
+///         (self.0 <= 64).then_some((self.0, self.0)).ok_or(format!("{} is over 64", self.0))
+///     }
+///     fn draw(&self, mut canvas: Canvas<'_>) {
+///         canvas.fill_rect(0, 0, self.0, self.0, [255, 0, 0]);
+///     }
+///     fn invalid(message: String) -> String {
+///         message
+///     }
+/// }
+/// let (pixels, height, width) = Square(2).render_rgb().unwrap();
+/// assert_eq!((pixels, height, width), (vec![255, 0, 0].repeat(4), 2, 2));
+/// assert_eq!(Square(65).render_rgb().unwrap_err(), "65 is over 64");
+/// let mut short = vec![7; 11];
+/// assert!(Square(2).render_rgb_into(&mut short).is_err());
+/// assert!(short.iter().all(|&b| b == 7), "a refused buffer is not written");
+/// ```
+pub trait Drawing {
+    /// The renderer's error.
+    type Error;
+
+    /// `(height, width)` of the frame, or why it cannot be drawn (nothing is drawn then).
+    fn frame_size(&self) -> Result<(usize, usize), Self::Error>;
+
+    /// Draws on `canvas`, a black frame of [`Drawing::frame_size`].
+    fn draw(&self, canvas: Canvas<'_>);
+
+    /// The renderer's error for a refused buffer, from [`check_frame_buffer`]'s message.
+    fn invalid(message: String) -> Self::Error;
+
+    /// A new frame, `(pixels, height, width)`.
+    fn render_rgb(&self) -> Result<(Vec<u8>, usize, usize), Self::Error> {
+        let (height, width) = self.frame_size()?;
+        Ok(frame(height, width, |pixels| {
+            self.draw(Canvas { pixels, width })
+        }))
+    }
+
+    /// The frame drawn into `out`, which must hold exactly it; errs, writing nothing,
+    /// otherwise. Allocates nothing.
+    fn render_rgb_into(&self, out: &mut [u8]) -> Result<(), Self::Error> {
+        let (height, width) = self.frame_size()?;
+        frame_into(height, width, out, |pixels| {
+            self.draw(Canvas { pixels, width })
+        })
+        .map_err(Self::invalid)
+    }
 }
 
 /// A row-major RGB image `width` pixels wide being drawn on (see the module docs).

@@ -30,7 +30,7 @@
 //! ```
 
 use crate::physics::ContinuousWorld;
-use tracesynth_harness::canvas::{frame, frame_into, Canvas};
+use tracesynth_harness::canvas::{Canvas, Drawing};
 use tracesynth_robotball::RobotBallError;
 
 /// Pixels per cell by default.
@@ -93,10 +93,13 @@ pub fn render_rgb(
     canvas: u8,
     cell: usize,
 ) -> Result<(Vec<u8>, usize, usize), RobotBallError> {
-    let (height, width) = checked_size(world, canvas, cell)?;
-    Ok(frame(height, width, |out| {
-        draw(world, goal, cell.max(MIN_CELL), out, width)
-    }))
+    Scene {
+        world,
+        goal,
+        canvas,
+        cell,
+    }
+    .render_rgb()
 }
 
 /// The same into `out`, which must hold exactly `height * width * 3` bytes of
@@ -109,61 +112,78 @@ pub fn render_rgb_into(
     cell: usize,
     out: &mut [u8],
 ) -> Result<(), RobotBallError> {
-    let (height, width) = checked_size(world, canvas, cell)?;
-    frame_into(height, width, out, |out| {
-        draw(world, goal, cell.max(MIN_CELL), out, width)
-    })
-    .map_err(RobotBallError::invalid)
+    Scene {
+        world,
+        goal,
+        canvas,
+        cell,
+    }
+    .render_rgb_into(out)
 }
 
-fn checked_size(
-    world: &ContinuousWorld,
+/// What [`render_rgb`] draws: `world` on a `canvas`-cell canvas at `cell` pixels a cell
+/// (drawn as at least 8), the `goal` cell highlighted.
+struct Scene<'a> {
+    world: &'a ContinuousWorld,
+    goal: (u8, u8),
     canvas: u8,
     cell: usize,
-) -> Result<(usize, usize), RobotBallError> {
-    if world.size() > canvas {
-        return Err(RobotBallError::invalid(format!(
-            "a {n}x{n} arena does not fit a {canvas}x{canvas} canvas",
-            n = world.size()
-        )));
-    }
-    frame_size(canvas, cell)
 }
 
-/// Draws into `out`, a frame `width` pixels square; the caller checked the sizes.
-fn draw(world: &ContinuousWorld, goal: (u8, u8), cell: usize, out: &mut [u8], width: usize) {
-    let mut canvas = Canvas { pixels: out, width };
-    canvas.fill_rect(0, 0, width, width, WALL);
-    let n = usize::from(world.size());
-    for j in 0..n {
-        for i in 0..n {
-            let (x0, y0) = ((i + 1) * cell, (j + 1) * cell);
-            let floor = if (i, j) == (usize::from(goal.0), usize::from(goal.1)) {
-                GOAL
-            } else {
-                FLOOR
-            };
-            canvas.fill_rect(x0, y0, x0 + cell, y0 + cell, floor);
-            canvas.fill_rect(x0, y0, x0 + cell, y0 + 1, GRID);
-            canvas.fill_rect(x0, y0, x0 + 1, y0 + cell, GRID);
+impl Drawing for Scene<'_> {
+    type Error = RobotBallError;
+
+    /// [`frame_size`] of the canvas, once the arena fits it.
+    fn frame_size(&self) -> Result<(usize, usize), RobotBallError> {
+        let (n, canvas) = (self.world.size(), self.canvas);
+        if n > canvas {
+            return Err(RobotBallError::invalid(format!(
+                "a {n}x{n} arena does not fit a {canvas}x{canvas} canvas"
+            )));
         }
+        frame_size(canvas, self.cell)
     }
-    let params = world.params();
-    // Pixels per metre, and a world point's pixel coordinates (the border is one cell).
-    let scale = cell as f32 / params.cell;
-    let at = |p: [f32; 4]| (p[0] * scale + cell as f32, p[1] * scale + cell as f32);
-    let (bx, by) = at(world.ball());
-    canvas.fill_ring(bx, by, 0.0, params.ball_radius * scale, BALL);
-    let (rx, ry) = at(world.robot());
-    let outer = params.robot_radius * scale;
-    // Thick enough to see at every cell size, thin enough to leave the ball visible inside.
-    let thickness = (cell as f32 / 10.0).max(2.0);
-    let colour = if world.holding() {
-        ROBOT_HOLDING
-    } else {
-        ROBOT
-    };
-    canvas.fill_ring(rx, ry, outer - thickness, outer, colour);
+
+    /// Draws on `canvas`, a frame `canvas.width` pixels square.
+    fn draw(&self, mut canvas: Canvas<'_>) {
+        let (world, goal, cell) = (self.world, self.goal, self.cell.max(MIN_CELL));
+        let width = canvas.width;
+        canvas.fill_rect(0, 0, width, width, WALL);
+        let n = usize::from(world.size());
+        for j in 0..n {
+            for i in 0..n {
+                let (x0, y0) = ((i + 1) * cell, (j + 1) * cell);
+                let floor = if (i, j) == (usize::from(goal.0), usize::from(goal.1)) {
+                    GOAL
+                } else {
+                    FLOOR
+                };
+                canvas.fill_rect(x0, y0, x0 + cell, y0 + cell, floor);
+                canvas.fill_rect(x0, y0, x0 + cell, y0 + 1, GRID);
+                canvas.fill_rect(x0, y0, x0 + 1, y0 + cell, GRID);
+            }
+        }
+        let params = world.params();
+        // Pixels per metre, and a world point's pixel coordinates (the border is one cell).
+        let scale = cell as f32 / params.cell;
+        let at = |p: [f32; 4]| (p[0] * scale + cell as f32, p[1] * scale + cell as f32);
+        let (bx, by) = at(world.ball());
+        canvas.fill_ring(bx, by, 0.0, params.ball_radius * scale, BALL);
+        let (rx, ry) = at(world.robot());
+        let outer = params.robot_radius * scale;
+        // Thick enough to see at every cell size, thin enough to leave the ball visible inside.
+        let thickness = (cell as f32 / 10.0).max(2.0);
+        let colour = if world.holding() {
+            ROBOT_HOLDING
+        } else {
+            ROBOT
+        };
+        canvas.fill_ring(rx, ry, outer - thickness, outer, colour);
+    }
+
+    fn invalid(message: String) -> RobotBallError {
+        RobotBallError::invalid(message)
+    }
 }
 
 #[cfg(test)]

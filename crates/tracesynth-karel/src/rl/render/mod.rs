@@ -33,7 +33,7 @@ use crate::language::error::KarelError;
 use crate::language::semantics::BagRule;
 use crate::language::world::{Direction, World};
 use canvas::{Text, ADVANCE};
-use tracesynth_harness::canvas::{frame, frame_into, Canvas, Rgb};
+use tracesynth_harness::canvas::{Canvas, Drawing, Rgb};
 
 /// Pixels per cell of [`render_rgb`] by default.
 pub const CELL_PIXELS: usize = 32;
@@ -105,10 +105,7 @@ pub fn render_rgb(
     bag: BagRule,
     cell: usize,
 ) -> Result<(Vec<u8>, usize, usize), KarelError> {
-    let (height, width) = frame_size(world, bag, cell)?;
-    Ok(frame(height, width, |out| {
-        draw(world, bag, cell.max(MIN_CELL), out)
-    }))
+    Scene { world, bag, cell }.render_rgb()
 }
 
 /// The same into `out`, which must hold exactly `height * width * 3` bytes of [`frame_size`]:
@@ -119,37 +116,50 @@ pub fn render_rgb_into(
     cell: usize,
     out: &mut [u8],
 ) -> Result<(), KarelError> {
-    let (height, width) = frame_size(world, bag, cell)?;
-    frame_into(height, width, out, |out| {
-        draw(world, bag, cell.max(MIN_CELL), out)
-    })
-    .map_err(KarelError::invalid)
+    Scene { world, bag, cell }.render_rgb_into(out)
 }
 
-/// Draws `world` into `out`, which holds exactly its frame at `cell` (at least 14) pixels.
-fn draw(world: &World, bag: BagRule, cell: usize, out: &mut [u8]) {
-    let mut canvas = Canvas {
-        pixels: out,
-        width: (world.cols() + 2) * cell,
-    };
-    for gr in 0..world.rows() + 2 {
-        for gc in 0..world.cols() + 2 {
-            draw_cell(&mut canvas, world, cell, gr, gc);
-        }
+/// What [`render_rgb`] draws: `world` under `bag` at `cell` pixels a cell (drawn as at least
+/// 14).
+struct Scene<'a> {
+    world: &'a World,
+    bag: BagRule,
+    cell: usize,
+}
+
+impl Drawing for Scene<'_> {
+    type Error = KarelError;
+
+    fn frame_size(&self) -> Result<(usize, usize), KarelError> {
+        frame_size(self.world, self.bag, self.cell)
     }
-    draw_hero(&mut canvas, world, cell);
-    // The counts go on last, so that the hero never hides one.
-    let scale = count_scale(cell);
-    for r in 0..world.rows() {
-        for c in 0..world.cols() {
-            let n = world.markers_at(r, c);
-            if n > 0 {
-                draw_count(&mut canvas, (c + 1) * cell, (r + 1) * cell, cell, scale, n);
+
+    /// Draws on `canvas`, exactly the frame at `cell` (at least 14) pixels.
+    fn draw(&self, mut canvas: Canvas<'_>) {
+        let (world, cell) = (self.world, self.cell.max(MIN_CELL));
+        for gr in 0..world.rows() + 2 {
+            for gc in 0..world.cols() + 2 {
+                draw_cell(&mut canvas, world, cell, gr, gc);
             }
         }
+        draw_hero(&mut canvas, world, cell);
+        // The counts go on last, so that the hero never hides one.
+        let scale = count_scale(cell);
+        for r in 0..world.rows() {
+            for c in 0..world.cols() {
+                let n = world.markers_at(r, c);
+                if n > 0 {
+                    draw_count(&mut canvas, (c + 1) * cell, (r + 1) * cell, cell, scale, n);
+                }
+            }
+        }
+        if self.bag == BagRule::Finite {
+            draw_bag(&mut canvas, (world.rows() + 2) * cell, cell, world.bag());
+        }
     }
-    if bag == BagRule::Finite {
-        draw_bag(&mut canvas, (world.rows() + 2) * cell, cell, world.bag());
+
+    fn invalid(message: String) -> KarelError {
+        KarelError::invalid(message)
     }
 }
 
