@@ -90,6 +90,15 @@ impl Scratch {
     pub fn file(&self, name: &str) -> PathBuf {
         self.dir.join(name)
     }
+
+    /// A fresh scratch directory named by `tag` and the file `name` in it (not created):
+    /// one test's results file. The directory goes when the first of the pair is dropped,
+    /// so a test binds it (`let (_dir, out) = ...`) for as long as it uses the file.
+    pub fn with_file(tag: &str, name: &str) -> (Scratch, PathBuf) {
+        let dir = Scratch::new(tag);
+        let file = dir.file(name);
+        (dir, file)
+    }
 }
 
 impl Drop for Scratch {
@@ -136,6 +145,17 @@ pub fn same_on_one_thread<T: PartialEq + fmt::Debug + Send>(make: impl Fn() -> T
     parallel
 }
 
+/// Asserts that `result` is an error whose message contains `expected`, and returns the
+/// message: for the tests that a refusal names its reason.
+pub fn assert_refused<T, E: fmt::Display>(result: Result<T, E>, expected: &str) -> String {
+    let Err(e) = result else {
+        panic!("expected an error saying {expected:?}, got Ok");
+    };
+    let message = e.to_string();
+    assert!(message.contains(expected), "{message}");
+    message
+}
+
 /// The error reading `text` with `read`, or `""` when it reads: for the tests that a dataset
 /// or task file's fault is named.
 pub fn error_reading<T, E: fmt::Display>(
@@ -180,10 +200,10 @@ where
     assert_eq!(&DatasetFile::<C>::load(&path).unwrap(), set);
     let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
     assert_eq!(leftovers.len(), 1, "no temporary file is left");
-    let missing = DatasetFile::<C>::load(&dir.join("nope.json"))
-        .unwrap_err()
-        .to_string();
-    assert!(missing.contains("cannot read"), "{missing}");
+    assert_refused(
+        DatasetFile::<C>::load(&dir.join("nope.json")),
+        "cannot read",
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

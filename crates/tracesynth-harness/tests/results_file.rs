@@ -29,8 +29,7 @@ fn row(problem: &str, config: &str, enumerated: u64, seconds: f64) -> BenchRow {
 
 #[test]
 fn a_second_writer_is_refused_until_the_first_is_dropped() {
-    let dir = Scratch::new("lock");
-    let out = dir.file("rows.jsonl");
+    let (_dir, out) = Scratch::with_file("lock", "rows.jsonl");
     let mut first = ResultsFile::open(&out).unwrap();
     let e = ResultsFile::open(&out).unwrap_err();
     assert!(e.0.contains("being written by another run"), "{e}");
@@ -46,8 +45,7 @@ fn a_second_writer_is_refused_until_the_first_is_dropped() {
 
 #[test]
 fn a_unit_already_held_is_not_written_again() {
-    let dir = Scratch::new("again");
-    let out = dir.file("rows.jsonl");
+    let (_dir, out) = Scratch::with_file("again", "rows.jsonl");
     let mut file = ResultsFile::open(&out).unwrap();
     assert!(file.append(row("a", "baseline", 10, 0.1)).unwrap());
     assert!(!file.append(row("a", "baseline", 10, 0.2)).unwrap());
@@ -58,8 +56,7 @@ fn a_unit_already_held_is_not_written_again() {
 
 #[test]
 fn a_torn_end_is_mended_and_a_doubled_unit_refused() {
-    let dir = Scratch::new("torn");
-    let out = dir.file("rows.jsonl");
+    let (_dir, out) = Scratch::with_file("torn", "rows.jsonl");
     let whole = serde_json::to_string(&row("a", "baseline", 4, 0.1)).unwrap();
     std::fs::write(&out, format!("{whole}\n{}", &whole[..20])).unwrap();
     let mut file = ResultsFile::open(&out).unwrap();

@@ -1,7 +1,7 @@
 //! The engine's resumable bench runner on grid problems: rows, resuming, the stand-in prior.
 
 use tracesynth_engine::Limits;
-use tracesynth_harness::fixtures::{comparable, configs, on_one_thread, Scratch};
+use tracesynth_harness::fixtures::{assert_refused, comparable, configs, on_one_thread, Scratch};
 use tracesynth_harness::{read_rows, run_bench, BenchPrior, PriorSource, StandInPrior};
 use tracesynth_robotball::{generate_grid, grid_domain, run, GridGenerator, GridProblem};
 
@@ -25,8 +25,7 @@ fn limits(budget: u64) -> Limits {
 
 #[test]
 fn grid_rows_resume_without_duplicates_and_their_programs_solve() {
-    let dir = Scratch::new("r-");
-    let out = dir.file("grid.jsonl");
+    let (dir, out) = Scratch::with_file("r-", "grid.jsonl");
     let data = problems();
     let configs = configs(&["baseline", "probe+traces+depth+keep"]);
     let first = run_bench(&data, &configs, &limits(50_000), None, &out, &|_| {}).unwrap();
@@ -76,14 +75,11 @@ fn grid_rows_resume_without_duplicates_and_their_programs_solve() {
 
 #[test]
 fn hysynth_rows_on_the_grid_take_the_stand_in_prior() {
-    let dir = Scratch::new("p-");
-    let out = dir.file("p.jsonl");
+    let (_dir, out) = Scratch::with_file("p-", "p.jsonl");
     let data = problems();
     let configs = configs(&["hysynth+depth"]);
-    let e = run_bench(&data, &configs, &limits(20_000), None, &out, &|_| {})
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("needs prior rule counts"), "{e}");
+    let refused = run_bench(&data, &configs, &limits(20_000), None, &out, &|_| {});
+    assert_refused(refused, "needs prior rule counts");
     let exact = StandInPrior {
         samples: 5,
         rate: 0.0,

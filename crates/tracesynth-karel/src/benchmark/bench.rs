@@ -60,7 +60,9 @@ pub fn run_bench(
 mod tests {
     use super::*;
     use crate::{Generator, LlmSamples, StandInPrior};
-    use tracesynth_harness::fixtures::{comparable, configs, on_one_thread, Scratch};
+    use tracesynth_harness::fixtures::{
+        assert_refused, comparable, configs, on_one_thread, Scratch,
+    };
 
     fn dataset() -> Dataset {
         crate::generate(&Generator {
@@ -73,8 +75,7 @@ mod tests {
 
     #[test]
     fn rows_are_appended_and_a_rerun_resumes_without_duplicates() {
-        let dir = Scratch::new("bench-r-");
-        let out = dir.file("results.jsonl");
+        let (_dir, out) = Scratch::with_file("bench-r-", "results.jsonl");
         let data = dataset();
         let configs = configs(&["baseline", "probe+traces+depth"]);
         let limits = Limits {
@@ -148,18 +149,15 @@ mod tests {
 
     #[test]
     fn hysynth_rows_need_a_prior_and_name_the_stand_in() {
-        let dir = Scratch::new("bench-p-");
-        let out = dir.file("p.jsonl");
+        let (_dir, out) = Scratch::with_file("bench-p-", "p.jsonl");
         let data = dataset();
         let configs = configs(&["hysynth+traces+probe+depth", "baseline"]);
         let limits = Limits {
             budget: 3_000,
             ..Limits::default()
         };
-        let e = run_bench(&data, &configs, &limits, None, &out, &|_| {})
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("needs prior rule counts"), "{e}");
+        let refused = run_bench(&data, &configs, &limits, None, &out, &|_| {});
+        assert_refused(refused, "needs prior rule counts");
         let stand_in = StandInPrior {
             samples: 10,
             rate: 0.2,
@@ -198,8 +196,7 @@ mod tests {
 
     #[test]
     fn llm_samples_give_each_problem_its_own_counts_and_parse_rate() {
-        let dir = Scratch::new("bench-l-");
-        let out = dir.file("l.jsonl");
+        let (dir, out) = Scratch::with_file("bench-l-", "l.jsonl");
         let data = dataset();
         let line = |id: &str, answers: &[String]| {
             serde_json::json!({"problem": id, "model": "test-model", "completions": answers})
@@ -245,20 +242,9 @@ mod tests {
         );
         // A file that misses a problem is refused before anything runs.
         let partial = Prior::Llm(LlmSamples::from_jsonl(&line(&first.id, &[]), "p.jsonl").unwrap());
-        let e = run_bench(
-            &data,
-            &configs,
-            &limits,
-            Some(&partial),
-            &dir.file("x.jsonl"),
-            &|_| {},
-        )
-        .unwrap_err()
-        .to_string();
-        assert!(
-            e.contains("holds no answers for 3 of the 4 problems"),
-            "{e}"
-        );
+        let x = dir.file("x.jsonl");
+        let refused = run_bench(&data, &configs, &limits, Some(&partial), &x, &|_| {});
+        assert_refused(refused, "holds no answers for 3 of the 4 problems");
         assert!(!dir.file("x.jsonl").exists());
     }
 
