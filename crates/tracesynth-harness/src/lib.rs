@@ -27,7 +27,8 @@
 //!   next step or the same one, buffers checked before anything moves, no allocation per
 //!   step, and rayon past a batch size.
 //!
-//! Beside them, the [`canvas`] every domain's renderer draws its `rgb_array` frames on.
+//! Beside them, the [`canvas`] every domain's renderer draws its `rgb_array` frames on, each
+//! renderer a [`canvas::Drawing`] (its frame's size and pixels; both entry points provided).
 //!
 //! A domain's env core is a handful of methods; the batch comes free:
 //!
