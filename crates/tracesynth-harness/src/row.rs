@@ -11,7 +11,7 @@ use tracesynth_engine::{Config, Limits};
 pub struct BenchRow {
     /// The problem's id.
     pub problem: String,
-    /// The reference program's depth (a leaf has depth 1; see [`BenchProblem::depth`]); `null`
+    /// The reference program's depth (a leaf has depth 1; see [`BenchProblem::depth`](crate::BenchProblem::depth)); `null`
     /// for a problem without a reference program.
     pub depth: Option<usize>,
     /// The configuration that ran.

@@ -2,7 +2,7 @@
 //!
 //! A sweep is every (problem, configuration) unit under one set of limits and one prior. A
 //! batch scheduler runs it as N independent jobs, job I taking `--shard I/N`; their results
-//! files, combined by [`merge`](crate::merge), hold the whole sweep once. A unit's shard is a
+//! files, combined by [`merge`](crate::merge::merge), hold the whole sweep once. A unit's shard is a
 //! stable hash ([`fnv`]) of its resume key modulo N, so it depends on that unit alone: adding
 //! a problem or a configuration to a sweep moves no unit that ran already to another shard,
 //! and each shard's file resumes on its own.

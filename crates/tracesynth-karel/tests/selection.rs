@@ -1,9 +1,10 @@
 //! A sweep run in parts: shards of N, merged, are the whole run; a problem selection runs
 //! exactly those problems; a second writer on the file is refused while the first runs.
 
-use tracesynth_engine::Limits;
+use std::path::Path;
+use tracesynth_engine::{Config, Limits};
 use tracesynth_harness::fixtures::{comparable, configs, on_one_thread, Scratch};
-use tracesynth_harness::{merge, run_bench, run_selected, Selection, Shard};
+use tracesynth_harness::{merge, run_bench, run_selected, BenchError, BenchRow, Selection, Shard};
 use tracesynth_karel::{generate, Dataset, Generator};
 
 fn dataset() -> Dataset {
@@ -20,6 +21,24 @@ fn limits() -> Limits {
         budget: 2_000,
         ..Limits::default()
     }
+}
+
+/// `configs` on the units of `data` that `selection` takes, into `out`.
+fn run(
+    data: &Dataset,
+    configs: &[Config],
+    selection: &Selection,
+    out: &Path,
+) -> Result<Vec<BenchRow>, BenchError> {
+    run_selected(
+        &data.problems,
+        configs,
+        &limits(),
+        None,
+        selection,
+        out,
+        &|_| {},
+    )
 }
 
 #[test]
@@ -44,18 +63,7 @@ fn shards_merged_are_the_whole_run() {
             ..Selection::default()
         };
         let out = dir.file(&format!("shard{i}.jsonl"));
-        let rows = on_one_thread(|| {
-            run_selected(
-                &data.problems,
-                &configs,
-                &limits(),
-                None,
-                &selection,
-                &out,
-                &|_| {},
-            )
-        })
-        .unwrap();
+        let rows = on_one_thread(|| run(&data, &configs, &selection, &out)).unwrap();
         parts.push(rows);
     }
     let sizes: Vec<usize> = parts.iter().map(Vec::len).collect();
@@ -76,16 +84,7 @@ fn a_problem_selection_runs_those_problems_and_names_an_unknown_one() {
         ..Selection::default()
     };
     let out = dir.file("some.jsonl");
-    let rows = run_selected(
-        &data.problems,
-        &configs,
-        &limits(),
-        None,
-        &selection,
-        &out,
-        &|_| {},
-    )
-    .unwrap();
+    let rows = run(&data, &configs, &selection, &out).unwrap();
     let mut got: Vec<String> = rows.iter().map(|r| r.problem.clone()).collect();
     got.sort();
     let mut want = wanted;
@@ -96,16 +95,7 @@ fn a_problem_selection_runs_those_problems_and_names_an_unknown_one() {
         problems: Some(vec!["no-such-problem".into()]),
         ..Selection::default()
     };
-    let e = run_selected(
-        &data.problems,
-        &configs,
-        &limits(),
-        None,
-        &typo,
-        &out,
-        &|_| {},
-    )
-    .unwrap_err();
+    let e = run(&data, &configs, &typo, &out).unwrap_err();
     assert!(e.0.contains("\"no-such-problem\""), "{e}");
 }
 

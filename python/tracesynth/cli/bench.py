@@ -70,7 +70,9 @@ def _executor(args: argparse.Namespace) -> RayExecutor | None:
         return None
     if importlib.util.find_spec("ray") is None:
         raise ValueError(RAY_MISSING)
-    return RayExecutor(args.address, batch=1 if args.batch is None else args.batch)
+    if args.batch is None:
+        return RayExecutor(args.address)
+    return RayExecutor(args.address, batch=args.batch)
 
 
 def _warning_lines(run: Callable[[], int]) -> int:
@@ -308,7 +310,7 @@ def _slice_flags(run_bench: argparse.ArgumentParser) -> None:
         "--batch",
         type=positive,
         metavar="K",
-        help="with --executor ray: units per Ray task (default 1; more spreads Ray's "
+        help="with --executor ray: units per Ray task (default 8; more spreads Ray's "
         "per-task overhead over fast units)",
     )
 

@@ -4,7 +4,7 @@
 use crate::args::{Int, PathArg, Text};
 use crate::dataset::bench::{bench_function, checked};
 use crate::dataset::grid::{PyGridDataset, PyGridProblem};
-use crate::sweep::run::Sweep;
+use crate::sweep::run::run_sweep;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use tracesynth_harness::BenchPrior;
@@ -35,14 +35,7 @@ bench_function! {
                 )))
             }
         };
-        let py_problem = |py: Python<'_>, p: &GridProblem| {
-            Ok(Py::new(py, PyGridProblem { inner: p.clone() })?.into_any())
-        };
-        Sweep {
-            problems: &dataset.inner.problems,
-            prior: prior.as_ref().map(|p| p as &dyn BenchPrior<GridProblem>),
-            py_problem: &py_problem,
-        }
-        .run(py, &args)
+        let prior = prior.as_ref().map(|p| p as &dyn BenchPrior<GridProblem>);
+        run_sweep(py, &args, &dataset.inner.problems, prior, |p| PyGridProblem { inner: p.clone() })
     }
 }

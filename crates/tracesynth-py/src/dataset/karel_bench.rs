@@ -5,7 +5,7 @@ use crate::args::{Int, PathArg, Text};
 use crate::dataset::bench::{bench_function, checked};
 use crate::dataset::karel::{PyBenchmarkProblem, PyDataset};
 use crate::errors::value_error;
-use crate::sweep::run::Sweep;
+use crate::sweep::run::run_sweep;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use tracesynth_harness::BenchPrior;
@@ -24,7 +24,7 @@ bench_function! {
     /// LLM's answers; every such row records which prior it had. `problems` (ids) and `shard`
     /// (`"I/N"`, by a stable hash of each unit) run part of the sweep. `executor`, when given,
     /// is called as `executor(units, writer)` to run the `BenchUnit`s the file lacks elsewhere
-    /// (`tracesynth.scale.RayExecutor` on a Ray cluster); by default rayon runs them here, the
+    /// (`tracesynth.executors.RayExecutor` on a Ray cluster); by default rayon runs them here, the
     /// GIL released. `progress` is `True` (a tqdm bar: rows, solved, rate, time left), `False`,
     /// or a callable taking `(done, total, solved)`. The file is locked against a second
     /// writer. Returns every row of `out` as a dict.
@@ -59,14 +59,7 @@ bench_function! {
                 .collect();
             prior.check_coverage(&chosen).map_err(value_error)?;
         }
-        let py_problem = |py: Python<'_>, p: &BenchmarkProblem| {
-            Ok(Py::new(py, PyBenchmarkProblem { inner: p.clone() })?.into_any())
-        };
-        Sweep {
-            problems: &dataset.inner.problems,
-            prior: prior.as_ref().map(|p| p as &dyn BenchPrior<BenchmarkProblem>),
-            py_problem: &py_problem,
-        }
-        .run(py, &args)
+        let prior = prior.as_ref().map(|p| p as &dyn BenchPrior<BenchmarkProblem>);
+        run_sweep(py, &args, &dataset.inner.problems, prior, |p| PyBenchmarkProblem { inner: p.clone() })
     }
 }

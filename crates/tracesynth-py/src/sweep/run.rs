@@ -1,6 +1,6 @@
 //! A bench run of any domain, after its arguments are read: the units of the selection that
 //! the results file lacks, run by rayon here (the local executor) or handed to an executor
-//! given from Python (`tracesynth.scale.RayExecutor`, or a user's own), with one progress
+//! given from Python (`tracesynth.executors.RayExecutor`, or a user's own), with one progress
 //! display for both.
 
 use crate::dataset::bench::BenchArgs;
@@ -14,29 +14,63 @@ use std::collections::HashMap;
 use std::sync::Mutex;
 use tracesynth_engine::{Config, Limits};
 use tracesynth_harness::{
-    pending, run_selected, BenchPrior, BenchProblem, Progress, ResultsFile, Selection, UnitPrior,
+    pending, run_selected, BenchPrior, BenchProblem, BenchRow, Progress, ResultsFile, Selection,
+    UnitPrior,
 };
 
 /// A domain's problems and the prior of their HYSYNTH rows, ready to run as `args` say;
 /// `py_problem` gives a problem's Python object, which an executor's units carry.
-pub(crate) struct Sweep<'a, P> {
-    pub(crate) problems: &'a [P],
-    pub(crate) prior: Option<&'a dyn BenchPrior<P>>,
-    pub(crate) py_problem: &'a (dyn Fn(Python<'_>, &P) -> PyResult<Py<PyAny>> + Sync),
+/// What a run takes of its arguments: the configurations, the limits, the units selected and
+/// the results file.
+struct Plan<'a> {
+    configs: Vec<Config>,
+    limits: Limits,
+    selection: Selection,
+    out: &'a std::path::Path,
+}
+
+struct Sweep<'a, P> {
+    problems: &'a [P],
+    prior: Option<&'a dyn BenchPrior<P>>,
+    py_problem: &'a (dyn Fn(Python<'_>, &P) -> PyResult<Py<PyAny>> + Sync),
+}
+
+/// Runs `problems`, with `prior` for the HYSYNTH rows, as `args` say; a problem's Python
+/// object (what an executor's units carry) is the class `wrap` makes of it.
+pub(crate) fn run_sweep<P, T>(
+    py: Python<'_>,
+    args: &BenchArgs<'_>,
+    problems: &[P],
+    prior: Option<&dyn BenchPrior<P>>,
+    wrap: impl Fn(&P) -> T + Sync,
+) -> PyResult<Py<PyAny>>
+where
+    P: BenchProblem,
+    T: pyo3::PyClass + Into<pyo3::PyClassInitializer<T>>,
+{
+    let py_problem = |py: Python<'_>, p: &P| Ok(Py::new(py, wrap(p))?.into_any());
+    Sweep {
+        problems,
+        prior,
+        py_problem: &py_problem,
+    }
+    .run(py, args)
 }
 
 impl<P: BenchProblem> Sweep<'_, P> {
     /// Runs the sweep as `args` say and returns every row of the results file as dicts.
-    pub(crate) fn run(&self, py: Python<'_>, args: &BenchArgs<'_>) -> PyResult<Py<PyAny>> {
+    fn run(&self, py: Python<'_>, args: &BenchArgs<'_>) -> PyResult<Py<PyAny>> {
         let (configs, limits) = args.searches()?;
-        let selection = args.selection()?;
-        let out = args.out.get("out")?;
+        let plan = Plan {
+            configs,
+            limits,
+            selection: args.selection()?,
+            out: args.out.get("out")?,
+        };
         let progress = args.progress_display(py)?;
         let rows = match &args.executor {
-            None => self.run_here(py, &configs, &limits, &selection, out, progress)?,
-            Some(executor) => {
-                self.hand_to(py, executor, &configs, &limits, &selection, out, progress)?
-            }
+            None => self.run_here(py, &plan, progress)?,
+            Some(executor) => self.hand_to(py, executor, &plan, progress)?,
         };
         to_python(py, &rows)
     }
@@ -45,12 +79,9 @@ impl<P: BenchProblem> Sweep<'_, P> {
     fn run_here(
         &self,
         py: Python<'_>,
-        configs: &[Config],
-        limits: &Limits,
-        selection: &Selection,
-        out: &std::path::Path,
+        plan: &Plan<'_>,
         progress: Option<Py<PyAny>>,
-    ) -> PyResult<Vec<tracesynth_harness::BenchRow>> {
+    ) -> PyResult<Vec<BenchRow>> {
         let failed: Mutex<Option<PyErr>> = Mutex::new(None);
         let report = |p: Progress| {
             if let Some(display) = &progress {
@@ -68,11 +99,11 @@ impl<P: BenchProblem> Sweep<'_, P> {
             guard(|| {
                 run_selected(
                     self.problems,
-                    configs,
-                    limits,
+                    &plan.configs,
+                    &plan.limits,
                     self.prior,
-                    selection,
-                    out,
+                    &plan.selection,
+                    plan.out,
                     &report,
                 )
                 .map_err(value_error)
@@ -86,21 +117,24 @@ impl<P: BenchProblem> Sweep<'_, P> {
 
     /// Hands the units the file lacks to `executor`, called as `executor(units, writer)`,
     /// and checks that it wrote every one.
-    #[allow(clippy::too_many_arguments)] // a run's parts, each used once
     fn hand_to(
         &self,
         py: Python<'_>,
         executor: &Bound<'_, PyAny>,
-        configs: &[Config],
-        limits: &Limits,
-        selection: &Selection,
-        out: &std::path::Path,
+        plan: &Plan<'_>,
         progress: Option<Py<PyAny>>,
-    ) -> PyResult<Vec<tracesynth_harness::BenchRow>> {
-        let file = ResultsFile::open(out).map_err(value_error)?;
+    ) -> PyResult<Vec<BenchRow>> {
+        let file = ResultsFile::open(plan.out).map_err(value_error)?;
         let source = self.prior.map(|p| p.source());
-        let units = pending(self.problems, configs, limits, source, selection, &file)
-            .map_err(value_error)?;
+        let units = pending(
+            self.problems,
+            &plan.configs,
+            &plan.limits,
+            source,
+            &plan.selection,
+            &file,
+        )
+        .map_err(value_error)?;
         let priors = self.unit_priors(py, &units)?;
         let mut objects: HashMap<&str, Py<PyAny>> = HashMap::new();
         let mut py_units = Vec::with_capacity(units.len());
@@ -117,7 +151,7 @@ impl<P: BenchProblem> Sweep<'_, P> {
                 object,
                 problem.id().to_string(),
                 (*config).clone(),
-                *limits,
+                plan.limits,
                 prior,
             );
             py_units.push(Py::new(py, unit)?);

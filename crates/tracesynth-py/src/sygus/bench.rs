@@ -8,7 +8,7 @@
 use crate::args::{Int, PathArg, Text};
 use crate::dataset::bench::{bench_function, BenchArgs};
 use crate::errors::value_error;
-use crate::sweep::run::Sweep;
+use crate::sweep::run::run_sweep;
 use crate::sygus::problem::{row_id, PySygusProblem};
 use crate::sygus::set::PySygusSet;
 use pyo3::exceptions::PyValueError;
@@ -69,15 +69,8 @@ bench_function! {
             .collect();
         let by_row_id: HashMap<String, &PySygusProblem> =
             dataset.problems.iter().map(|p| (row_id(&p.inner), p)).collect();
-        let py_problem = |py: Python<'_>, p: &SygusProblem| {
-            Ok(Py::new(py, by_row_id[&p.id].clone())?.into_any())
-        };
-        Sweep {
-            problems: &problems,
-            prior: prior.as_ref().map(|p| p as &dyn BenchPrior<SygusProblem>),
-            py_problem: &py_problem,
-        }
-        .run(py, &args)
+        let prior = prior.as_ref().map(|p| p as &dyn BenchPrior<SygusProblem>);
+        run_sweep(py, &args, &problems, prior, |p| by_row_id[&p.id].clone())
     }
 }
 
