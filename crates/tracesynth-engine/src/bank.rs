@@ -212,7 +212,8 @@ impl<D: Domain> Admit for Bank<'_, D> {
         let whole = self.whole(lhs, offset);
         let kept = match &mut self.keep {
             Keep::All => true,
-            // Whole candidates are compared by their results, in the search loop.
+            // Whole candidates are compared by their results on the examples, in the search
+            // loop (which does not count a repeated one as a step).
             Keep::Observed(_) if whole => true,
             Keep::Observed(observed) => {
                 let mut hasher = ResultHasher::default();
@@ -263,7 +264,7 @@ enum Signed {
 /// subprogram unless an earlier one of the same stream has the same signature. A start rule
 /// that only wraps a whole program has its signature. Whole candidates are all kept and
 /// left to the search loop to compare, so that those equivalent to an earlier one are
-/// counted as candidates (and against the budget), as with observational equivalence.
+/// counted as candidates (and against the budget).
 #[allow(clippy::too_many_arguments)]
 fn sign<D: Domain>(
     domain: &D,

@@ -9,8 +9,11 @@ use serde::{Deserialize, Serialize};
 ///
 /// With [`Equivalence::Observational`]:
 /// - a **candidate** whose results on all examples (outcome, every state of its trace and its
-///   final state) equal an earlier candidate's is discarded: it counts as enumerated and as
-///   equivalent, and Probe does not learn from it again;
+///   final state) equal an earlier candidate's is discarded. It is no new candidate: it is
+///   run once to find its results, but it is not a step of the budget
+///   ([`Limits::budget`](crate::Limits::budget)) nor of Probe's cycle, only counted as
+///   equivalent ([`SearchResult::equivalent`](crate::SearchResult::equivalent)), and Probe
+///   does not learn from it; a budget of `n` is `n` programs that each do something new;
 /// - a **subprogram** is left out of the bank when, from every *context* (each example's input
 ///   and every demonstrated state), it does what an earlier, no dearer subprogram of the same
 ///   stream does ([`Domain::observe`](crate::Domain::observe)).
@@ -34,6 +37,8 @@ pub enum Equivalence {
     /// same along the demonstrations from every trace position are kept once. Where
     /// signatures are not sound it is [`Equivalence::Observational`]
     /// ([`SearchResult::equivalence`](crate::SearchResult::equivalence) says which ran).
+    /// Unlike under observational equivalence, a whole candidate whose signature repeats an
+    /// earlier one's is a step of the budget, as the committed Karel rows were measured.
     Trace,
 }
 

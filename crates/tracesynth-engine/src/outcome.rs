@@ -64,8 +64,9 @@ pub struct SearchResult {
     pub cost: Option<f64>,
     /// Why the search stopped.
     pub stop: StopReason,
-    /// Candidates enumerated and evaluated (the thesis' "steps"), the solution and those
-    /// discarded as equivalent included.
+    /// Candidates enumerated and evaluated (the thesis' "steps", what the budget counts), the
+    /// solution included; those discarded as equivalent are included under trace signatures
+    /// and not under observational equivalence, where they are no new candidates.
     pub enumerated: u64,
     /// Candidates discarded as equivalent to an earlier one ([`Equivalence`]).
     pub equivalent: u64,

@@ -41,7 +41,8 @@ pub fn search<D: Domain>(
 ///
 /// The loop is a sequence of named stages over one candidate at a time: check the limits,
 /// **enumerate** the next candidate (skipping one printed like an earlier one under the beam),
-/// count it toward Probe's cycle, **evaluate** it, stop if it solves the problem, **learn**
+/// **evaluate** it (skipping, uncounted, one whose results equal an earlier one's under
+/// observational equivalence), count it toward Probe's cycle, stop if it solves the problem, **learn**
 /// from it, and **reset** the bank when Probe's schedule says so.
 pub fn search_with<D: Domain>(
     domain: &D,
@@ -74,10 +75,13 @@ pub fn search_with<D: Domain>(
         if s.printed_before() {
             continue;
         }
+        let run = s.timed(Stage::Evaluate, |s| s.evaluate());
+        if s.repeats(&run) {
+            continue;
+        }
         if let Some(stop) = s.schedule() {
             break stop;
         }
-        let run = s.timed(Stage::Evaluate, |s| s.evaluate());
         if run.solved {
             s.found = Some((
                 s.candidates.lhs(domain.grammar()),
@@ -296,9 +300,27 @@ impl<'p, D: Domain> Loop<'p, D> {
         run
     }
 
-    /// Probe learns from a candidate not seen before; the equivalent ones are counted.
+    /// Under observational equivalence, whether the candidate's results on the examples equal
+    /// an earlier candidate's: it is then no new candidate, so it is not counted as a step of
+    /// the budget (nor toward Probe's cycle), only as equivalent. (Under trace signatures
+    /// such a candidate is still a step, as the committed Karel rows were measured.)
+    fn repeats(&mut self, run: &Run) -> bool {
+        if !matches!(self.keeping, Keeping::Observed(_)) {
+            return false;
+        }
+        let again = run.signature.is_some_and(|h| !self.seen.insert(h));
+        if again {
+            self.enumerated -= 1;
+            self.equivalent += 1;
+        }
+        again
+    }
+
+    /// Probe learns from a candidate not seen before; the equivalent ones are counted (under
+    /// observational equivalence, [`Loop::repeats`] has already left them out).
     fn learn(&mut self, run: &Run) {
-        let fresh = run.signature.is_none_or(|h| self.seen.insert(h));
+        let observed = matches!(self.keeping, Keeping::Observed(_));
+        let fresh = observed || run.signature.is_none_or(|h| self.seen.insert(h));
         self.equivalent += u64::from(!fresh);
         let Some(learner) = self.learner.as_mut() else {
             return;
@@ -383,6 +405,7 @@ impl<'p, D: Domain> Loop<'p, D> {
 mod tests {
     use super::*;
     use crate::beam::ShapeBeam;
+    use crate::enumerate::Enumerator;
     use crate::problem::Example;
     use crate::testing::Counter;
 
@@ -411,8 +434,23 @@ mod tests {
             search_with(&d, &problem, &CostModel::uniform(), &limits, &options)
         };
         let (off, on) = (run(Equivalence::Off), run(Equivalence::Observational));
-        assert_eq!((off.enumerated, on.enumerated), (500, 500));
+        assert_eq!(
+            (off.stop, off.enumerated),
+            (StopReason::BudgetSpent(500), 500)
+        );
         assert_eq!(off.equivalent, 0);
+        // The equivalent candidates are not steps: the 12-node limit allows at most 6 ops,
+        // and there are 2 + 4 + ... + 64 = 126 op lists of 1 to 6 ops, fewer than the budget.
+        assert_eq!(
+            (on.stop, on.enumerated),
+            (
+                StopReason::SpaceExhausted {
+                    max_depth: 4,
+                    max_size: 12
+                },
+                126
+            )
+        );
         // seq(seq(a, b), c) and seq(a, seq(b, c)) run the same ops: each such pair is one
         // discard, so there are many.
         assert!(on.equivalent > 100, "{on:?}");
@@ -436,8 +474,80 @@ mod tests {
                 max_size: 7
             }
         );
-        // Programs of size 1, 3, 5, 7 are 1, 2, 3, 4 ops; 2 + 4 + 8 + 16 distinct op lists.
-        assert_eq!(all.enumerated - all.equivalent, 2 + 4 + 8 + 16);
+        // Programs of size 1, 3, 5, 7 are 1, 2, 3, 4 ops; 2 + 4 + 8 + 16 distinct op lists,
+        // and only they count.
+        assert_eq!(all.enumerated, 2 + 4 + 8 + 16);
+    }
+
+    /// The ops a program of `C = inc | dbl | seq(C, C)` runs, read off its tree.
+    fn ops(program: &Program, out: &mut Vec<u16>) {
+        match &program.children[..] {
+            [] => out.push(program.rule.0),
+            kids => kids.iter().for_each(|k| ops(k, out)),
+        }
+    }
+
+    #[test]
+    fn under_observational_equivalence_the_budget_counts_distinct_results_only() {
+        let d = Counter::new();
+        // 5 -> 6 -> 12 -> 24: inc, dbl, dbl.
+        let problem = Problem::new(
+            vec![Example {
+                input: 5,
+                trace: vec![5, 6, 12, 24],
+                output: 24,
+            }],
+            MatchMode::Exact,
+        );
+        let limits = Limits {
+            budget: 1_000_000,
+            max_depth: 5,
+            ..Limits::default()
+        };
+        // Independently: every program in cost order, and the op lists seen before the first
+        // that runs inc, dbl, dbl (op lists are what Counter's results are).
+        let order: Vec<Vec<u16>> = Enumerator::new(d.grammar(), &CostModel::uniform(), 5, 12)
+            .map(|(p, _)| {
+                let mut out = Vec::new();
+                ops(&p, &mut out);
+                out
+            })
+            .collect();
+        let at = order.iter().position(|o| o == &[0, 1, 1]).unwrap();
+        let distinct: std::collections::HashSet<&Vec<u16>> = order[..=at].iter().collect();
+        let rank = distinct.len() as u64;
+        assert!(
+            rank < at as u64 + 1,
+            "some candidates before it repeat a result"
+        );
+        let run = |budget| {
+            let options = Options {
+                equivalence: Equivalence::Observational,
+                ..Options::default()
+            };
+            let limits = Limits { budget, ..limits };
+            search_with(&d, &problem, &CostModel::uniform(), &limits, &options)
+        };
+        let solved = run(rank);
+        assert_eq!(solved.stop, StopReason::Solved, "{solved:?}");
+        assert_eq!(
+            (solved.enumerated, solved.equivalent),
+            (rank, at as u64 + 1 - rank)
+        );
+        let short = run(rank - 1);
+        assert_eq!(short.stop, StopReason::BudgetSpent(rank - 1), "{short:?}");
+        // Without equivalence every program is a step.
+        let off = search_with(
+            &d,
+            &problem,
+            &CostModel::uniform(),
+            &limits,
+            &Options::default(),
+        );
+        assert_eq!(
+            (off.stop, off.enumerated),
+            (StopReason::Solved, at as u64 + 1)
+        );
     }
 
     fn unreachable_problem() -> Problem<i64> {
