@@ -84,10 +84,23 @@ struct Item {
 /// `Stream::pending[at..at + arity]`, and `order` (when it was offered) breaks ties.
 #[derive(Clone, Copy, Debug)]
 struct Candidate {
+    /// The exact cost, or a lower bound while a child item is not yet produced.
     cost: f64,
     rule: RuleId,
     order: u64,
     at: usize,
+    exact: bool,
+}
+
+/// What one step of a stream did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Stepped {
+    /// An item joined the stream.
+    Produced,
+    /// A combination was left out or had its bound raised.
+    Progressed,
+    /// The stream has no more items.
+    Exhausted,
 }
 
 impl PartialEq for Candidate {
@@ -269,55 +282,108 @@ impl<'a, A: Admit> Enumerator<'a, A> {
     /// Moves the cheapest admissible candidate of a stream into its items; `false` when the
     /// stream is exhausted.
     fn produce(&mut self, lhs: NonterminalId, offset: usize) -> bool {
-        if !self.stream(lhs, offset).started {
-            self.stream_mut(lhs, offset).started = true;
-            let mut zeros = std::mem::take(&mut self.scratch[offset]);
-            for &rule in self.grammar.rules_for(lhs) {
-                zeros.clear();
-                zeros.resize(self.grammar.rule(rule).children.len(), 0);
-                self.offer(lhs, offset, rule, &zeros);
+        loop {
+            match self.step(lhs, offset) {
+                Stepped::Produced => return true,
+                Stepped::Exhausted => return false,
+                Stepped::Progressed => {}
             }
-            self.scratch[offset] = zeros;
         }
+    }
+
+    /// Offers a stream's first combinations (every child index 0), once.
+    fn start(&mut self, lhs: NonterminalId, offset: usize) {
+        if self.stream(lhs, offset).started {
+            return;
+        }
+        self.stream_mut(lhs, offset).started = true;
+        let mut zeros = std::mem::take(&mut self.scratch[offset]);
+        for &rule in self.grammar.rules_for(lhs) {
+            zeros.clear();
+            zeros.resize(self.grammar.rule(rule).children.len(), 0);
+            self.offer(lhs, offset, rule, &zeros, None);
+        }
+        self.scratch[offset] = zeros;
+    }
+
+    /// Pops a stream's cheapest waiting combination: an exact one is offered its successors
+    /// and asked to join the stream; one with a bound has a waiting child stream stepped once
+    /// and goes back with its new bound.
+    fn step(&mut self, lhs: NonterminalId, offset: usize) -> Stepped {
+        self.start(lhs, offset);
+        if self.admit.halted() {
+            return Stepped::Exhausted;
+        }
+        let Some(best) = self.stream_mut(lhs, offset).frontier.pop() else {
+            return Stepped::Exhausted;
+        };
+        // Costs (and bounds) only grow from here, so every program left is too large.
+        if best.cost > (self.max_size as f64 + 0.5) * self.dearest {
+            self.stream_mut(lhs, offset).frontier.clear();
+            return Stepped::Exhausted;
+        }
+        let arity = self.grammar.rule(best.rule).children.len();
         let mut children = std::mem::take(&mut self.scratch[offset]);
-        let produced = loop {
-            if self.admit.halted() {
-                break false;
-            }
-            let Some(best) = self.stream_mut(lhs, offset).frontier.pop() else {
-                break false;
-            };
-            // Costs only grow from here, so every program left is too large.
-            if best.cost > (self.max_size as f64 + 0.5) * self.dearest {
-                self.stream_mut(lhs, offset).frontier.clear();
-                break false;
-            }
-            let arity = self.grammar.rule(best.rule).children.len();
-            let at = best.at;
-            children.clear();
-            children.extend_from_slice(&self.stream(lhs, offset).pending[at..at + arity]);
-            let last_nonzero = children.iter().rposition(|&i| i > 0).unwrap_or(0);
-            for j in last_nonzero..arity {
-                children[j] += 1;
-                self.offer(lhs, offset, best.rule, &children);
-                children[j] -= 1;
-            }
-            let size = 1 + self.child_sizes(best.rule, offset, &children);
-            if size <= self.max_size && self.admit.admit(lhs, offset, best.rule, &children) {
-                let stream = self.stream_mut(lhs, offset);
-                let at = stream.kids.len();
-                stream.kids.extend_from_slice(&children);
-                stream.items.push(Item {
-                    rule: best.rule,
-                    at,
-                    cost: best.cost,
-                    size: size as u32,
-                });
-                break true;
-            }
+        children.clear();
+        children.extend_from_slice(&self.stream(lhs, offset).pending[best.at..best.at + arity]);
+        let stepped = if best.exact {
+            self.take(lhs, offset, best.rule, &mut children)
+        } else {
+            self.refine(lhs, offset, best, &children);
+            Stepped::Progressed
         };
         self.scratch[offset] = children;
-        produced
+        stepped
+    }
+
+    /// Offers the successors of an exact combination and asks the hook to admit it.
+    fn take(
+        &mut self,
+        lhs: NonterminalId,
+        offset: usize,
+        rule: RuleId,
+        children: &mut [u32],
+    ) -> Stepped {
+        let arity = children.len();
+        let last_nonzero = children.iter().rposition(|&i| i > 0).unwrap_or(0);
+        for j in last_nonzero..arity {
+            children[j] += 1;
+            self.offer(lhs, offset, rule, children, None);
+            children[j] -= 1;
+        }
+        let size = 1 + self.child_sizes(rule, offset, children);
+        if size > self.max_size || !self.admit.admit(lhs, offset, rule, children) {
+            return Stepped::Progressed;
+        }
+        let cost = self.exact_cost(rule, offset, children);
+        let stream = self.stream_mut(lhs, offset);
+        let at = stream.kids.len();
+        stream.kids.extend_from_slice(children);
+        stream.items.push(Item {
+            rule,
+            at,
+            cost,
+            size: size as u32,
+        });
+        Stepped::Produced
+    }
+
+    /// Steps the first child stream whose item a bounded combination waits for (the child
+    /// then has that item, or a higher bound, or none), and offers the combination again
+    /// under its first offer's place in the tie order.
+    fn refine(&mut self, lhs: NonterminalId, offset: usize, waiting: Candidate, children: &[u32]) {
+        let rhs = &self.grammar.rule(waiting.rule).children;
+        let missing = rhs
+            .iter()
+            .zip(children)
+            .find(|(nt, &i)| self.stream(**nt, offset + 1).items.len() <= i as usize);
+        if let Some((&nt, _)) = missing {
+            if self.step(nt, offset + 1) == Stepped::Exhausted {
+                // A stream that has stopped has a frontier no more; the bound below says so.
+                self.stream_mut(nt, offset + 1).frontier.clear();
+            }
+        }
+        self.offer(lhs, offset, waiting.rule, children, Some(waiting));
     }
 
     fn child_sizes(&self, rule: RuleId, offset: usize, children: &[u32]) -> usize {
@@ -328,28 +394,76 @@ impl<'a, A: Admit> Enumerator<'a, A> {
             .sum()
     }
 
-    /// Puts `rule` over child items `children` into the frontier if all children exist.
-    fn offer(&mut self, lhs: NonterminalId, offset: usize, rule: RuleId, children: &[u32]) {
+    /// The cost of `rule` over child items that all exist.
+    fn exact_cost(&self, rule: RuleId, offset: usize, children: &[u32]) -> f64 {
+        let rhs = &self.grammar.rule(rule).children;
+        let mut cost = self.costs.cost(rule, offset);
+        for (nt, &i) in rhs.iter().zip(children) {
+            cost += self.stream(*nt, offset + 1).items[i as usize].cost;
+        }
+        cost
+    }
+
+    /// What item `index` of stream `(lhs, offset)` costs, without producing it: its cost and
+    /// `true` when it exists, else a lower bound (the cheapest waiting combination's, as
+    /// costs only grow) and `false`; `None` when the stream can have no such item.
+    fn bound(&mut self, lhs: NonterminalId, offset: usize, index: usize) -> Option<(f64, bool)> {
+        if offset >= self.max_depth {
+            return None;
+        }
+        self.start(lhs, offset);
+        let stream = self.stream(lhs, offset);
+        match stream.items.get(index) {
+            Some(item) => Some((item.cost, true)),
+            None => stream.frontier.peek().map(|c| (c.cost, false)),
+        }
+    }
+
+    /// Puts `rule` over child items `children` into the frontier, under its exact cost when
+    /// all children exist, else under a lower bound that [`Enumerator::refine`] raises when
+    /// the combination comes up (so no child stream is made to produce an item before a
+    /// combination needs it: producing one item can mean trying many equivalent
+    /// subprograms). `again` is the same combination offered before, whose place it keeps.
+    fn offer(
+        &mut self,
+        lhs: NonterminalId,
+        offset: usize,
+        rule: RuleId,
+        children: &[u32],
+        again: Option<Candidate>,
+    ) {
         let grammar = self.grammar;
         let mut cost = self.costs.cost(rule, offset);
+        let mut exact = true;
         for (nt, &i) in grammar.rule(rule).children.iter().zip(children) {
-            match self.item(*nt, offset + 1, i as usize) {
-                Some(c) => cost += c,
+            match self.bound(*nt, offset + 1, i as usize) {
+                Some((c, known)) => {
+                    cost += c;
+                    exact &= known;
+                }
                 None => return,
             }
         }
-        if cost.is_finite() {
-            let stream = self.stream_mut(lhs, offset);
-            let at = stream.pending.len();
-            stream.pending.extend_from_slice(children);
-            stream.frontier.push(Candidate {
-                cost,
-                rule,
-                order: stream.offered,
-                at,
-            });
-            stream.offered += 1;
+        if !cost.is_finite() {
+            return;
         }
+        let stream = self.stream_mut(lhs, offset);
+        let candidate = match again {
+            Some(c) => Candidate { cost, exact, ..c },
+            None => {
+                let at = stream.pending.len();
+                stream.pending.extend_from_slice(children);
+                stream.offered += 1;
+                Candidate {
+                    cost,
+                    rule,
+                    order: stream.offered - 1,
+                    at,
+                    exact,
+                }
+            }
+        };
+        stream.frontier.push(candidate);
     }
 
     /// The program tree of item `index` of stream `(lhs, offset)`.
@@ -379,74 +493,4 @@ impl<A: Admit> Iterator for Enumerator<'_, A> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::testing::{all, costed_grammar, one_nonterminal};
-    use proptest::prelude::*;
-
-    proptest! {
-        #![proptest_config(ProptestConfig::with_cases(200))]
-
-        /// The enumeration equals brute-force enumeration sorted by cost, with and without depth.
-        #[test]
-        fn order_matches_brute_force(
-            costed in costed_grammar(|x| x),
-            height in 1usize..5,
-            max_size in 1usize..20,
-        ) {
-            let Some((g, model)) = costed else { return Ok(()) };
-            let mut expected: Vec<(f64, Program)> = all(&g, g.start(), height)
-                .into_iter()
-                .filter(|p| p.size() <= max_size)
-                .map(|p| (model.program_cost(&p), p))
-                .collect();
-            prop_assume!(expected.len() <= 3000);
-            expected.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let found: Vec<(Program, f64)> = Enumerator::new(&g, &model, height, max_size).collect();
-            prop_assert_eq!(found.len(), expected.len());
-            for (i, ((p, c), (e, _))) in found.iter().zip(&expected).enumerate() {
-                prop_assert!((c - e).abs() < 1e-9, "position {}: cost {} vs {}", i, c, e);
-                prop_assert!((model.program_cost(p) - c).abs() < 1e-9);
-                prop_assert!(p.depth() <= height && p.size() <= max_size);
-                g.check(p).unwrap();
-            }
-            let mut a: Vec<String> = found.iter().map(|(p, _)| format!("{p:?}")).collect();
-            let mut b: Vec<String> = expected.iter().map(|(_, p)| format!("{p:?}")).collect();
-            a.sort();
-            b.sort();
-            prop_assert_eq!(a, b, "the same programs, each once");
-        }
-    }
-
-    #[test]
-    fn uniform_costs_enumerate_by_size() {
-        let g = one_nonterminal("E", &[("x", 0), ("y", 0), ("neg", 1), ("+", 2)]);
-        let costs = CostModel::uniform();
-        let sizes: Vec<usize> = Enumerator::new(&g, &costs, 4, 7)
-            .map(|(p, _)| p.size())
-            .collect();
-        assert!(sizes.windows(2).all(|w| w[0] <= w[1]));
-        assert_eq!(&sizes[..2], &[1, 1]);
-    }
-
-    #[test]
-    fn depth_aware_costs_reorder_programs() {
-        // S = a | f(S); f is cheap at the root and dear below, so f(a) comes before f(f(a))
-        // even though a at depth 2 is cheap.
-        let g = one_nonterminal("S", &[("a", 0), ("f", 1)]);
-        let costs = CostModel::DepthPcfg {
-            cost: vec![vec![5.0, 0.5], vec![1.0, 3.0], vec![0.1, 3.0]],
-        };
-        let found: Vec<(String, f64)> = Enumerator::new(&g, &costs, 3, 10)
-            .map(|(p, c)| (p.display(&g).to_string(), c))
-            .collect();
-        assert_eq!(
-            found,
-            vec![
-                ("f(a)".to_string(), 1.5),
-                ("f(f(a))".to_string(), 3.6),
-                ("a".to_string(), 5.0)
-            ]
-        );
-    }
-}
+mod tests;
