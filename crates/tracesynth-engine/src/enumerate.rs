@@ -9,7 +9,13 @@
 //! Huang and Chiang, 2005): each rule keeps a frontier of child-index combinations, and
 //! taking a combination offers its successors (one child index advanced). Only positions at
 //! or after the last nonzero index are advanced, so every combination has exactly one
-//! predecessor and is offered once, without a set of those seen. Candidates for the
+//! predecessor and is offered once, without a set of those seen. A successor whose child
+//! item is not made yet waits under a lower bound, the cost of that child stream's cheapest
+//! waiting combination (costs only grow), and when it comes up that child stream takes one
+//! step and the successor goes back under its new bound or exact cost: a child makes an item
+//! only when a combination needs it, which matters when the [`Admit`] hook leaves many
+//! programs out (with equivalence, a stream's next item can take millions of equivalent
+//! subprograms that its parent never needs). Candidates for the
 //! whole program are the stream `(Start, 0)`, so they come out in exactly nondecreasing
 //! float cost, with no discretisation into cost levels.
 //!
