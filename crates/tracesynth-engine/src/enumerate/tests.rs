@@ -6,24 +6,32 @@ use crate::testing::{all, costed_grammar, one_nonterminal};
 use proptest::prelude::*;
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
+    #![proptest_config(ProptestConfig::with_cases(300))]
 
-    /// The enumeration equals brute-force enumeration sorted by cost, with and without depth.
+    /// The enumeration equals brute-force enumeration sorted by cost, with and without depth,
+    /// and with a hook that leaves programs out (`picky`), the programs every subtree of which
+    /// the hook keeps: nothing behind a left-out program is lost, and a child stream asked for
+    /// less than it used to be (it waits under a lower bound) still gives every program.
     #[test]
     fn order_matches_brute_force(
         costed in costed_grammar(|x| x),
         height in 1usize..5,
         max_size in 1usize..20,
+        picky in any::<bool>(),
     ) {
         let Some((g, model)) = costed else { return Ok(()) };
         let mut expected: Vec<(f64, Program)> = all(&g, g.start(), height)
             .into_iter()
-            .filter(|p| p.size() <= max_size)
+            .filter(|p| p.size() <= max_size && (!picky || picked_throughout(p, 0)))
             .map(|p| (model.program_cost(&p), p))
             .collect();
         prop_assume!(expected.len() <= 3000);
         expected.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let found: Vec<(Program, f64)> = Enumerator::new(&g, &model, height, max_size).collect();
+        let found: Vec<(Program, f64)> = if picky {
+            Enumerator::with_admit(&g, &model, height, max_size, Picky::new(&g, height)).collect()
+        } else {
+            Enumerator::new(&g, &model, height, max_size).collect()
+        };
         prop_assert_eq!(found.len(), expected.len());
         for (i, ((p, c), (e, _))) in found.iter().zip(&expected).enumerate() {
             prop_assert!((c - e).abs() < 1e-9, "position {}: cost {} vs {}", i, c, e);
@@ -89,41 +97,6 @@ fn picked_throughout(program: &Program, offset: usize) -> bool {
             .children
             .iter()
             .all(|c| picked_throughout(c, offset + 1))
-}
-
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
-
-    /// With a hook that leaves programs out, the candidates are, in cost order, exactly
-    /// the programs every subtree of which the hook keeps: nothing behind a left-out
-    /// program is lost, and no stream is asked for more than it needs to say so.
-    #[test]
-    fn a_hook_that_leaves_programs_out_keeps_the_cost_order(
-        costed in costed_grammar(|x| x),
-        height in 1usize..5,
-        max_size in 1usize..20,
-    ) {
-        let Some((g, model)) = costed else { return Ok(()) };
-        let mut expected: Vec<(f64, Program)> = all(&g, g.start(), height)
-            .into_iter()
-            .filter(|p| p.size() <= max_size && picked_throughout(p, 0))
-            .map(|p| (model.program_cost(&p), p))
-            .collect();
-        prop_assume!(expected.len() <= 3000);
-        expected.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let found: Vec<(Program, f64)> =
-            Enumerator::with_admit(&g, &model, height, max_size, Picky::new(&g, height)).collect();
-        prop_assert_eq!(found.len(), expected.len());
-        for (i, ((p, c), (e, _))) in found.iter().zip(&expected).enumerate() {
-            prop_assert!((c - e).abs() < 1e-9, "position {}: cost {} vs {}", i, c, e);
-            prop_assert!(picked_throughout(p, 0));
-        }
-        let mut a: Vec<String> = found.iter().map(|(p, _)| format!("{p:?}")).collect();
-        let mut b: Vec<String> = expected.iter().map(|(_, p)| format!("{p:?}")).collect();
-        a.sort();
-        b.sort();
-        prop_assert_eq!(a, b, "the same programs, each once");
-    }
 }
 
 #[test]

@@ -11,14 +11,7 @@ use crate::testing::Counter;
 fn candidates_with_equal_results_are_discarded_and_counted() {
     let d = Counter::new();
     // Unreachable: 5 -> 1000 exactly is not in the small space, so the budget ends both.
-    let problem = Problem::new(
-        vec![Example {
-            input: 5,
-            trace: vec![5, 1000],
-            output: 1000,
-        }],
-        MatchMode::Exact,
-    );
+    let problem = unreachable_problem();
     let limits = Limits {
         budget: 500,
         max_depth: 4,
@@ -89,14 +82,7 @@ fn ops(program: &Program, out: &mut Vec<u16>) {
 fn under_observational_equivalence_the_budget_counts_distinct_results_only() {
     let d = Counter::new();
     // 5 -> 6 -> 12 -> 24: inc, dbl, dbl.
-    let problem = Problem::new(
-        vec![Example {
-            input: 5,
-            trace: vec![5, 6, 12, 24],
-            output: 24,
-        }],
-        MatchMode::Exact,
-    );
+    let problem = demonstrated(vec![5, 6, 12, 24]);
     let limits = Limits {
         budget: 1_000_000,
         max_depth: 5,
@@ -148,13 +134,18 @@ fn under_observational_equivalence_the_budget_counts_distinct_results_only() {
     );
 }
 
-fn unreachable_problem() -> Problem<i64> {
+/// The problem of one example demonstrated by `trace`, from its first state to its last.
+fn demonstrated(trace: Vec<i64>) -> Problem<i64> {
     let example = Example {
-        input: 5,
-        trace: vec![5, 1000],
-        output: 1000,
+        input: trace[0],
+        output: *trace.last().expect("a trace"),
+        trace,
     };
     Problem::new(vec![example], MatchMode::Exact)
+}
+
+fn unreachable_problem() -> Problem<i64> {
+    demonstrated(vec![5, 1000])
 }
 
 #[test]
