@@ -98,6 +98,13 @@ struct Candidate {
     exact: bool,
 }
 
+/// The steps a child stream takes toward an item a combination asks about before the
+/// combination waits under a bound instead: a stream that admits what it makes has its
+/// item after a step or two, and making it at once saves the combination a trip through the
+/// frontier (waiting for every child cost Karel's unpruned searches 1.3 to 1.8 times their
+/// time); one whose next item takes millions of steps is stopped after these few.
+const EAGER_STEPS: usize = 4;
+
 /// What one step of a stream did.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Stepped {
@@ -410,14 +417,23 @@ impl<'a, A: Admit> Enumerator<'a, A> {
         cost
     }
 
-    /// What item `index` of stream `(lhs, offset)` costs, without producing it: its cost and
-    /// `true` when it exists, else a lower bound (the cheapest waiting combination's, as
-    /// costs only grow) and `false`; `None` when the stream can have no such item.
+    /// What item `index` of stream `(lhs, offset)` costs, producing it only if
+    /// [`EAGER_STEPS`] steps do: its cost and `true` when it exists, else a lower bound (the
+    /// cheapest waiting combination's, as costs only grow) and `false`; `None` when the
+    /// stream can have no such item.
     fn bound(&mut self, lhs: NonterminalId, offset: usize, index: usize) -> Option<(f64, bool)> {
         if offset >= self.max_depth {
             return None;
         }
         self.start(lhs, offset);
+        for _ in 0..EAGER_STEPS {
+            if self.stream(lhs, offset).items.len() > index {
+                break;
+            }
+            if self.step(lhs, offset) == Stepped::Exhausted {
+                return None;
+            }
+        }
         let stream = self.stream(lhs, offset);
         match stream.items.get(index) {
             Some(item) => Some((item.cost, true)),
