@@ -10,7 +10,8 @@
 //! taking a combination offers its successors (one child index advanced). Only positions at
 //! or after the last nonzero index are advanced, so every combination has exactly one
 //! predecessor and is offered once, without a set of those seen. A successor whose child
-//! item is not made yet waits under a lower bound, the cost of that child stream's cheapest
+//! item is not made within a few steps of that child stream (`EAGER_STEPS`) waits under a
+//! lower bound, the cost of that child stream's cheapest
 //! waiting combination (costs only grow), and when it comes up that child stream takes one
 //! step and the successor goes back under its new bound or exact cost: a child makes an item
 //! only when a combination needs it, which matters when the [`Admit`] hook leaves many
@@ -418,7 +419,7 @@ impl<'a, A: Admit> Enumerator<'a, A> {
     }
 
     /// What item `index` of stream `(lhs, offset)` costs, producing it only if
-    /// [`EAGER_STEPS`] steps do: its cost and `true` when it exists, else a lower bound (the
+    /// `EAGER_STEPS` steps do: its cost and `true` when it exists, else a lower bound (the
     /// cheapest waiting combination's, as costs only grow) and `false`; `None` when the
     /// stream can have no such item.
     fn bound(&mut self, lhs: NonterminalId, offset: usize, index: usize) -> Option<(f64, bool)> {
