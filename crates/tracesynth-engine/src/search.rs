@@ -41,7 +41,8 @@ pub fn search<D: Domain>(
 ///
 /// The loop is a sequence of named stages over one candidate at a time: check the limits,
 /// **enumerate** the next candidate (skipping one printed like an earlier one under the beam),
-/// count it toward Probe's cycle, **evaluate** it, stop if it solves the problem, **learn**
+/// **evaluate** it (skipping, uncounted, one whose results equal an earlier one's under
+/// observational equivalence), count it toward Probe's cycle, stop if it solves the problem, **learn**
 /// from it, and **reset** the bank when Probe's schedule says so.
 pub fn search_with<D: Domain>(
     domain: &D,
@@ -74,10 +75,13 @@ pub fn search_with<D: Domain>(
         if s.printed_before() {
             continue;
         }
+        let run = s.timed(Stage::Evaluate, |s| s.evaluate());
+        if s.repeats(&run) {
+            continue;
+        }
         if let Some(stop) = s.schedule() {
             break stop;
         }
-        let run = s.timed(Stage::Evaluate, |s| s.evaluate());
         if run.solved {
             s.found = Some((
                 s.candidates.lhs(domain.grammar()),
@@ -296,9 +300,27 @@ impl<'p, D: Domain> Loop<'p, D> {
         run
     }
 
-    /// Probe learns from a candidate not seen before; the equivalent ones are counted.
+    /// Under observational equivalence, whether the candidate's results on the examples equal
+    /// an earlier candidate's: it is then no new candidate, so it is not counted as a step of
+    /// the budget (nor toward Probe's cycle), only as equivalent. (Under trace signatures
+    /// such a candidate is still a step, as the committed Karel rows were measured.)
+    fn repeats(&mut self, run: &Run) -> bool {
+        if !matches!(self.keeping, Keeping::Observed(_)) {
+            return false;
+        }
+        let again = run.signature.is_some_and(|h| !self.seen.insert(h));
+        if again {
+            self.enumerated -= 1;
+            self.equivalent += 1;
+        }
+        again
+    }
+
+    /// Probe learns from a candidate not seen before; the equivalent ones are counted (under
+    /// observational equivalence, [`Loop::repeats`] has already left them out).
     fn learn(&mut self, run: &Run) {
-        let fresh = run.signature.is_none_or(|h| self.seen.insert(h));
+        let observed = matches!(self.keeping, Keeping::Observed(_));
+        let fresh = observed || run.signature.is_none_or(|h| self.seen.insert(h));
         self.equivalent += u64::from(!fresh);
         let Some(learner) = self.learner.as_mut() else {
             return;
@@ -380,130 +402,4 @@ impl<'p, D: Domain> Loop<'p, D> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::beam::ShapeBeam;
-    use crate::problem::Example;
-    use crate::testing::Counter;
-
-    #[test]
-    fn candidates_with_equal_results_are_discarded_and_counted() {
-        let d = Counter::new();
-        // Unreachable: 5 -> 1000 exactly is not in the small space, so the budget ends both.
-        let problem = Problem::new(
-            vec![Example {
-                input: 5,
-                trace: vec![5, 1000],
-                output: 1000,
-            }],
-            MatchMode::Exact,
-        );
-        let limits = Limits {
-            budget: 500,
-            max_depth: 4,
-            ..Limits::default()
-        };
-        let run = |equivalence| {
-            let options = Options {
-                equivalence,
-                ..Options::default()
-            };
-            search_with(&d, &problem, &CostModel::uniform(), &limits, &options)
-        };
-        let (off, on) = (run(Equivalence::Off), run(Equivalence::Observational));
-        assert_eq!((off.enumerated, on.enumerated), (500, 500));
-        assert_eq!(off.equivalent, 0);
-        // seq(seq(a, b), c) and seq(a, seq(b, c)) run the same ops: each such pair is one
-        // discard, so there are many.
-        assert!(on.equivalent > 100, "{on:?}");
-        assert_eq!(on.pruned, 0, "Counter observes no subprogram");
-        // Every distinct op list up to 8 ops is enumerated exactly once among the others.
-        let limits = Limits {
-            budget: 1_000_000,
-            max_depth: 4,
-            max_size: 7,
-            ..Limits::default()
-        };
-        let options = Options {
-            equivalence: Equivalence::Observational,
-            ..Options::default()
-        };
-        let all = search_with(&d, &problem, &CostModel::uniform(), &limits, &options);
-        assert_eq!(
-            all.stop,
-            StopReason::SpaceExhausted {
-                max_depth: 4,
-                max_size: 7
-            }
-        );
-        // Programs of size 1, 3, 5, 7 are 1, 2, 3, 4 ops; 2 + 4 + 8 + 16 distinct op lists.
-        assert_eq!(all.enumerated - all.equivalent, 2 + 4 + 8 + 16);
-    }
-
-    fn unreachable_problem() -> Problem<i64> {
-        let example = Example {
-            input: 5,
-            trace: vec![5, 1000],
-            output: 1000,
-        };
-        Problem::new(vec![example], MatchMode::Exact)
-    }
-
-    #[test]
-    fn point_7_under_the_beam_duplicates_and_the_budgeth_program_are_counted_not_run() {
-        let d = Counter::wrapped();
-        let limits = Limits {
-            budget: 60,
-            ..Limits::default()
-        };
-        let options = Options {
-            beam: Some(ShapeBeam::thesis()),
-            ..Options::default()
-        };
-        let r = search_with(
-            &d,
-            &unreachable_problem(),
-            &CostModel::uniform(),
-            &limits,
-            &options,
-        );
-        assert_eq!((r.stop, r.enumerated), (StopReason::BudgetSpent(60), 60));
-        // inc and dbl come as C programs, then again as S(inc), S(dbl): printed alike.
-        assert!(r.duplicates >= 2, "{r:?}");
-        assert_eq!(d.runs.get(), 60 - 1 - r.duplicates, "runs: {r:?}");
-        // Exact enumeration yields start programs only, each once, and runs its budget.
-        let exact = search_with(
-            &d,
-            &unreachable_problem(),
-            &CostModel::uniform(),
-            &limits,
-            &Options::default(),
-        );
-        assert_eq!((exact.enumerated, exact.duplicates), (60, 0));
-    }
-
-    #[test]
-    fn a_solution_of_another_type_is_returned_under_the_start_symbol() {
-        let d = Counter::wrapped();
-        let example = Example {
-            input: 3,
-            trace: vec![3, 4, 8],
-            output: 8,
-        };
-        let problem = Problem::new(vec![example], MatchMode::Exact);
-        let options = Options {
-            beam: Some(ShapeBeam::thesis()),
-            ..Options::default()
-        };
-        let r = search_with(
-            &d,
-            &problem,
-            &CostModel::uniform(),
-            &Limits::default(),
-            &options,
-        );
-        assert_eq!(r.stop, StopReason::Solved);
-        let program = r.program.unwrap();
-        assert_eq!(program.display(d.grammar()).to_string(), "S(seq(inc, dbl))");
-    }
-}
+mod tests;
