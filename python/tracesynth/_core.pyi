@@ -410,9 +410,7 @@ def read_answer(text: str, grammar: str = "thesis") -> Program | None:
 def count_answers(answers: Sequence[str], grammar: str = "thesis") -> PriorCounts:
     """Counts the rules of LLM answers per depth."""
 
-def prior_counts(
-    dataset: Dataset | SygusSet, samples: _Path
-) -> list[tuple[str, PriorCounts]]:
+def prior_counts(dataset: Dataset | SygusSet, samples: _Path) -> list[tuple[str, PriorCounts]]:
     """The counts of every problem of `dataset` that a samples file has answers for."""
 
 def grammar_cfg(grammar: str) -> str:
