@@ -19,7 +19,7 @@ import pytest
 import ray
 import tracesynth
 from tracesynth._core import BenchUnit, ResultsWriter
-from tracesynth.executors import RayExecutor
+from tracesynth.executors import RayExecutor, UnitsFailed
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -222,7 +222,7 @@ def test_a_failing_unit_is_reported_after_every_other_row_is_written(cluster, tm
     assert isinstance(broken, BenchUnit)
     with ResultsWriter(tmp_path / "ray.jsonl") as writer:
         with pytest.raises(
-            RuntimeError,
+            UnitsFailed,
             match=r"1 units failed on Ray, .*\(first: BenchUnit\(.broken., .baseline.\): "
             r"TypeError: a unit.s problem",
         ):

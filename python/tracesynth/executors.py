@@ -30,6 +30,11 @@ from typing import Any
 RAY_MISSING = "executor 'ray' needs Ray: pip install 'tracesynth[ray]'"
 
 
+class UnitsFailed(RuntimeError):
+    """Units that raised, or lost their worker more often than the retries allow; every
+    other row is written, so a rerun runs only these."""
+
+
 def _run_batch(units: Sequence[Any]) -> tuple[list[dict], list[str]]:
     """The rows of a batch of units, run in order (in a Ray worker), and what each unit that
     raised raised: one unit's error does not cost its batch the others' rows."""
@@ -116,7 +121,7 @@ class RayExecutor:
             raise
         if failed:
             lost = sum(count for count, _ in failed)
-            raise RuntimeError(
+            raise UnitsFailed(
                 f"{lost} units failed on Ray, by raising or by losing their worker more than "
                 f"{self.max_retries} times (first: {failed[0][1]}); the other rows are "
                 "written, and a rerun runs the failed units"

@@ -30,6 +30,7 @@ from tracesynth._core import __version__
 from tracesynth.cli import bench, dataset, demo, karel, leaps, prior
 from tracesynth.cli.common import file_domain, natural
 from tracesynth.cli.karel import DEFAULT_PROGRAM, DEFAULT_WORLD
+from tracesynth.executors import UnitsFailed
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -52,7 +53,7 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:
         sys.stdout = None  # the reader left (e.g. `| head`): nothing more to print
         return 0
-    except (ValueError, OSError) as error:
+    except (ValueError, OSError, UnitsFailed) as error:
         print(f"tracesynth: error: {error}", file=sys.stderr)
         return 2
 
