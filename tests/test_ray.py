@@ -188,8 +188,20 @@ def test_a_worker_killed_mid_task_loses_no_row_and_writes_none_twice(cluster, tm
 @pytest.mark.parametrize("in_flight, most", [(1, 1), (None, 2)])
 def test_no_more_tasks_run_at_once_than_the_window_allows(cluster, in_flight, most, tmp_path):
     executor = RayExecutor(cluster.address, batch=1, in_flight=in_flight)
+    # Each run is a new Ray job, whose worker processes start with it, the second node's
+    # perhaps a second or two after the first's: enough work (50 units of about 0.1 s each)
+    # that both are up long before the last unit is handed out.
+    deep = [p.id for p in tracesynth.Dataset.standard() if p.id.startswith("d8-")]
     with Watching() as watch:
-        karel(tmp_path / "ray.jsonl", executor, problems=HEAVY[:2], budget=200000)
+        tracesynth.bench(
+            tracesynth.Dataset.standard(),
+            ["baseline"],
+            tmp_path / "ray.jsonl",
+            problems=deep,
+            budget=200000,
+            executor=executor,
+            progress=False,
+        )
     # Two worker processes: the default window fills both, a window of one only one.
     assert watch.most == most
 
