@@ -1,14 +1,15 @@
 //! What every domain's tests need: a scratch directory for a results file, removed however
 //! the test ends, rows in a form two runs can be compared in, an allocator that counts, for
 //! the tests that a hot path allocates nothing, and the checks every dataset takes (a fault
-//! named after an edit, the problems per depth, saving and loading).
+//! named after an edit, the problems per depth, saving and loading) and every generator.
 
 use crate::dataset_file::{DatasetFile, ProblemCodec};
+use crate::demonstrated::{DemoDomain, DemoSet};
 use crate::row::BenchRow;
 use crate::runner::BenchProblem;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashSet};
 use std::fmt;
 use std::path::PathBuf;
 use tracesynth_engine::{
@@ -227,4 +228,35 @@ pub fn equivalence_off_and_on<D: Domain>(
         )
     };
     (run(Equivalence::Off), run(Equivalence::Observational))
+}
+
+/// Asserts what every domain's generator promises of the set `generate` draws: the same set on
+/// one thread as on many, of `count` problems, each of a program no other has, at its stated
+/// depth, of at most `max_size` nodes, with `worlds` shown and as many held-out worlds; its
+/// program reproduces every shown trace and transfers to every held-out world. Returns the
+/// set, for the domain's own filters.
+pub fn assert_generation_sound<D: DemoDomain>(
+    generate: impl Fn() -> DemoSet<D> + Sync,
+    (count, worlds): (usize, usize),
+    max_size: usize,
+) -> DemoSet<D>
+where
+    DemoSet<D>: PartialEq + fmt::Debug + Send,
+{
+    let set = same_on_one_thread(generate);
+    assert_eq!(set.problems.len(), count);
+    let mut texts = HashSet::new();
+    for p in &set.problems {
+        let text = D::print(&p.setting, &p.program);
+        let tree = D::tree(&p.setting, &p.program).unwrap();
+        assert_eq!((tree.depth(), p.depth), (p.depth, p.depth), "{text}");
+        assert!(tree.size() <= max_size, "{text}: {} nodes", tree.size());
+        assert_eq!((p.examples.len(), p.held_out.len()), (worlds, worlds));
+        for e in &p.examples {
+            assert_eq!(D::reproduces(&p.setting, &p.program, e), Ok(()), "{text}");
+        }
+        assert_eq!(p.transfer(&p.program), Some(1.0), "{text}");
+        assert!(texts.insert(text), "two problems of one program");
+    }
+    set
 }

@@ -62,7 +62,7 @@ impl Domain for GridDomain {
         problem: &Problem<GridState>,
         max_depth: usize,
     ) -> Option<TraceSupport> {
-        self.support(problem, max_depth)
+        self.support_on_sides(problem.examples.iter().map(|e| e.input.size), max_depth)
     }
 
     fn meaning(&self, ask: &MeaningRequest<'_, '_, Self>, out: &mut [Step]) -> bool {

@@ -226,7 +226,7 @@ pub fn carries(trace: &[GridState]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use tracesynth_harness::fixtures::same_on_one_thread;
+    use tracesynth_harness::fixtures::assert_generation_sound;
 
     fn trace(program: &str, start: GridState) -> Vec<GridState> {
         let d = grid_domain();
@@ -295,15 +295,10 @@ mod tests {
             seed: 5,
             ..GridGenerator::default()
         };
-        let a = same_on_one_thread(|| generate_grid(&params).unwrap());
-        assert_eq!(a.problems.len(), 8);
+        let draw = || generate_grid(&params).unwrap();
+        let a = assert_generation_sound(draw, (8, 5), params.max_size);
         let d = grid_domain();
-        let mut texts = HashSet::new();
         for p in &a.problems {
-            assert!(texts.insert(d.print(&p.program)), "duplicate");
-            assert_eq!(p.program.depth(), p.depth);
-            assert!(p.program.size() <= params.max_size);
-            assert_eq!((p.examples.len(), p.held_out.len()), (5, 5));
             assert!(p.examples.iter().any(|e| carries(&e.trace)));
             for e in &p.examples {
                 assert!((4..=8).contains(&e.input.size) && !e.input.holds);
@@ -311,7 +306,6 @@ mod tests {
                 assert!(e.trace.len() <= params.max_actions + 1);
                 assert_eq!(crate::run(d, &p.program, &e.input), e.trace);
             }
-            assert_eq!(p.transfer(&p.program), Some(1.0));
         }
         let other = generate_grid(&GridGenerator { seed: 6, ..params }).unwrap();
         assert_ne!(other.problems[0].program, a.problems[0].program);

@@ -15,8 +15,8 @@
 //! At the default depth of 8 the budget can bind only on grids of side 3 or less; at depth 9
 //! (the shipped 21-node tasks) on sides up to 6, at depth 10 (two nested loops) on any.
 
-use crate::{GridDomain, GridState, Kind, PRIMITIVES_PER_CELL, WHILE_CAP_PER_SIDE};
-use tracesynth_engine::{work_bound, Problem, TraceSupport, Work};
+use crate::{GridDomain, Kind, PRIMITIVES_PER_CELL, WHILE_CAP_PER_SIDE};
+use tracesynth_engine::{work_bound, TraceSupport, Work};
 
 /// The primitives a run on a grid of side `size` may execute.
 pub(crate) fn budget(size: u8) -> u64 {
@@ -62,16 +62,16 @@ pub(crate) fn while_cap(size: u8) -> u64 {
 }
 
 impl GridDomain {
-    /// See [`tracesynth_engine::Domain::trace_support`]: every grid problem has signatures
-    /// (every `WHILE` is capped, so every run ends); the work is tracked, against the limit of
+    /// See [`tracesynth_engine::Domain::trace_support`] for a problem whose examples' grids
+    /// have the sides `sizes`, which alone decide it: every grid problem has signatures (every
+    /// `WHILE` is capped, so every run ends); the work is tracked, against the limit of
     /// [`work_limit`], when a program of depth at most `max_depth` could reach the budget of
     /// some example's grid; `None` when that limit does not fit 32-bit counts.
-    pub(crate) fn support(
+    pub(crate) fn support_on_sides(
         &self,
-        problem: &Problem<GridState>,
+        sizes: impl Iterator<Item = u8> + Clone,
         max_depth: usize,
     ) -> Option<TraceSupport> {
-        let sizes = problem.examples.iter().map(|e| e.input.size);
         let binds = sizes
             .clone()
             .any(|n| self.work_bound(max_depth, while_cap(n)) > budget(n));
@@ -108,7 +108,8 @@ impl GridDomain {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use tracesynth_engine::{Domain, Example, MatchMode};
+    use crate::GridState;
+    use tracesynth_engine::{Domain, Example, MatchMode, Problem};
 
     #[test]
     fn work_is_tracked_only_when_the_budget_can_bind_against_one_common_limit() {

@@ -11,6 +11,7 @@ works without the import.
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 import gymnasium as gym
@@ -254,11 +255,11 @@ class KarelDemoEnv(gym.Env):
 
     def __init__(
         self,
-        task=None,
-        render_mode=None,
-        canvas=None,
-        layout=None,
-        max_steps=None,
+        task: str | dict | None = None,
+        render_mode: str | None = None,
+        canvas: Sequence[int] | None = None,
+        layout: dict | None = None,
+        max_steps: int | None = None,
         idle_action: bool = False,
     ) -> None:
         if render_mode is not None and render_mode not in ("ansi", "rgb_array", "human"):
@@ -348,13 +349,13 @@ class KarelDemoVecEnv(RustVectorEnv):
     def __init__(
         self,
         num_envs: int = 1,
-        task=None,
-        canvas=None,
-        layout=None,
-        max_steps=None,
-        max_episode_steps=None,
+        task: str | dict | None = None,
+        canvas: Sequence[int] | None = None,
+        layout: dict | None = None,
+        max_steps: int | None = None,
+        max_episode_steps: int | None = None,
         copy: bool = True,
-        render_mode=None,
+        render_mode: str | None = None,
         idle_action: bool = False,
     ) -> None:
         refuse_render(render_mode, "KarelDemo-v0")

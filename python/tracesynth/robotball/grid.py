@@ -8,6 +8,8 @@ performs from a state, so a synthesized program runs back in the env as a policy
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
@@ -155,15 +157,15 @@ class RobotBallGridEnv(gym.Env):
 
     def __init__(
         self,
-        render_mode=None,
-        sizes=None,
-        start=None,
-        goal=None,
-        max_steps=None,
-        goal_reward=1.0,
-        step_reward=-0.01,
-        shaping=0.1,
-        task=None,
+        render_mode: str | None = None,
+        sizes: Sequence[int] | None = None,
+        start: dict | None = None,
+        goal: Sequence[int] | None = None,
+        max_steps: int | None = None,
+        goal_reward: float = 1.0,
+        step_reward: float = -0.01,
+        shaping: float = 0.1,
+        task: str | dict | None = None,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}")
@@ -221,17 +223,17 @@ class RobotBallGridVecEnv(RustVectorEnv):
     def __init__(
         self,
         num_envs: int = 1,
-        sizes=None,
-        start=None,
-        goal=None,
-        max_steps=None,
-        goal_reward=1.0,
-        step_reward=-0.01,
-        shaping=0.1,
-        task=None,
-        max_episode_steps=None,
+        sizes: Sequence[int] | None = None,
+        start: dict | None = None,
+        goal: Sequence[int] | None = None,
+        max_steps: int | None = None,
+        goal_reward: float = 1.0,
+        step_reward: float = -0.01,
+        shaping: float = 0.1,
+        task: str | dict | None = None,
+        max_episode_steps: int | None = None,
         copy: bool = True,
-        render_mode=None,
+        render_mode: str | None = None,
     ) -> None:
         refuse_render(render_mode, "RobotBallGrid-v0")
         num_envs = whole_number(num_envs, "num_envs", 1, MAX_ENVS)

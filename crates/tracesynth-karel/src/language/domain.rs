@@ -113,7 +113,8 @@ impl Domain for KarelDomain {
     }
 
     fn trace_support(&self, problem: &Problem<World>, max_depth: usize) -> Option<TraceSupport> {
-        self.support(problem, max_depth)
+        let states = problem.examples.iter().flat_map(|e| &e.trace);
+        self.support_through(states, max_depth)
     }
 
     fn meaning(&self, ask: &MeaningRequest<'_, '_, Self>, out: &mut [Step]) -> bool {

@@ -22,9 +22,7 @@ use crate::language::rules::Kind;
 use crate::language::semantics::{Counting, FailureRule};
 use crate::language::world::World;
 use std::cell::RefCell;
-use tracesynth_engine::{
-    fill, work_bound, Contexts, MeaningRequest, Problem, Step, TraceSupport, Work,
-};
+use tracesynth_engine::{fill, work_bound, Contexts, MeaningRequest, Step, TraceSupport, Work};
 
 /// The work the interpreter counts, per construct, when it is tracked.
 #[derive(Clone, Copy)]
@@ -68,16 +66,18 @@ thread_local! {
 }
 
 impl KarelDomain {
-    /// See [`tracesynth_engine::Domain::trace_support`]: every Karel problem has signatures
-    /// unless its semantics has neither a budget nor a WHILE cap (a loop could run forever);
-    /// the work is tracked when a program of depth at most `max_depth` could reach the budget.
-    /// Under the WHILE guard or an API-call budget (the `leaps` preset) they are approximate:
-    /// a WHILE's step there also depends on the states the loop saw before, and signatures
-    /// track no API calls, so the meanings leave both out (loops that would repeat a state
-    /// then fail as uncapped loops do) and every solution they find is confirmed by a run.
-    pub(crate) fn support(
+    /// See [`tracesynth_engine::Domain::trace_support`] for a problem whose traces pass
+    /// through `states`, whose sides alone decide it (they set the WHILE cap): every Karel
+    /// problem has signatures unless its semantics has neither a budget nor a WHILE cap (a
+    /// loop could run forever); the work is tracked when a program of depth at most
+    /// `max_depth` could reach the budget. Under the WHILE guard or an API-call budget (the
+    /// `leaps` preset) they are approximate: a WHILE's step there also depends on the states
+    /// the loop saw before, and signatures track no API calls, so the meanings leave both out
+    /// (loops that would repeat a state then fail as uncapped loops do) and every solution
+    /// they find is confirmed by a run.
+    pub(crate) fn support_through<'w>(
         &self,
-        problem: &Problem<World>,
+        states: impl Iterator<Item = &'w World>,
         max_depth: usize,
     ) -> Option<TraceSupport> {
         let budget = self.semantics.budget;
@@ -92,7 +92,6 @@ impl KarelDomain {
         if budget.is_none() && self.semantics.while_cap.is_none() {
             return None;
         }
-        let states = problem.examples.iter().flat_map(|e| &e.trace);
         let cap = states
             .map(|w| self.semantics.while_iterations(w.rows(), w.cols()))
             .try_fold(0u64, |most, cap| cap.map(|c| most.max(c)));

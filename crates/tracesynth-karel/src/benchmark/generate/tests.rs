@@ -2,7 +2,7 @@
 
 use super::*;
 use crate::{execute, parse, RandomWorld};
-use tracesynth_harness::fixtures::same_on_one_thread;
+use tracesynth_harness::fixtures::assert_generation_sound;
 
 fn trace(program: &str, world: &str) -> Vec<World> {
     let g = KarelGrammar::by_name("thesis").unwrap();
@@ -48,23 +48,12 @@ fn generation_is_deterministic_filtered_and_thread_independent() {
     let params = Generator {
         depths: vec![7, 8],
         per_depth: 4,
+        actions: vec![3, 4, 5, 6],
         seed: 11,
         ..Generator::default()
     };
-    let a = same_on_one_thread(|| generate(&params).unwrap());
-    assert_eq!(a.problems.len(), 8);
-    let grammar = KarelGrammar::by_name("thesis").unwrap();
-    let mut texts = HashSet::new();
+    let a = assert_generation_sound(|| generate(&params).unwrap(), (8, 5), params.max_size);
     for (i, p) in a.problems.iter().enumerate() {
-        assert!(
-            texts.insert(p.program.to_string()),
-            "duplicate {}",
-            p.program
-        );
-        let tree = grammar.to_tree(&p.program).unwrap();
-        assert_eq!(tree.depth(), p.depth);
-        assert!(tree.size() <= params.max_size);
-        assert_eq!((p.examples.len(), p.held_out.len()), (5, 5));
         let target = params.actions[i % 4];
         assert!(p.examples.iter().any(|e| e.trace.len() > target));
         assert!(p.examples.iter().any(|e| pick_then_drop(&e.trace)));
@@ -73,7 +62,6 @@ fn generation_is_deterministic_filtered_and_thread_independent() {
             let run = execute(&p.program, &e.input, &Semantics::thesis(), true);
             assert_eq!((&run.trace, &run.final_world), (&e.trace, &e.output));
         }
-        assert_eq!(p.transfer(&p.program), Some(1.0));
     }
     let other = generate(&Generator { seed: 12, ..params }).unwrap();
     assert_ne!(other.problems[0].program, a.problems[0].program);
