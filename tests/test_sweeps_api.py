@@ -13,7 +13,8 @@ import tracesynth
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from sweeps import outcome, outcomes, unit
-from tracesynth._core import ResultsWriter, merge_results, merge_rows
+from tracesynth._core import ResultsWriter, merge_rows
+from tracesynth.merge import DuplicateRows, merge_files
 
 KAREL = ["d6-000", "d6-001", "d7-000", "d8-000"]
 STANDARD = tracesynth.Dataset.named("standard")
@@ -161,16 +162,19 @@ def test_a_second_writer_is_told_which_process_holds_the_file(tmp_path):
     ResultsWriter(out).close()  # the lock went with the first writer
 
 
-def test_merge_rows_is_merge_results_on_rows_read_by_python(tmp_path):
+def test_merging_files_keeps_the_rows_merge_rows_keeps_and_writes_each_unit_once(tmp_path):
     rows = sweep(["baseline", "probe"], tmp_path / "a.jsonl")
     (tmp_path / "b.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows[2:]))
     files = [tmp_path / "a.jsonl", tmp_path / "b.jsonl"]
-    from_files = merge_results(files)
     read = [json.loads(line) for f in files for line in f.read_text().splitlines()]
     from_rows = merge_rows(read)
-    assert from_rows[1] == from_files[1] == len(rows) - 2
-    assert outcomes(from_rows[0]) == outcomes(from_files[0]) == outcomes(rows)
+    assert from_rows[1] == len(rows) - 2
     assert from_rows[0] == read[: len(rows)], "the dicts given come back as they were"
+    with pytest.warns(DuplicateRows, match=f"dropped {len(rows) - 2} duplicate rows"):
+        held, written = merge_files(files, tmp_path / "merged.jsonl")
+    assert held == written == len(rows)
+    merged = [json.loads(line) for line in (tmp_path / "merged.jsonl").read_text().splitlines()]
+    assert outcomes(merged) == outcomes(from_rows[0]) == outcomes(rows)
 
 
 def test_merge_rows_names_where_conflicting_rows_came_from(tmp_path):

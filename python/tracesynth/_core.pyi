@@ -928,13 +928,8 @@ class ResultsWriter:
     def __enter__(self) -> ResultsWriter: ...
     def __exit__(self, kind: object, value: object, traceback: object) -> None: ...
 
-def merge_results(
-    inputs: Sequence[_Path], out: _Path | None = None
-) -> tuple[list[dict[str, Any]], int]:
-    """Merges results files, each unit once; returns the rows and the duplicates dropped."""
-
 def merge_rows(
     rows: Sequence[dict[str, Any]], sources: Sequence[str] | None = None
 ) -> tuple[list[dict[str, Any]], int]:
-    """Merges result rows by merge_results' rule; returns the rows kept (the dicts given) and
-    the duplicates dropped."""
+    """Merges result rows, each unit once (see ``tracesynth.merge``); returns the rows kept
+    (the dicts given) and the duplicates dropped."""

@@ -132,10 +132,12 @@ impl LlmSamples {
     }
 
     /// Refuses samples that miss some of `problems`, naming the first few missing.
-    pub fn check_coverage<P: BenchProblem>(&self, problems: &[P]) -> Result<(), BenchError> {
-        let missing: Vec<&str> = problems
-            .iter()
-            .map(P::id)
+    pub fn check_coverage<'a, P: BenchProblem + 'a>(
+        &self,
+        problems: impl IntoIterator<Item = &'a P>,
+    ) -> Result<(), BenchError> {
+        let ids: Vec<&str> = problems.into_iter().map(P::id).collect();
+        let missing: Vec<&str> = (ids.iter().copied())
             .filter(|id| self.answers(id).is_none())
             .collect();
         if missing.is_empty() {
@@ -145,7 +147,7 @@ impl LlmSamples {
             "{} holds no answers for {} of the {} problems (first: {})",
             self.source.label(),
             missing.len(),
-            problems.len(),
+            ids.len(),
             missing[..missing.len().min(MISSING_NAMED)].join(", ")
         )))
     }

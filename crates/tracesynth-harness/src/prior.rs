@@ -12,6 +12,13 @@ pub trait BenchPrior<P>: Sync {
     fn source(&self) -> PriorSource;
     /// The rule counts for `problem`, and the share of its answers that parsed (LLM samples).
     fn rule_counts(&self, problem: &P) -> Result<(RuleCounts, Option<f64>), BenchError>;
+    /// Refuses a prior without counts for some of `problems` (LLM samples that miss one),
+    /// naming them, so that a sweep stops before any search rather than at the first unit of
+    /// such a problem. Every problem is covered unless a prior says otherwise.
+    fn check_coverage(&self, problems: &[&P]) -> Result<(), BenchError> {
+        let _ = problems;
+        Ok(())
+    }
 }
 
 /// What a result row records of the prior it ran with, as data.

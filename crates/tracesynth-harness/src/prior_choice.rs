@@ -50,7 +50,10 @@ impl Prior {
 
     /// Refuses LLM samples that miss some of `problems` ([`LlmSamples::check_coverage`]);
     /// the stand-in prior covers every problem it can edit.
-    pub fn check_coverage<P: BenchProblem>(&self, problems: &[P]) -> Result<(), BenchError> {
+    pub fn check_coverage<'a, P: BenchProblem + 'a>(
+        &self,
+        problems: impl IntoIterator<Item = &'a P>,
+    ) -> Result<(), BenchError> {
         match self {
             Prior::StandIn(_) => Ok(()),
             Prior::Llm(s) => s.check_coverage(problems),
@@ -65,5 +68,9 @@ impl<P: ReadsAnswers> BenchPrior<P> for Prior {
 
     fn rule_counts(&self, problem: &P) -> Result<(RuleCounts, Option<f64>), BenchError> {
         self.counts(problem)
+    }
+
+    fn check_coverage(&self, problems: &[&P]) -> Result<(), BenchError> {
+        Prior::check_coverage(self, problems.iter().copied())
     }
 }

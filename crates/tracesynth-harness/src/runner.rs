@@ -111,15 +111,11 @@ pub fn run_selected<P: BenchProblem>(
     out: &Path,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Vec<BenchRow>, BenchError> {
+    let units = selected_units(problems, configs, limits, prior, selection)?;
     let file = ResultsFile::open(out)?;
-    let units = pending(
-        problems,
-        configs,
-        limits,
-        prior.map(|p| p.source()),
-        selection,
-        &file,
-    )?;
+    let units: Vec<_> = (units.into_iter())
+        .filter(|(_, _, key)| !file.holds(key))
+        .collect();
     let held = file.rows().len();
     let total = held + units.len();
     let solved = AtomicUsize::new(file.rows().iter().filter(|r| r.solved).count());
@@ -130,7 +126,7 @@ pub fn run_selected<P: BenchProblem>(
         total,
         solved: solved.load(Ordering::SeqCst),
     });
-    units.par_iter().try_for_each(|(problem, config)| {
+    units.par_iter().try_for_each(|(problem, config, _)| {
         let unit_prior = match prior.filter(|_| config.prior.is_some()) {
             Some(p) => Some(UnitPrior::of(p, *problem)?),
             None => None,
@@ -156,36 +152,38 @@ pub fn run_selected<P: BenchProblem>(
     Ok(file.into_rows())
 }
 
-/// The units of `selection` that `file` does not hold, problem by problem, in the set's
-/// order. `prior` is the source the prior configurations' rows record; when one of `configs`
-/// needs a prior and there is none, the sweep is refused before anything runs.
-pub fn pending<'a, P: BenchProblem>(
+/// The units of `selection`, problem by problem in the set's order, each with its unit key
+/// (the units a results file still lacks are those it does not [hold](ResultsFile::holds)).
+/// `prior` gives the prior configurations' counts and the source their rows record; when one
+/// of `configs` needs a prior and there is none, or the prior does not cover every selected
+/// problem ([`BenchPrior::check_coverage`]), the sweep is refused before anything runs or
+/// any file is opened.
+pub fn selected_units<'a, P: BenchProblem>(
     problems: &'a [P],
     configs: &'a [Config],
     limits: &Limits,
-    prior: Option<PriorSource>,
+    prior: Option<&dyn BenchPrior<P>>,
     selection: &Selection,
-    file: &ResultsFile,
-) -> Result<Vec<(&'a P, &'a Config)>, BenchError> {
-    if let (Some(c), None) = (configs.iter().find(|c| c.prior.is_some()), &prior) {
-        return Err(fail(format!(
-            "configuration {:?} needs prior rule counts: give LLM samples or the stand-in prior",
-            c.name
-        )));
-    }
+) -> Result<Vec<(&'a P, &'a Config, String)>, BenchError> {
     let wanted = selection.problems(problems.iter().map(BenchProblem::id))?;
-    let key = |p: &P, c: &Config| {
-        let source = c.prior.and(prior.as_ref());
-        unit_key(p.id(), c, limits, source)
-    };
-    Ok(problems
-        .iter()
+    let selected: Vec<&P> = (problems.iter())
         .filter(|p| wanted.as_ref().is_none_or(|w| w.contains(p.id())))
-        .flat_map(|p| configs.iter().map(move |c| (p, c)))
-        .filter(|(p, c)| {
-            let key = key(p, c);
-            !file.holds(&key) && selection.shard.is_none_or(|s| s.takes(&key))
-        })
+        .collect();
+    if let Some(c) = configs.iter().find(|c| c.prior.is_some()) {
+        let Some(prior) = prior else {
+            return Err(fail(format!(
+                "configuration {:?} needs prior rule counts: give LLM samples or the stand-in prior",
+                c.name
+            )));
+        };
+        prior.check_coverage(&selected)?;
+    }
+    let source = prior.map(|p| p.source());
+    let key = |p: &P, c: &Config| unit_key(p.id(), c, limits, c.prior.and(source.as_ref()));
+    Ok(selected
+        .into_iter()
+        .flat_map(|p| configs.iter().map(move |c| (p, c, key(p, c))))
+        .filter(|(_, _, key)| selection.shard.is_none_or(|s| s.takes(key)))
         .collect())
 }
 

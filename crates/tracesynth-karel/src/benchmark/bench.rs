@@ -47,10 +47,6 @@ pub fn run_bench(
     out: &Path,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Vec<BenchRow>, KarelError> {
-    let uses_prior = configs.iter().any(|c| c.prior.is_some());
-    if let Some(prior) = prior.filter(|_| uses_prior) {
-        prior.check_coverage(&dataset.problems).map_err(invalid)?;
-    }
     let prior = prior.map(|p| p as &dyn BenchPrior<BenchmarkProblem>);
     tracesynth_harness::run_bench(&dataset.problems, configs, limits, prior, out, progress)
         .map_err(invalid)

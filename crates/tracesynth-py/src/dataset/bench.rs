@@ -60,12 +60,6 @@ impl BenchArgs<'_> {
         })
     }
 
-    /// Whether the problem with (row) id `id` is among those `problems=` selects (every
-    /// problem without it): a prior's coverage is checked on those alone.
-    pub(crate) fn selects(&self, id: &str) -> bool {
-        (self.problems.as_ref()).is_none_or(|ids| ids.iter().any(|i| i == id))
-    }
-
     /// What shows progress: `progress=True` the package's display
     /// (`tracesynth.progress.BenchProgress`, a tqdm bar), `False` none, or a callable taking
     /// `(done, total, solved)`.

@@ -51,14 +51,6 @@ bench_function! {
             )))
             }
         };
-        let (configs, _) = args.searches()?;
-        if let Some(prior) = prior.as_ref().filter(|_| configs.iter().any(|c| c.prior.is_some())) {
-            let chosen: Vec<BenchmarkProblem> = (dataset.inner.problems.iter())
-                .filter(|p| args.selects(&p.id))
-                .cloned()
-                .collect();
-            prior.check_coverage(&chosen).map_err(value_error)?;
-        }
         let prior = prior.as_ref().map(|p| p as &dyn BenchPrior<BenchmarkProblem>);
         run_sweep(py, &args, &dataset.inner.problems, prior, |p| PyBenchmarkProblem { inner: p.clone() })
     }

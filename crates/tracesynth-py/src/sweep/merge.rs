@@ -1,16 +1,15 @@
-//! Merging results: `merge_results` over results files (shards of a sweep, runs on several
-//! machines) and `merge_rows` over rows Python read already (a gzipped file, a report's
-//! inputs), both by the one rule of [`tracesynth_harness::merge`]: each unit once, exact
-//! duplicates dropped and counted, conflicting rows of one unit refused.
+//! Merging results: `merge_rows` over rows Python read (from plain or gzipped files: the
+//! shards of a sweep, runs on several machines, a report's inputs) by the one rule of
+//! [`tracesynth_harness::merge`]: each unit once, exact duplicates dropped and counted,
+//! conflicting rows of one unit refused. `tracesynth.merge` reads the files and writes a
+//! merged one through the `ResultsWriter`, so a file is merged one way only.
 
 use crate::errors::{guard, value_error};
-use crate::pickle::to_python;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyList;
 use std::collections::HashSet;
-use std::path::PathBuf;
-use tracesynth_harness::{merge, read_rows, BenchRow, ResultsFile};
+use tracesynth_harness::{merge, BenchRow};
 
 /// A row dict (as `BenchUnit.run` returns and a results file holds) as the harness's row.
 pub(crate) fn row_of(py: Python<'_>, row: &Bound<'_, PyAny>) -> PyResult<BenchRow> {
@@ -74,46 +73,4 @@ fn name(sources: &Option<Vec<String>>, i: usize) -> String {
         Some(sources) => sources[i].clone(),
         None => format!("row {}", i + 1),
     }
-}
-
-/// Merges the rows of `inputs` (plain results files, in order) as `merge_rows` does, naming
-/// a conflict's files. With `out`, the merged rows are also appended to that file (locked,
-/// resumed: rows it holds already count as earlier rows), which may be one of the inputs.
-#[pyfunction(name = "merge_results")]
-#[pyo3(signature = (inputs, out=None))]
-pub(crate) fn py_merge_results(
-    py: Python<'_>,
-    inputs: Vec<PathBuf>,
-    out: Option<PathBuf>,
-) -> PyResult<(Py<PyAny>, usize)> {
-    let merged = py.detach(|| {
-        guard(|| {
-            let mut rows = Vec::new();
-            let mut from = Vec::new();
-            let mut file = out
-                .as_deref()
-                .map(ResultsFile::open)
-                .transpose()
-                .map_err(value_error)?;
-            if let (Some(file), Some(path)) = (&file, &out) {
-                rows.extend(file.rows().iter().cloned());
-                from.extend(std::iter::repeat_n(path.clone(), file.rows().len()));
-            }
-            for input in inputs.iter().filter(|i| Some(*i) != out.as_ref()) {
-                let read = read_rows(input).map_err(value_error)?;
-                from.extend(std::iter::repeat_n(input.clone(), read.len()));
-                rows.extend(read);
-            }
-            let merged = merge(rows, |i| from[i].display().to_string()).map_err(value_error)?;
-            if let Some(file) = &mut file {
-                for row in &merged.rows {
-                    if !file.holds(&row.key()) {
-                        file.append(row.clone()).map_err(value_error)?;
-                    }
-                }
-            }
-            Ok(merged)
-        })
-    })?;
-    Ok((to_python(py, &merged.rows)?, merged.duplicates))
 }

@@ -1,6 +1,6 @@
 //! Sweeps beyond one process: the units of a bench run as objects an executor can ship
 //! (`BenchUnit`), the one writer of their results file (`ResultsWriter`), and merging
-//! results files or rows (`merge_results`, `merge_rows`). `run` is the part of every
+//! result rows (`merge_rows`). `run` is the part of every
 //! domain's bench function after its arguments are read.
 
 pub(crate) mod merge;
@@ -11,7 +11,7 @@ pub(crate) mod writer;
 use crate::module::register;
 
 register!(
-    /// Adds the sweep classes, `merge_results` and `merge_rows` to the module.
+    /// Adds the sweep classes and `merge_rows` to the module.
     classes: [unit::PyBenchUnit, writer::PyResultsWriter],
-    functions: [merge::py_merge_results, merge::py_merge_rows],
+    functions: [merge::py_merge_rows],
 );

@@ -14,8 +14,8 @@ use std::collections::HashMap;
 use std::sync::Mutex;
 use tracesynth_engine::{Config, Limits};
 use tracesynth_harness::{
-    pending, run_selected, BenchPrior, BenchProblem, BenchRow, Progress, ResultsFile, Selection,
-    UnitPrior,
+    run_selected, selected_units, BenchPrior, BenchProblem, BenchRow, Progress, ResultsFile,
+    Selection, UnitPrior,
 };
 
 /// A domain's problems and the prior of their HYSYNTH rows, ready to run as `args` say;
@@ -124,17 +124,19 @@ impl<P: BenchProblem> Sweep<'_, P> {
         plan: &Plan<'_>,
         progress: Option<Py<PyAny>>,
     ) -> PyResult<Vec<BenchRow>> {
-        let file = ResultsFile::open(plan.out).map_err(value_error)?;
-        let source = self.prior.map(|p| p.source());
-        let units = pending(
+        let units = selected_units(
             self.problems,
             &plan.configs,
             &plan.limits,
-            source,
+            self.prior,
             &plan.selection,
-            &file,
         )
         .map_err(value_error)?;
+        let file = ResultsFile::open(plan.out).map_err(value_error)?;
+        let units: Vec<_> = (units.into_iter())
+            .filter(|(_, _, key)| !file.holds(key))
+            .map(|(problem, config, _)| (problem, config))
+            .collect();
         let priors = self.unit_priors(py, &units)?;
         let mut objects: HashMap<&str, Py<PyAny>> = HashMap::new();
         let mut py_units = Vec::with_capacity(units.len());

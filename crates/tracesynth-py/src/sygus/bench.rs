@@ -54,13 +54,6 @@ bench_function! {
             }),
             ..args
         };
-        if let Some(prior) = &samples {
-            let chosen: Vec<SygusProblem> = (dataset.problems.iter())
-                .filter(|p| args.selects(&row_id(&p.inner)))
-                .map(|p| p.inner.clone())
-                .collect();
-            prior.check_coverage(&chosen).map_err(value_error)?;
-        }
         let problems: Vec<SygusProblem> = (dataset.problems.iter())
             .map(|p| SygusProblem {
                 id: row_id(&p.inner),
@@ -84,14 +77,23 @@ impl BenchPrior<SygusProblem> for BareIds<'_> {
     }
 
     fn rule_counts(&self, problem: &SygusProblem) -> Result<(RuleCounts, Option<f64>), BenchError> {
-        let bare = problem
-            .id
-            .split_once('/')
-            .map_or(problem.id.as_str(), |(_, id)| id);
-        let named = SygusProblem {
-            id: bare.to_string(),
-            ..problem.clone()
-        };
-        self.0.rule_counts(&named)
+        self.0.rule_counts(&bare(problem))
+    }
+
+    fn check_coverage(&self, problems: &[&SygusProblem]) -> Result<(), BenchError> {
+        let bare: Vec<SygusProblem> = problems.iter().map(|p| bare(p)).collect();
+        self.0.check_coverage(&bare)
+    }
+}
+
+/// `problem` under its bare id, as the samples name it.
+fn bare(problem: &SygusProblem) -> SygusProblem {
+    let id = problem
+        .id
+        .split_once('/')
+        .map_or(problem.id.as_str(), |(_, id)| id);
+    SygusProblem {
+        id: id.to_string(),
+        ..problem.clone()
     }
 }
