@@ -1,10 +1,10 @@
 """Sweeps on a real Ray cluster: a head and one more node, each of one worker process, on
 loopback, started here and stopped at the end. Their rows are the local executor's (timings
 aside) for every domain; a worker killed in the middle of a task costs no row and writes none
-twice; a resumed run hands Ray only the units its file lacks; no more tasks run at once than
-the executor's window allows; a unit that fails is reported after every other row is
-written; a driver interrupted leaves a file the next run finishes. Without Ray,
-``executor="ray"`` says how to get it."""
+twice, and neither does a third node lost in the middle of one; a resumed run hands Ray only
+the units its file lacks; no more tasks run at once than the executor's window allows; a unit
+that fails is reported after every other row is written; a driver interrupted leaves a file
+the next run finishes. Without Ray, ``executor="ray"`` says how to get it."""
 
 import json
 import os
@@ -133,37 +133,52 @@ def test_grid_and_sygus_rows_on_ray_are_the_local_rows(cluster, domain, tmp_path
     )
 
 
-def running_tasks() -> list[int]:
-    """The pids of Ray workers running a batch now (Ray titles such a process by its task)."""
-    pids = []
+def running_tasks() -> list[tuple[int, int]]:
+    """The Ray workers running a batch now (Ray titles such a process by its task), as (pid,
+    parent pid): a worker's parent is its node's raylet."""
+    tasks = []
     for entry in Path("/proc").iterdir():
         try:
             if entry.name.isdigit() and (entry / "cmdline").read_bytes().startswith(
                 b"ray::_run_batch"
             ):
-                pids.append(int(entry.name))
+                parent = (entry / "stat").read_text().rsplit(")", 1)[1].split()[1]
+                tasks.append((int(entry.name), int(parent)))
         except OSError:
             continue
-    return pids
+    return tasks
 
 
 class Watching:
-    """Watches the running tasks from a thread while a run lasts: the most seen at once, and
-    with ``kill``, the pid of the first one, killed with SIGKILL as soon as it is seen."""
+    """Watches the running tasks from a thread while a run lasts: the most seen at once; with
+    ``kill``, the first one seen is killed with SIGKILL; with ``lose=(cluster, node)``, the node
+    is removed, every process of it killed with SIGKILL, as soon as a task runs on it. The pids
+    of the tasks so ended are in ``killed``."""
 
-    def __init__(self, kill=False):
-        self.kill, self.most, self.killed = kill, 0, []
+    def __init__(self, kill=False, lose=None):
+        self.kill, self.lose, self.most, self.killed = kill, lose, 0, []
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._watch)
 
     def _watch(self):
         while not self._stop.is_set():
-            pids = running_tasks()
-            self.most = max(self.most, len(pids))
-            if self.kill and pids and not self.killed:
-                os.kill(pids[0], signal.SIGKILL)
-                self.killed.append(pids[0])
+            tasks = running_tasks()
+            self.most = max(self.most, len(tasks))
+            if not self.killed:
+                self._end(tasks)
             time.sleep(0.01)
+
+    def _end(self, tasks):
+        if self.kill and tasks:
+            os.kill(tasks[0][0], signal.SIGKILL)
+            self.killed.append(tasks[0][0])
+        if self.lose is not None:
+            cluster, node = self.lose
+            raylet = node.all_processes["raylet"][0].process.pid
+            on_node = [pid for pid, parent in tasks if parent == raylet]
+            if on_node:
+                cluster.remove_node(node, allow_graceful=False)
+                self.killed.extend(on_node)
 
     def __enter__(self):
         self._thread.start()
@@ -185,23 +200,45 @@ def test_a_worker_killed_mid_task_loses_no_row_and_writes_none_twice(cluster, tm
     assert comparable(rows) == comparable(local)
 
 
+def deep_baseline(out, executor):
+    """Baseline on every ``d8`` problem of the standard set: 50 units of about 0.1 s each,
+    enough work that every worker of a new Ray job is up (the second node's a second or two
+    after the first's) long before the last unit is handed out."""
+    deep = [p.id for p in tracesynth.Dataset.standard() if p.id.startswith("d8-")]
+    return tracesynth.bench(
+        tracesynth.Dataset.standard(),
+        ["baseline"],
+        out,
+        problems=deep,
+        budget=200000,
+        executor=executor,
+        progress=False,
+    )
+
+
+def test_a_node_lost_mid_task_loses_no_row_and_writes_none_twice(cluster, tmp_path):
+    extra = cluster.add_node(num_cpus=1, node_ip_address="127.0.0.1")
+    cluster.wait_for_nodes()
+    out = tmp_path / "ray.jsonl"
+    watch = Watching(lose=(cluster, extra))
+    try:
+        with watch:
+            on_ray = deep_baseline(out, RayExecutor(cluster.address, batch=2))
+    finally:
+        if not watch.killed:
+            cluster.remove_node(extra)
+    assert watch.killed, "no task was seen running on the third node, so it was not lost"
+    rows = file_rows(out)
+    assert len(rows) == len(set(units_of(rows))) == 50
+    local = deep_baseline(tmp_path / "local.jsonl", None)
+    assert comparable(rows) == comparable(on_ray) == comparable(local)
+
+
 @pytest.mark.parametrize("in_flight, most", [(1, 1), (None, 2)])
 def test_no_more_tasks_run_at_once_than_the_window_allows(cluster, in_flight, most, tmp_path):
     executor = RayExecutor(cluster.address, batch=1, in_flight=in_flight)
-    # Each run is a new Ray job, whose worker processes start with it, the second node's
-    # perhaps a second or two after the first's: enough work (50 units of about 0.1 s each)
-    # that both are up long before the last unit is handed out.
-    deep = [p.id for p in tracesynth.Dataset.standard() if p.id.startswith("d8-")]
     with Watching() as watch:
-        tracesynth.bench(
-            tracesynth.Dataset.standard(),
-            ["baseline"],
-            tmp_path / "ray.jsonl",
-            problems=deep,
-            budget=200000,
-            executor=executor,
-            progress=False,
-        )
+        deep_baseline(tmp_path / "ray.jsonl", executor)
     # Two worker processes: the default window fills both, a window of one only one.
     assert watch.most == most
 
