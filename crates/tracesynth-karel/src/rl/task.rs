@@ -412,6 +412,8 @@ impl ReadyTask {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use serde_json::{json, Value};
+    use tracesynth_harness::fixtures::error_after_edit;
 
     #[test]
     fn every_shipped_task_generalises_across_its_sizes() {
@@ -526,36 +528,28 @@ mod tests {
 
     #[test]
     fn bad_tasks_are_refused_with_the_task_and_field() {
-        let good = STANDARD;
-        let cases = [
-            (
-                good.replace("\"version\": 1", "\"version\": 2"),
-                "version 1",
-            ),
-            (
-                good.replace("WHILE(frontIsClear, move)", "WHILE(frontIsClear move)"),
-                "task \"corridor\", program: line 1, column 20",
-            ),
-            (
-                good.replace("\"length\": [4, 12]", "\"length\": [12, 4]"),
-                "task \"corridor\", layout: length",
-            ),
-            (
-                good.replace("\"default\": \"corridor\"", "\"default\": \"nope\""),
-                "default task \"nope\"",
-            ),
-            (
-                good.replace(
-                    "\"program\": \"WHILE(frontIsClear, move)\",",
-                    "\"program\": \"WHILE(noMarkersPresent, turnLeft)\", \"semantics\": \"karel\",",
-                ),
-                "task \"corridor\", program: does not finish",
-            ),
-        ];
-        for (text, expected) in cases {
-            let e = TaskSet::from_json(&text).unwrap_err().to_string();
+        let refused = |edit: &dyn Fn(&mut Value), expected: &str| {
+            let e = error_after_edit(STANDARD, TaskSet::from_json, edit);
             assert!(e.contains(expected), "{expected:?} in {e:?}");
-        }
+        };
+        refused(&|v| v["version"] = json!(2), "version 1");
+        refused(
+            &|v| v["tasks"]["corridor"]["program"] = json!("WHILE(frontIsClear move)"),
+            "task \"corridor\", program: line 1, column 20",
+        );
+        refused(
+            &|v| v["tasks"]["corridor"]["layout"]["length"] = json!([12, 4]),
+            "task \"corridor\", layout: length",
+        );
+        refused(&|v| v["default"] = json!("nope"), "default task \"nope\"");
+        refused(
+            &|v| {
+                let corridor = &mut v["tasks"]["corridor"];
+                corridor["program"] = json!("WHILE(noMarkersPresent, turnLeft)");
+                corridor["semantics"] = json!("karel");
+            },
+            "task \"corridor\", program: does not finish",
+        );
     }
 
     #[test]
