@@ -18,8 +18,9 @@ MAX_TRACE_BYTES: int
 LEAPS_TASK_NAMES: list[str]
 
 _Path = str | os.PathLike[str]
-# A bench run's progress display, called with (done, total, solved), and an executor,
-# called with the units a results file lacks and its writer.
+# A bench run's progress display, called with (done, total, solved) (a generator's, with
+# (found, total, attempts)), and an executor, called with the units a results file lacks and
+# its writer.
 _Progress = Callable[[int, int, int], object]
 _Executor = Callable[[list[BenchUnit], ResultsWriter], object]
 _State = dict[str, Any]
@@ -294,6 +295,7 @@ class Dataset(_ProblemSet[BenchmarkProblem]):
         max_attempts: int = 2000000,
         grammar: str = "thesis",
         semantics: str = "thesis",
+        progress: bool | _Progress = False,
     ) -> Dataset:
         """Generates a dataset with the thesis' generator; the defaults make the standard set."""
     @staticmethod
@@ -552,6 +554,7 @@ class GridDataset(_ProblemSet[GridProblem]):
         max_size: int = 18,
         seed: int = 0,
         max_attempts: int = 2000000,
+        progress: bool | _Progress = False,
     ) -> GridDataset:
         """Generates a dataset; the defaults make the shipped standard set."""
     @staticmethod

@@ -5,10 +5,11 @@
 
 use crate::dataset_file::{DatasetFile, ProblemCodec};
 use crate::demonstrated::{DemoDomain, DemoSet};
+use crate::generation::GenerationProgress;
 use crate::row::BenchRow;
 use crate::runner::BenchProblem;
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::collections::{BTreeMap, HashSet};
 use std::fmt;
 use std::path::PathBuf;
@@ -230,20 +231,24 @@ pub fn equivalence_off_and_on<D: Domain>(
     (run(Equivalence::Off), run(Equivalence::Observational))
 }
 
-/// Asserts what every domain's generator promises of the set `generate` draws: the same set on
-/// one thread as on many, of `count` problems, each of a program no other has, at its stated
-/// depth, of at most `max_size` nodes, with `worlds` shown and as many held-out worlds; its
-/// program reproduces every shown trace and transfers to every held-out world. Returns the
-/// set, for the domain's own filters.
+/// Asserts what every domain's generator promises of the set `generate` draws, reporting to
+/// the progress display it is given: the same set on one thread as on many, and with a
+/// display as without, whose reports count up to every problem found; `count` problems, each
+/// of a program no other has, at its stated depth, of at most `max_size` nodes, with `worlds`
+/// shown and as many held-out worlds; its program reproduces every shown trace and transfers
+/// to every held-out world. Returns the set, for the domain's own filters.
 pub fn assert_generation_sound<D: DemoDomain>(
-    generate: impl Fn() -> DemoSet<D> + Sync,
+    generate: impl Fn(&dyn Fn(GenerationProgress)) -> DemoSet<D> + Sync,
     (count, worlds): (usize, usize),
     max_size: usize,
 ) -> DemoSet<D>
 where
     DemoSet<D>: PartialEq + fmt::Debug + Send,
 {
-    let set = same_on_one_thread(generate);
+    let set = same_on_one_thread(|| generate(&|_| {}));
+    let reports = RefCell::new(Vec::new());
+    assert_eq!(generate(&|p| reports.borrow_mut().push(p)), set);
+    assert_progress_counts_up(&reports.into_inner(), count);
     assert_eq!(set.problems.len(), count);
     let mut texts = HashSet::new();
     for p in &set.problems {
@@ -259,4 +264,22 @@ where
         assert!(texts.insert(text), "two problems of one program");
     }
     set
+}
+
+/// Asserts that a generation's `reports` count up, in problems found and attempts made, to
+/// all `count` problems found in the last.
+fn assert_progress_counts_up(reports: &[GenerationProgress], count: usize) {
+    let last = reports.last().expect("a generation reports its progress");
+    assert_eq!((last.found, last.total), (count, count), "{last:?}");
+    for pair in reports.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        assert!(
+            a.found <= b.found && a.attempts <= b.attempts,
+            "{a:?} then {b:?}"
+        );
+        assert_eq!(a.total, b.total);
+    }
+    assert!(reports
+        .iter()
+        .all(|r| r.found <= r.total && r.found as u64 <= r.attempts));
 }

@@ -1,5 +1,6 @@
-//! What every domain's benchmark generator checks before it draws: that the grammar has
-//! enough programs at each depth.
+//! What every domain's benchmark generator shares: the check before it draws, that the
+//! grammar has enough programs at each depth, and the progress it reports while it draws
+//! ([`Tally`]).
 //!
 //! A generator draws `per_depth` distinct reference programs of each requested depth with at
 //! most `max_size` nodes. When the grammar has fewer than that, no amount of drawing finds
@@ -37,4 +38,53 @@ pub fn enough_programs(
     Err(format!(
         "the {grammar} grammar has {some} of depth {depth} with at most {max_size} nodes, fewer than per_depth ({per_depth})"
     ))
+}
+
+/// How far a generation has come, as it reports after every batch of attempts: the problems
+/// accepted so far of all it must find, and the attempts made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GenerationProgress {
+    /// Problems accepted so far, over every depth.
+    pub found: usize,
+    /// Problems the generation must find: `per_depth` for each depth.
+    pub total: usize,
+    /// Attempts made so far, over every depth.
+    pub attempts: u64,
+}
+
+/// A generation's problems and attempts, counted over the groups it draws in turn (a depth,
+/// or a depth's action target), each report going to `report`.
+pub struct Tally<'a> {
+    found: usize,
+    attempts: u64,
+    total: usize,
+    report: &'a dyn Fn(GenerationProgress),
+}
+
+impl<'a> Tally<'a> {
+    /// A tally of a generation that must find `total` problems, reporting to `report`.
+    pub fn new(total: usize, report: &'a dyn Fn(GenerationProgress)) -> Tally<'a> {
+        Tally {
+            found: 0,
+            attempts: 0,
+            total,
+            report,
+        }
+    }
+
+    /// Reports that the group being drawn has accepted `found` problems in `attempts`.
+    pub fn drawing(&self, found: usize, attempts: u64) {
+        (self.report)(GenerationProgress {
+            found: self.found + found,
+            total: self.total,
+            attempts: self.attempts + attempts,
+        });
+    }
+
+    /// Counts a finished group's `found` problems and `attempts`, and reports.
+    pub fn drawn(&mut self, found: usize, attempts: u64) {
+        self.drawing(found, attempts);
+        self.found += found;
+        self.attempts += attempts;
+    }
 }

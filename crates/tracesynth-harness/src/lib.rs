@@ -114,7 +114,7 @@ pub use demonstrated::{
 pub use episode_seeds::{initial_streams, reseed, SeedStream};
 pub use error::BenchError;
 pub use files::write_atomically;
-pub use generation::enough_programs;
+pub use generation::{enough_programs, GenerationProgress, Tally};
 pub use hashing::fnv;
 pub use held_out::{transfer, HeldOut};
 pub use llm_samples::LlmSamples;

@@ -61,8 +61,8 @@ pub use benchmark::dataset::{
     SHIPPED,
 };
 pub use benchmark::generate::{
-    generate, pick_then_drop, Generator, MAX_GENERATED_SIZE, MAX_GENERATION_CELLS, MAX_MARKERS,
-    MAX_PER_DEPTH, MAX_WORLDS,
+    generate, generate_with_progress, pick_then_drop, Generator, MAX_GENERATED_SIZE,
+    MAX_GENERATION_CELLS, MAX_MARKERS, MAX_PER_DEPTH, MAX_WORLDS,
 };
 pub use benchmark::prior::{LlmSamples, Prior, PriorSource, StandInPrior};
 pub use benchmark::random::{random_program, MAX_RANDOM_DEPTH};

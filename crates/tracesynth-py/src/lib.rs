@@ -28,6 +28,7 @@ mod leaps;
 mod module;
 mod pickle;
 mod prior;
+mod progress;
 mod robotball;
 mod sweep;
 mod sygus;

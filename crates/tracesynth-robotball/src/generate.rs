@@ -34,7 +34,7 @@ use rayon::prelude::*;
 use std::collections::HashSet;
 use tracesynth_engine::{Domain, Example};
 use tracesynth_grammar::{check_depths, check_range, stream_seed, Program, ProgramCounts};
-use tracesynth_harness::enough_programs;
+use tracesynth_harness::{enough_programs, GenerationProgress, Tally};
 
 /// Attempts run together before accepting in order.
 const BATCH: u64 = 1024;
@@ -51,16 +51,27 @@ pub const MAX_GRID_WORLDS: usize = 100;
 
 /// Generates the dataset `params` describe.
 pub fn generate_grid(params: &GridGenerator) -> Result<GridDataset, RobotBallError> {
+    generate_grid_with_progress(params, &|_| {})
+}
+
+/// Generates the dataset `params` describe, reporting to `progress` after every batch of
+/// attempts (on the calling thread; the dataset does not depend on it).
+pub fn generate_grid_with_progress(
+    params: &GridGenerator,
+    progress: &dyn Fn(GenerationProgress),
+) -> Result<GridDataset, RobotBallError> {
     check(params)?;
     let grammar = grid_domain().grammar();
     let max_depth = params.depths.iter().copied().max().unwrap_or(0);
     let counts = ProgramCounts::new(grammar, max_depth, params.max_size);
     let mut problems = Vec::new();
+    let mut tally = Tally::new(params.per_depth * params.depths.len(), progress);
     for &depth in &params.depths {
         let programs = counts.exact(grammar.start(), depth);
         enough_programs("grid", programs, depth, params.max_size, params.per_depth)
             .map_err(RobotBallError::invalid)?;
-        let found = accept_in_order(params, depth, |k| attempt(params, &counts, depth, k))?;
+        let attempt = |k| attempt(params, &counts, depth, k);
+        let found = accept_in_order(params, depth, attempt, &mut tally)?;
         for (i, accepted) in found.into_iter().enumerate() {
             let Accepted {
                 program,
@@ -111,6 +122,7 @@ fn accept_in_order(
     params: &GridGenerator,
     depth: usize,
     attempt: impl Fn(u64) -> Option<Accepted> + Sync,
+    tally: &mut Tally,
 ) -> Result<Vec<Accepted>, RobotBallError> {
     let mut seen = HashSet::new();
     let mut found = Vec::new();
@@ -133,7 +145,9 @@ fn accept_in_order(
                 found.push(accepted);
             }
         }
+        tally.drawing(found.len(), next);
     }
+    tally.drawn(found.len(), next);
     Ok(found)
 }
 
@@ -295,7 +309,7 @@ mod tests {
             seed: 5,
             ..GridGenerator::default()
         };
-        let draw = || generate_grid(&params).unwrap();
+        let draw = |progress: &dyn Fn(_)| generate_grid_with_progress(&params, progress).unwrap();
         let a = assert_generation_sound(draw, (8, 5), params.max_size);
         let d = grid_domain();
         for p in &a.problems {

@@ -79,7 +79,8 @@ pub use dataset::{
 };
 pub use error::RobotBallError;
 pub use generate::{
-    carries, generate_grid, MAX_GRID_GENERATED_SIZE, MAX_GRID_PER_DEPTH, MAX_GRID_WORLDS,
+    carries, generate_grid, generate_grid_with_progress, MAX_GRID_GENERATED_SIZE,
+    MAX_GRID_PER_DEPTH, MAX_GRID_WORLDS,
 };
 pub use generator::GridGenerator;
 pub use grid_env::{

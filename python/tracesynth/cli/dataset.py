@@ -31,6 +31,7 @@ def _cmd_dataset_generate(args: argparse.Namespace) -> int:
         held_out=args.held_out,
         seed=args.seed,
         max_attempts=args.max_attempts,
+        progress=not args.quiet,
     )
     if args.domain == GRID:
         data: Dataset | GridDataset = GridDataset.generate(
@@ -123,6 +124,7 @@ def add_commands(commands) -> None:
         "standard set of the domain.",
     )
     generate.add_argument("--out", type=Path, required=True, help="the dataset file to write")
+    generate.add_argument("--quiet", action="store_true", help="no progress bar")
     generate.add_argument(
         "--domain", choices=DOMAINS, default="karel", help="the domain (default karel)"
     )
@@ -217,7 +219,7 @@ def add_commands(commands) -> None:
         "--max-draws", type=natural, help="most programs drawn (default 20000 per problem)"
     )
     package.add_argument("--out", type=Path, required=True, help="the dataset to write")
-    package.add_argument("--quiet", action="store_true", help="no progress line")
+    package.add_argument("--quiet", action="store_true", help="no progress bar")
     package.set_defaults(func=_cmd_dataset_karel_package)
     check = dataset_sub.add_parser(
         "check",

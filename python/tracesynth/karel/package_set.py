@@ -46,14 +46,14 @@ from __future__ import annotations
 
 import contextlib
 import io
-import sys
-import time
 import warnings
 from collections import Counter
+from collections.abc import Callable
 from typing import Any
 
 from tracesynth import karel
 from tracesynth._core import Dataset
+from tracesynth.progress import GenerationProgress
 
 KINDS = {
     "shallow": {"stmt_max_depth": 3, "min_tokens": 0},
@@ -97,14 +97,16 @@ def generate(
     seed: int,
     *,
     max_draws: int | None = None,
-    progress: bool = False,
+    progress: bool | Callable[[int, int, int], object] = False,
 ) -> dict:
     """``count`` problems of ``kind`` (``"shallow"`` or ``"deep"``) drawn by PyPI ``karel``
     1.3.0 from ``seed``, as a dataset document (a dict; ``json.dumps`` it, or give it to
     ``Dataset.from_json``, which checks every trace again). Deterministic for ``seed``; the
     first ``n`` problems are the same whatever ``count`` is. At most ``max_draws`` programs
-    are drawn (default ``count * 20000``): ``ValueError`` if too few pass. ``progress`` prints
-    a progress line on standard error. ``ImportError`` says how to install ``karel``."""
+    are drawn (default ``count * 20000``): ``ValueError`` if too few pass. ``progress`` is
+    ``False``, ``True`` (a tqdm bar of the problems found, with the draws made) or a callable
+    taking ``(found, count, draws)``, called after every draw that finds a problem and every
+    100th. ``ImportError`` says how to install ``karel``."""
     if kind not in KINDS:
         raise ValueError(f"unknown kind {kind!r}; known: {', '.join(KINDS)}")
     if isinstance(count, bool) or not isinstance(count, int) or count < 1:
@@ -122,8 +124,8 @@ def generate(
     rejected = dict.fromkeys(REJECTIONS, 0)
     problems: list[dict] = []
     seen: set[str] = set()
-    draws, started = 0, time.monotonic()
-    next_line, printed = started + 2.0, False  # the first line after 2 s: most sets take less
+    display = GenerationProgress(f"karel-package {kind}") if progress is True else progress
+    draws = 0
     while len(problems) < count:
         if draws >= max_draws:
             raise ValueError(
@@ -138,17 +140,8 @@ def generate(
         else:
             seen.add(problem["program"])
             problems.append({"id": f"{kind}-{len(problems):03d}"} | problem)
-        now = time.monotonic()
-        if progress and (now >= next_line or (printed and len(problems) == count)):
-            next_line, printed = now + 0.5, True
-            end = "\n" if len(problems) == count else ""
-            print(
-                f"\rkarel-package {kind}: {len(problems)}/{count} problems, {draws} draws, "
-                f"{now - started:.0f} s",
-                end=end,
-                file=sys.stderr,
-                flush=True,
-            )
+        if display and (why is None or draws % 100 == 0):
+            display(len(problems), count, draws)
     source = SOURCE | {
         "converted_by": (
             f"tracesynth dataset karel-package --kind {kind} --count {count} --seed {seed}"

@@ -4,8 +4,9 @@
 
 use crate::args::{Int, PathArg, Text};
 use crate::errors::value_error;
+use crate::progress::Display;
 use crate::synthesis::config::{config, limits, Overrides};
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use tracesynth_engine::{Config, Limits};
 use tracesynth_harness::{Selection, Shard, StandInPrior};
@@ -64,23 +65,8 @@ impl BenchArgs<'_> {
     /// (`tracesynth.progress.BenchProgress`, a tqdm bar), `False` none, or a callable taking
     /// `(done, total, solved)`.
     pub(crate) fn progress_display(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
-        if let Ok(on) = self.progress.extract::<bool>() {
-            return match on {
-                true => Ok(Some(
-                    (py.import("tracesynth.progress")?
-                        .getattr("BenchProgress")?
-                        .call0()?)
-                    .unbind(),
-                )),
-                false => Ok(None),
-            };
-        }
-        if self.progress.is_callable() {
-            return Ok(Some(self.progress.clone().unbind()));
-        }
-        Err(PyTypeError::new_err(
-            "progress must be True, False or a callable taking (done, total, solved)",
-        ))
+        let takes = "(done, total, solved)";
+        Ok(Display::asked(py, &self.progress, "BenchProgress", takes)?.into_callable())
     }
 
     /// The stand-in prior of `stand_in_samples`, `stand_in_rate` and `seed`.

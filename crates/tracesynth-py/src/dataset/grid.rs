@@ -5,11 +5,14 @@ use crate::args::{ints, Int, PathArg, Text};
 use crate::dataset::wrapper::{dataset_class, problem_class};
 use crate::errors::{guard, value_error};
 use crate::pickle::{only_problem, reduce_to};
+use crate::progress::generating;
 use crate::robotball::state::state_dict;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use tracesynth_robotball::{generate_grid, grid_domain, GridDataset, GridGenerator, GridProblem};
+use tracesynth_robotball::{
+    generate_grid_with_progress, grid_domain, GridDataset, GridGenerator, GridProblem,
+};
 
 /// A set of robot-and-ball grid benchmark problems in the versioned JSON format
 /// (`envs/robotball/grid-dataset.schema.json`).
@@ -30,10 +33,12 @@ pub(crate) struct PyGridProblem {
 dataset_class!(PyGridDataset(GridDataset) of PyGridProblem, "GridDataset", {
     /// Generates a dataset; every argument is a generator parameter and the defaults make the
     /// shipped standard set. Parallel, GIL released, deterministic for `seed` whatever the
-    /// thread count.
+    /// thread count. `progress` is `False`, `True` (a tqdm bar of the problems found, with the
+    /// attempts made) or a callable taking `(found, total, attempts)`, called after every
+    /// batch of attempts.
     #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
     #[staticmethod]
-    #[pyo3(signature = (*, depths=ints(&[7, 8, 9]), per_depth=Int::Value(50), worlds=Int::Value(5), held_out=Int::Value(5), sizes=(Int::Value(4), Int::Value(8)), max_actions=Int::Value(20), carry=true, max_size=Int::Value(18), seed=Int::Value(0), max_attempts=Int::Value(2_000_000)), text_signature = "(*, depths=[7, 8, 9], per_depth=50, worlds=5, held_out=5, sizes=(4, 8), max_actions=20, carry=True, max_size=18, seed=0, max_attempts=2000000)")]
+    #[pyo3(signature = (*, depths=ints(&[7, 8, 9]), per_depth=Int::Value(50), worlds=Int::Value(5), held_out=Int::Value(5), sizes=(Int::Value(4), Int::Value(8)), max_actions=Int::Value(20), carry=true, max_size=Int::Value(18), seed=Int::Value(0), max_attempts=Int::Value(2_000_000), progress=None), text_signature = "(*, depths=[7, 8, 9], per_depth=50, worlds=5, held_out=5, sizes=(4, 8), max_actions=20, carry=True, max_size=18, seed=0, max_attempts=2000000, progress=False)")]
     fn generate(
         depths: Vec<Int>,
         per_depth: Int,
@@ -45,6 +50,7 @@ dataset_class!(PyGridDataset(GridDataset) of PyGridProblem, "GridDataset", {
         max_size: Int,
         seed: Int,
         max_attempts: Int,
+        progress: Option<Bound<'_, PyAny>>,
         py: Python<'_>,
     ) -> PyResult<PyGridDataset> {
         let params = GridGenerator {
@@ -62,7 +68,9 @@ dataset_class!(PyGridDataset(GridDataset) of PyGridProblem, "GridDataset", {
             seed: seed.get("seed")?,
             max_attempts: max_attempts.get("max_attempts")?,
         };
-        let inner = py.detach(|| guard(|| generate_grid(&params).map_err(value_error)))?;
+        let inner = generating(py, progress.as_ref(), |report| {
+            guard(|| generate_grid_with_progress(&params, report).map_err(value_error))
+        })?;
         Ok(PyGridDataset { inner })
     }
 

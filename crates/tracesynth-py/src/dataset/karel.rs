@@ -7,11 +7,12 @@ use crate::errors::{guard, value_error};
 use crate::karel::program::PyProgram;
 use crate::karel::world::{marker_range, side_lengths, PyWorld};
 use crate::pickle::{only_problem, reduce_to};
+use crate::progress::generating;
 use crate::synthesis::problem::{match_mode, PyProblem};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use tracesynth_engine::MatchMode;
-use tracesynth_karel::{BenchmarkProblem, Dataset, Generator, RandomWorld};
+use tracesynth_karel::{generate_with_progress, BenchmarkProblem, Dataset, Generator, RandomWorld};
 
 /// A set of Karel benchmark problems in the versioned JSON format
 /// (`envs/karel/dataset.schema.json`).
@@ -40,8 +41,10 @@ dataset_class!(PyDataset(Dataset) of PyBenchmarkProblem, "Dataset", {
     /// at most `karel.MAX_TRACE_BYTES` together (an attempt needing more is rejected), and
     /// the attempts of each (depth, action target) draw at most 2^30 world cells, so large
     /// worlds get fewer than `max_attempts`; a failed generation names the bound that fired.
+    /// `progress` is `False`, `True` (a tqdm bar of the problems found, with the attempts
+    /// made) or a callable taking `(found, total, attempts)`, called after every batch.
     #[staticmethod]
-    #[pyo3(signature = (*, depths=ints(&[6, 7, 8]), per_depth=Int::Value(50), worlds=Int::Value(5), held_out=Int::Value(5), rows=Int::Value(6), cols=Int::Value(6), wall_prob=0.1, markers=(Int::Value(1), Int::Value(5)), bag=Int::Value(0), actions=ints(&[3, 4, 5, 6]), pick_then_drop=true, fill_without_pick_then_drop=true, max_size=Int::Value(12), seed=Int::Value(0), max_attempts=Int::Value(2_000_000), grammar=Text::from("thesis"), semantics=Text::from("thesis")), text_signature = "(*, depths=[6, 7, 8], per_depth=50, worlds=5, held_out=5, rows=6, cols=6, wall_prob=0.1, markers=(1, 5), bag=0, actions=[3, 4, 5, 6], pick_then_drop=True, fill_without_pick_then_drop=True, max_size=12, seed=0, max_attempts=2000000, grammar='thesis', semantics='thesis')")]
+    #[pyo3(signature = (*, depths=ints(&[6, 7, 8]), per_depth=Int::Value(50), worlds=Int::Value(5), held_out=Int::Value(5), rows=Int::Value(6), cols=Int::Value(6), wall_prob=0.1, markers=(Int::Value(1), Int::Value(5)), bag=Int::Value(0), actions=ints(&[3, 4, 5, 6]), pick_then_drop=true, fill_without_pick_then_drop=true, max_size=Int::Value(12), seed=Int::Value(0), max_attempts=Int::Value(2_000_000), grammar=Text::from("thesis"), semantics=Text::from("thesis"), progress=None), text_signature = "(*, depths=[6, 7, 8], per_depth=50, worlds=5, held_out=5, rows=6, cols=6, wall_prob=0.1, markers=(1, 5), bag=0, actions=[3, 4, 5, 6], pick_then_drop=True, fill_without_pick_then_drop=True, max_size=12, seed=0, max_attempts=2000000, grammar='thesis', semantics='thesis', progress=False)")]
     #[allow(clippy::too_many_arguments)] // the keyword arguments of the Python signature
     fn generate(
         py: Python<'_>,
@@ -62,6 +65,7 @@ dataset_class!(PyDataset(Dataset) of PyBenchmarkProblem, "Dataset", {
         max_attempts: Int,
         grammar: Text,
         semantics: Text,
+        progress: Option<Bound<'_, PyAny>>,
     ) -> PyResult<PyDataset> {
         let (rows, cols) = side_lengths(rows, cols)?;
         let params = Generator {
@@ -85,8 +89,9 @@ dataset_class!(PyDataset(Dataset) of PyBenchmarkProblem, "Dataset", {
             seed: seed.get("seed")?,
             max_attempts: max_attempts.get("max_attempts")?,
         };
-        let inner =
-            py.detach(|| guard(|| tracesynth_karel::generate(&params).map_err(value_error)))?;
+        let inner = generating(py, progress.as_ref(), |report| {
+            guard(|| generate_with_progress(&params, report).map_err(value_error))
+        })?;
         Ok(PyDataset { inner })
     }
 

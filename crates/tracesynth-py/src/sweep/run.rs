@@ -6,20 +6,18 @@
 use crate::dataset::bench::BenchArgs;
 use crate::errors::{guard, value_error};
 use crate::pickle::to_python;
+use crate::progress::Display;
 use crate::sweep::unit::PyBenchUnit;
 use crate::sweep::writer::PyResultsWriter;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use std::collections::HashMap;
-use std::sync::Mutex;
 use tracesynth_engine::{Config, Limits};
 use tracesynth_harness::{
     run_selected, selected_units, BenchPrior, BenchProblem, BenchRow, Progress, ResultsFile,
     Selection, UnitPrior,
 };
 
-/// A domain's problems and the prior of their HYSYNTH rows, ready to run as `args` say;
-/// `py_problem` gives a problem's Python object, which an executor's units carry.
 /// What a run takes of its arguments: the configurations, the limits, the units selected and
 /// the results file.
 struct Plan<'a> {
@@ -29,6 +27,8 @@ struct Plan<'a> {
     out: &'a std::path::Path,
 }
 
+/// A domain's problems and the prior of their HYSYNTH rows, ready to run as `args` say;
+/// `py_problem` gives a problem's Python object, which an executor's units carry.
 struct Sweep<'a, P> {
     problems: &'a [P],
     prior: Option<&'a dyn BenchPrior<P>>,
@@ -82,19 +82,8 @@ impl<P: BenchProblem> Sweep<'_, P> {
         plan: &Plan<'_>,
         progress: Option<Py<PyAny>>,
     ) -> PyResult<Vec<BenchRow>> {
-        let failed: Mutex<Option<PyErr>> = Mutex::new(None);
-        let report = |p: Progress| {
-            if let Some(display) = &progress {
-                Python::attach(|py| {
-                    if let Err(e) = display.call1(py, (p.done, p.total, p.solved)) {
-                        failed
-                            .lock()
-                            .expect("no panic under this lock")
-                            .get_or_insert(e);
-                    }
-                });
-            }
-        };
+        let display = Display::of(progress);
+        let report = |p: Progress| display.show((p.done, p.total, p.solved as u64));
         let rows = py.detach(|| {
             guard(|| {
                 run_selected(
@@ -108,11 +97,8 @@ impl<P: BenchProblem> Sweep<'_, P> {
                 )
                 .map_err(value_error)
             })
-        })?;
-        match failed.into_inner().expect("no panic under this lock") {
-            Some(e) => Err(e),
-            None => Ok(rows),
-        }
+        });
+        display.finish(rows)
     }
 
     /// Hands the units the file lacks to `executor`, called as `executor(units, writer)`,

@@ -35,6 +35,10 @@
 //! The work is bounded too: besides `max_attempts`, a pair stops after the attempts that draw
 //! [`MAX_GENERATION_CELLS`] world cells, each attempt drawing `worlds + held_out` worlds of
 //! `rows x cols` cells, so large worlds get fewer attempts.
+//!
+//! A pair whose filters few programs pass runs all its attempts (at depth 6, the standard
+//! set's four pairs take about 80 s of its 90 on two cores), so [`generate_with_progress`] reports the
+//! problems found and the attempts made after every batch.
 
 use crate::benchmark::dataset::{BenchmarkProblem, Dataset, HeldOut};
 pub use crate::benchmark::generator::{
@@ -55,7 +59,7 @@ use rayon::prelude::*;
 use std::collections::HashSet;
 use tracesynth_engine::Example;
 use tracesynth_grammar::{check_depths, check_range, stream_seed, ProgramCounts};
-use tracesynth_harness::enough_programs;
+use tracesynth_harness::{enough_programs, GenerationProgress, Tally};
 
 /// Attempts run together before accepting in order.
 const BATCH: u64 = 1024;
@@ -70,6 +74,15 @@ struct Context<'a> {
 
 /// Generates the dataset `params` describe.
 pub fn generate(params: &Generator) -> Result<Dataset, KarelError> {
+    generate_with_progress(params, &|_| {})
+}
+
+/// Generates the dataset `params` describe, reporting to `progress` after every batch of
+/// attempts (on the calling thread; the dataset does not depend on it).
+pub fn generate_with_progress(
+    params: &Generator,
+    progress: &dyn Fn(GenerationProgress),
+) -> Result<Dataset, KarelError> {
     let grammar = KarelGrammar::by_name(&params.grammar)?;
     let semantics = Semantics::by_name(&params.semantics)?;
     check(params)?;
@@ -82,6 +95,7 @@ pub fn generate(params: &Generator) -> Result<Dataset, KarelError> {
         counts,
     };
     let mut problems = Vec::new();
+    let mut tally = Tally::new(params.per_depth * params.depths.len(), progress);
     for &depth in &params.depths {
         let programs = ctx.counts.exact(grammar.grammar().start(), depth);
         enough_programs(
@@ -92,7 +106,7 @@ pub fn generate(params: &Generator) -> Result<Dataset, KarelError> {
             params.per_depth,
         )
         .map_err(KarelError::invalid)?;
-        let found = at_depth(&ctx, depth)?;
+        let found = at_depth(&ctx, depth, &mut tally)?;
         problems.extend(
             found
                 .into_iter()
@@ -147,13 +161,13 @@ fn shares(per_depth: usize, targets: usize) -> impl Iterator<Item = usize> {
 }
 
 /// The problems of one depth, target after target, with distinct texts across targets.
-fn at_depth(ctx: &Context, depth: usize) -> Result<Vec<Accepted>, KarelError> {
+fn at_depth(ctx: &Context, depth: usize, tally: &mut Tally) -> Result<Vec<Accepted>, KarelError> {
     let params = ctx.params;
     let mut seen = HashSet::new();
     let mut found = Vec::new();
     let targets = params.actions.iter();
     for (&target, share) in targets.zip(shares(params.per_depth, params.actions.len())) {
-        found.extend(for_target(ctx, depth, target, share, &mut seen)?);
+        found.extend(for_target(ctx, depth, (target, share), &mut seen, tally)?);
     }
     Ok(found)
 }
@@ -165,9 +179,9 @@ fn at_depth(ctx: &Context, depth: usize) -> Result<Vec<Accepted>, KarelError> {
 fn for_target(
     ctx: &Context,
     depth: usize,
-    target: usize,
-    share: usize,
+    (target, share): (usize, usize),
     seen: &mut HashSet<String>,
+    tally: &mut Tally,
 ) -> Result<Vec<Accepted>, KarelError> {
     let params = ctx.params;
     // Each pair has its own streams, so a target's problems do not depend on the others.
@@ -206,6 +220,7 @@ fn for_target(
             }
         }
         next = end;
+        tally.drawing(found.len(), next);
     }
     for (k, text) in spare {
         if found.len() < share && seen.insert(text) {
@@ -225,6 +240,7 @@ fn for_target(
             }
         )));
     }
+    tally.drawn(found.len(), next);
     // Attempts are deterministic: one that passed passes again, with the same demonstrations.
     Ok(found
         .into_iter()

@@ -52,7 +52,8 @@ fn generation_is_deterministic_filtered_and_thread_independent() {
         seed: 11,
         ..Generator::default()
     };
-    let a = assert_generation_sound(|| generate(&params).unwrap(), (8, 5), params.max_size);
+    let draw = |progress: &dyn Fn(_)| generate_with_progress(&params, progress).unwrap();
+    let a = assert_generation_sound(draw, (8, 5), params.max_size);
     for (i, p) in a.problems.iter().enumerate() {
         let target = params.actions[i % 4];
         assert!(p.examples.iter().any(|e| e.trace.len() > target));
