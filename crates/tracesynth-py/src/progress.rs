@@ -4,8 +4,10 @@
 //! is kept and raised when the work ends, so a display that fails never leaves the work
 //! halfway (a bench's results file, say) in a state a rerun could not resume from.
 
+use crate::errors::{guard, value_error};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
+use std::fmt;
 use std::sync::Mutex;
 use tracesynth_harness::GenerationProgress;
 
@@ -73,19 +75,21 @@ impl Display {
     }
 }
 
-/// Runs `work` (a generator) with the GIL released, its progress shown on the display
-/// `progress` asks for (`None` or `False`: none; `True`: a
-/// `tracesynth.progress.GenerationProgress`), called with `(found, total, attempts)`.
-pub(crate) fn generating<T: Send>(
+/// Runs `work` (a generator) with the GIL released and panics caught, its progress shown on
+/// the display `progress` asks for (`None` or `False`: none; `True`: a
+/// `tracesynth.progress.GenerationProgress`), called with `(found, total, attempts)`; its
+/// error is a `ValueError`.
+pub(crate) fn generating<T: Send, E: fmt::Display>(
     py: Python<'_>,
     progress: Option<&Bound<'_, PyAny>>,
-    work: impl FnOnce(&dyn Fn(GenerationProgress)) -> PyResult<T> + Send,
+    work: impl FnOnce(&dyn Fn(GenerationProgress)) -> Result<T, E> + Send,
 ) -> PyResult<T> {
     let takes = "(found, total, attempts)";
     let display = match progress {
         Some(p) => Display::asked(py, p, "GenerationProgress", takes)?,
         None => Display::of(None),
     };
-    let result = py.detach(|| work(&|p| display.show((p.found, p.total, p.attempts))));
+    let show = |p: GenerationProgress| display.show((p.found, p.total, p.attempts));
+    let result = py.detach(|| guard(|| work(&show).map_err(value_error)));
     display.finish(result)
 }

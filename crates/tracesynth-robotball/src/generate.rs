@@ -49,11 +49,6 @@ pub const MAX_GRID_PER_DEPTH: usize = 10_000;
 /// The most shown worlds, and the most held-out worlds, per grid problem (100).
 pub const MAX_GRID_WORLDS: usize = 100;
 
-/// Generates the dataset `params` describe.
-pub fn generate_grid(params: &GridGenerator) -> Result<GridDataset, RobotBallError> {
-    generate_grid_with_progress(params, &|_| {})
-}
-
 /// Generates the dataset `params` describe, reporting to `progress` after every batch of
 /// attempts (on the calling thread; the dataset does not depend on it).
 pub fn generate_grid_with_progress(
@@ -90,6 +85,11 @@ pub fn generate_grid_with_progress(
         }
     }
     Ok(GridDataset::generated(params.clone(), problems))
+}
+
+/// Generates the dataset `params` describe ([`generate_grid_with_progress`] with no display).
+pub fn generate_grid(params: &GridGenerator) -> Result<GridDataset, RobotBallError> {
+    generate_grid_with_progress(params, &|_| {})
 }
 
 /// Checks every parameter against its range before any attempt, so that a bad one is named

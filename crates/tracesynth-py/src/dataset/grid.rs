@@ -68,8 +68,8 @@ dataset_class!(PyGridDataset(GridDataset) of PyGridProblem, "GridDataset", {
             seed: seed.get("seed")?,
             max_attempts: max_attempts.get("max_attempts")?,
         };
-        let inner = generating(py, progress.as_ref(), |report| {
-            guard(|| generate_grid_with_progress(&params, report).map_err(value_error))
+        let inner = generating(py, progress.as_ref(), |r| {
+            generate_grid_with_progress(&params, r)
         })?;
         Ok(PyGridDataset { inner })
     }

@@ -89,9 +89,7 @@ dataset_class!(PyDataset(Dataset) of PyBenchmarkProblem, "Dataset", {
             seed: seed.get("seed")?,
             max_attempts: max_attempts.get("max_attempts")?,
         };
-        let inner = generating(py, progress.as_ref(), |report| {
-            guard(|| generate_with_progress(&params, report).map_err(value_error))
-        })?;
+        let inner = generating(py, progress.as_ref(), |r| generate_with_progress(&params, r))?;
         Ok(PyDataset { inner })
     }
 
