@@ -124,8 +124,8 @@ pub use prior_choice::Prior;
 pub use results_file::{read_rows, ResultsFile};
 pub use row::{unit_key, BenchRow};
 pub use runner::{
-    run_bench, run_selected, run_unit, selected_units, solve_in, BenchProblem, Progress, Solved,
-    UnitPrior,
+    pending, run_bench, run_selected, run_unit, solve_in, BenchProblem, Progress, Solved,
+    UnitPrior, Units,
 };
 pub use selection::{Selection, Shard};
 pub use stand_in::{StandInPrior, STAND_IN_MAX_DEPTH};

@@ -111,11 +111,7 @@ pub fn run_selected<P: BenchProblem>(
     out: &Path,
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Vec<BenchRow>, BenchError> {
-    let units = selected_units(problems, configs, limits, prior, selection)?;
-    let file = ResultsFile::open(out)?;
-    let units: Vec<_> = (units.into_iter())
-        .filter(|(_, _, key)| !file.holds(key))
-        .collect();
+    let (file, units) = pending(problems, configs, limits, prior, selection, out)?;
     let held = file.rows().len();
     let total = held + units.len();
     let solved = AtomicUsize::new(file.rows().iter().filter(|r| r.solved).count());
@@ -126,7 +122,7 @@ pub fn run_selected<P: BenchProblem>(
         total,
         solved: solved.load(Ordering::SeqCst),
     });
-    units.par_iter().try_for_each(|(problem, config, _)| {
+    units.par_iter().try_for_each(|(problem, config)| {
         let unit_prior = match prior.filter(|_| config.prior.is_some()) {
             Some(p) => Some(UnitPrior::of(p, *problem)?),
             None => None,
@@ -152,13 +148,35 @@ pub fn run_selected<P: BenchProblem>(
     Ok(file.into_rows())
 }
 
-/// The units of `selection`, problem by problem in the set's order, each with its unit key
-/// (the units a results file still lacks are those it does not [hold](ResultsFile::holds)).
-/// `prior` gives the prior configurations' counts and the source their rows record; when one
-/// of `configs` needs a prior and there is none, or the prior does not cover every selected
-/// problem ([`BenchPrior::check_coverage`]), the sweep is refused before anything runs or
-/// any file is opened.
-pub fn selected_units<'a, P: BenchProblem>(
+/// A sweep's units: each a problem and a configuration to run on it.
+pub type Units<'a, P> = Vec<(&'a P, &'a Config)>;
+
+/// The results file `out`, opened for the run (locked, [`ResultsFile`]), and the units of
+/// `selection` it does not hold yet, problem by problem in the set's order: what every
+/// executor runs. `prior` gives the prior configurations' counts and the source their rows
+/// record; when one of `configs` needs a prior and there is none, or the prior does not cover
+/// every selected problem ([`BenchPrior::check_coverage`]), the sweep is refused before
+/// anything runs or the file is opened.
+pub fn pending<'a, P: BenchProblem>(
+    problems: &'a [P],
+    configs: &'a [Config],
+    limits: &Limits,
+    prior: Option<&dyn BenchPrior<P>>,
+    selection: &Selection,
+    out: &Path,
+) -> Result<(ResultsFile, Units<'a, P>), BenchError> {
+    let units = selected_units(problems, configs, limits, prior, selection)?;
+    let file = ResultsFile::open(out)?;
+    let units = (units.into_iter())
+        .filter(|(_, _, key)| !file.holds(key))
+        .map(|(problem, config, _)| (problem, config))
+        .collect();
+    Ok((file, units))
+}
+
+/// The units of `selection`, problem by problem in the set's order, each with its unit key,
+/// refused as [`pending`] says.
+fn selected_units<'a, P: BenchProblem>(
     problems: &'a [P],
     configs: &'a [Config],
     limits: &Limits,

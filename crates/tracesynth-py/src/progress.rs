@@ -54,7 +54,7 @@ impl Display {
         self.display
     }
 
-    /// Shows `counts`, taking the GIL; an error is kept for [`Display::finish`].
+    /// Shows `counts`, taking the GIL; an error is kept for [`Display::around`] to raise.
     pub(crate) fn show(&self, counts: (usize, usize, u64)) {
         let Some(display) = &self.display else {
             return;
@@ -66,8 +66,15 @@ impl Display {
         });
     }
 
-    /// `result`, unless the display raised first: then its first error.
-    pub(crate) fn finish<T>(self, result: PyResult<T>) -> PyResult<T> {
+    /// Runs `work`, which shows its progress here, with the GIL released and panics caught;
+    /// its error is a `ValueError`, unless the display raised first: then the display's
+    /// first error.
+    pub(crate) fn around<T: Send, E: fmt::Display>(
+        self,
+        py: Python<'_>,
+        work: impl FnOnce(&Display) -> Result<T, E> + Send,
+    ) -> PyResult<T> {
+        let result = py.detach(|| guard(|| work(&self).map_err(value_error)));
         match self.failed.into_inner().expect("no panic under this lock") {
             Some(e) => Err(e),
             None => result,
@@ -89,7 +96,5 @@ pub(crate) fn generating<T: Send, E: fmt::Display>(
         Some(p) => Display::asked(py, p, "GenerationProgress", takes)?,
         None => Display::of(None),
     };
-    let show = |p: GenerationProgress| display.show((p.found, p.total, p.attempts));
-    let result = py.detach(|| guard(|| work(&show).map_err(value_error)));
-    display.finish(result)
+    display.around(py, |d| work(&|p| d.show((p.found, p.total, p.attempts))))
 }

@@ -64,9 +64,9 @@ impl BenchArgs<'_> {
     /// What shows progress: `progress=True` the package's display
     /// (`tracesynth.progress.BenchProgress`, a tqdm bar), `False` none, or a callable taking
     /// `(done, total, solved)`.
-    pub(crate) fn progress_display(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
+    pub(crate) fn progress_display(&self, py: Python<'_>) -> PyResult<Display> {
         let takes = "(done, total, solved)";
-        Ok(Display::asked(py, &self.progress, "BenchProgress", takes)?.into_callable())
+        Display::asked(py, &self.progress, "BenchProgress", takes)
     }
 
     /// The stand-in prior of `stand_in_samples`, `stand_in_rate` and `seed`.

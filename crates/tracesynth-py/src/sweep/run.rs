@@ -14,8 +14,7 @@ use pyo3::prelude::*;
 use std::collections::HashMap;
 use tracesynth_engine::{Config, Limits};
 use tracesynth_harness::{
-    run_selected, selected_units, BenchPrior, BenchProblem, BenchRow, Progress, ResultsFile,
-    Selection, UnitPrior,
+    pending, run_selected, BenchPrior, BenchProblem, BenchRow, Progress, Selection, UnitPrior,
 };
 
 /// What a run takes of its arguments: the configurations, the limits, the units selected and
@@ -80,25 +79,19 @@ impl<P: BenchProblem> Sweep<'_, P> {
         &self,
         py: Python<'_>,
         plan: &Plan<'_>,
-        progress: Option<Py<PyAny>>,
+        progress: Display,
     ) -> PyResult<Vec<BenchRow>> {
-        let display = Display::of(progress);
-        let report = |p: Progress| display.show((p.done, p.total, p.solved as u64));
-        let rows = py.detach(|| {
-            guard(|| {
-                run_selected(
-                    self.problems,
-                    &plan.configs,
-                    &plan.limits,
-                    self.prior,
-                    &plan.selection,
-                    plan.out,
-                    &report,
-                )
-                .map_err(value_error)
-            })
-        });
-        display.finish(rows)
+        progress.around(py, |display| {
+            run_selected(
+                self.problems,
+                &plan.configs,
+                &plan.limits,
+                self.prior,
+                &plan.selection,
+                plan.out,
+                &|p: Progress| display.show((p.done, p.total, p.solved as u64)),
+            )
+        })
     }
 
     /// Hands the units the file lacks to `executor`, called as `executor(units, writer)`,
@@ -108,21 +101,17 @@ impl<P: BenchProblem> Sweep<'_, P> {
         py: Python<'_>,
         executor: &Bound<'_, PyAny>,
         plan: &Plan<'_>,
-        progress: Option<Py<PyAny>>,
+        progress: Display,
     ) -> PyResult<Vec<BenchRow>> {
-        let units = selected_units(
+        let (file, units) = pending(
             self.problems,
             &plan.configs,
             &plan.limits,
             self.prior,
             &plan.selection,
+            plan.out,
         )
         .map_err(value_error)?;
-        let file = ResultsFile::open(plan.out).map_err(value_error)?;
-        let units: Vec<_> = (units.into_iter())
-            .filter(|(_, _, key)| !file.holds(key))
-            .map(|(problem, config, _)| (problem, config))
-            .collect();
         let priors = self.unit_priors(py, &units)?;
         let mut objects: HashMap<&str, Py<PyAny>> = HashMap::new();
         let mut py_units = Vec::with_capacity(units.len());
@@ -146,7 +135,10 @@ impl<P: BenchProblem> Sweep<'_, P> {
         }
         let wanted: Vec<String> = py_units.iter().map(|u| u.get().key().to_string()).collect();
         let total = file.rows().len() + py_units.len();
-        let writer = Py::new(py, PyResultsWriter::new(py, file, total, progress)?)?;
+        let writer = Py::new(
+            py,
+            PyResultsWriter::new(py, file, total, progress.into_callable())?,
+        )?;
         let called = executor.call1((py_units, writer.clone_ref(py)));
         let rows = writer.get().finish()?;
         called?;
