@@ -136,7 +136,12 @@ impl LlmSamples {
         &self,
         problems: impl IntoIterator<Item = &'a P>,
     ) -> Result<(), BenchError> {
-        let ids: Vec<&str> = problems.into_iter().map(P::id).collect();
+        self.check_ids(problems.into_iter().map(P::id))
+    }
+
+    /// Refuses samples that miss some of the problems of `ids`, naming the first few missing.
+    pub fn check_ids<'a>(&self, ids: impl IntoIterator<Item = &'a str>) -> Result<(), BenchError> {
+        let ids: Vec<&str> = ids.into_iter().collect();
         let missing: Vec<&str> = (ids.iter().copied())
             .filter(|id| self.answers(id).is_none())
             .collect();

@@ -54,9 +54,14 @@ impl Prior {
         &self,
         problems: impl IntoIterator<Item = &'a P>,
     ) -> Result<(), BenchError> {
+        self.check_ids(problems.into_iter().map(P::id))
+    }
+
+    /// [`Prior::check_coverage`] of the problems of `ids`.
+    pub fn check_ids<'a>(&self, ids: impl IntoIterator<Item = &'a str>) -> Result<(), BenchError> {
         match self {
             Prior::StandIn(_) => Ok(()),
-            Prior::Llm(s) => s.check_coverage(problems),
+            Prior::Llm(s) => s.check_ids(ids),
         }
     }
 }

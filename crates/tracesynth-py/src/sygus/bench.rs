@@ -81,19 +81,19 @@ impl BenchPrior<SygusProblem> for BareIds<'_> {
     }
 
     fn check_coverage(&self, problems: &[&SygusProblem]) -> Result<(), BenchError> {
-        let bare: Vec<SygusProblem> = problems.iter().map(|p| bare(p)).collect();
-        self.0.check_coverage(&bare)
+        self.0.check_ids(problems.iter().map(|p| bare_id(&p.id)))
     }
 }
 
-/// `problem` under its bare id, as the samples name it.
+/// A row id without its semantics, as the samples name the problem.
+fn bare_id(id: &str) -> &str {
+    id.split_once('/').map_or(id, |(_, bare)| bare)
+}
+
+/// `problem` under its bare id.
 fn bare(problem: &SygusProblem) -> SygusProblem {
-    let id = problem
-        .id
-        .split_once('/')
-        .map_or(problem.id.as_str(), |(_, id)| id);
     SygusProblem {
-        id: id.to_string(),
+        id: bare_id(&problem.id).to_string(),
         ..problem.clone()
     }
 }
