@@ -18,6 +18,7 @@ from pathlib import Path
 import pytest
 import ray
 import tracesynth
+from sweeps import outcomes, strict_rows
 from tracesynth._core import BenchUnit, ResultsWriter
 from tracesynth.executors import RayExecutor, UnitsFailed
 
@@ -64,17 +65,8 @@ def karel(out, executor, problems=KAREL, **kwargs):
     )
 
 
-def comparable(rows):
-    """Rows without their timings, in one order."""
-    return sorted(json.dumps({k: v for k, v in r.items() if k != "seconds"}) for r in rows)
-
-
 def units_of(rows):
     return [(r["problem"], r["config"]["name"]) for r in rows]
-
-
-def file_rows(out: Path):
-    return [json.loads(line) for line in out.read_text().splitlines()]
 
 
 class Counting:
@@ -106,7 +98,7 @@ def test_karel_rows_on_a_cluster_at_an_address_are_the_local_rows(cluster, tmp_p
     seen = Connected()
     on_ray = karel(tmp_path / "ray.jsonl", RayExecutor(cluster.address), progress=seen)
     assert len(local) == len(KAREL) * len(CONFIGS)
-    assert comparable(on_ray) == comparable(local)
+    assert outcomes(on_ray) == outcomes(local)
     assert seen.addresses == {cluster.address}
     assert not ray.is_initialized(), "a connection the executor made is closed after"
 
@@ -128,9 +120,7 @@ def test_grid_and_sygus_rows_on_ray_are_the_local_rows(cluster, domain, tmp_path
 
     local = run(tmp_path / "local.jsonl", None)
     assert len(local) == len(ids) * len(configs)
-    assert comparable(run(tmp_path / "ray.jsonl", RayExecutor(cluster.address))) == comparable(
-        local
-    )
+    assert outcomes(run(tmp_path / "ray.jsonl", RayExecutor(cluster.address))) == outcomes(local)
 
 
 def running_tasks() -> list[tuple[int, int]]:
@@ -195,9 +185,9 @@ def test_a_worker_killed_mid_task_loses_no_row_and_writes_none_twice(cluster, tm
     with Watching(kill=True) as watch:
         karel(out, RayExecutor(cluster.address, batch=2), problems=HEAVY, budget=200000)
     assert watch.killed, "no task was seen running, so none was killed"
-    rows = file_rows(out)
+    rows = strict_rows(out)
     assert len(rows) == len(set(units_of(rows))) == len(HEAVY) * len(CONFIGS)
-    assert comparable(rows) == comparable(local)
+    assert outcomes(rows) == outcomes(local)
 
 
 def deep_baseline(out, executor):
@@ -228,10 +218,10 @@ def test_a_node_lost_mid_task_loses_no_row_and_writes_none_twice(cluster, tmp_pa
         if not watch.killed:
             cluster.remove_node(extra)
     assert watch.killed, "no task was seen running on the third node, so it was not lost"
-    rows = file_rows(out)
+    rows = strict_rows(out)
     assert len(rows) == len(set(units_of(rows))) == 50
     local = deep_baseline(tmp_path / "local.jsonl", None)
-    assert comparable(rows) == comparable(on_ray) == comparable(local)
+    assert outcomes(rows) == outcomes(on_ray) == outcomes(local)
 
 
 @pytest.mark.parametrize("in_flight, most", [(1, 1), (None, 2)])
@@ -254,7 +244,7 @@ def test_a_resumed_run_hands_ray_only_the_units_its_file_lacks(cluster, tmp_path
     assert len(rest.handed[0]) == len(rows) - len(half)
     assert not set(rest.handed[0]) & set(first.handed[0])
     again = Counting(RayExecutor(cluster.address))
-    assert comparable(karel(out, again)) == comparable(rows)
+    assert outcomes(karel(out, again)) == outcomes(rows)
     assert again.handed == [[]]
 
 
@@ -291,18 +281,18 @@ def test_an_interrupted_driver_leaves_a_file_the_next_run_finishes(cluster, tmp_
     with pytest.raises(KeyboardInterrupt):
         karel(out, RayExecutor(cluster.address), progress=interrupt)
     assert not ray.is_initialized()
-    written = file_rows(out)
+    written = strict_rows(out)
     assert 3 <= len(written) < len(KAREL) * len(CONFIGS)
     rest = Counting(RayExecutor(cluster.address))
     rows = karel(out, rest)
     assert len(rest.handed[0]) == len(rows) - len(written)
-    assert comparable(rows) == comparable(karel(tmp_path / "local.jsonl", None))
+    assert outcomes(rows) == outcomes(karel(tmp_path / "local.jsonl", None))
 
 
 def test_without_an_address_a_local_cluster_runs_and_is_stopped(cluster, tmp_path):
     seen = Connected()
     rows = karel(tmp_path / "ray.jsonl", RayExecutor(num_cpus=1), progress=seen)
-    assert comparable(rows) == comparable(karel(tmp_path / "local.jsonl", None))
+    assert outcomes(rows) == outcomes(karel(tmp_path / "local.jsonl", None))
     assert len(seen.addresses) == 1 and cluster.address not in seen.addresses
     assert not ray.is_initialized()
 
